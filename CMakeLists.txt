@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(hrik LANGUAGES CXX VERSION 0.1.0)
+
+# Real-time IK for highly redundant robots: closed-form S-R-S arm sub-chains
+# inside a Levenberg-Marquardt optimisation over the redundant joints.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HRIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HRIK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HRIK_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(HRIK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+find_package(yaml-cpp REQUIRED)
+
+# Where the shipped robot models live, for tools and tests.
+set(HRIK_MODEL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
+
+add_subdirectory(core)
+add_subdirectory(tools)
+
+if(HRIK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

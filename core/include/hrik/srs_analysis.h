@@ -1,0 +1,77 @@
+#pragma once
+// Analysis of an S-R-S arm configuration, all in the arm base frame: its TCP
+// by product of exponentials, its arm angle, which closed-form branch it lies
+// on, and the feasible set of a fixed joint for a given wrist target.
+#include "hrik/srs_closed_form.h"
+
+namespace hrik {
+
+// TCP frame of the arm for joints q, in the arm base frame, by the product of
+// exponentials over the zero-configuration axes (an independent path from
+// the tree forward kinematics).
+template <class T>
+Pose<T> armForwardKinematics(const SrsGeometry& g, const T* q) {
+  using std::cos;
+  using std::sin;
+  Pose<T> pose;
+  for (int i = 0; i < kArmJoints; ++i) {
+    const Eigen::Vector3d& c = i < 3 ? g.shoulder : (i == 3 ? g.elbow : g.wrist);
+    Pose<T> step;
+    step.R = rotationAbout<T>(g.axis[i], T(cos(q[i])), T(sin(q[i])));
+    step.p = (Mat3<T>::Identity() - step.R) * c.cast<T>();
+    pose = pose * step;
+  }
+  return pose * g.tcp0.cast<T>();
+}
+
+// Shoulder rotation R1 R2 R3 and elbow vector v of a configuration.
+struct ArmPosture {
+  Eigen::Matrix3d shoulder_rotation;
+  Eigen::Vector3d v;  // e + R4 u
+  Eigen::Vector3d d;  // wrist centre minus shoulder, arm base frame
+};
+ArmPosture armPosture(const SrsGeometry& g, const double* q);
+
+// Arm angle psi of a configuration, as solveShoulder(kArmAngle) defines it.
+double armAngleOf(const SrsGeometry& g, const double* q);
+
+// The redundancy parameter of q for an algorithm: q_i or the arm angle.
+double redundancyValueOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q);
+
+// The branch on which q lies for an algorithm (the signs the closed form
+// takes), computed from q alone.
+ArmBranch branchOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q);
+
+// Up to two arcs [centre - half_width, centre + half_width] of the circle.
+struct AngleInterval {
+  double centre = 0, half_width = 0;
+};
+struct FeasibleSet {
+  int count = 0;  // 0: no value works (or out of reach)
+  AngleInterval interval[2];
+  bool full() const { return count == 1 && interval[0].half_width >= kPi; }
+  bool contains(double angle) const;
+  // Signed angular distance from angle to the set's boundary: > 0 inside.
+  double margin(double angle) const;
+};
+
+// Where the fixed joint (or arm angle) may lie for this wrist target and
+// elbow sign, from the same condition as k >= 0, in closed form: the
+// subproblem's k is a downward quadratic in a sinusoid of the fixed angle.
+FeasibleSet feasibleSet(const SrsGeometry& g, const ArmTarget<double>& target, int elbow_sign,
+                        ArmAlgorithm algorithm);
+
+// The closed form to use for an arm from an initial configuration: the
+// algorithm whose own singularities and feasibility boundary are farthest
+// from q (the notes' criteria), with the branch that q lies on.
+struct ArmChoice {
+  ArmAlgorithm algorithm = ArmAlgorithm::kArmAngle;
+  ArmBranch branch;
+  double value = 0;  // q's value of the redundancy parameter
+  double score = 0;  // radians to the nearest singularity or boundary
+};
+ArmChoice chooseArmAlgorithm(const SrsGeometry& g, const double* q,
+                             const ArmAlgorithm* allowed = kAllArmAlgorithms.data(),
+                             int num_allowed = kNumArmAlgorithms);
+
+}  // namespace hrik

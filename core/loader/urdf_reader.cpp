@@ -1,0 +1,114 @@
+#include "urdf_reader.h"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace hrik::loader {
+
+namespace {
+
+// Collects urdfdom's own error messages so that they reach our error report
+// instead of being printed to the console out of context.
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      if (!messages.empty()) messages += "; ";
+      messages += text;
+    }
+  }
+  std::string messages;
+};
+
+std::string quoted(const std::string& kind, const std::string& name) { return kind + " '" + name + "'"; }
+
+const char* typeName(int type) {
+  switch (type) {
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    default: return "unknown";
+  }
+}
+
+}  // namespace
+
+bool readUrdfTree(const std::string& path, Model& m, std::vector<MimicSpec>& mimics, ErrorSink& sink) {
+  std::ifstream in(path);
+  if (!in) return sink.fail(path, "file", "cannot open the URDF file");
+  std::stringstream text;
+  text << in.rdbuf();
+
+  CapturingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(text.str());
+  console_bridge::restorePreviousOutputHandler();
+  if (!urdf) {
+    return sink.fail(path, "robot",
+                     "not a valid URDF" + (handler.messages.empty() ? std::string() : ": " + handler.messages));
+  }
+  if (!m.name.assign(urdf->getName())) return sink.fail(path, "robot", "name too long");
+
+  // Breadth-first from the root so that every parent precedes its children.
+  std::vector<urdf::LinkConstSharedPtr> order{urdf->getRoot()};
+  for (size_t i = 0; i < order.size(); ++i)
+    for (const auto& child : order[i]->child_links) order.push_back(child);
+  if (static_cast<int>(order.size()) > kMaxLinks) {
+    return sink.fail(path, "robot", std::to_string(order.size()) + " links exceed the capacity of " +
+                                        std::to_string(kMaxLinks));
+  }
+
+  m.num_links = 0;
+  m.num_joints = 0;
+  for (const auto& ul : order) {
+    Link& l = m.links[m.num_links];
+    l = Link();
+    if (!l.name.assign(ul->name)) return sink.fail(path, quoted("link", ul->name), "name too long");
+    if (m.num_links > 0) {
+      const urdf::JointSharedPtr& uj = ul->parent_joint;
+      const std::string element = quoted("joint", uj->name);
+      l.parent = m.findLink(ul->getParent()->name);
+      const urdf::Pose& o = uj->parent_to_joint_origin_transform;
+      double roll, pitch, yaw;
+      o.rotation.getRPY(roll, pitch, yaw);
+      l.origin = poseFromXyzRpy({o.position.x, o.position.y, o.position.z}, {roll, pitch, yaw});
+      if (!l.joint_name.assign(uj->name)) return sink.fail(path, element, "name too long");
+      if (uj->type == urdf::Joint::REVOLUTE || uj->type == urdf::Joint::CONTINUOUS) {
+        const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
+        if (!(axis.norm() > 1e-9)) return sink.fail(path, element, "axis has zero length");
+        if (m.num_joints >= kMaxJoints) {
+          return sink.fail(path, element, "more moving joints than the capacity of " + std::to_string(kMaxJoints));
+        }
+        l.kind = JointKind::kRevolute;
+        l.axis = axis.normalized();
+        l.joint = m.num_joints;
+        Joint& j = m.joints[m.num_joints++];
+        j = Joint();
+        j.name.assign(uj->name);
+        j.link = m.num_links;
+        if (uj->type == urdf::Joint::REVOLUTE) {
+          if (!uj->limits) return sink.fail(path, element, "revolute joint without <limit>");
+          j.lower = uj->limits->lower;
+          j.upper = uj->limits->upper;
+          if (!(j.lower <= j.upper)) return sink.fail(path, element, "lower limit above upper limit");
+        }
+        if (uj->limits && uj->limits->velocity > 0.0) j.velocity = uj->limits->velocity;
+        if (uj->mimic) mimics.push_back({uj->name, uj->mimic->joint_name, uj->mimic->multiplier, uj->mimic->offset});
+      } else if (uj->type == urdf::Joint::FIXED) {
+        l.kind = JointKind::kFixed;
+      } else {
+        return sink.fail(path, element,
+                         std::string("joint type '") + typeName(uj->type) +
+                             "' is not supported (revolute, continuous and fixed only)");
+      }
+    }
+    ++m.num_links;
+  }
+  return true;
+}
+
+}  // namespace hrik::loader

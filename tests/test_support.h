@@ -1,0 +1,46 @@
+#pragma once
+// Shared helpers of the test suite: shipped models and random configurations.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
+#include <string>
+
+#include "hrik/kinematics.h"
+#include "model_loader.h"
+
+namespace hrik::test {
+
+inline std::string modelPath(const std::string& name) { return std::string(HRIK_MODEL_DIR) + "/" + name + ".yaml"; }
+
+inline std::unique_ptr<Model> loadShipped(const std::string& name) {
+  LoadError err;
+  auto m = loadModel(modelPath(name), &err);
+  EXPECT_TRUE(m) << err.what();
+  return m;
+}
+
+// Uniform within the static limits (continuous joints: [-pi, pi]), passive
+// joints from their couplings.
+inline JointVector<double> randomConfiguration(const Model& m, std::mt19937_64& rng) {
+  JointVector<double> q{};
+  for (int j = 0; j < m.num_joints; ++j) {
+    const double lo = std::isfinite(m.joints[j].lower) ? m.joints[j].lower : -kPi;
+    const double hi = std::isfinite(m.joints[j].upper) ? m.joints[j].upper : kPi;
+    q[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  applyPassiveCouplings(m, q.data());
+  return q;
+}
+
+// The joints of one arm out of a full joint vector.
+inline std::array<double, kArmJoints> armJoints(const Arm& arm, const JointVector<double>& q) {
+  std::array<double, kArmJoints> a;
+  for (int k = 0; k < kArmJoints; ++k) a[k] = q[arm.joint[k]];
+  return a;
+}
+
+inline double positionError(const Pose<double>& a, const Pose<double>& b) { return (a.p - b.p).norm(); }
+inline double rotationError(const Pose<double>& a, const Pose<double>& b) { return rotationDistance(a.R, b.R); }
+
+}  // namespace hrik::test
