@@ -63,12 +63,25 @@ TwoAngles<T> twoAngles(const Vec3<T>& wa, const Vec3<T>& wb, const Vec3<T>& p,
   const Vec3<T> centre = wb * wb.dot(p);
   const Vec3<T> radial = p - centre;
   const T rb = finiteSqrt(T(radial.squaredNorm()));
-  const Vec3<T> x = radial / rb, y = wb.cross(x);
-  // wa . c(t) = wa . centre + rb (a1 cos t + a2 sin t) must equal wa . q.
-  const T a1 = wa.dot(x), a2 = wa.dot(y);
-  const T rho = finiteSqrt(T(a1 * a1 + a2 * a2));
-  const T cs = (wa.dot(q) - wa.dot(centre)) / (rb * rho);
+  const T pn = finiteSqrt(T(p.squaredNorm()));
   TwoAngles<T> r;
+  // p on the axis wb, or wa parallel to wb: the angle b is undetermined.
+  // Take b = 0 and let a do all the work (exact: constants, zero slopes).
+  const bool p_on_axis = radial.squaredNorm() < 1e-20 * p.squaredNorm();
+  const T a1_raw = p_on_axis ? T(0.0) : T(wa.dot(radial) / rb);             // wa . x
+  const T a2_raw = p_on_axis ? T(0.0) : T(wa.dot(wb.cross(radial)) / rb);  // wa . y
+  const T rho_raw = finiteSqrt(T(a1_raw * a1_raw + a2_raw * a2_raw));
+  if (p_on_axis || rho_raw < 1e-10) {
+    r.b = {T(0.0), T(1.0), T(0.0), rb / pn};
+    r.a = angleAbout<T>(wa, p, q);
+    r.k = T(0.0);
+    r.singular_distance = T(0.0);
+    return r;
+  }
+  // c(t) = centre + rb (x cos t + y sin t); wa . c(t) = wa . q fixes t.
+  const Vec3<T> x = radial / rb, y = wb.cross(x);
+  const T &a1 = a1_raw, &a2 = a2_raw, &rho = rho_raw;
+  const T cs = (wa.dot(q) - wa.dot(centre)) / (rb * rho);
   r.k = (1.0 - cs) * (1.0 + cs);
   // t = atan2(a2, a1) - sign * acos(cs), through the angle-difference formulas.
   const T cb = clampTo(cs, -1.0, 1.0);
@@ -77,7 +90,7 @@ TwoAngles<T> twoAngles(const Vec3<T>& wa, const Vec3<T>& wb, const Vec3<T>& p,
   r.b.cos = cphi * cb + sphi * sb;
   r.b.sin = sphi * cb - cphi * sb;
   r.b.angle = atan2(r.b.sin, r.b.cos);
-  r.b.axis_distance = rb / finiteSqrt(T(p.squaredNorm()));
+  r.b.axis_distance = rb / pn;
   const Vec3<T> c = centre + x * (rb * r.b.cos) + y * (rb * r.b.sin);
   r.a = angleAbout<T>(wa, c, q);
   const T sk = finiteSqrt(r.k);

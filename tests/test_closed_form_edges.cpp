@@ -1,0 +1,161 @@
+// Closed forms at and beyond their limits: out of reach, infeasible fixed
+// values, the closed-form feasible set against a sampled k, never NaN.
+#include <gtest/gtest.h>
+
+#include "hrik/srs_analysis.h"
+#include "test_support.h"
+
+namespace hrik {
+namespace {
+
+bool allFinite(const ArmSolution<double>& s) {
+  for (double q : s.q)
+    if (!std::isfinite(q)) return false;
+  return std::isfinite(s.reach_excess) && std::isfinite(s.feasibility) && std::isfinite(s.wrist_feasibility) &&
+         std::isfinite(s.singularity_distance);
+}
+
+// A random TCP target of the arm, in its base frame, and the joints behind it.
+struct ArmSample {
+  std::array<double, kArmJoints> q;
+  Pose<double> tcp;
+};
+ArmSample randomArmSample(const Model& m, const Arm& arm, std::mt19937_64& rng) {
+  ArmSample s;
+  s.q = test::armJoints(arm, test::randomConfiguration(m, rng));
+  s.tcp = armForwardKinematics(arm.geometry, s.q.data());
+  return s;
+}
+
+// Moves the TCP so that the wrist centre sits at distance r from the shoulder.
+Pose<double> withWristDistance(const SrsGeometry& g, Pose<double> tcp, double r) {
+  const Eigen::Vector3d w = tcp * g.wrist_in_tcp;
+  const Eigen::Vector3d d = w - g.shoulder;
+  tcp.p += d.normalized() * r - d;
+  return tcp;
+}
+
+TEST(ClosedFormEdges, OutOfReachGivesStatusAndTheDistanceBeyondReach) {
+  auto m = test::loadShipped("lwr");
+  const SrsGeometry& g = m->arms[0].geometry;
+  std::mt19937_64 rng(11);
+  const Pose<double> base;
+  for (int n = 0; n < 500; ++n) {
+    const ArmSample s = randomArmSample(*m, m->arms[0], rng);
+    const double beyond = 0.001 + 0.5 * (n % 10) / 10.0;
+    for (const double r : {g.max_reach + beyond, std::max(0.0, g.min_reach - beyond / 100.0)}) {
+      const Pose<double> far = withWristDistance(g, s.tcp, r);
+      for (ArmAlgorithm alg : kAllArmAlgorithms) {
+        const ArmSolution<double> sol = solveArm(g, base, far, alg, 0.3, ArmBranch());
+        ASSERT_EQ(sol.status, ArmStatus::kOutOfReach) << toString(alg) << " r=" << r;
+        ASSERT_TRUE(allFinite(sol));
+        const double expected = r > g.max_reach ? r - g.max_reach : g.min_reach - r;
+        ASSERT_NEAR(sol.reach_excess, expected, 1e-12);
+      }
+    }
+  }
+}
+
+TEST(ClosedFormEdges, ReachExcessIsNegativeMarginInside) {
+  auto m = test::loadShipped("lwr");
+  const SrsGeometry& g = m->arms[0].geometry;
+  const Pose<double> base;
+  std::mt19937_64 rng(12);
+  const ArmSample s = randomArmSample(*m, m->arms[0], rng);
+  const double r = 0.5 * (g.min_reach + g.max_reach);
+  const ArmSolution<double> sol = solveArm(g, base, withWristDistance(g, s.tcp, r), ArmAlgorithm::kArmAngle, 0.0, ArmBranch());
+  EXPECT_TRUE(reachesTarget(sol.status));
+  EXPECT_NEAR(sol.reach_excess, -std::min(r - g.min_reach, g.max_reach - r), 1e-12);
+}
+
+// The closed-form feasible set and the sign of k agree everywhere but within
+// a hair of the interval edges; outside it the status says so and k < 0.
+TEST(ClosedFormEdges, FeasibleSetMatchesTheSignOfK) {
+  for (const char* name : {"lwr", "iiwa14", "justin"}) {
+    auto m = test::loadShipped(name);
+    const Arm& arm = m->arms[0];
+    const SrsGeometry& g = arm.geometry;
+    const Pose<double> base;
+    std::mt19937_64 rng(13);
+    int infeasible_seen = 0;
+    for (int n = 0; n < 200; ++n) {
+      const ArmSample s = randomArmSample(*m, arm, rng);
+      const ArmTarget<double> t = prepareArmTarget(g, base, s.tcp);
+      for (ArmAlgorithm alg : kAllArmAlgorithms) {
+        for (int elbow : {1, -1}) {
+          const FeasibleSet set = feasibleSet(g, t, elbow, alg);
+          for (int i = 0; i < 360; ++i) {
+            const double value = -kPi + (i + 0.5) * (2.0 * kPi / 360.0);
+            const ArmSolution<double> sol = solveArm(g, base, s.tcp, alg, value, ArmBranch{1, elbow, 1});
+            ASSERT_TRUE(allFinite(sol));
+            if (std::abs(set.margin(value)) < 1e-6) continue;  // on an edge: either answer is right
+            ASSERT_EQ(set.contains(value), sol.feasibility >= 0.0)
+                << name << " " << toString(alg) << " value " << value << " k " << sol.feasibility;
+            if (!set.contains(value)) {
+              ASSERT_EQ(sol.status, ArmStatus::kFixedJointInfeasible);
+              ++infeasible_seen;
+            }
+          }
+        }
+      }
+    }
+    EXPECT_GT(infeasible_seen, 1000) << name;  // the fixed-joint algorithms do have gaps
+  }
+}
+
+// The feasible set of the configuration's own algorithm contains its value.
+TEST(ClosedFormEdges, FeasibleSetContainsTheConfigurationsOwnValue) {
+  auto m = test::loadShipped("justin");
+  const Arm& arm = m->arms[1];
+  const SrsGeometry& g = arm.geometry;
+  std::mt19937_64 rng(14);
+  for (int n = 0; n < 2000; ++n) {
+    const ArmSample s = randomArmSample(*m, arm, rng);
+    const ArmTarget<double> t = prepareArmTarget(g, Pose<double>(), s.tcp);
+    for (ArmAlgorithm alg : kAllArmAlgorithms) {
+      const FeasibleSet set = feasibleSet(g, t, branchOf(g, alg, s.q.data()).elbow, alg);
+      ASSERT_GT(set.margin(redundancyValueOf(g, alg, s.q.data())), -1e-7) << toString(alg);
+    }
+  }
+}
+
+TEST(ClosedFormEdges, ArmAngleHasNoGaps) {
+  auto m = test::loadShipped("iiwa14");
+  const SrsGeometry& g = m->arms[0].geometry;
+  std::mt19937_64 rng(15);
+  for (int n = 0; n < 200; ++n) {
+    const ArmSample s = randomArmSample(*m, m->arms[0], rng);
+    for (int i = 0; i < 360; ++i) {
+      const double psi = -kPi + i * (2.0 * kPi / 360.0);
+      const ArmSolution<double> sol = solveArm(g, Pose<double>(), s.tcp, ArmAlgorithm::kArmAngle, psi, ArmBranch());
+      ASSERT_NE(sol.status, ArmStatus::kFixedJointInfeasible);
+      ASSERT_NE(sol.status, ArmStatus::kOutOfReach);
+    }
+  }
+}
+
+TEST(ClosedFormEdges, DegenerateInputsStayFinite) {
+  auto m = test::loadShipped("lwr");
+  const SrsGeometry& g = m->arms[0].geometry;
+  const std::array<double, kArmJoints> zero{};
+  const Pose<double> stretched = armForwardKinematics(g, zero.data());  // every singularity at once
+  for (ArmAlgorithm alg : kAllArmAlgorithms)
+    for (int b = 0; b < kNumArmBranches; ++b) {
+      const ArmSolution<double> s = solveArm(g, Pose<double>(), stretched, alg, 0.0, ArmBranch::fromIndex(b));
+      EXPECT_TRUE(allFinite(s)) << toString(alg);
+      EXPECT_NE(s.status, ArmStatus::kSolved) << toString(alg);  // at best near-singular
+      const Pose<double> got = armForwardKinematics(g, s.q.data());
+      EXPECT_LT(test::positionError(got, stretched), 1e-9);
+    }
+  // Target at the shoulder centre itself: out of reach (min reach), finite.
+  Pose<double> at_shoulder = stretched;
+  at_shoulder.p = g.shoulder - stretched.R * g.wrist_in_tcp;
+  for (ArmAlgorithm alg : kAllArmAlgorithms) {
+    const ArmSolution<double> s = solveArm(g, Pose<double>(), at_shoulder, alg, 0.0, ArmBranch());
+    EXPECT_TRUE(allFinite(s));
+    EXPECT_EQ(s.status, ArmStatus::kOutOfReach);
+  }
+}
+
+}  // namespace
+}  // namespace hrik
