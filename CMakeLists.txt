@@ -16,6 +16,8 @@ option(HRIK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HRIK_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# sqrt inlines to one instruction without the errno path; no other math changes.
+add_compile_options(-fno-math-errno)
 if(HRIK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

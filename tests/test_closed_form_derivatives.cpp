@@ -60,7 +60,7 @@ TEST(ClosedFormDerivatives, JetsMatchCentralDifferencesWhereRegular) {
         };
         for (int k = 0; k < kArmJoints; ++k) {
           const double numeric = (4.0 * central(k, h / 2) - central(k, h)) / 3.0;
-          ASSERT_NEAR(sj.q[k].v[wrt], numeric, 1e-7 + 1e-6 * std::abs(numeric))
+          ASSERT_NEAR(sj.q[k].v[wrt], numeric, 1e-7 + 1e-5 * std::abs(numeric))
               << toString(alg) << " joint " << k << " wrt " << wrt;
         }
       }

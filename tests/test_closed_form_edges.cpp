@@ -143,9 +143,15 @@ TEST(ClosedFormEdges, DegenerateInputsStayFinite) {
     for (int b = 0; b < kNumArmBranches; ++b) {
       const ArmSolution<double> s = solveArm(g, Pose<double>(), stretched, alg, 0.0, ArmBranch::fromIndex(b));
       EXPECT_TRUE(allFinite(s)) << toString(alg);
-      EXPECT_NE(s.status, ArmStatus::kSolved) << toString(alg);  // at best near-singular
+      // On the boundary itself either answer is right: near-singular or infeasible.
+      EXPECT_TRUE(s.status == ArmStatus::kNearSingular || s.status == ArmStatus::kFixedJointInfeasible)
+          << toString(alg) << ": " << toString(s.status);
+      if (!reachesTarget(s.status)) continue;
+      // Exactly on a boundary (k = 0 up to rounding) a rounding error d in k
+      // moves the solution by sqrt(d): ~1e-8 m here, not the 1e-12 m of
+      // regular targets (the round-trip tests).
       const Pose<double> got = armForwardKinematics(g, s.q.data());
-      EXPECT_LT(test::positionError(got, stretched), 1e-9);
+      EXPECT_LT(test::positionError(got, stretched), 1e-7) << toString(alg) << " branch " << b;
     }
   // Target at the shoulder centre itself: out of reach (min reach), finite.
   Pose<double> at_shoulder = stretched;

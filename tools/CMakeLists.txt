@@ -1,3 +1,17 @@
 # Command-line tools and benchmarks.
+find_package(orocos_kdl REQUIRED)
+
+# Builds Orocos KDL chains and trees from our Model: the independent
+# implementation that tests and benchmarks compare against.
+add_library(hrik_kdl_bridge kdl_bridge/kdl_from_model.cpp)
+target_include_directories(hrik_kdl_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kdl_bridge ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(hrik_kdl_bridge PUBLIC hrik_core ${orocos_kdl_LIBRARIES})
+
 add_executable(hrik_selfmotion selfmotion/selfmotion_main.cpp)
 target_link_libraries(hrik_selfmotion PRIVATE hrik_loader)
+
+if(HRIK_BUILD_BENCHMARKS)
+  add_executable(hrik_bench_kinematics bench/bench_kinematics.cpp)
+  target_link_libraries(hrik_bench_kinematics PRIVATE hrik_loader hrik_kdl_bridge)
+  target_compile_definitions(hrik_bench_kinematics PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
+endif()

@@ -53,10 +53,16 @@ bool readUrdfTree(const std::string& path, Model& m, std::vector<MimicSpec>& mim
   }
   if (!m.name.assign(urdf->getName())) return sink.fail(path, "robot", "name too long");
 
-  // Breadth-first from the root so that every parent precedes its children.
-  std::vector<urdf::LinkConstSharedPtr> order{urdf->getRoot()};
-  for (size_t i = 0; i < order.size(); ++i)
-    for (const auto& child : order[i]->child_links) order.push_back(child);
+  // Depth-first pre-order from the root: every parent precedes its children
+  // and each branch (an arm) gets consecutive joint indices. Siblings come in
+  // urdfdom's order (by link name), so the joint order is deterministic.
+  std::vector<urdf::LinkConstSharedPtr> order, stack{urdf->getRoot()};
+  while (!stack.empty()) {
+    const urdf::LinkConstSharedPtr l = stack.back();
+    stack.pop_back();
+    order.push_back(l);
+    for (auto c = l->child_links.rbegin(); c != l->child_links.rend(); ++c) stack.push_back(*c);
+  }
   if (static_cast<int>(order.size()) > kMaxLinks) {
     return sink.fail(path, "robot", std::to_string(order.size()) + " links exceed the capacity of " +
                                         std::to_string(kMaxLinks));

@@ -24,6 +24,7 @@ void completeSrsGeometry(SrsGeometry& g) {
   g.max_reach = std::sqrt(g.reach_k0 + amp);
   g.min_reach = std::sqrt(std::max(0.0, g.reach_k0 - amp));
   g.reach_amp = amp;
+  g.inv_reach_amp = amp > 0.0 ? 1.0 / amp : 0.0;
   g.reach_phase = std::atan2(g.reach_ks, g.reach_kc);
   g.reach_phase_cos = std::cos(g.reach_phase);
   g.reach_phase_sin = std::sin(g.reach_phase);

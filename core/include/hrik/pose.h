@@ -53,12 +53,21 @@ Mat3<T> rotationAbout(const Eigen::MatrixBase<A>& w, const T& angle) {
 }
 
 // Rotates vector v by angle (c, s) about unit axis w without forming a matrix.
+// Hot in the closed forms: written out so that it inlines to ~20 flops.
+#if defined(__GNUC__)
+#define HRIK_INLINE inline __attribute__((always_inline))
+#else
+#define HRIK_INLINE inline
+#endif
 template <class T, class A, class B>
-Vec3<T> rotateVector(const Eigen::MatrixBase<A>& w, const T& c, const T& s,
-                     const Eigen::MatrixBase<B>& v) {
-  const Vec3<T> wt = w.template cast<T>();
-  const Vec3<T> vt = v.template cast<T>();
-  return vt * c + wt.cross(vt) * s + wt * (wt.dot(vt) * (T(1.0) - c));
+HRIK_INLINE Vec3<T> rotateVector(const Eigen::MatrixBase<A>& w, const T& c, const T& s,
+                                 const Eigen::MatrixBase<B>& v) {
+  const T w0 = T(w(0)), w1 = T(w(1)), w2 = T(w(2));
+  const T v0 = T(v(0)), v1 = T(v(1)), v2 = T(v(2));
+  const T k = (w0 * v0 + w1 * v1 + w2 * v2) * (T(1.0) - c);
+  return Vec3<T>(v0 * c + (w1 * v2 - w2 * v1) * s + w0 * k,
+                 v1 * c + (w2 * v0 - w0 * v2) * s + w1 * k,
+                 v2 * c + (w0 * v1 - w1 * v0) * s + w2 * k);
 }
 
 // Pose from URDF-style xyz and roll-pitch-yaw (fixed axes x, y, z).

@@ -13,7 +13,6 @@
 #include "hrik/subproblems.h"
 
 namespace hrik {
-
 template <class T>
 struct ArmTarget {
   Mat3<T> R;          // TCP orientation in the arm base frame
@@ -34,7 +33,7 @@ ArmTarget<T> prepareArmTarget(const SrsGeometry& g, const Pose<T>& base, const P
   const T dist = finiteSqrt(dist2);
   const T over = dist - g.max_reach, under = g.min_reach - dist;
   t.reach_excess = over > under ? over : under;
-  const T c = clampTo(T((dist2 - g.reach_k0) / g.reach_amp), -1.0, 1.0);
+  const T c = clampTo(T((dist2 - g.reach_k0) * g.inv_reach_amp), -1.0, 1.0);
   t.elbow_cos = c;
   t.elbow_sin = finiteSqrt((1.0 - c) * (1.0 + c));
   return t;
@@ -48,13 +47,12 @@ struct ElbowStage {
 
 template <class T>
 ElbowStage<T> solveElbow(const SrsGeometry& g, const ArmTarget<T>& t, int elbow_sign) {
-  using std::atan2;
   ElbowStage<T> el;
   const T s = double(elbow_sign) * t.elbow_sin;
   // q4 = phase + elbow_sign * acos(elbow_cos), via the sum formulas.
   el.c4 = g.reach_phase_cos * t.elbow_cos - g.reach_phase_sin * s;
   el.s4 = g.reach_phase_sin * t.elbow_cos + g.reach_phase_cos * s;
-  el.q4 = g.reach_phase + atan2(s, t.elbow_cos);
+  el.q4 = g.reach_phase + angleOf(s, t.elbow_cos);
   el.v = g.e.cast<T>() + rotateVector<T>(g.axis[3], el.c4, el.s4, g.u);
   return el;
 }
@@ -64,6 +62,10 @@ struct ShoulderStage {
   T q[3], c[3], s[3];
   T k;         // existence measure of the shoulder subproblem (< 0: none)
   T singular;  // distance to the algorithm's own degeneracies
+  // R1 R2 R3 where the algorithm builds it anyway (the arm angle): the wrist
+  // then needs no chain of joint rotations.
+  bool has_rotation = false;
+  Mat3<T> rotation;
 };
 
 // The reference plane of the arm angle: spanned by d and axis 1; psi = 0 puts
@@ -77,12 +79,12 @@ struct ArmAngleFrame {
 template <class T>
 ArmAngleFrame<T> armAngleFrame(const SrsGeometry& g, const Vec3<T>& d) {
   ArmAngleFrame<T> f;
-  f.dh = d / finiteSqrt(T(d.squaredNorm()));
+  f.dh = d * T(1.0 / finiteSqrt(T(d.squaredNorm())));
   const Vec3<T> w1 = g.axis[0].cast<T>();
   const Vec3<T> r = w1 - f.dh * f.dh.dot(w1);
   const T rn = finiteSqrt(T(r.squaredNorm()));
   f.distance = rn;
-  f.y = r / rn;
+  f.y = r * T(1.0 / rn);
   f.z = f.dh.cross(f.y);
   return f;
 }
@@ -142,24 +144,26 @@ ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget<T>& t, cons
       const ArmAngleFrame<T> f = armAngleFrame(g, t.d);
       const Vec3<T> m = f.y * T(cos(value)) + f.z * T(sin(value));
       const Vec3<T> e = g.e.cast<T>();
-      const Vec3<T> vh = el.v / finiteSqrt(T(el.v.squaredNorm()));
+      const Vec3<T> vh = el.v * T(1.0 / finiteSqrt(T(el.v.squaredNorm())));
       const Vec3<T> ep = e - vh * vh.dot(e);
       const T epn = finiteSqrt(T(ep.squaredNorm()));
-      const Vec3<T> nl = ep / epn;
+      const Vec3<T> nl = ep * T(1.0 / epn);
       Mat3<T> Fw, Fl;
       Fw << f.dh, m, f.dh.cross(m);
       Fl << vh, nl, vh.cross(nl);
-      const Mat3<T> Rsh = Fw * Fl.transpose();
-      const TwoAngles<T> r = twoAngles<T>(w1, w2, w3, Vec3<T>(Rsh * w3), sign);
+      sh.rotation = Fw * Fl.transpose();
+      sh.has_rotation = true;
+      const TwoAngles<T> r = twoAngles<T>(w1, w2, w3, Vec3<T>(sh.rotation * w3), sign);
       take(0, r.a);
       take(1, r.b);
+      // q3 from R3 x = (R1 R2)^T R_sh x for a normal x of axis 3.
       const Vec3<T> x = g.normal3.cast<T>();
-      Vec3<T> x3 = Rsh * x;
+      Vec3<T> x3 = sh.rotation * x;
       x3 = rotateVector<T>(w1, sh.c[0], T(-sh.s[0]), x3);
       x3 = rotateVector<T>(w2, sh.c[1], T(-sh.s[1]), x3);
-      take(2, angleAbout<T>(w3, x, x3));
+      take(2, angleAbout<T, false>(w3, x, x3));  // both normal to axis 3
       sh.k = r.k;
-      const T stretched = epn / g.e.norm();
+      const T stretched = epn * (1.0 / g.e.norm());
       sh.singular = r.singular_distance;
       if (f.distance < sh.singular) sh.singular = f.distance;
       if (stretched < sh.singular) sh.singular = stretched;
@@ -169,12 +173,19 @@ ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget<T>& t, cons
   return sh;
 }
 
-// Applies R_n^T ... R_1^T (joints first..n of the shoulder and elbow) to x.
+// Applies (R1 R2 R3 R4)^T to the vectors a and b.
 template <class T>
-Vec3<T> undoShoulderElbow(const SrsGeometry& g, const ShoulderStage<T>& sh, const ElbowStage<T>& el,
-                          Vec3<T> x) {
-  for (int i = 0; i < 3; ++i) x = rotateVector<T>(g.axis[i], sh.c[i], T(-sh.s[i]), x);
-  return rotateVector<T>(g.axis[3], el.c4, T(-el.s4), x);
+void undoShoulderElbow(const SrsGeometry& g, const ShoulderStage<T>& sh, const ElbowStage<T>& el, Vec3<T>& a,
+                       Vec3<T>& b) {
+  if (sh.has_rotation) {
+    a = sh.rotation.transpose() * a;
+    b = sh.rotation.transpose() * b;
+  } else {
+    for (int i = 0; i < 3; ++i) a = rotateVector<T>(g.axis[i], sh.c[i], T(-sh.s[i]), a);
+    for (int i = 0; i < 3; ++i) b = rotateVector<T>(g.axis[i], sh.c[i], T(-sh.s[i]), b);
+  }
+  a = rotateVector<T>(g.axis[3], el.c4, T(-el.s4), a);
+  b = rotateVector<T>(g.axis[3], el.c4, T(-el.s4), b);
 }
 
 // Joints 5-7 from the orientation, writing q and the wrist measures into out.
@@ -182,14 +193,14 @@ template <class T>
 void solveWrist(const SrsGeometry& g, const ArmTarget<T>& t, const ElbowStage<T>& el,
                 const ShoulderStage<T>& sh, int sign, ArmSolution<T>& out) {
   const Vec3<T> w5 = g.axis[4].cast<T>(), w6 = g.axis[5].cast<T>(), w7 = g.axis[6].cast<T>();
-  // R5 R6 w7 = (R1..R4)^T R_target R_tcp0^T w7.
-  const Vec3<T> z = undoShoulderElbow(g, sh, el, Vec3<T>(t.R * g.axis7_in_tcp.cast<T>()));
+  // R5 R6 w7 = (R1..R4)^T R_target R_tcp0^T w7 and R7 n7 = (R1..R6)^T R_target R_tcp0^T n7.
+  Vec3<T> z = t.R * g.axis7_in_tcp.cast<T>();
+  Vec3<T> x = t.R * g.normal7_in_tcp.cast<T>();
+  undoShoulderElbow(g, sh, el, z, x);
   const TwoAngles<T> r = twoAngles<T>(w5, w6, w7, z, sign);
-  // R7 n7 = (R1..R6)^T R_target R_tcp0^T n7.
-  Vec3<T> x = undoShoulderElbow(g, sh, el, Vec3<T>(t.R * g.normal7_in_tcp.cast<T>()));
   x = rotateVector<T>(w5, r.a.cos, T(-r.a.sin), x);
   x = rotateVector<T>(w6, r.b.cos, T(-r.b.sin), x);
-  const AxisAngle<T> a7 = angleAbout<T>(w7, g.normal7.cast<T>(), x);
+  const AxisAngle<T> a7 = angleAbout<T, false>(w7, g.normal7.cast<T>(), x);  // both normal to axis 7
   out.q[4] = r.a.angle;
   out.q[5] = r.b.angle;
   out.q[6] = a7.angle;

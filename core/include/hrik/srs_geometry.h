@@ -21,7 +21,7 @@ struct SrsGeometry {
   double reach_k0 = 0, reach_kc = 0, reach_ks = 0;
   double min_reach = 0, max_reach = 0;  // shoulder-wrist distance range, metres
   // The same as reach_amp * cos(q4 - reach_phase) + reach_k0.
-  double reach_amp = 0, reach_phase = 0, reach_phase_cos = 1, reach_phase_sin = 0;
+  double reach_amp = 0, inv_reach_amp = 0, reach_phase = 0, reach_phase_cos = 1, reach_phase_sin = 0;
   Eigen::Vector3d normal3;          // a unit vector normal to axis 3
   Eigen::Vector3d normal7;          // a unit vector normal to axis 7
   Eigen::Vector3d axis7_in_tcp;     // axis 7 and normal7 at q = 0, TCP frame

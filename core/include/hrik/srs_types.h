@@ -83,7 +83,7 @@ struct ArmSolution {
   std::array<T, kArmJoints> q;
   ArmStatus status = ArmStatus::kSolved;
   T reach_excess;          // metres outside the reachable shell; <= 0 inside
-  T feasibility;           // normalised k of the shoulder subproblem; < 0 infeasible
+  T feasibility;           // k of the shoulder subproblem: < 0 infeasible (sign only; unbounded below)
   T wrist_feasibility;     // the same for the wrist subproblem
   T singularity_distance;  // sine of the angle to the nearest degeneracy used
 };

@@ -4,10 +4,10 @@
 // only orthogonal ones. Templated on the scalar (double or ceres::Jet); every
 // square root and angle uses a form with finite derivatives at degeneracies.
 #include "hrik/pose.h"
+#include "hrik/fast_atan2.h"
 #include "hrik/scalar.h"
 
 namespace hrik {
-
 // Angle theta about unit axis w that turns p onto q (their components normal
 // to w). cos/sin are those of theta; axis_distance is the smaller sine of the
 // angle between p or q and the axis: 0 means theta is undetermined (then 0).
@@ -16,29 +16,31 @@ struct AxisAngle {
   T angle, cos, sin, axis_distance;
 };
 
-template <class T>
+// kDistance = false skips axis_distance (left at 1) where p and q are normal
+// to w by construction.
+template <class T, bool kDistance = true>
 AxisAngle<T> angleAbout(const Vec3<T>& w, const Vec3<T>& p, const Vec3<T>& q) {
-  using std::atan2;
   const Vec3<T> pn = p - w * w.dot(p);
   const Vec3<T> qn = q - w * w.dot(q);
   const T x = pn.dot(qn);
   const T y = w.dot(pn.cross(qn));
   const T r2 = x * x + y * y;
-  const T pn2 = pn.squaredNorm(), qn2 = qn.squaredNorm();
-  const T dp = finiteSqrt(pn2 / atLeast(T(p.squaredNorm()), 1e-300));
-  const T dq = finiteSqrt(qn2 / atLeast(T(q.squaredNorm()), 1e-300));
-  const T dist = dp < dq ? dp : dq;
+  T dist = T(1.0);
+  if (kDistance) {  // smaller of |pn|/|p| and |qn|/|q|, one division and one root
+    const T pp = p.squaredNorm(), qq = q.squaredNorm();
+    const T a = pn.squaredNorm() * qq, b = qn.squaredNorm() * pp;
+    dist = finiteSqrt(T((a < b ? a : b) / atLeast(T(pp * qq), 1e-300)));
+  }
   if (r2 < 1e-40) return {T(0.0), T(1.0), T(0.0), dist};  // on the axis
-  const T r = finiteSqrt(r2);
-  return {atan2(y, x), x / r, y / r, dist};
+  const T inv_r = 1.0 / finiteSqrt(r2);
+  return {angleOf(y, x), x * inv_r, y * inv_r, dist};
 }
 
 // acos(x) for x in [-1, 1] (clamped), as atan2 with a finite slope at +-1.
 template <class T>
 T finiteAcos(const T& x) {
-  using std::atan2;
   const T c = clampTo(x, -1.0, 1.0);
-  return atan2(finiteSqrt((1.0 - c) * (1.0 + c)), c);
+  return angleOf(finiteSqrt((1.0 - c) * (1.0 + c)), c);
 }
 
 // Angles a, b with Rot(wa, a) Rot(wb, b) p = q, on the branch `sign` (+1/-1:
@@ -48,7 +50,9 @@ T finiteAcos(const T& x) {
 // the axis wb is the stretched arm; the textbook formula loses digits there).
 // k = sin^2 of the half-angle between the two roots on that circle: >= 0 a
 // solution exists; < 0 the circles do not meet and the angles are those of
-// the closest approach. singular_distance: the smallest of sqrt(k)
+// the closest approach. Only its sign is meaningful as a test: its magnitude
+// is unbounded below where the circle degenerates (use FeasibleSet::margin
+// for a bounded distance). singular_distance: the smallest of sqrt(k)
 // (branches merging) and the axis distances.
 template <class T>
 struct TwoAngles {
@@ -59,44 +63,46 @@ struct TwoAngles {
 template <class T>
 TwoAngles<T> twoAngles(const Vec3<T>& wa, const Vec3<T>& wb, const Vec3<T>& p,
                        const Vec3<T>& q, int sign) {
-  using std::atan2;
+  // The circle of p about wb: c(t) = centre + radial cos t + tangent sin t.
   const Vec3<T> centre = wb * wb.dot(p);
   const Vec3<T> radial = p - centre;
-  const T rb = finiteSqrt(T(radial.squaredNorm()));
-  const T pn = finiteSqrt(T(p.squaredNorm()));
+  const Vec3<T> tangent = wb.cross(radial);
+  const T pp = p.squaredNorm(), rr = radial.squaredNorm();
+  // wa . c(t) = wa . centre + A1 cos t + A2 sin t must equal wa . q.
+  const T A1 = wa.dot(radial), A2 = wa.dot(tangent);
+  const T AA = A1 * A1 + A2 * A2;  // (|radial| sin(wa, wb))^2
   TwoAngles<T> r;
   // p on the axis wb, or wa parallel to wb: the angle b is undetermined.
   // Take b = 0 and let a do all the work (exact: constants, zero slopes).
-  const bool p_on_axis = radial.squaredNorm() < 1e-20 * p.squaredNorm();
-  const T a1_raw = p_on_axis ? T(0.0) : T(wa.dot(radial) / rb);             // wa . x
-  const T a2_raw = p_on_axis ? T(0.0) : T(wa.dot(wb.cross(radial)) / rb);  // wa . y
-  const T rho_raw = finiteSqrt(T(a1_raw * a1_raw + a2_raw * a2_raw));
-  if (p_on_axis || rho_raw < 1e-10) {
-    r.b = {T(0.0), T(1.0), T(0.0), rb / pn};
+  if (rr < 1e-20 * pp || AA < 1e-20 * rr) {
+    r.b = {T(0.0), T(1.0), T(0.0), finiteSqrt(T(rr / atLeast(pp, 1e-300)))};
     r.a = angleAbout<T>(wa, p, q);
-    r.k = T(0.0);
+    // Only the rotation about wa is left: it reaches q only if p and q sit
+    // at the same height along wa; report the mismatch as k < 0.
+    const T gap = (wa.dot(q) - wa.dot(p)) / finiteSqrt(pp);
+    r.k = -(gap * gap);
     r.singular_distance = T(0.0);
     return r;
   }
-  // c(t) = centre + rb (x cos t + y sin t); wa . c(t) = wa . q fixes t.
-  const Vec3<T> x = radial / rb, y = wb.cross(x);
-  const T &a1 = a1_raw, &a2 = a2_raw, &rho = rho_raw;
-  const T cs = (wa.dot(q) - wa.dot(centre)) / (rb * rho);
+  const T inv = 1.0 / finiteSqrt(AA);
+  const T cs = (wa.dot(q) - wa.dot(centre)) * inv;
   r.k = (1.0 - cs) * (1.0 + cs);
-  // t = atan2(a2, a1) - sign * acos(cs), through the angle-difference formulas.
+  // t = atan2(A2, A1) - sign * acos(cs), through the angle-difference formulas.
   const T cb = clampTo(cs, -1.0, 1.0);
   const T sb = double(sign) * finiteSqrt(T((1.0 - cb) * (1.0 + cb)));
-  const T cphi = a1 / rho, sphi = a2 / rho;
+  const T cphi = A1 * inv, sphi = A2 * inv;
   r.b.cos = cphi * cb + sphi * sb;
   r.b.sin = sphi * cb - cphi * sb;
-  r.b.angle = atan2(r.b.sin, r.b.cos);
-  r.b.axis_distance = rb / pn;
-  const Vec3<T> c = centre + x * (rb * r.b.cos) + y * (rb * r.b.sin);
+  r.b.angle = angleOf(r.b.sin, r.b.cos);
+  const Vec3<T> c = centre + radial * r.b.cos + tangent * r.b.sin;
   r.a = angleAbout<T>(wa, c, q);
-  const T sk = finiteSqrt(r.k);
+  // Distances to the degeneracies, off the critical path of the solution.
+  r.b.axis_distance = finiteSqrt(T(rr / pp));                // p to the axis wb
+  const T parallel = finiteSqrt(T(AA / rr));                 // sine between wa and wb
+  const T sk = sign > 0 ? sb : T(-sb);                       // branches merging
   r.singular_distance = sk < r.a.axis_distance ? sk : r.a.axis_distance;
   if (r.b.axis_distance < r.singular_distance) r.singular_distance = r.b.axis_distance;
-  if (rho < r.singular_distance) r.singular_distance = rho;  // wa parallel to wb
+  if (parallel < r.singular_distance) r.singular_distance = parallel;
   return r;
 }
 
