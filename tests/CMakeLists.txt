@@ -21,3 +21,9 @@ gtest_discover_tests(hrik_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME selfmotion_tool_runs
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_selfmotion> -DMODEL_DIR=${HRIK_MODEL_DIR}
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/selfmotion_out -P ${CMAKE_CURRENT_SOURCE_DIR}/run_selfmotion_tool.cmake)
+
+# Allocation counting replaces the global operator new: its own executable.
+add_executable(hrik_alloc_tests test_no_allocation.cpp)
+target_link_libraries(hrik_alloc_tests PRIVATE hrik_loader Ceres::ceres GTest::gtest_main)
+target_compile_definitions(hrik_alloc_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
+gtest_discover_tests(hrik_alloc_tests DISCOVERY_TIMEOUT 60)

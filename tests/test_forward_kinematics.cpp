@@ -92,7 +92,8 @@ TEST_P(ForwardKinematics, EveryLinkMatchesKdlTree) {
   // KDL numbers the tree's joints itself; map them to ours by name. Careful:
   // TreeFkSolverPos_recursive keeps a *copy* of the tree, and copying a
   // KDL::Tree renumbers its joints depth-first, so read the numbering from a
-  // copy too (the original's q_nr, in insertion order, differ for justin).
+  // copy too (the original's q_nr follow insertion order, which need not
+  // be depth-first).
   const KDL::Tree numbered(tree);
   std::vector<int> ours(m.num_joints, -1);
   for (const auto& entry : numbered.getSegments()) {

@@ -418,7 +418,7 @@ TEST_F(LoaderErrors, PassiveJointTwice) {
 // yaml-cpp keeps duplicate mapping keys, so a source listed twice would be
 // summed silently (and enough duplicates overflow PassiveCoupling::source).
 // Disabled until the loader rejects it; see the helper report.
-TEST_F(LoaderErrors, DISABLED_PassiveSourceListedTwice) {
+TEST_F(LoaderErrors, PassiveSourceListedTwice) {
   expectError(armWithGripper(), config("passive_joints:\n" + passive("finger_2", "{finger_1: 1, finger_1: 2}")),
               "robot.yaml", "passive_joints[0] 'finger_2'", "finger_1");
 }
@@ -501,7 +501,7 @@ TEST_F(LoaderErrors, MimicJointDeclaredPassiveAgain) {
 // A mimic of a mimic: both couplings come from the URDF, so the URDF is at
 // fault, not the sidecar (which does not mention either joint). Disabled:
 // the loader currently blames the sidecar; see the helper report.
-TEST_F(LoaderErrors, DISABLED_MimicOfMimicBlamesUrdf) {
+TEST_F(LoaderErrors, MimicOfMimicBlamesUrdf) {
   Urdf u = armWithGripper();
   u["finger_1"].extra = "    <mimic joint=\"joint_7\"/>\n";
   u["finger_2"].extra = "    <mimic joint=\"finger_1\"/>\n";

@@ -1,5 +1,6 @@
 #include "model_loader.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <tuple>
 #include <vector>
@@ -19,6 +20,14 @@ using loader::ErrorSink;
 
 std::string named(const char* kind, const std::string& name) { return std::string(kind) + " '" + name + "'"; }
 
+// A length for a message: 3 significant digits at any scale (std::to_string
+// prints 1e-7 as "0.000000").
+std::string metres(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g m", x);
+  return buf;
+}
+
 bool addPassive(const std::string& file, const std::string& element, const std::string& joint,
                 const std::vector<std::pair<std::string, double>>& terms, double offset, Model& m,
                 ErrorSink& sink) {
@@ -36,6 +45,8 @@ bool addPassive(const std::string& file, const std::string& element, const std::
     const int s = m.findJoint(source);
     if (s < 0) return sink.fail(file, element, "source " + named("joint", source) + " is not a moving joint");
     if (s == j) return sink.fail(file, element, "a passive joint cannot depend on itself");
+    for (int i = 0; i < c.num_terms; ++i)
+      if (c.source[i] == s) return sink.fail(file, element, "source " + named("joint", source) + " is listed twice");
     c.source[c.num_terms] = s;
     c.coeff[c.num_terms] = coeff;
     ++c.num_terms;
@@ -45,13 +56,18 @@ bool addPassive(const std::string& file, const std::string& element, const std::
   return true;
 }
 
+// Where each coupling was declared (URDF <mimic> or sidecar entry).
+struct Declared {
+  std::string file, element;
+};
+
 // Couplings are evaluated in order from the active joints: a passive joint
 // may not be a source of another.
-bool checkPassiveSources(const std::string& file, const Model& m, ErrorSink& sink) {
+bool checkPassiveSources(const std::vector<Declared>& where, const Model& m, ErrorSink& sink) {
   for (int k = 0; k < m.num_passive; ++k)
     for (int i = 0; i < m.passive[k].num_terms; ++i)
       if (m.joints[m.passive[k].source[i]].passive) {
-        return sink.fail(file, named("passive joint", m.joints[m.passive[k].joint].name.c_str()),
+        return sink.fail(where[k].file, where[k].element,
                          "depends on passive " + named("joint", m.joints[m.passive[k].source[i]].name.c_str()) +
                              "; couplings must depend on active joints only");
       }
@@ -117,9 +133,9 @@ bool addArm(const std::string& file, const loader::ArmSpec& spec, double tol, co
   }
   arm.base_link = m.links[arm.joint_link[0]].parent;
   arm.tcp_link = m.findLink(spec.tcp);
-  if (arm.tcp_link < 0) return sink.fail(file, spec.element + ".tcp", named("link", spec.tcp) + " does not exist in the URDF");
+  if (arm.tcp_link < 0) return sink.fail(file, spec.tcp_element, named("link", spec.tcp) + " does not exist in the URDF");
   if (!rigidlyBelow(m, arm.tcp_link, arm.joint_link[6])) {
-    return sink.fail(file, spec.element + ".tcp", named("link", spec.tcp) + " is not rigidly attached after the 7th joint");
+    return sink.fail(file, spec.tcp_element, named("link", spec.tcp) + " is not rigidly attached after the 7th joint");
   }
 
   // Zero-configuration geometry in the arm base frame.
@@ -139,8 +155,7 @@ bool addArm(const std::string& file, const loader::ArmSpec& spec, double tol, co
     if (!meet.well_defined || meet.max_distance > tol) {
       return sink.fail(file, spec.element,
                        std::string("not S-R-S: the axes of ") + names(first) + " (" + what + ") do not meet in one point" +
-                           (meet.well_defined ? " (miss " + std::to_string(meet.max_distance) + " m > tolerance " +
-                                                    std::to_string(tol) + " m)"
+                           (meet.well_defined ? " (miss " + metres(meet.max_distance) + " > tolerance " + metres(tol) + ")"
                                               : " (they are parallel)"));
     }
     for (int k = first; k < first + 2; ++k)
@@ -189,13 +204,18 @@ std::unique_ptr<Model> loadModel(const std::string& config_path, LoadError* erro
     sink.fail(config_path, "name", "name too long");
     return fail();
   }
-  for (const auto& mim : mimics)
-    if (!addPassive(urdf_path.string(), named("joint", mim.joint) + " <mimic>", mim.joint, {{mim.source, mim.multiplier}},
-                    mim.offset, *m, sink))
+  std::vector<Declared> where;
+  for (const auto& mim : mimics) {
+    where.push_back({urdf_path.string(), named("joint", mim.joint) + " <mimic>"});
+    if (!addPassive(where.back().file, where.back().element, mim.joint, {{mim.source, mim.multiplier}}, mim.offset, *m,
+                    sink))
       return fail();
-  for (const auto& p : sidecar.passive)
+  }
+  for (const auto& p : sidecar.passive) {
+    where.push_back({config_path, p.element});
     if (!addPassive(config_path, p.element, p.joint, p.terms, p.offset, *m, sink)) return fail();
-  if (!checkPassiveSources(config_path, *m, sink)) return fail();
+  }
+  if (!checkPassiveSources(where, *m, sink)) return fail();
   for (const auto& t : sidecar.limits)
     if (!addLimitTable(config_path, t, *m, sink)) return fail();
 

@@ -143,6 +143,7 @@ bool readArms(Reader& r, const YAML::Node& list, Sidecar& out) {
       a.joints.push_back(joints[k].Scalar());
       a.joint_elements.push_back(r.at(je, joints[k]));
     }
+    a.tcp_element = r.at(a.element + ".tcp", n["tcp"]);
     a.element = r.at(a.element + " '" + a.name + "'", n);
     out.arms.push_back(a);
   }

@@ -28,6 +28,7 @@ struct ArmSpec {
   std::vector<std::string> joints;
   std::vector<std::string> joint_elements;
   std::string tcp;
+  std::string tcp_element;  // "arms[i].tcp (line n)"
 };
 
 struct Sidecar {

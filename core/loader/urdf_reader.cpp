@@ -91,6 +91,7 @@ bool readUrdfTree(const std::string& path, Model& m, std::vector<MimicSpec>& mim
         }
         l.kind = JointKind::kRevolute;
         l.axis = axis.normalized();
+        completeLink(l);
         l.joint = m.num_joints;
         Joint& j = m.joints[m.num_joints++];
         j = Joint();

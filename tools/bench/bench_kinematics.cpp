@@ -27,14 +27,18 @@ namespace {
 using namespace hrik;
 using Clock = std::chrono::steady_clock;
 
-// Per-call time of fn(i) over the sample set: each timing sample is a batch
+// A pool of distinct inputs small enough to stay in cache, as the real-time
+// solver's data does: the benchmark measures compute, not memory misses.
+constexpr int kPool = 1024;
+
+// Per-call time of fn(i) over the input pool: each timing sample is a batch
 // of `batch` consecutive calls (batch 1 includes the clock's own overhead).
 std::vector<double> timeCalls(int samples, int batch, const std::function<void(int)>& fn) {
   std::vector<double> ns;
   ns.reserve(samples);
   for (int s = 0; s < samples; ++s) {
     const auto t0 = Clock::now();
-    for (int b = 0; b < batch; ++b) fn((s * batch + b) % samples);
+    for (int b = 0; b < batch; ++b) fn((s * batch + b) % kPool);
     const auto t1 = Clock::now();
     ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / batch);
   }
@@ -77,11 +81,11 @@ int main(int argc, char** argv) {
 
   // Random configurations within the limits, and the arm targets they give.
   std::mt19937_64 rng(42);
-  std::vector<JointVector<double>> configs(samples);
-  std::vector<Pose<double>> bases(samples), targets(samples);
-  std::vector<double> values(samples);
-  std::vector<ArmBranch> branches(samples);
-  for (int s = 0; s < samples; ++s) {
+  std::vector<JointVector<double>> configs(kPool);
+  std::vector<Pose<double>> bases(kPool), targets(kPool);
+  std::vector<double> values(kPool);
+  std::vector<ArmBranch> branches(kPool);
+  for (int s = 0; s < kPool; ++s) {
     JointVector<double>& q = configs[s];
     q.fill(0.0);
     for (int j = 0; j < m.num_joints; ++j)
@@ -156,9 +160,10 @@ int main(int argc, char** argv) {
 
   char line[512];
   std::string table;
-  std::snprintf(line, sizeof line, "%d samples; batched = mean of 16 consecutive calls per sample; single = one call "
-                "per sample, clock overhead included (median %.0f ns, p99 %.0f ns)\n\n",
-                samples, overhead.median, overhead.p99);
+  std::snprintf(line, sizeof line, "%s: %d timing samples over %d distinct random configurations within the limits; "
+                "batched = mean of 16 consecutive calls per sample; single = one call per sample, clock overhead "
+                "included (median %.0f ns, p99 %.0f ns)\n\n",
+                m.name.c_str(), samples, kPool, overhead.median, overhead.p99);
   table += line;
   table += "| what | median (ns) | p99 (ns) | p99.9 (ns) | max (ns) | single median | single p99 | single max |\n";
   table += "|---|---:|---:|---:|---:|---:|---:|---:|\n";

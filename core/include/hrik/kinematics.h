@@ -44,15 +44,18 @@ void forwardKinematics(const Model& m, const T* q, Pose<T>* frames) {
     const Link& l = m.links[i];
     const Pose<T>& parent = frames[l.parent];
     Pose<T>& f = frames[i];
-    const Mat3<T> Rj = parent.R * l.origin.R.template cast<T>();
     f.p = parent.p + parent.R * l.origin.p.template cast<T>();
     if (l.kind == JointKind::kRevolute) {
       using std::cos;
       using std::sin;
       const T& a = q[l.joint];
-      f.R = Rj * rotationAbout<T>(l.axis, T(cos(a)), T(sin(a)));
+      const T s = sin(a), versin = T(1.0) - cos(a);
+      Mat3<T> local;
+      for (int k = 0; k < 9; ++k)
+        local.data()[k] = l.origin.R.data()[k] + s * l.rot_sin.data()[k] + versin * l.rot_versin.data()[k];
+      f.R = parent.R * local;
     } else {
-      f.R = Rj;
+      f.R = parent.R * l.origin.R.template cast<T>();
     }
   }
 }

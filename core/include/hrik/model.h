@@ -25,7 +25,13 @@ struct Link {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit, in the joint frame
   JointKind kind = JointKind::kFixed;
   int joint = -1;               // index into q for a revolute joint
+  // origin.R * Rot(axis, q) = origin.R + sin q * rot_sin + (1 - cos q) * rot_versin
+  // (Rodrigues with the origin folded in; see completeLink).
+  Eigen::Matrix3d rot_sin = Eigen::Matrix3d::Zero(), rot_versin = Eigen::Matrix3d::Zero();
 };
+
+// Fills a link's derived members from its origin and axis.
+void completeLink(Link& l);
 
 struct Joint {
   FixedName name;

@@ -1,0 +1,113 @@
+// Real-time paths allocate nothing: forward kinematics, Jacobians, passive
+// couplings, variable limits and every closed form, in double and in Jets.
+// Counts every operator new in the process, and turns on Eigen's run-time
+// malloc check (which needs assertions, hence the NDEBUG dance below).
+#undef NDEBUG
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "hrik/jacobian.h"
+#include "hrik/kinematics.h"
+#include "hrik/srs_analysis.h"
+#include "test_support.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace hrik {
+namespace {
+
+// Counts allocations (C++ and Eigen's) made while it lives.
+class AllocationGuard {
+ public:
+  AllocationGuard() {
+    g_allocations = 0;
+    g_counting = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+  }
+  ~AllocationGuard() { stop(); }
+  long stop() {
+    g_counting = false;
+    Eigen::internal::set_is_malloc_allowed(true);
+    return g_allocations;
+  }
+};
+
+int* volatile g_escape = nullptr;  // keeps the compiler from eliding new/delete
+
+TEST(NoAllocation, TheCounterSeesAllocations) {
+  AllocationGuard guard;
+  g_escape = new int(3);
+  const long n = guard.stop();
+  delete g_escape;
+  EXPECT_EQ(n, 1);
+}
+
+TEST(NoAllocation, KinematicsAndClosedFormsInSteadyState) {
+  auto m = test::loadShipped("justin");
+  std::mt19937_64 rng(51);
+  std::vector<JointVector<double>> configs;
+  for (int i = 0; i < 256; ++i) configs.push_back(test::randomConfiguration(*m, rng));
+  LinkFrames<double> frames;
+  LinkFrames<ceres::Jet<double, 5>> jet_frames;
+  Jacobian J;
+  std::array<ArmSolution<double>, kNumArmBranches> all;
+  double sink = 0.0;
+
+  AllocationGuard guard;
+  for (int n = 0; n < 5000; ++n) {
+    JointVector<double> q = configs[n % configs.size()];
+    applyPassiveCouplings(*m, q.data());
+    forwardKinematics(*m, q.data(), frames.data());
+    sink += limitViolation(*m, q.data());
+    for (int a = 0; a < m->num_arms; ++a) {
+      const Arm& arm = m->arms[a];
+      linkJacobian(*m, frames.data(), arm.tcp_link, Eigen::Vector3d::Zero(), J);
+      foldPassiveColumns(*m, q.data(), J);
+      const Pose<double>& base = frames[arm.base_link];
+      const Pose<double>& tcp = frames[arm.tcp_link];
+      double qa[kArmJoints];
+      for (int k = 0; k < kArmJoints; ++k) qa[k] = q[arm.joint[k]];
+      for (ArmAlgorithm alg : kAllArmAlgorithms) {
+        const double v = redundancyValueOf(arm.geometry, alg, qa);
+        sink += solveArm(arm.geometry, base, tcp, alg, v, branchOf(arm.geometry, alg, qa)).q[6];
+        solveArmAllBranches(arm.geometry, base, tcp, alg, v, all);
+        sink += feasibleSet(arm.geometry, prepareArmTarget(arm.geometry, base, tcp), 1, alg).count;
+      }
+      sink += chooseArmAlgorithm(arm.geometry, qa).score;
+    }
+    if (n % 10 == 0) {  // the Jet path the whole-body solver differentiates through
+      JointVector<ceres::Jet<double, 5>> qj;
+      for (int j = 0; j < m->num_joints; ++j) qj[j] = ceres::Jet<double, 5>(q[j], j % 5);
+      applyPassiveCouplings(*m, qj.data());
+      forwardKinematics(*m, qj.data(), jet_frames.data());
+      const Arm& arm = m->arms[0];
+      const auto s = solveArm(arm.geometry, jet_frames[arm.base_link], frames[arm.tcp_link].cast<ceres::Jet<double, 5>>(),
+                              ArmAlgorithm::kArmAngle, ceres::Jet<double, 5>(0.3, 0), ArmBranch());
+      sink += s.q[0].a;
+    }
+  }
+  EXPECT_EQ(guard.stop(), 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+}  // namespace
+}  // namespace hrik
