@@ -5,9 +5,12 @@ add_library(hrik_core
   src/model.cpp
   src/srs_geometry.cpp
   src/srs_analysis.cpp
+  src/validity.cpp
+  src/arm_ik.cpp
 )
 target_include_directories(hrik_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hrik_core PUBLIC Eigen3::Eigen)
+find_package(Ceres REQUIRED)  # header-only parts: TinySolver and Jets
+target_link_libraries(hrik_core PUBLIC Eigen3::Eigen Ceres::ceres)
 
 # hrik_loader: start-up only. Reads a URDF plus its sidecar YAML into a Model
 # and reports every problem with the file and element at fault.

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "hrik/arm_ik.h"
 #include "hrik/jacobian.h"
 #include "hrik/kinematics.h"
 #include "hrik/srs_analysis.h"
@@ -107,6 +108,26 @@ TEST(NoAllocation, KinematicsAndClosedFormsInSteadyState) {
   }
   EXPECT_EQ(guard.stop(), 0);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST(NoAllocation, SingleArmSolverIncludingTheSearch) {
+  auto m = test::loadShipped("lwr");
+  ArmIkSolver solver(*m, 0);
+  std::mt19937_64 rng(52);
+  std::vector<JointVector<double>> guesses;
+  std::vector<Pose<double>> targets;
+  for (int i = 0; i < 256; ++i) {
+    const JointVector<double> q = test::randomConfiguration(*m, rng);
+    LinkFrames<double> f;
+    forwardKinematics(*m, q.data(), f.data());
+    targets.push_back(f[m->arms[0].tcp_link]);
+    guesses.push_back(test::randomConfiguration(*m, rng));  // random guesses: the search runs too
+  }
+  int searched = 0;
+  AllocationGuard guard;
+  for (int n = 0; n < 3000; ++n) searched += solver.solve(targets[n % 256], guesses[n % 256].data()).searched;
+  EXPECT_EQ(guard.stop(), 0);
+  EXPECT_GT(searched, 0);
 }
 
 }  // namespace

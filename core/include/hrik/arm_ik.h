@@ -1,0 +1,116 @@
+#pragma once
+// Inverse kinematics of one S-R-S arm (the source's single-arm case): the
+// closed form reaches the TCP exactly for every arm angle, and a 1-variable
+// Levenberg-Marquardt (ceres::TinySolver, forward-mode Jets through the
+// closed form) moves the arm angle to trade the criteria (joint limits c2,
+// joint motion c3, singularities c5) against each other. If the warm start
+// does not give a valid solution, a complete search over the arm angle and
+// all 8 branches, coarse to fine with early exit, finds one whenever the
+// target is reachable within the joint limits (up to the sampling density).
+// Fixed memory: construct once, then solve() allocates nothing.
+#include <ceres/tiny_solver.h>
+#include <ceres/tiny_solver_autodiff_function.h>
+
+#include <cmath>
+#include <cstdint>
+
+#include "hrik/srs_analysis.h"
+#include "hrik/validity.h"
+
+namespace hrik {
+
+struct ArmIkOptions {
+  int max_iterations = 10;          // LM iterations per refinement
+  int search_levels = 8;            // complete search: up to 2^levels arm-angle samples
+  double limit_margin = 15.0 * kPi / 180.0;  // c2 acts within this of a limit
+  double singular_margin = 0.26;    // c5 acts below this singularity distance (sin 15 deg)
+  double weight_limits = 1.0;       // c2
+  double weight_motion = 0.05;      // c3: per radian of motion from the reference
+  double weight_singular = 0.1;     // c5
+  ValidityTolerances tolerances;
+};
+
+enum class IkStatus : std::uint8_t {
+  kSolved,          // valid: TCP within tolerance, all joints within limits
+  kOutOfReach,      // no arm angle can reach the target
+  kLimitsViolated,  // reachable, but no solution within the limits was found
+  kInvalidInput,    // non-finite values or a non-orthonormal rotation
+};
+
+inline const char* toString(IkStatus s) {
+  switch (s) {
+    case IkStatus::kSolved: return "solved";
+    case IkStatus::kOutOfReach: return "out-of-reach";
+    case IkStatus::kLimitsViolated: return "limits-violated";
+    case IkStatus::kInvalidInput: return "invalid-input";
+  }
+  return "?";
+}
+
+struct ArmIkResult {
+  JointVector<double> q{};  // all joints; the other arms' and torso joints held
+  IkStatus status = IkStatus::kInvalidInput;
+  ArmBranch branch;
+  double arm_angle = 0;
+  int iterations = 0;       // LM iterations, all refinements together
+  int evaluations = 0;      // closed-form evaluations of the search (per arm angle, all branches)
+  bool searched = false;    // the warm start failed and the complete search ran
+  ValidityReport report;
+};
+
+// The criteria as residuals of the arm angle, for TinySolver.
+struct ArmAngleCriteria {
+  const SrsGeometry* geometry = nullptr;
+  Pose<double> base, target;
+  ArmBranch branch;
+  std::array<double, kArmJoints> lower{}, upper{}, reference{};
+  double limit_margin = 0, singular_margin = 0;
+  double weight_limits = 0, weight_motion = 0, weight_singular = 0;
+
+  static constexpr int kResiduals = 2 * kArmJoints + 1;
+
+  template <class T>
+  bool operator()(const T* psi, T* r) const {
+    const ArmSolution<T> s = solveArm<T>(*geometry, base.cast<T>(), target.cast<T>(), ArmAlgorithm::kArmAngle,
+                                         psi[0], branch);
+    for (int k = 0; k < kArmJoints; ++k) {
+      T d = s.q[k] - reference[k];
+      d -= 2.0 * kPi * std::round(valueOf(d) / (2.0 * kPi));  // shortest way round
+      r[k] = weight_motion * d;
+      const T lo = s.q[k] - lower[k], hi = upper[k] - s.q[k];
+      const T gap = lo < hi ? lo : hi;
+      r[kArmJoints + k] = gap < limit_margin ? T(weight_limits * (limit_margin - gap) / limit_margin) : T(0.0);
+    }
+    const T& sd = s.singularity_distance;
+    r[2 * kArmJoints] = sd < singular_margin ? T(weight_singular * (singular_margin - sd) / singular_margin) : T(0.0);
+    return true;
+  }
+};
+
+class ArmIkSolver {
+ public:
+  ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options = ArmIkOptions());
+
+  // target: the TCP frame in the root frame. q_init: the full joint vector
+  // (the arm's joints are the initial guess; all others are held).
+  const ArmIkResult& solve(const Pose<double>& target, const double* q_init);
+
+  const ArmIkOptions& options() const { return options_; }
+
+ private:
+  using AutoDiff = ceres::TinySolverAutoDiffFunction<ArmAngleCriteria, ArmAngleCriteria::kResiduals, 1>;
+
+  // LM on the arm angle from psi on the criteria's branch; returns the arm joints.
+  ArmSolution<double> refine(double& psi);
+  bool withinLimits(const ArmSolution<double>& s) const;
+
+  const Model& model_;
+  const Arm& arm_;
+  ArmIkOptions options_;
+  ArmAngleCriteria criteria_;
+  AutoDiff autodiff_;
+  ceres::TinySolver<AutoDiff> lm_;
+  ArmIkResult result_;
+};
+
+}  // namespace hrik

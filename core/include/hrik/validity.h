@@ -1,0 +1,28 @@
+#pragma once
+// The one validity check that tests, tools and benchmarks share: every
+// active arm's TCP within tolerance of its target, every joint (passive
+// included) within its limits, variable limits evaluated for q.
+#include "hrik/kinematics.h"
+
+namespace hrik {
+
+struct ValidityTolerances {
+  double position = 1e-6;  // metres
+  double rotation = 1e-6;  // radians
+  double limits = 1e-12;   // radians a joint may sit beyond a limit (rounding)
+};
+
+struct ValidityReport {
+  bool valid = false;
+  double position_error = 0;   // worst over the active arms, metres
+  double rotation_error = 0;   // worst over the active arms, radians
+  double limit_violation = 0;  // worst over all joints, radians (0 inside)
+  bool finite = false;         // every joint finite
+};
+
+// targets[a]: the TCP target of arm a in the root frame, or nullptr when arm a
+// is inactive (then only its limits are checked).
+ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
+                             const ValidityTolerances& tol = ValidityTolerances());
+
+}  // namespace hrik

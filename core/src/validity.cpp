@@ -1,0 +1,26 @@
+#include "hrik/validity.h"
+
+#include <cmath>
+
+namespace hrik {
+
+ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
+                             const ValidityTolerances& tol) {
+  ValidityReport r;
+  r.finite = true;
+  for (int j = 0; j < m.num_joints; ++j) r.finite = r.finite && std::isfinite(q[j]);
+  if (!r.finite) return r;
+  LinkFrames<double> frames;
+  forwardKinematics(m, q, frames.data());
+  for (int a = 0; a < m.num_arms; ++a) {
+    if (targets[a] == nullptr) continue;
+    const Pose<double>& tcp = frames[m.arms[a].tcp_link];
+    r.position_error = std::max(r.position_error, (tcp.p - targets[a]->p).norm());
+    r.rotation_error = std::max(r.rotation_error, rotationDistance(tcp.R, targets[a]->R));
+  }
+  r.limit_violation = limitViolation(m, q);
+  r.valid = r.position_error <= tol.position && r.rotation_error <= tol.rotation && r.limit_violation <= tol.limits;
+  return r;
+}
+
+}  // namespace hrik
