@@ -17,6 +17,16 @@ double sampleOffset(int j, int levels) {
   return 2.0 * kPi * r / (1 << levels);
 }
 
+// The criteria are soft: an arm-angle step below 1e-6 rad or a cost change
+// below 1e-10 is converged (the TCP is exact regardless).
+template <class Options>
+void configure(Options& o, int max_iterations) {
+  o.max_num_iterations = max_iterations;
+  o.gradient_tolerance = 1e-10;
+  o.parameter_tolerance = 1e-6;
+  o.function_tolerance = 1e-10;
+}
+
 }  // namespace
 
 ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options)
@@ -27,16 +37,20 @@ ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& option
   criteria_.weight_limits = options.weight_limits;
   criteria_.weight_motion = options.weight_motion;
   criteria_.weight_singular = options.weight_singular;
-  lm_.options.max_num_iterations = options.max_iterations;
-  lm_.options.gradient_tolerance = 1e-12;
-  lm_.options.parameter_tolerance = 1e-10;
-  lm_.options.function_tolerance = 1e-12;
+  numeric_.criteria = &criteria_;
+  numeric_.step = options.difference_step;
+  configure(lm_autodiff_.options, options.max_iterations);
+  configure(lm_numeric_.options, options.max_iterations);
 }
 
 ArmSolution<double> ArmIkSolver::refine(double& psi) {
   Eigen::Matrix<double, 1, 1> x(psi);
-  lm_.Solve(autodiff_, &x);
-  result_.iterations += lm_.summary.iterations;
+  if (options_.derivatives == Derivatives::kAutomatic) {
+    result_.iterations += lm_autodiff_.Solve(autodiff_, &x).iterations;
+  } else {
+    numeric_.forget();  // the criteria changed since the last solve
+    result_.iterations += lm_numeric_.Solve(numeric_, &x).iterations;
+  }
   psi = wrapAngle(x(0));
   return solveArm(arm_.geometry, criteria_.base, criteria_.target, ArmAlgorithm::kArmAngle, psi, criteria_.branch);
 }
@@ -85,24 +99,44 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   ArmSolution<double> best = refine(psi);
   bool found = withinLimits(best);
 
-  // Complete search, coarse to fine from the initial arm angle; at each
-  // sample all 8 branches at once, the initial branch preferred.
+  // Complete search, coarse to fine from the initial arm angle, the initial
+  // branch first. The target stage and the elbow do not depend on the arm
+  // angle: computed once; an elbow outside its limits rules out four
+  // branches, a shoulder outside its limits two, before any wrist is solved.
   if (!found) {
     r.searched = true;
     const double psi0 = psi;
-    std::array<ArmSolution<double>, kNumArmBranches> all;
+    const ArmTarget<double> t = prepareArmTarget(g, criteria_.base, target);
+    const int elbow_signs[2] = {own.elbow, -own.elbow};
+    ElbowStage<double> elbows[2];
+    bool elbow_ok[2];
+    for (int e = 0; e < 2; ++e) {
+      elbows[e] = solveElbow(g, t, elbow_signs[e]);
+      elbow_ok[e] = elbows[e].q4 >= criteria_.lower[3] && elbows[e].q4 <= criteria_.upper[3];
+    }
     const int samples = 1 << options_.search_levels;
+    ArmSolution<double> candidate;
     for (int j = 0; j < samples && !found; ++j) {
-      const double candidate = wrapAngle(psi0 + sampleOffset(j, options_.search_levels));
-      solveArmAllBranches(g, criteria_.base, target, ArmAlgorithm::kArmAngle, candidate, all);
+      const double value = wrapAngle(psi0 + sampleOffset(j, options_.search_levels));
       ++r.evaluations;
-      for (int b = 0; b < kNumArmBranches && !found; ++b) {
-        const ArmBranch branch = ArmBranch::fromIndex(own.index() ^ b);
-        if (!withinLimits(all[branch.index()])) continue;
-        found = true;
-        criteria_.branch = branch;
-        psi = candidate;
-        best = all[branch.index()];
+      for (int e = 0; e < 2 && !found; ++e) {
+        if (!elbow_ok[e]) continue;
+        for (int sh_sign : {own.shoulder, -own.shoulder}) {
+          const ShoulderStage<double> sh = solveShoulder(g, t, elbows[e], ArmAlgorithm::kArmAngle, value, sh_sign);
+          bool shoulder_ok = true;
+          for (int k = 0; k < 3; ++k) shoulder_ok = shoulder_ok && sh.q[k] >= criteria_.lower[k] && sh.q[k] <= criteria_.upper[k];
+          if (!shoulder_ok) continue;
+          for (int wrist_sign : {own.wrist, -own.wrist}) {
+            assembleArmSolution(g, t, elbows[e], sh, wrist_sign, ArmSolveOptions(), candidate);
+            if (!withinLimits(candidate)) continue;
+            found = true;
+            criteria_.branch = ArmBranch{sh_sign, elbow_signs[e], wrist_sign};
+            psi = value;
+            best = candidate;
+            break;
+          }
+          if (found) break;
+        }
       }
     }
     if (found) {  // polish the criteria; keep the sample if LM leaves the limits

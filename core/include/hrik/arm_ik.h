@@ -19,8 +19,18 @@
 
 namespace hrik {
 
+// How the LM gets the slope of the criteria over the arm angle.
+enum class Derivatives : std::uint8_t {
+  kFiniteDifferences,   // one extra closed-form solve per slope (the source used numerical derivatives)
+  kAutomatic,           // forward-mode ceres::Jet through the closed form
+};
+
 struct ArmIkOptions {
-  int max_iterations = 10;          // LM iterations per refinement
+  // LM iterations per solve (TinySolver counts the first evaluation as one).
+  // Tracking continues the optimisation over successive cycles.
+  int max_iterations = 3;
+  Derivatives derivatives = Derivatives::kFiniteDifferences;  // faster here (docs/benchmarks.md)
+  double difference_step = 1e-7;    // radians, for finite differences
   int search_levels = 8;            // complete search: up to 2^levels arm-angle samples
   double limit_margin = 15.0 * kPi / 180.0;  // c2 acts within this of a limit
   double singular_margin = 0.26;    // c5 acts below this singularity distance (sin 15 deg)
@@ -74,15 +84,50 @@ struct ArmAngleCriteria {
     const ArmSolution<T> s = solveArm<T>(*geometry, base.cast<T>(), target.cast<T>(), ArmAlgorithm::kArmAngle,
                                          psi[0], branch);
     for (int k = 0; k < kArmJoints; ++k) {
-      T d = s.q[k] - reference[k];
-      d -= 2.0 * kPi * std::round(valueOf(d) / (2.0 * kPi));  // shortest way round
-      r[k] = weight_motion * d;
+      // Chord 2 sin(d/2) of the motion d: the angle for small d, smooth and
+      // periodic everywhere (a wrapped angle jumps at +-pi and stalls LM).
+      using std::sin;
+      r[k] = (2.0 * weight_motion) * sin(0.5 * (s.q[k] - reference[k]));
       const T lo = s.q[k] - lower[k], hi = upper[k] - s.q[k];
       const T gap = lo < hi ? lo : hi;
       r[kArmJoints + k] = gap < limit_margin ? T(weight_limits * (limit_margin - gap) / limit_margin) : T(0.0);
     }
     const T& sd = s.singularity_distance;
     r[2 * kArmJoints] = sd < singular_margin ? T(weight_singular * (singular_margin - sd) / singular_margin) : T(0.0);
+    return true;
+  }
+};
+
+// The same criteria with finite differences, in TinySolver's interface. One
+// closed form per slope (forward difference; the criteria are soft, so its
+// 1e-8 relative error is harmless), and the value at an accepted trial point
+// is reused: TinySolver evaluates it once without and once with the Jacobian.
+struct ArmAngleCriteriaNumeric {
+  using Scalar = double;
+  enum { NUM_RESIDUALS = ArmAngleCriteria::kResiduals, NUM_PARAMETERS = 1 };
+  const ArmAngleCriteria* criteria = nullptr;
+  double step = 1e-7;
+  mutable double cached_psi = 0.0;
+  mutable bool cached = false;
+  mutable double cached_r[NUM_RESIDUALS] = {};
+
+  void forget() const { cached = false; }
+
+  bool operator()(const double* psi, double* r, double* jacobian) const {
+    if (cached && psi[0] == cached_psi) {
+      for (int i = 0; i < NUM_RESIDUALS; ++i) r[i] = cached_r[i];
+    } else {
+      (*criteria)(psi, r);
+      for (int i = 0; i < NUM_RESIDUALS; ++i) cached_r[i] = r[i];
+      cached_psi = psi[0];
+      cached = true;
+    }
+    if (jacobian != nullptr) {
+      double plus[NUM_RESIDUALS];
+      const double up = psi[0] + step;
+      (*criteria)(&up, plus);
+      for (int i = 0; i < NUM_RESIDUALS; ++i) jacobian[i] = (plus[i] - r[i]) / step;
+    }
     return true;
   }
 };
@@ -99,6 +144,7 @@ class ArmIkSolver {
 
  private:
   using AutoDiff = ceres::TinySolverAutoDiffFunction<ArmAngleCriteria, ArmAngleCriteria::kResiduals, 1>;
+  using Numeric = ArmAngleCriteriaNumeric;
 
   // LM on the arm angle from psi on the criteria's branch; returns the arm joints.
   ArmSolution<double> refine(double& psi);
@@ -109,7 +155,9 @@ class ArmIkSolver {
   ArmIkOptions options_;
   ArmAngleCriteria criteria_;
   AutoDiff autodiff_;
-  ceres::TinySolver<AutoDiff> lm_;
+  Numeric numeric_;
+  ceres::TinySolver<AutoDiff> lm_autodiff_;
+  ceres::TinySolver<Numeric> lm_numeric_;
   ArmIkResult result_;
 };
 

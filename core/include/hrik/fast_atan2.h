@@ -34,13 +34,17 @@ inline double fastAtan2(double y, double x) {
   return std::copysign(a, y);
 }
 
-// atan2 for any scalar of the closed forms: the fast one for double,
-// the scalar's own (e.g. ceres::Jet, with derivatives) otherwise.
+// atan2 for any scalar of the closed forms: the fast one for double; for a
+// ceres::Jet (anything with a value .a and derivatives .v) the fast value
+// with the exact derivative (x dy - y dx) / (x^2 + y^2).
 inline double angleOf(double y, double x) { return fastAtan2(y, x); }
-template <class T>
-T angleOf(const T& y, const T& x) {
-  using std::atan2;
-  return atan2(y, x);
+template <class J>
+J angleOf(const J& y, const J& x) {
+  J r;
+  r.a = fastAtan2(y.a, x.a);
+  const double n = x.a * x.a + y.a * y.a;
+  r.v = n > 0.0 ? decltype(r.v)((x.a * y.v - y.a * x.v) / n) : decltype(r.v)(0.0 * x.v);
+  return r;
 }
 
 }  // namespace hrik
