@@ -28,3 +28,9 @@ add_executable(hrik_alloc_tests test_no_allocation.cpp)
 target_link_libraries(hrik_alloc_tests PRIVATE hrik_loader Ceres::ceres GTest::gtest_main)
 target_compile_definitions(hrik_alloc_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# The benchmark tools keep working (figures are in docs/; nothing is timed here).
+if(HRIK_BUILD_BENCHMARKS)
+  add_test(NAME bench_kinematics_quick COMMAND hrik_bench_kinematics --quick)
+  add_test(NAME bench_arm_ik_quick COMMAND hrik_bench_arm_ik --quick --model ${HRIK_MODEL_DIR}/iiwa14.yaml)
+endif()

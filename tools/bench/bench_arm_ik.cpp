@@ -17,12 +17,13 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hrik/arm_ik.h"
 #include "kdl_from_model.h"
+#include "bench_common.h"
 #include "latency_stats.h"
-#include "model_loader.h"
 
 namespace {
 
@@ -30,41 +31,19 @@ using namespace hrik;
 using Clock = std::chrono::steady_clock;
 
 struct Outcome {
+  Outcome(std::string s, std::string w) : solver(std::move(s)), workload(std::move(w)) {}
   std::string solver, workload;
   int runs = 0, valid = 0;
   std::vector<double> us;
 };
 
-JointVector<double> randomConfiguration(const Model& m, std::mt19937_64& rng) {
-  JointVector<double> q{};
-  for (int j = 0; j < m.num_joints; ++j)
-    q[j] = std::uniform_real_distribution<double>(std::max(-kPi, m.joints[j].lower), std::min(kPi, m.joints[j].upper))(rng);
-  applyPassiveCouplings(m, q.data());
-  return q;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string model_path = std::string(HRIK_MODEL_DIR) + "/lwr.yaml", markdown;
-  int targets = 20000;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--model" && i + 1 < argc) model_path = argv[++i];
-    else if (a == "--targets" && i + 1 < argc) targets = std::max(10, std::atoi(argv[++i]));
-    else if (a == "--quick") targets = 300;
-    else if (a == "--markdown" && i + 1 < argc) markdown = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: %s [--model FILE.yaml] [--targets N] [--quick] [--markdown FILE]\n", argv[0]);
-      return 2;
-    }
-  }
-  LoadError err;
-  const auto model = loadModel(model_path, &err);
-  if (!model) {
-    std::fprintf(stderr, "error: %s\n", err.what().c_str());
-    return 1;
-  }
+  const bench::Args args = bench::parseArgs(argc, argv, "lwr.yaml", "targets", 20000, 300);
+  const int targets = args.count;
+  const std::string& markdown = args.markdown;
+  const auto model = bench::loadOrExit(args.model_path);
   const Model& m = *model;
   const Arm& arm = m.arms[0];
   ArmIkSolver ours(m, 0);
@@ -87,11 +66,11 @@ int main(int argc, char** argv) {
   std::vector<Pose<double>> goal(targets);
   std::vector<JointVector<double>> guess(targets);
   for (int i = 0; i < targets; ++i) {
-    const JointVector<double> q = randomConfiguration(m, rng);
+    const JointVector<double> q = bench::randomConfiguration(m, rng);
     LinkFrames<double> f;
     forwardKinematics(m, q.data(), f.data());
     goal[i] = f[arm.tcp_link];
-    guess[i] = randomConfiguration(m, rng);
+    guess[i] = bench::randomConfiguration(m, rng);
   }
   std::array<const Pose<double>*, kMaxArms> active{};
 

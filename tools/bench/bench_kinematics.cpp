@@ -19,8 +19,8 @@
 #include "hrik/kinematics.h"
 #include "hrik/srs_analysis.h"
 #include "kdl_from_model.h"
+#include "bench_common.h"
 #include "latency_stats.h"
-#include "model_loader.h"
 
 namespace {
 
@@ -55,26 +55,10 @@ volatile double g_sink = 0;  // keeps results alive
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string model_path = std::string(HRIK_MODEL_DIR) + "/justin.yaml";
-  std::string markdown;
-  int samples = 20000;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--model" && i + 1 < argc) model_path = argv[++i];
-    else if (a == "--samples" && i + 1 < argc) samples = std::max(100, std::atoi(argv[++i]));
-    else if (a == "--quick") samples = 500;
-    else if (a == "--markdown" && i + 1 < argc) markdown = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: %s [--model FILE.yaml] [--samples N] [--quick] [--markdown FILE]\n", argv[0]);
-      return 2;
-    }
-  }
-  LoadError err;
-  const auto model = loadModel(model_path, &err);
-  if (!model) {
-    std::fprintf(stderr, "error: %s\n", err.what().c_str());
-    return 1;
-  }
+  const bench::Args args = bench::parseArgs(argc, argv, "justin.yaml", "samples", 20000, 500);
+  const int samples = args.count;
+  const std::string& markdown = args.markdown;
+  const auto model = bench::loadOrExit(args.model_path);
   const Model& m = *model;
   const Arm& arm = m.arms[0];
   const SrsGeometry& g = arm.geometry;
@@ -86,11 +70,7 @@ int main(int argc, char** argv) {
   std::vector<double> values(kPool);
   std::vector<ArmBranch> branches(kPool);
   for (int s = 0; s < kPool; ++s) {
-    JointVector<double>& q = configs[s];
-    q.fill(0.0);
-    for (int j = 0; j < m.num_joints; ++j)
-      q[j] = std::uniform_real_distribution<double>(std::max(-kPi, m.joints[j].lower), std::min(kPi, m.joints[j].upper))(rng);
-    applyPassiveCouplings(m, q.data());
+    const JointVector<double>& q = configs[s] = bench::randomConfiguration(m, rng);
     LinkFrames<double> f;
     forwardKinematics(m, q.data(), f.data());
     bases[s] = f[arm.base_link];
