@@ -3,6 +3,8 @@
 // targets.
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include "hrik/arm_ik.h"
 #include "test_support.h"
 
@@ -132,6 +134,44 @@ TEST_P(ArmIk, BadAndUnreachableTargetsAreReported) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SingleArms, ArmIk, ::testing::Values("lwr", "iiwa14"));
+
+}  // namespace
+}  // namespace hrik
+
+namespace hrik {
+namespace {
+
+static_assert(!std::is_copy_constructible_v<ArmIkSolver>, "the LM functions point into the solver");
+
+// Justin's right arm with the torso held: a stale passive joint in the guess
+// is recoupled first, so the arm base is the one the final check sees.
+TEST(ArmIkOnJustin, StalePassiveJointInTheGuessIsRecoupled) {
+  auto m = test::loadShipped("justin");
+  const int right = m->findArm("right");
+  ArmIkSolver solver(*m, right);
+  std::mt19937_64 rng(65);
+  int solved = 0;
+  for (int i = 0; i < 200; ++i) {
+    JointVector<double> q = test::randomConfiguration(*m, rng);
+    LinkFrames<double> f;
+    forwardKinematics(*m, q.data(), f.data());
+    const Pose<double> target = f[m->arms[right].tcp_link];
+    JointVector<double> guess = q;
+    guess[m->findJoint("torso_4")] += 0.7;  // not what the coupling says
+    for (int k = 0; k < kArmJoints; ++k) guess[m->arms[right].joint[k]] = 0.1;
+    const ArmIkResult& r = solver.solve(target, guess.data());
+    ASSERT_LT(r.report.position_error, 1e-9) << toString(r.status);
+    solved += r.status == IkStatus::kSolved || r.report.limit_violation > 0.0;  // torso limits are the guess's own
+  }
+  EXPECT_EQ(solved, 200);
+}
+
+TEST(ArmIkOnJustin, AnArmIndexTheModelDoesNotHaveIsInvalidInput) {
+  auto m = test::loadShipped("justin");
+  ArmIkSolver solver(*m, 7);
+  const JointVector<double> q{};
+  EXPECT_EQ(solver.solve(Pose<double>(), q.data()).status, IkStatus::kInvalidInput);
+}
 
 }  // namespace
 }  // namespace hrik

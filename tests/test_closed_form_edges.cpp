@@ -165,3 +165,55 @@ TEST(ClosedFormEdges, DegenerateInputsStayFinite) {
 
 }  // namespace
 }  // namespace hrik
+
+namespace hrik {
+namespace {
+
+// A skewed shoulder (axis 1 tilted 20 deg towards axis 2, still meeting at
+// the shoulder centre): the arm angle has existence gaps too, and its
+// closed-form feasible set finds them.
+TEST(ClosedFormEdges, SkewedShoulderArmAngleGapsMatchTheFeasibleSet) {
+  auto m = test::loadShipped("lwr");
+  SrsGeometry g = m->arms[0].geometry;
+  g.axis[0] = Eigen::AngleAxisd(20.0 * kPi / 180.0, g.axis[0].cross(g.axis[1]).normalized()) * g.axis[0];
+  completeSrsGeometry(g);
+  std::mt19937_64 rng(16);
+  int gaps = 0;
+  for (int n = 0; n < 300; ++n) {
+    std::array<double, kArmJoints> q;
+    for (double& x : q) x = std::uniform_real_distribution<double>(-2.0, 2.0)(rng);
+    const Pose<double> tcp = armForwardKinematics(g, q.data());
+    const ArmTarget<double> t = prepareArmTarget(g, Pose<double>(), tcp);
+    const FeasibleSet set = feasibleSet(g, t, branchOf(g, ArmAlgorithm::kArmAngle, q.data()).elbow, ArmAlgorithm::kArmAngle);
+    ASSERT_TRUE(set.contains(armAngleOf(g, q.data()))) << n;  // its own arm angle is feasible
+    for (int i = 0; i < 360; ++i) {
+      const double psi = -kPi + (i + 0.5) * (2.0 * kPi / 360.0);
+      const ArmBranch b{1, branchOf(g, ArmAlgorithm::kArmAngle, q.data()).elbow, 1};
+      const ArmSolution<double> s = solveArm(g, Pose<double>(), tcp, ArmAlgorithm::kArmAngle, psi, b);
+      if (std::abs(set.margin(psi)) < 1e-6) continue;
+      ASSERT_EQ(set.contains(psi), s.feasibility >= 0.0) << "sample " << n << " psi " << psi;
+      gaps += !set.contains(psi);
+      if (set.contains(psi) && reachesTarget(s.status))
+        ASSERT_LT(test::positionError(armForwardKinematics(g, s.q.data()), tcp), 1e-9);
+    }
+  }
+  EXPECT_GT(gaps, 1000);
+}
+
+TEST(ClosedFormEdges, FullFeasibleSetHasNoBoundary) {
+  FeasibleSet full;
+  full.count = 1, full.interval[0] = {0.0, kPi};
+  EXPECT_EQ(full.margin(kPi), kPi);
+  EXPECT_EQ(full.margin(-3.1), kPi);
+  EXPECT_EQ(FeasibleSet().margin(0.0), -kPi);
+}
+
+TEST(ClosedFormEdges, ZeroVectorInTheTwoAxisSubproblemStaysFinite) {
+  const Vec3<double> wa = Eigen::Vector3d::UnitZ(), wb = Eigen::Vector3d::UnitY(), zero = Eigen::Vector3d::Zero();
+  const TwoAngles<double> r = twoAngles<double>(wa, wb, zero, zero, 1);
+  EXPECT_TRUE(std::isfinite(r.a.angle) && std::isfinite(r.b.angle) && std::isfinite(r.k));
+  EXPECT_TRUE(std::isfinite(r.b.axis_distance) && std::isfinite(r.singular_distance));
+}
+
+}  // namespace
+}  // namespace hrik

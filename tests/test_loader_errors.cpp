@@ -822,3 +822,27 @@ TEST_F(LoaderErrors, TwoArmsAndSidecarNameLoad) {
 
 }  // namespace
 }  // namespace hrik
+
+namespace hrik {
+namespace {
+
+// A joint origin pitched within 0.26 deg of 90 deg is read exactly (urdfdom's
+// getRPY snaps such pitches to 90 deg; the loader uses the quaternion).
+TEST_F(LoaderErrors, PitchNearNinetyDegreesIsReadExactly) {
+  Urdf u = srsArmUrdf();
+  u["joint_1"].rpy = "0.3 1.567 0.2";
+  const auto m = load(u, config());
+  ASSERT_TRUE(m) << error_.what();
+  const Link& l = m->links[m->joints[m->findJoint("joint_1")].link];
+  const Pose<double> expected = poseFromXyzRpy(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.3, 1.567, 0.2));
+  EXPECT_LT(rotationDistance(l.origin.R, expected.R), 1e-12);
+}
+
+TEST_F(LoaderErrors, ArmNameTooLong) {
+  const auto m = load(srsArmUrdf(), config("arms:\n" + armEntry(std::string(80, 'a'))));
+  ASSERT_FALSE(m);
+  EXPECT_NE(error_.message.find("arm name longer"), std::string::npos) << error_.what();
+}
+
+}  // namespace
+}  // namespace hrik

@@ -109,7 +109,7 @@ bool addArm(const std::string& file, const loader::ArmSpec& spec, double tol, co
   if (m.findArm(spec.name) >= 0) return sink.fail(file, spec.element, "arm name used twice");
   Arm& arm = m.arms[m.num_arms];
   arm = Arm();
-  arm.name.assign(spec.name);
+  if (!arm.name.assign(spec.name)) return sink.fail(file, spec.element, "arm name longer than " + std::to_string(kMaxNameLength) + " characters");
   for (int k = 0; k < kArmJoints; ++k) {
     const int j = m.findJoint(spec.joints[k]);
     const std::string& el = spec.joint_elements[k];

@@ -79,9 +79,10 @@ bool readUrdfTree(const std::string& path, Model& m, std::vector<MimicSpec>& mim
       const std::string element = quoted("joint", uj->name);
       l.parent = m.findLink(ul->getParent()->name);
       const urdf::Pose& o = uj->parent_to_joint_origin_transform;
-      double roll, pitch, yaw;
-      o.rotation.getRPY(roll, pitch, yaw);
-      l.origin = poseFromXyzRpy({o.position.x, o.position.y, o.position.z}, {roll, pitch, yaw});
+      // From urdfdom's quaternion, not getRPY(): that snaps the pitch to
+      // exactly +-90 deg within 0.26 deg of it (a 4 mrad error).
+      l.origin.R = Eigen::Quaterniond(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z).normalized().toRotationMatrix();
+      l.origin.p = Eigen::Vector3d(o.position.x, o.position.y, o.position.z);
       if (!l.joint_name.assign(uj->name)) return sink.fail(path, element, "name too long");
       if (uj->type == urdf::Joint::REVOLUTE || uj->type == urdf::Joint::CONTINUOUS) {
         const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);

@@ -1,5 +1,7 @@
 #include "hrik/arm_ik.h"
 
+#include <algorithm>
+
 namespace hrik {
 
 namespace {
@@ -17,8 +19,9 @@ double sampleOffset(int j, int levels) {
   return 2.0 * kPi * r / (1 << levels);
 }
 
-// The criteria are soft: an arm-angle step below 1e-6 rad or a cost change
-// below 1e-10 is converged (the TCP is exact regardless).
+// The criteria are soft: an arm-angle step below 1e-6 (|psi| + 1e-6) rad
+// (TinySolver's relative test) or a cost change below 1e-10 is converged;
+// the TCP is exact regardless.
 template <class Options>
 void configure(Options& o, int max_iterations) {
   o.max_num_iterations = max_iterations;
@@ -30,7 +33,12 @@ void configure(Options& o, int max_iterations) {
 }  // namespace
 
 ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options)
-    : model_(model), arm_(model.arms[arm]), options_(options), autodiff_(criteria_) {
+    : model_(model),
+      arm_valid_(arm >= 0 && arm < model.num_arms),
+      arm_(model.arms[arm_valid_ ? arm : 0]),
+      options_(options),
+      autodiff_(criteria_) {
+  options_.search_levels = std::clamp(options_.search_levels, 0, 16);
   criteria_.geometry = &arm_.geometry;
   criteria_.limit_margin = options.limit_margin;
   criteria_.singular_margin = options.singular_margin;
@@ -55,10 +63,14 @@ ArmSolution<double> ArmIkSolver::refine(double& psi) {
   return solveArm(arm_.geometry, criteria_.base, criteria_.target, ArmAlgorithm::kArmAngle, psi, criteria_.branch);
 }
 
-bool ArmIkSolver::withinLimits(const ArmSolution<double>& s) const {
+bool ArmIkSolver::withinLimits(ArmSolution<double>& s) const {
   if (!reachesTarget(s.status)) return false;
-  for (int k = 0; k < kArmJoints; ++k)
-    if (s.q[k] < criteria_.lower[k] || s.q[k] > criteria_.upper[k]) return false;
+  for (int k = 0; k < kArmJoints; ++k) {
+    double& q = s.q[k];
+    if (q < criteria_.lower[k] && q + 2.0 * kPi <= criteria_.upper[k]) q += 2.0 * kPi;
+    if (q > criteria_.upper[k] && q - 2.0 * kPi >= criteria_.lower[k]) q -= 2.0 * kPi;
+    if (q < criteria_.lower[k] || q > criteria_.upper[k]) return false;
+  }
   return true;
 }
 
@@ -70,20 +82,23 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     r.q[j] = q_init[j];
     finite = finite && std::isfinite(q_init[j]);
   }
-  if (!finite || !validTarget(target)) {
+  if (!arm_valid_ || !finite || !validTarget(target)) {
     r.status = IkStatus::kInvalidInput;
     return r;
   }
+  // Passive joints follow their couplings, whatever q_init held for them: the
+  // arm base (and the final check) must see the same torso.
+  applyPassiveCouplings(model_, r.q.data());
   const SrsGeometry& g = arm_.geometry;
   LinkFrames<double> frames;
-  forwardKinematics(model_, q_init, frames.data());
+  forwardKinematics(model_, r.q.data(), frames.data());
   criteria_.base = frames[arm_.base_link];
   criteria_.target = target;
   double qa[kArmJoints];
   for (int k = 0; k < kArmJoints; ++k) {
-    qa[k] = q_init[arm_.joint[k]];
+    qa[k] = r.q[arm_.joint[k]];
     criteria_.reference[k] = qa[k];
-    const JointRange lim = jointLimits(model_, arm_.joint[k], q_init);
+    const JointRange lim = jointLimits(model_, arm_.joint[k], r.q.data());
     criteria_.lower[k] = lim.lower;
     criteria_.upper[k] = lim.upper;
   }
@@ -141,7 +156,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     }
     if (found) {  // polish the criteria; keep the sample if LM leaves the limits
       double refined_psi = psi;
-      const ArmSolution<double> refined = refine(refined_psi);
+      ArmSolution<double> refined = refine(refined_psi);
       if (withinLimits(refined)) best = refined, psi = refined_psi;
     }
   }
@@ -153,7 +168,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   std::array<const Pose<double>*, kMaxArms> targets{};
   for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
   r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
-  r.status = r.report.valid ? IkStatus::kSolved : IkStatus::kLimitsViolated;
+  r.status = r.report.valid ? IkStatus::kSolved : IkStatus::kNoValidSolution;
   return r;
 }
 

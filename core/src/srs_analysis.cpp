@@ -13,6 +13,10 @@ Eigen::Matrix3d jointRotation(const SrsGeometry& g, int i, double angle) {
 
 int signOf(double x) { return x >= 0.0 ? 1 : -1; }
 
+// A discriminant that is mathematically >= 0 where the target is reachable:
+// rounding below zero (relative to its scale) is clamped, not an empty set.
+double nonNegative(double D, double scale) { return D < 0.0 && D > -1e-12 * scale ? 0.0 : D; }
+
 // Arcs of the circle where s(x) = k0 + kc cos x + ks sin x lies in [lo, hi].
 FeasibleSet sinusoidBand(double k0, double kc, double ks, double lo, double hi) {
   FeasibleSet f;
@@ -46,6 +50,7 @@ FeasibleSet sinusoidBand(double k0, double kc, double ks, double lo, double hi) 
 bool FeasibleSet::contains(double angle) const { return margin(angle) >= 0.0; }
 
 double FeasibleSet::margin(double angle) const {
+  if (full()) return kPi;  // no boundary anywhere
   double best = -kPi;
   for (int i = 0; i < count; ++i)
     best = std::max(best, interval[i].half_width - std::abs(wrapAngle(angle - interval[i].centre)));
@@ -96,22 +101,36 @@ ArmBranch branchOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q
 FeasibleSet feasibleSet(const SrsGeometry& g, const ArmTarget<double>& t, int elbow_sign,
                         ArmAlgorithm algorithm) {
   if (t.reach_excess > 0.0) return FeasibleSet();
-  if (algorithm == ArmAlgorithm::kArmAngle) {
-    FeasibleSet f;
-    f.count = 1, f.interval[0] = {0.0, kPi};
-    return f;
-  }
   const Eigen::Vector3d& w1 = g.axis[0];
   const Eigen::Vector3d& w2 = g.axis[1];
   const Eigen::Vector3d& w3 = g.axis[2];
   const Eigen::Vector3d v = solveElbow(g, t, elbow_sign).v;
+  if (algorithm == ArmAlgorithm::kArmAngle) {
+    FeasibleSet f;
+    if (std::abs(w1.dot(w2)) < 1e-12 && std::abs(w2.dot(w3)) < 1e-12) {  // orthogonal shoulder: no gaps
+      f.count = 1, f.interval[0] = {0.0, kPi};
+      return f;
+    }
+    // Skewed shoulder: Rot(w1) Rot(w2) w3 = R_sh(psi) w3 needs w1 . R_sh w3
+    // within the reach of the circle of w3 about w2, and R_sh(psi) w3 =
+    // [dh y z] Rx(psi) u with u = F_local^T w3, a sinusoid in psi.
+    const ArmAngleFrame<double> fr = armAngleFrame(g, t.d);
+    const Eigen::Vector3d vh = v.normalized();
+    const Eigen::Vector3d nl = (g.e - vh * vh.dot(g.e)).normalized();
+    const Eigen::Vector3d u(vh.dot(w3), nl.dot(w3), vh.cross(nl).dot(w3));
+    const Eigen::Vector3d centre = w2 * w2.dot(w3), radial = w3 - centre;
+    const double reach = std::hypot(w1.dot(radial), w1.dot(w2.cross(radial)));
+    const double wy = w1.dot(fr.y), wz = w1.dot(fr.z);
+    return sinusoidBand(u(0) * w1.dot(fr.dh), u(1) * wy + u(2) * wz, u(1) * wz - u(2) * wy,
+                        w1.dot(centre) - reach, w1.dot(centre) + reach);
+  }
   const Eigen::Vector3d& d = t.d;
   const double pp = v.squaredNorm();
   switch (algorithm) {
     case ArmAlgorithm::kFixedJoint1: {
       // A(q1) = (R1 w2) . d must lie in the band where k >= 0.
       const double B = w3.dot(v), c = w2.dot(w3);
-      const double D = (1.0 - c * c) * (pp - B * B);
+      const double D = nonNegative((1.0 - c * c) * (pp - B * B), pp);
       if (D < 0.0) return FeasibleSet();
       const double s = std::sqrt(D);
       const double k0 = d.dot(w1) * w1.dot(w2);
@@ -120,7 +139,7 @@ FeasibleSet feasibleSet(const SrsGeometry& g, const ArmTarget<double>& t, int el
     case ArmAlgorithm::kFixedJoint3: {
       // B(q3) = w2 . (R3 v) must lie in the band.
       const double A = w1.dot(d), c = w1.dot(w2);
-      const double D = (1.0 - c * c) * (pp - A * A);
+      const double D = nonNegative((1.0 - c * c) * (pp - A * A), pp);
       if (D < 0.0) return FeasibleSet();
       const double s = std::sqrt(D);
       const double k0 = v.dot(w3) * w3.dot(w2);
@@ -129,7 +148,7 @@ FeasibleSet feasibleSet(const SrsGeometry& g, const ArmTarget<double>& t, int el
     case ArmAlgorithm::kFixedJoint2: {
       // cos phi(q2) = w1 . (R2 w3) must lie in the band.
       const double A = w1.dot(d), B = w3.dot(v);
-      const double D = A * A * B * B + pp * (pp - A * A - B * B);
+      const double D = nonNegative((pp - A * A) * (pp - B * B), pp * pp);  // = A^2 B^2 + pp (pp - A^2 - B^2)
       if (D < 0.0) return FeasibleSet();
       const double s = std::sqrt(D);
       const double k0 = w1.dot(w2) * w2.dot(w3);

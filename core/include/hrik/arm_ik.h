@@ -43,7 +43,7 @@ struct ArmIkOptions {
 enum class IkStatus : std::uint8_t {
   kSolved,          // valid: TCP within tolerance, all joints within limits
   kOutOfReach,      // no arm angle can reach the target
-  kLimitsViolated,  // reachable, but no solution within the limits was found
+  kNoValidSolution, // reachable, but no solution within the limits was found (q: the best attempt)
   kInvalidInput,    // non-finite values or a non-orthonormal rotation
 };
 
@@ -51,7 +51,7 @@ inline const char* toString(IkStatus s) {
   switch (s) {
     case IkStatus::kSolved: return "solved";
     case IkStatus::kOutOfReach: return "out-of-reach";
-    case IkStatus::kLimitsViolated: return "limits-violated";
+    case IkStatus::kNoValidSolution: return "no-valid-solution";
     case IkStatus::kInvalidInput: return "invalid-input";
   }
   return "?";
@@ -102,6 +102,8 @@ struct ArmAngleCriteria {
 // closed form per slope (forward difference; the criteria are soft, so its
 // 1e-8 relative error is harmless), and the value at an accepted trial point
 // is reused: TinySolver evaluates it once without and once with the Jacobian.
+// The cache is keyed on psi alone: call forget() whenever the criteria change
+// (ArmIkSolver does, before every LM run). One instance per thread.
 struct ArmAngleCriteriaNumeric {
   using Scalar = double;
   enum { NUM_RESIDUALS = ArmAngleCriteria::kResiduals, NUM_PARAMETERS = 1 };
@@ -134,10 +136,18 @@ struct ArmAngleCriteriaNumeric {
 
 class ArmIkSolver {
  public:
+  // arm: an index into model.arms; an invalid one makes every solve return
+  // kInvalidInput. search_levels is clamped to [0, 16].
   ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options = ArmIkOptions());
+  // Not copyable or movable: the LM functions point into this object.
+  ArmIkSolver(const ArmIkSolver&) = delete;
+  ArmIkSolver& operator=(const ArmIkSolver&) = delete;
 
   // target: the TCP frame in the root frame. q_init: the full joint vector
-  // (the arm's joints are the initial guess; all others are held).
+  // (the arm's joints are the initial guess; all others are held, passive
+  // ones recoupled). Variable limits are evaluated at q_init for the search
+  // and at the result for the final check: a table that depends on one of
+  // this arm's own joints is only enforced by the final check.
   const ArmIkResult& solve(const Pose<double>& target, const double* q_init);
 
   const ArmIkOptions& options() const { return options_; }
@@ -148,9 +158,12 @@ class ArmIkSolver {
 
   // LM on the arm angle from psi on the criteria's branch; returns the arm joints.
   ArmSolution<double> refine(double& psi);
-  bool withinLimits(const ArmSolution<double>& s) const;
+  // Reaches the target with every joint within its limits, after moving
+  // each joint by a whole turn where that brings it inside.
+  bool withinLimits(ArmSolution<double>& s) const;
 
   const Model& model_;
+  const bool arm_valid_;
   const Arm& arm_;
   ArmIkOptions options_;
   ArmAngleCriteria criteria_;

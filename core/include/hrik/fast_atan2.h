@@ -1,6 +1,6 @@
 #pragma once
 // atan2 for the closed forms: absolute error below 1e-15 rad (tested against
-// libm over millions of points), about three times faster than libm here.
+// libm over millions of points), about twice libm's throughput here.
 // Each closed-form branch ends in six atan2 calls, which dominated its time.
 // Method: fold to t = min/max in [0, 1], reduce by the nearest of
 // tan(0), tan(pi/8), tan(pi/4) to |u| <= tan(pi/16), then an odd polynomial
@@ -13,7 +13,9 @@ namespace hrik {
 inline double fastAtan2(double y, double x) {
   const double ax = std::abs(x), ay = std::abs(y);
   const double num = std::min(ax, ay), den = std::max(ax, ay);
-  if (!(den > 0.0 && den < HUGE_VAL) || ax != ax || ay != ay) return std::atan2(y, x);  // 0, inf, NaN
+  // 0, inf, NaN, and magnitudes where den + tan * num could overflow or lose
+  // precision in subnormals: libm's conventions and accuracy.
+  if (!(den > 0x1p-1000 && den < 0x1p1000) || ax != ax || ay != ay) return std::atan2(y, x);
   // Branch-free on purpose: the closed forms feed it angles in all octants,
   // and mispredicted branches cost more than the arithmetic.
   const int k = (num >= 0.198912367379658 * den) + (num >= 0.6681786379192989 * den);

@@ -51,13 +51,16 @@ struct FeasibleSet {
   AngleInterval interval[2];
   bool full() const { return count == 1 && interval[0].half_width >= kPi; }
   bool contains(double angle) const;
-  // Signed angular distance from angle to the set's boundary: > 0 inside.
+  // Signed angular distance from angle to the set's boundary: > 0 inside;
+  // pi for the full circle (no boundary), -pi for the empty set.
   double margin(double angle) const;
 };
 
 // Where the fixed joint (or arm angle) may lie for this wrist target and
 // elbow sign, from the same condition as k >= 0, in closed form: the
 // subproblem's k is a downward quadratic in a sinusoid of the fixed angle.
+// The arm angle has no gaps on an orthogonal shoulder (the full circle);
+// a skewed shoulder gets its arcs the same way.
 FeasibleSet feasibleSet(const SrsGeometry& g, const ArmTarget<double>& target, int elbow_sign,
                         ArmAlgorithm algorithm);
 

@@ -53,6 +53,7 @@ ElbowStage<T> solveElbow(const SrsGeometry& g, const ArmTarget<T>& t, int elbow_
   el.c4 = g.reach_phase_cos * t.elbow_cos - g.reach_phase_sin * s;
   el.s4 = g.reach_phase_sin * t.elbow_cos + g.reach_phase_cos * s;
   el.q4 = g.reach_phase + angleOf(s, t.elbow_cos);
+  el.q4 -= 2.0 * kPi * std::round(valueOf(el.q4) / (2.0 * kPi));  // into [-pi, pi]
   el.v = g.e.cast<T>() + rotateVector<T>(g.axis[3], el.c4, el.s4, g.u);
   return el;
 }

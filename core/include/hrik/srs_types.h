@@ -50,7 +50,9 @@ enum class ArmStatus : std::uint8_t {
   kSolved,                // all seven joints found, TCP exact
   kNearSingular,          // found and exact, but within the singular threshold
   kOutOfReach,            // shoulder-wrist distance outside the reachable shell
-  kFixedJointInfeasible,  // no solution for this fixed value (the k < 0 case)
+  kFixedJointInfeasible,  // no solution for this value of the redundancy parameter (the
+                          // k < 0 case): a fixed joint's value, or an arm angle on a
+                          // skewed (non-orthogonal) shoulder
   kWristInfeasible,       // orientation outside the wrist's range (skewed wrists only)
 };
 

@@ -74,7 +74,7 @@ TwoAngles<T> twoAngles(const Vec3<T>& wa, const Vec3<T>& wb, const Vec3<T>& p,
   TwoAngles<T> r;
   // p on the axis wb, or wa parallel to wb: the angle b is undetermined.
   // Take b = 0 and let a do all the work (exact: constants, zero slopes).
-  if (rr < 1e-20 * pp || AA < 1e-20 * rr) {
+  if (rr <= 1e-20 * pp || AA <= 1e-20 * rr) {  // <=: p = 0 lands here too
     r.b = {T(0.0), T(1.0), T(0.0), finiteSqrt(T(rr / atLeast(pp, 1e-300)))};
     r.a = angleAbout<T>(wa, p, q);
     // Only the rotation about wa is left: it reaches q only if p and q sit
