@@ -13,6 +13,8 @@ add_executable(hrik_tests
   test_arm_choice.cpp
   test_fast_atan2.cpp
   test_arm_ik.cpp
+  test_whole_body.cpp
+  test_validity.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge Ceres::ceres GTest::gtest_main)
 target_compile_definitions(hrik_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")

@@ -13,6 +13,7 @@
 
 #include "hrik/arm_ik.h"
 #include "hrik/jacobian.h"
+#include "hrik/whole_body_solver.h"
 #include "hrik/kinematics.h"
 #include "hrik/srs_analysis.h"
 #include "test_support.h"
@@ -128,6 +129,29 @@ TEST(NoAllocation, SingleArmSolverIncludingTheSearch) {
   for (int n = 0; n < 3000; ++n) searched += solver.solve(targets[n % 256], guesses[n % 256].data()).searched;
   EXPECT_EQ(guard.stop(), 0);
   EXPECT_GT(searched, 0);
+}
+
+TEST(NoAllocation, WholeBodySolverOnJustin) {
+  auto m = test::loadShipped("justin");
+  WholeBodySolver solver(*m);
+  std::mt19937_64 rng(53);
+  std::vector<JointVector<double>> configs;
+  std::vector<std::array<Pose<double>, kMaxArms>> targets;
+  for (int i = 0; i < 64; ++i) {
+    const JointVector<double> q = test::randomConfiguration(*m, rng);
+    LinkFrames<double> f;
+    forwardKinematics(*m, q.data(), f.data());
+    targets.push_back({f[m->arms[0].tcp_link], f[m->arms[1].tcp_link]});
+    configs.push_back(q);
+  }
+  AllocationGuard guard;
+  for (int n = 0; n < 2000; ++n) {
+    const auto& t = targets[n % 64];
+    const std::array<const Pose<double>*, kMaxArms> ptr{&t[0], &t[1]};
+    JointVector<double> guess = configs[(n + 1) % 64];  // far guesses: the recovery rounds run too
+    solver.solve(ptr.data(), guess.data(), configs[n % 64].data(), ptr.data());
+  }
+  EXPECT_EQ(guard.stop(), 0);
 }
 
 }  // namespace

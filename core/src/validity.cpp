@@ -19,7 +19,15 @@ ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>
     r.rotation_error = std::max(r.rotation_error, rotationDistance(tcp.R, targets[a]->R));
   }
   r.limit_violation = limitViolation(m, q);
-  r.valid = r.position_error <= tol.position && r.rotation_error <= tol.rotation && r.limit_violation <= tol.limits;
+  JointVector<double> coupled{};
+  for (int j = 0; j < m.num_joints; ++j) coupled[j] = q[j];
+  applyPassiveCouplings(m, coupled.data());
+  for (int k = 0; k < m.num_passive; ++k) {
+    const int j = m.passive[k].joint;
+    r.coupling_error = std::max(r.coupling_error, std::abs(q[j] - coupled[j]));
+  }
+  r.valid = r.position_error <= tol.position && r.rotation_error <= tol.rotation && r.limit_violation <= tol.limits &&
+            r.coupling_error <= tol.coupling;
   return r;
 }
 

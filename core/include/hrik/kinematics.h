@@ -36,28 +36,41 @@ void applyPassiveCouplings(const Model& m, T* q) {
   }
 }
 
+// Frame of link i from its parent's frame (already computed) and q.
+template <class T>
+void linkFrame(const Model& m, int i, const T* q, Pose<T>* frames) {
+  const Link& l = m.links[i];
+  const Pose<T>& parent = frames[l.parent];
+  Pose<T>& f = frames[i];
+  f.p = parent.p + parent.R * l.origin.p.template cast<T>();
+  if (l.kind == JointKind::kRevolute) {
+    using std::cos;
+    using std::sin;
+    const T& a = q[l.joint];
+    const T s = sin(a), versin = T(1.0) - cos(a);
+    Mat3<T> local;
+    for (int k = 0; k < 9; ++k)
+      local.data()[k] = l.origin.R.data()[k] + s * l.rot_sin.data()[k] + versin * l.rot_versin.data()[k];
+    f.R = parent.R * local;
+  } else {
+    f.R = parent.R * l.origin.R.template cast<T>();
+  }
+}
+
 // Frame of every link in the root frame. q holds all joints, passive included.
 template <class T>
 void forwardKinematics(const Model& m, const T* q, Pose<T>* frames) {
   frames[0] = Pose<T>();
-  for (int i = 1; i < m.num_links; ++i) {
-    const Link& l = m.links[i];
-    const Pose<T>& parent = frames[l.parent];
-    Pose<T>& f = frames[i];
-    f.p = parent.p + parent.R * l.origin.p.template cast<T>();
-    if (l.kind == JointKind::kRevolute) {
-      using std::cos;
-      using std::sin;
-      const T& a = q[l.joint];
-      const T s = sin(a), versin = T(1.0) - cos(a);
-      Mat3<T> local;
-      for (int k = 0; k < 9; ++k)
-        local.data()[k] = l.origin.R.data()[k] + s * l.rot_sin.data()[k] + versin * l.rot_versin.data()[k];
-      f.R = parent.R * local;
-    } else {
-      f.R = parent.R * l.origin.R.template cast<T>();
-    }
-  }
+  for (int i = 1; i < m.num_links; ++i) linkFrame(m, i, q, frames);
+}
+
+// Frames of the listed links only (ascending, each link's ancestors listed
+// too): e.g. just the torso chain up to the arm bases.
+template <class T>
+void forwardKinematicsOf(const Model& m, const T* q, const int* links, int num_links, Pose<T>* frames) {
+  frames[0] = Pose<T>();
+  for (int k = 0; k < num_links; ++k)
+    if (links[k] > 0) linkFrame(m, links[k], q, frames);
 }
 
 // Elbow point and wrist centre of an arm, in the root frame, from link frames.

@@ -1,7 +1,8 @@
 #pragma once
 // The one validity check that tests, tools and benchmarks share: every
-// active arm's TCP within tolerance of its target, every joint (passive
-// included) within its limits, variable limits evaluated for q.
+// active arm's TCP within tolerance of its target, every passive joint equal
+// to its coupling g(q), every joint (passive included) within its limits,
+// variable limits evaluated for q.
 #include "hrik/kinematics.h"
 
 namespace hrik {
@@ -10,6 +11,7 @@ struct ValidityTolerances {
   double position = 1e-6;  // metres
   double rotation = 1e-6;  // radians
   double limits = 1e-12;   // radians a joint may sit beyond a limit (rounding)
+  double coupling = 1e-12; // radians a passive joint may differ from g(q)
 };
 
 struct ValidityReport {
@@ -17,6 +19,7 @@ struct ValidityReport {
   double position_error = 0;   // worst over the active arms, metres
   double rotation_error = 0;   // worst over the active arms, radians
   double limit_violation = 0;  // worst over all joints, radians (0 inside)
+  double coupling_error = 0;   // worst |q_p - g(q)| over the passive joints, radians
   bool finite = false;         // every joint finite
 };
 

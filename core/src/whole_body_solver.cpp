@@ -1,0 +1,234 @@
+#include "hrik/whole_body_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hrik {
+
+namespace {
+
+bool validTarget(const Pose<double>& t) {
+  if (!t.R.allFinite() || !t.p.allFinite()) return false;
+  return (t.R.transpose() * t.R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 && t.R.determinant() > 0.0;
+}
+
+// Residual layout: reach per arm | limits per joint | motion per joint |
+// singularity per arm | elbow (3) per arm | zeros.
+struct Layout {
+  int arms, joints;
+  int reach(int a) const { return a; }
+  int limit(int j) const { return arms + j; }
+  int motion(int j) const { return arms + joints + j; }
+  int singular(int a) const { return arms + 2 * joints + a; }
+  int elbow(int a) const { return 2 * arms + 2 * joints + 3 * a; }
+};
+
+// c2: linear within the margin, steep beyond the limit itself.
+double limitResidual(const WholeBodyOptions& o, double q, const JointRange& lim) {
+  const double gap = std::min(q - lim.lower, lim.upper - q);
+  if (gap >= o.limit_margin) return 0.0;
+  return o.weight_limits * (o.limit_margin - gap) / o.limit_margin + (gap < 0.0 ? -o.weight_beyond_limit * gap : 0.0);
+}
+
+}  // namespace
+
+void WholeBodyProblem::armResiduals(int a, const ArmSolution<double>& s, const Pose<double>& base,
+                                    JointVector<double>& qv, double* r) const {
+  const Model& m = *model;
+  const WholeBodyOptions& o = *options;
+  const Layout L{m.num_arms, m.num_joints};
+  const Arm& arm = m.arms[a];
+  for (int k = 0; k < kArmJoints; ++k) qv[arm.joint[k]] = s.q[k];
+  r[L.reach(a)] = o.weight_reach * std::max(0.0, s.reach_excess + o.reach_margin);
+  r[L.singular(a)] = s.singularity_distance < o.singular_margin
+                         ? o.weight_singular * (o.singular_margin - s.singularity_distance) / o.singular_margin
+                         : 0.0;
+  for (int k = 0; k < kArmJoints; ++k) {
+    const int j = arm.joint[k];
+    r[L.limit(j)] = limitResidual(o, qv[j], jointLimits(m, j, qv.data()));
+    r[L.motion(j)] = 2.0 * motion_weight * std::sin(0.5 * (qv[j] - reference[j]));
+  }
+  if (o.weight_elbow > 0.0) {
+    const ArmPosture p = armPosture(arm.geometry, s.q.data());
+    const Eigen::Vector3d elbow = base * (arm.geometry.shoulder + p.shoulder_rotation * arm.geometry.e);
+    const Eigen::Vector3d d = o.weight_elbow * (elbow - o.elbow_points[a]);
+    for (int i = 0; i < 3; ++i) r[L.elbow(a) + i] = d(i);
+  }
+}
+
+bool WholeBodyProblem::evaluate(const double* x, double* r, JointVector<double>& qv) const {
+  const Model& m = *model;
+  const WholeBodyOptions& o = *options;
+  const Layout L{m.num_arms, m.num_joints};
+  for (int i = 0; i < NUM_RESIDUALS; ++i) r[i] = 0.0;
+  qv = held;
+  for (int i = 0; i < num_torso; ++i) qv[torso_joint[i]] = x[i];
+  applyPassiveCouplings(m, qv.data());
+  forwardKinematicsOf(m, qv.data(), torso_links.data(), num_torso_links, frames.data());
+  bool reached = true;
+  for (int a = 0; a < m.num_arms; ++a) {
+    if (target[a] == nullptr) continue;
+    const Arm& arm = m.arms[a];
+    const ArmSolution<double> s = solveArm(arm.geometry, frames[arm.base_link], *target[a], ArmAlgorithm::kArmAngle,
+                                           x[armAngleIndex(a)], branch[a]);
+    reached = reached && reachesTarget(s.status);
+    armResiduals(a, s, frames[arm.base_link], qv, r);
+  }
+  // The joints no arm solve wrote: torso, passive, held arms.
+  for (int j = 0; j < m.num_joints; ++j) {
+    bool in_active_arm = false;
+    for (int a = 0; a < m.num_arms; ++a)
+      if (target[a] != nullptr)
+        for (int k = 0; k < kArmJoints; ++k) in_active_arm = in_active_arm || m.arms[a].joint[k] == j;
+    if (in_active_arm) continue;
+    r[L.limit(j)] = limitResidual(o, qv[j], jointLimits(m, j, qv.data()));
+    if (!m.joints[j].passive) r[L.motion(j)] = 2.0 * motion_weight * std::sin(0.5 * (qv[j] - reference[j]));
+  }
+  return reached;
+}
+
+void WholeBodyProblem::consider(const double* x, const double* r, bool reached) const {
+  const Layout L{model->num_arms, model->num_joints};
+  bool within = true;  // a limit residual above its weight means beyond the limit
+  for (int j = 0; j < model->num_joints; ++j) within = within && r[L.limit(j)] <= options->weight_limits;
+  double cost = 0;
+  for (int i = 0; i < NUM_RESIDUALS; ++i) cost += r[i] * r[i];
+  const bool better = !best.any || (reached && !best.reached) ||
+                      (reached == best.reached && ((within && !best.within) || (within == best.within && cost < best.cost)));
+  if (!better) return;
+  best.any = true, best.reached = reached, best.within = within, best.cost = cost;
+  std::copy(x, x + NUM_PARAMETERS, best.x.begin());
+  best.q = q;
+}
+
+bool WholeBodyProblem::operator()(const double* x, double* r, double* jacobian) const {
+  // TinySolver evaluates an accepted point twice (without, then with the
+  // Jacobian): reuse the first.
+  const bool hit = cached && std::equal(x, x + NUM_PARAMETERS, cached_x.begin());
+  if (hit) {
+    std::copy(cached_r.begin(), cached_r.end(), r);
+  } else {
+    consider(x, r, evaluate(x, r, q));
+    std::copy(x, x + NUM_PARAMETERS, cached_x.begin());
+    std::copy(r, r + NUM_RESIDUALS, cached_r.begin());
+    cached = true;
+  }
+  if (jacobian == nullptr) return true;
+  Eigen::Map<Eigen::Matrix<double, NUM_RESIDUALS, NUM_PARAMETERS>> J(jacobian);
+  J.setZero();
+  const double h = options->difference_step;
+  std::array<double, NUM_PARAMETERS> xp;
+  std::copy(x, x + NUM_PARAMETERS, xp.begin());
+  std::array<double, NUM_RESIDUALS> rp;
+  JointVector<double> qp;
+  // Torso variables move everything: full evaluations. (frames is left at
+  // the last perturbation; the arm columns below recompute their own base.)
+  for (int i = 0; i < num_torso; ++i) {
+    xp[i] = x[i] + h;
+    evaluate(xp.data(), rp.data(), qp);
+    xp[i] = x[i];
+    for (int k = 0; k < NUM_RESIDUALS; ++k) J(k, i) = (rp[k] - r[k]) / h;
+  }
+  // An arm angle moves its own arm only: one closed form per column.
+  qp = q;
+  forwardKinematicsOf(*model, q.data(), torso_links.data(), num_torso_links, frames.data());
+  for (int a = 0; a < model->num_arms; ++a) {
+    if (target[a] == nullptr) continue;
+    const Arm& arm = model->arms[a];
+    std::copy(r, r + NUM_RESIDUALS, rp.begin());
+    const ArmSolution<double> s = solveArm(arm.geometry, frames[arm.base_link], *target[a], ArmAlgorithm::kArmAngle,
+                                           x[armAngleIndex(a)] + h, branch[a]);
+    armResiduals(a, s, frames[arm.base_link], qp, rp.data());
+    for (int k = 0; k < kArmJoints; ++k) qp[arm.joint[k]] = q[arm.joint[k]];
+    const int c = armAngleIndex(a);
+    for (int k = 0; k < NUM_RESIDUALS; ++k) J(k, c) = (rp[k] - r[k]) / h;
+  }
+  return true;
+}
+
+WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& options)
+    : model_(model), options_(options) {
+  WholeBodyProblem& p = problem_;
+  p.model = &model_;
+  p.options = &options_;
+  // Torso variables: active joints outside every arm.
+  for (int j = 0; j < model.num_joints; ++j) {
+    if (model.joints[j].passive) continue;
+    bool in_arm = false;
+    for (int a = 0; a < model.num_arms; ++a)
+      for (int k = 0; k < kArmJoints; ++k) in_arm = in_arm || model.arms[a].joint[k] == j;
+    if (in_arm) continue;
+    if (p.num_torso + model.num_arms >= kMaxBodyParameters) return;  // not covered: valid_ stays false
+    p.torso_joint[p.num_torso++] = j;
+  }
+  // The links whose frames the arm bases need: their ancestors, in order.
+  std::array<bool, kMaxLinks> needed{};
+  for (int a = 0; a < model.num_arms; ++a)
+    for (int l = model.arms[a].base_link; l > 0; l = model.links[l].parent) needed[l] = true;
+  for (int l = 1; l < model.num_links; ++l)
+    if (needed[l]) p.torso_links[p.num_torso_links++] = l;
+  lm_.options.max_num_iterations = options.max_iterations;
+  lm_.options.gradient_tolerance = 1e-10;
+  lm_.options.parameter_tolerance = 1e-6;
+  lm_.options.function_tolerance = 1e-10;
+  valid_ = model.num_arms > 0 && model.num_arms <= kMaxArms;
+}
+
+const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets, const double* q_init,
+                                              const double* q_previous, const Pose<double>* const* previous_targets) {
+  WholeBodyResult& r = result_;
+  r = WholeBodyResult();
+  WholeBodyProblem& p = problem_;
+  const Model& m = model_;
+  bool ok = valid_;
+  for (int j = 0; j < m.num_joints; ++j) {
+    r.q[j] = q_init[j];
+    ok = ok && std::isfinite(q_init[j]) && (q_previous == nullptr || std::isfinite(q_previous[j]));
+  }
+  for (int a = 0; a < m.num_arms && ok; ++a) ok = targets[a] == nullptr || validTarget(*targets[a]);
+  if (!ok) {
+    r.status = BodyStatus::kInvalidInput;
+    return r;
+  }
+  applyPassiveCouplings(m, r.q.data());
+  p.held = r.q;
+  for (int j = 0; j < m.num_joints; ++j) p.reference[j] = q_previous ? q_previous[j] : r.q[j];
+  // c4: the less the targets moved since the last command, the more motion costs.
+  double tcp_motion = 0.0;
+  bool known = previous_targets != nullptr;
+  for (int a = 0; a < m.num_arms && known; ++a) {
+    if (targets[a] == nullptr) continue;
+    if (previous_targets[a] == nullptr) {
+      known = false;
+      break;
+    }
+    tcp_motion = std::max(tcp_motion, (targets[a]->p - previous_targets[a]->p).norm() +
+                                          rotationDistance(targets[a]->R, previous_targets[a]->R));
+  }
+  p.motion_weight = options_.weight_motion + (known ? options_.weight_motion_still / (1.0 + tcp_motion / options_.still_scale) : 0.0);
+
+  Eigen::Matrix<double, kMaxBodyParameters, 1> x = Eigen::Matrix<double, kMaxBodyParameters, 1>::Zero();
+  for (int i = 0; i < p.num_torso; ++i) x(i) = r.q[p.torso_joint[i]];
+  for (int a = 0; a < m.num_arms; ++a) {
+    p.target[a] = targets[a];
+    double qa[kArmJoints];
+    for (int k = 0; k < kArmJoints; ++k) qa[k] = r.q[m.arms[a].joint[k]];
+    p.branch[a] = branchOf(m.arms[a].geometry, ArmAlgorithm::kArmAngle, qa);
+    x(p.num_torso + a) = armAngleOf(m.arms[a].geometry, qa);
+  }
+  p.cached = false;
+  p.best = WholeBodyProblem::Best();
+  r.iterations = lm_.Solve(p, &x).iterations;
+  // Not yet valid (e.g. a wrist out of reach for the initial torso): go on
+  // from the best point, a bounded number of rounds.
+  for (int round = 0; round < options_.max_recovery_rounds && !(p.best.reached && p.best.within); ++round) {
+    for (int i = 0; i < kMaxBodyParameters; ++i) x(i) = p.best.x[i];
+    r.iterations += lm_.Solve(p, &x).iterations;
+  }
+  r.q = p.best.q;  // the best point evaluated: never one that traded a TCP away
+  r.report = checkValidity(m, r.q.data(), targets, options_.tolerances);
+  r.status = r.report.valid ? BodyStatus::kSolved : BodyStatus::kNoValidSolution;
+  return r;
+}
+
+}  // namespace hrik

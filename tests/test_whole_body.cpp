@@ -1,0 +1,142 @@
+// Whole-body solver on Justin: closed-form arms inside LM over torso and arm
+// angles. Every result reaches both TCPs exactly while tracking smooth
+// paths; nearby guesses give valid solutions; an inactive arm holds.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "hrik/whole_body_solver.h"
+#include "test_support.h"
+
+namespace hrik {
+namespace {
+
+// A random configuration within every limit (passive and variable ones too).
+JointVector<double> validConfiguration(const Model& m, std::mt19937_64& rng) {
+  for (;;) {  // rejection sampling; about a third of draws qualify on Justin
+    const JointVector<double> q = test::randomConfiguration(m, rng);
+    if (limitViolation(m, q.data()) <= 0.0) return q;
+  }
+}
+
+struct Targets {
+  std::array<Pose<double>, kMaxArms> pose;
+  std::array<const Pose<double>*, kMaxArms> ptr{};
+};
+Targets tcpTargets(const Model& m, const JointVector<double>& q) {
+  Targets t;
+  LinkFrames<double> f;
+  forwardKinematics(m, q.data(), f.data());
+  for (int a = 0; a < m.num_arms; ++a) {
+    t.pose[a] = f[m.arms[a].tcp_link];
+    t.ptr[a] = &t.pose[a];
+  }
+  return t;
+}
+
+TEST(WholeBody, CoversJustinWithFiveVariables) {
+  auto m = test::loadShipped("justin");
+  WholeBodySolver solver(*m);
+  ASSERT_TRUE(solver.valid());
+  EXPECT_EQ(solver.numVariables(), 5);  // torso q1..q3 and two arm angles
+}
+
+TEST(WholeBody, TracksSmoothTwoArmPathsExactly) {
+  auto m = test::loadShipped("justin");
+  WholeBodySolver solver(*m);
+  std::mt19937_64 rng(71);
+  int solves = 0, valid = 0;
+  double worst_p = 0, worst_r = 0;
+  for (int path = 0; path < 10; ++path) {
+    // A smooth joint-space path inside the limits; its TCPs are the targets.
+    const JointVector<double> centre = validConfiguration(*m, rng);
+    JointVector<double> amplitude{}, phase{};
+    for (int j = 0; j < m->num_joints; ++j) {
+      amplitude[j] = std::uniform_real_distribution<double>(0.0, 0.15)(rng);
+      phase[j] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
+    }
+    auto pathAt = [&](int step) {
+      JointVector<double> q = centre;
+      for (int j = 0; j < m->num_joints; ++j) q[j] += amplitude[j] * std::sin(0.01 * step + phase[j]);
+      applyPassiveCouplings(*m, q.data());
+      return q;
+    };
+    JointVector<double> command = pathAt(0);  // the robot stands at the path's start
+    Targets previous = tcpTargets(*m, command);
+    for (int step = 1; step <= 500; ++step) {
+      const JointVector<double> q = pathAt(step);
+      const Targets t = tcpTargets(*m, q);
+      const WholeBodyResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
+      ASSERT_NE(r.status, BodyStatus::kInvalidInput);
+      ASSERT_TRUE(r.report.finite);
+      worst_p = std::max(worst_p, r.report.position_error);
+      worst_r = std::max(worst_r, r.report.rotation_error);
+      ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
+      ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
+      valid += r.status == BodyStatus::kSolved;
+      ++solves;
+      command = r.q;
+      previous = t;
+    }
+  }
+  std::printf("%d of %d tracking solves valid; worst TCP error %.2g m, %.2g rad\n", valid, solves, worst_p, worst_r);
+  EXPECT_GE(valid, solves * 99 / 100);
+}
+
+TEST(WholeBody, NearbyGuessGivesAValidSolution) {
+  auto m = test::loadShipped("justin");
+  WholeBodySolver solver(*m);
+  std::mt19937_64 rng(72);
+  int valid = 0;
+  const int n = 1000;
+  for (int i = 0; i < n; ++i) {
+    const JointVector<double> q = validConfiguration(*m, rng);
+    const Targets t = tcpTargets(*m, q);
+    JointVector<double> guess = q;
+    for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
+    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
+    ASSERT_TRUE(r.report.finite);
+    valid += r.status == BodyStatus::kSolved;
+  }
+  std::printf("%d of %d valid from guesses within 0.05 rad\n", valid, n);
+  EXPECT_GE(valid, n * 95 / 100);
+}
+
+TEST(WholeBody, InactiveArmHoldsItsJoints) {
+  auto m = test::loadShipped("justin");
+  WholeBodySolver solver(*m);
+  std::mt19937_64 rng(73);
+  const int left = m->findArm("left");
+  for (int i = 0; i < 100; ++i) {
+    const JointVector<double> q = validConfiguration(*m, rng);
+    Targets t = tcpTargets(*m, q);
+    t.ptr[left] = nullptr;
+    JointVector<double> guess = q;
+    for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
+    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
+    for (int k = 0; k < kArmJoints; ++k) ASSERT_EQ(r.q[m->arms[left].joint[k]], guess[m->arms[left].joint[k]]);
+    ASSERT_LT(r.report.position_error, 1e-9);  // the right arm still exact
+  }
+}
+
+TEST(WholeBody, DeterministicAndRejectsBadInput) {
+  auto m = test::loadShipped("justin");
+  WholeBodySolver a(*m), b(*m);
+  std::mt19937_64 rng(74);
+  for (int i = 0; i < 100; ++i) {
+    const JointVector<double> q = validConfiguration(*m, rng);
+    const Targets t = tcpTargets(*m, q);
+    const JointVector<double> guess = validConfiguration(*m, rng);
+    const JointVector<double> qa = a.solve(t.ptr.data(), guess.data()).q;
+    b.solve(t.ptr.data(), q.data());  // different history
+    const JointVector<double> qb = b.solve(t.ptr.data(), guess.data()).q;
+    ASSERT_EQ(0, std::memcmp(qa.data(), qb.data(), sizeof(double) * m->num_joints));
+  }
+  Targets t = tcpTargets(*m, JointVector<double>{});
+  t.pose[0].p.x() = std::nan("");
+  const JointVector<double> zero{};
+  EXPECT_EQ(a.solve(t.ptr.data(), zero.data()).status, BodyStatus::kInvalidInput);
+}
+
+}  // namespace
+}  // namespace hrik
