@@ -1,0 +1,221 @@
+// Whole-body IK benchmark on Justin: ours (closed-form arms inside LM over
+// torso and arm angles) against Orocos KDL's TreeIkSolverPos_NR_JL on the
+// same tree, targets and initial guesses, in the same process. Every result
+// goes through the same validity check (both TCPs within 1e-6 m / 1e-6 rad,
+// passive joint on its coupling, all joints within their limits, q2 within
+// its q1-dependent limits). KDL knows neither the passive coupling nor the
+// variable limits: its torso_4 is recoupled before the check.
+// Workloads:
+//   tray: the source's demo. The base drives a 0.2 m circle (turning with
+//         it) while both hands hold a tray fixed in the world: in the base
+//         frame both TCP targets move; each solver warm-starts from its last result.
+//   paths: smooth random joint-space paths (their TCPs are the targets), tracked.
+//   nearby: random valid configurations, guess within 0.05 rad of them.
+//
+//   hrik_bench_whole_body [--model models/justin.yaml] [--targets N] [--quick] [--markdown FILE]
+#include <kdl/treefksolverpos_recursive.hpp>
+#include <kdl/treeiksolverpos_nr_jl.hpp>
+#include <kdl/treeiksolvervel_wdls.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench_common.h"
+#include "hrik/whole_body_solver.h"
+#include "kdl_from_model.h"
+#include "latency_stats.h"
+
+namespace {
+
+using namespace hrik;
+using Clock = std::chrono::steady_clock;
+using Targets = std::array<Pose<double>, kMaxArms>;
+
+struct Outcome {
+  Outcome(std::string s, std::string w) : solver(std::move(s)), workload(std::move(w)) {}
+  std::string solver, workload;
+  int runs = 0, valid = 0;
+  int valid_uncoupled = -1;  // KDL: valid when torso_4 may move freely (coupling not checked)
+  std::vector<double> us;
+};
+
+JointVector<double> validConfiguration(const Model& m, std::mt19937_64& rng) {
+  for (;;) {
+    const JointVector<double> q = bench::randomConfiguration(m, rng);
+    if (limitViolation(m, q.data()) <= 0.0) return q;
+  }
+}
+
+Targets tcpTargets(const Model& m, const JointVector<double>& q) {
+  LinkFrames<double> f;
+  forwardKinematics(m, q.data(), f.data());
+  Targets t;
+  for (int a = 0; a < m.num_arms; ++a) t[a] = f[m.arms[a].tcp_link];
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bench::Args args = bench::parseArgs(argc, argv, "justin.yaml", "targets", 20000, 300);
+  const auto model = bench::loadOrExit(args.model_path);
+  const Model& m = *model;
+  WholeBodySolver ours(m);
+  if (!ours.valid()) {
+    std::fprintf(stderr, "error: %s is not covered by the whole-body solver\n", args.model_path.c_str());
+    return 1;
+  }
+
+  // KDL: the whole tree, the TCPs as endpoints, the static limits.
+  const KDL::Tree tree = kdlTree(m);
+  const KDL::Tree numbered = tree;  // copies number their joints as the solvers' copies do
+  std::vector<int> kdl_to_ours(numbered.getNrOfJoints(), -1);
+  for (const auto& [name, element] : numbered.getSegments())
+    if (element.segment.getJoint().getType() != KDL::Joint::None)
+      kdl_to_ours[element.q_nr] = m.links[m.findLink(name)].joint;
+  const unsigned nj = numbered.getNrOfJoints();
+  KDL::JntArray lo(nj), hi(nj), kq(nj), kq_init(nj);
+  for (unsigned k = 0; k < nj; ++k) lo(k) = m.joints[kdl_to_ours[k]].lower, hi(k) = m.joints[kdl_to_ours[k]].upper;
+  std::vector<std::string> endpoints;
+  for (int a = 0; a < m.num_arms; ++a) endpoints.push_back(m.links[m.arms[a].tcp_link].name.c_str());
+  KDL::TreeFkSolverPos_recursive kdl_fk(tree);
+  KDL::TreeIkSolverVel_wdls kdl_vel(tree, endpoints);
+  KDL::TreeIkSolverPos_NR_JL kdl_ik(tree, endpoints, lo, hi, kdl_fk, kdl_vel, 100, 1e-6);  // KDL's defaults
+  {  // the joint mapping is right: KDL's FK of a configuration gives our TCPs
+    std::mt19937_64 check(1);
+    const JointVector<double> q = bench::randomConfiguration(m, check);
+    LinkFrames<double> f;
+    forwardKinematics(m, q.data(), f.data());
+    for (unsigned k = 0; k < nj; ++k) kq(k) = q[kdl_to_ours[k]];
+    KDL::Frame tcp;
+    kdl_fk.JntToCart(kq, tcp, endpoints[0]);
+    std::printf("KDL mapping check: TCP difference %.2g m\n", (fromKdl(tcp).p - f[m.arms[0].tcp_link].p).norm());
+  }
+
+  std::array<const Pose<double>*, kMaxArms> active{};
+  auto record = [&](Outcome& o, const Targets& t, const JointVector<double>& q, double us) {
+    for (int a = 0; a < m.num_arms; ++a) active[a] = &t[a];
+    ++o.runs;
+    o.valid += checkValidity(m, q.data(), active.data()).valid;
+    o.us.push_back(us);
+  };
+  auto runOurs = [&](Outcome& o, const Targets& t, const JointVector<double>& init, const Targets* previous) {
+    std::array<const Pose<double>*, kMaxArms> tp{}, pp{};
+    for (int a = 0; a < m.num_arms; ++a) tp[a] = &t[a], pp[a] = previous ? &(*previous)[a] : nullptr;
+    const auto t0 = Clock::now();
+    const WholeBodyResult& r = ours.solve(tp.data(), init.data(), init.data(), previous ? pp.data() : nullptr);
+    const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    record(o, t, r.q, us);
+    return r.q;
+  };
+  auto runKdl = [&](Outcome& o, const Targets& t, const JointVector<double>& init) {
+    for (int a = 0; a < m.num_arms; ++a) active[a] = &t[a];
+    for (unsigned k = 0; k < nj; ++k) kq_init(k) = init[kdl_to_ours[k]];
+    KDL::Frames goal;
+    for (int a = 0; a < m.num_arms; ++a) goal[endpoints[a]] = toKdl(t[a]);
+    const auto t0 = Clock::now();
+    kdl_ik.CartToJnt(kq_init, goal, kq);
+    const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    JointVector<double> q = init;
+    for (unsigned k = 0; k < nj; ++k) q[kdl_to_ours[k]] = kq(k);
+    ValidityTolerances uncoupled;
+    uncoupled.coupling = 1e300;
+    if (o.valid_uncoupled < 0) o.valid_uncoupled = 0;
+    o.valid_uncoupled += checkValidity(m, q.data(), active.data(), uncoupled).valid;
+    applyPassiveCouplings(m, q.data());
+    record(o, t, q, us);
+    return q;
+  };
+
+  std::mt19937_64 rng(11);
+  const int n = args.count;
+  Outcome tray_ours("hrik subchains", "tray (base drives a circle)"), tray_kdl("KDL TreeIkSolverPos_NR_JL", "tray (base drives a circle)");
+  Outcome path_ours("hrik subchains", "smooth joint paths"), path_kdl("KDL TreeIkSolverPos_NR_JL", "smooth joint paths");
+  Outcome near_ours("hrik subchains", "guess within 0.05 rad"), near_kdl("KDL TreeIkSolverPos_NR_JL", "guess within 0.05 rad");
+  Outcome cold_ours("hrik subchains", "random guess"), cold_kdl("KDL TreeIkSolverPos_NR_JL", "random guess");
+  {
+    // Tray: hands forward holding it; world fixed; the base on a circle of
+    // radius 0.1 m turning with its heading, one lap per 2000 steps.
+    JointVector<double> start{};
+    const double right[kArmJoints] = {0.0, -0.6, 0.0, 1.4, 0.0, -0.8, 0.0};
+    const double left[kArmJoints] = {0.0, -0.6, 0.0, 1.4, 0.0, -0.8, 0.0};
+    for (int k = 0; k < kArmJoints; ++k) {
+      start[m.arms[m.findArm("right")].joint[k]] = right[k];
+      start[m.arms[m.findArm("left")].joint[k]] = left[k];
+    }
+    start[m.findJoint("torso_2")] = 0.3, start[m.findJoint("torso_3")] = -0.6;
+    applyPassiveCouplings(m, start.data());
+    const Targets world = tcpTargets(m, start);
+    JointVector<double> q_ours = start, q_kdl = start;
+    Targets previous = world;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * kPi * i / 2000.0;
+      Pose<double> base;
+      base.R = Eigen::AngleAxisd(0.3 * std::sin(a), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      base.p = Eigen::Vector3d(0.1 * (std::cos(a) - 1.0), 0.1 * std::sin(a), 0.0);
+      Targets t;
+      for (int arm = 0; arm < m.num_arms; ++arm) t[arm] = base.inverse() * world[arm];
+      q_ours = runOurs(tray_ours, t, q_ours, &previous);
+      q_kdl = runKdl(tray_kdl, t, q_kdl);
+      previous = t;
+    }
+  }
+  for (int path = 0, done = 0; done < n; ++path) {
+    const JointVector<double> centre = validConfiguration(m, rng);
+    JointVector<double> amplitude{}, phase{};
+    for (int j = 0; j < m.num_joints; ++j) {
+      amplitude[j] = std::uniform_real_distribution<double>(0.0, 0.15)(rng);
+      phase[j] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
+    }
+    auto at = [&](int step) {
+      JointVector<double> q = centre;
+      for (int j = 0; j < m.num_joints; ++j) q[j] += amplitude[j] * std::sin(0.01 * step + phase[j]);
+      applyPassiveCouplings(m, q.data());
+      return q;
+    };
+    JointVector<double> q_ours = at(0), q_kdl = q_ours;
+    Targets previous = tcpTargets(m, q_ours);
+    for (int step = 1; step <= 500 && done < n; ++step, ++done) {
+      const Targets t = tcpTargets(m, at(step));
+      q_ours = runOurs(path_ours, t, q_ours, &previous);
+      q_kdl = runKdl(path_kdl, t, q_kdl);
+      previous = t;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const JointVector<double> q = validConfiguration(m, rng);
+    const Targets t = tcpTargets(m, q);
+    JointVector<double> guess = q;
+    for (int j = 0; j < m.num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
+    runOurs(near_ours, t, guess, nullptr);
+    runKdl(near_kdl, t, guess);
+    const JointVector<double> random_guess = bench::randomConfiguration(m, rng);
+    runOurs(cold_ours, t, random_guess, nullptr);
+    runKdl(cold_kdl, t, random_guess);
+  }
+
+  std::string table;
+  char line[512];
+  std::snprintf(line, sizeof line, "%s: %d solves per workload and solver; valid = both TCPs within 1e-6 m / 1e-6 rad, "
+                "passive joint on its coupling, every joint within its (variable) limits\n\n", m.name.c_str(), n);
+  table += line;
+  table += "| workload | solver | valid | valid, coupling ignored | median (us) | p99 (us) | p99.9 (us) | max (us) |\n"
+           "|---|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const Outcome* o : {&tray_ours, &tray_kdl, &path_ours, &path_kdl, &near_ours, &near_kdl, &cold_ours, &cold_kdl}) {
+    const bench::LatencySummary s = bench::summarize(o->us);
+    char uncoupled[32] = "-";
+    if (o->valid_uncoupled >= 0) std::snprintf(uncoupled, sizeof uncoupled, "%.3f %%", 100.0 * o->valid_uncoupled / o->runs);
+    std::snprintf(line, sizeof line, "| %s | %s | %.3f %% | %s | %.2f | %.2f | %.2f | %.2f |\n", o->workload.c_str(),
+                  o->solver.c_str(), 100.0 * o->valid / o->runs, uncoupled, s.median, s.p99, s.p999, s.max);
+    table += line;
+  }
+  std::fputs(table.c_str(), stdout);
+  if (!args.markdown.empty()) std::ofstream(args.markdown) << table;
+  return 0;
+}
