@@ -193,8 +193,9 @@ TEST(ClosedFormEdges, SkewedShoulderArmAngleGapsMatchTheFeasibleSet) {
       if (std::abs(set.margin(psi)) < 1e-6) continue;
       ASSERT_EQ(set.contains(psi), s.feasibility >= 0.0) << "sample " << n << " psi " << psi;
       gaps += !set.contains(psi);
-      if (set.contains(psi) && reachesTarget(s.status))
+      if (set.contains(psi) && reachesTarget(s.status)) {
         ASSERT_LT(test::positionError(armForwardKinematics(g, s.q.data()), tcp), 1e-9);
+      }
     }
   }
   EXPECT_GT(gaps, 1000);

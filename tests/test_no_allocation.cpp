@@ -18,6 +18,10 @@
 #include "hrik/srs_analysis.h"
 #include "test_support.h"
 
+// These replacements pair operator new with malloc and delete with free on
+// purpose; GCC cannot see that and warns at every call site.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 namespace {
 std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
