@@ -63,15 +63,56 @@ ArmSolution<double> ArmIkSolver::refine(double& psi) {
   return solveArm(arm_.geometry, criteria_.base, criteria_.target, ArmAlgorithm::kArmAngle, psi, criteria_.branch);
 }
 
-bool ArmIkSolver::withinLimits(ArmSolution<double>& s) const {
+bool ArmIkSolver::withinLimits(ArmSolution<double>& s) const { return fitArmToLimits(s, criteria_.limits); }
+
+bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits) {
   if (!reachesTarget(s.status)) return false;
   for (int k = 0; k < kArmJoints; ++k) {
     double& q = s.q[k];
-    if (q < criteria_.lower[k] && q + 2.0 * kPi <= criteria_.upper[k]) q += 2.0 * kPi;
-    if (q > criteria_.upper[k] && q - 2.0 * kPi >= criteria_.lower[k]) q -= 2.0 * kPi;
-    if (q < criteria_.lower[k] || q > criteria_.upper[k]) return false;
+    if (q < limits.lower[k] && q + 2.0 * kPi <= limits.upper[k]) q += 2.0 * kPi;
+    if (q > limits.upper[k] && q - 2.0 * kPi >= limits.lower[k]) q -= 2.0 * kPi;
+    if (q < limits.lower[k] || q > limits.upper[k]) return false;
   }
   return true;
+}
+
+ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels) {
+  ArmSearchResult out;
+  levels = std::clamp(levels, 0, 16);
+  const ArmTarget<double> t = prepareArmTarget(g, base, target);
+  const int elbow_signs[2] = {preferred.elbow, -preferred.elbow};
+  ElbowStage<double> elbows[2];
+  bool elbow_ok[2];
+  for (int e = 0; e < 2; ++e) {
+    elbows[e] = solveElbow(g, t, elbow_signs[e]);
+    elbow_ok[e] = elbows[e].q4 >= limits.lower[3] && elbows[e].q4 <= limits.upper[3];
+  }
+  if (!elbow_ok[0] && !elbow_ok[1]) return out;
+  ArmSolution<double> candidate;
+  for (int j = 0; j < (1 << levels); ++j) {
+    const double value = wrapAngle(psi0 + sampleOffset(j, levels));
+    ++out.samples;
+    for (int e = 0; e < 2; ++e) {
+      if (!elbow_ok[e]) continue;
+      for (int sh_sign : {preferred.shoulder, -preferred.shoulder}) {
+        const ShoulderStage<double> sh = solveShoulder(g, t, elbows[e], ArmAlgorithm::kArmAngle, value, sh_sign);
+        bool shoulder_ok = true;
+        for (int k = 0; k < 3; ++k) shoulder_ok = shoulder_ok && sh.q[k] >= limits.lower[k] && sh.q[k] <= limits.upper[k];
+        if (!shoulder_ok) continue;
+        for (int wrist_sign : {preferred.wrist, -preferred.wrist}) {
+          assembleArmSolution(g, t, elbows[e], sh, wrist_sign, ArmSolveOptions(), candidate);
+          if (!fitArmToLimits(candidate, limits)) continue;
+          out.found = true;
+          out.psi = value;
+          out.branch = ArmBranch{sh_sign, elbow_signs[e], wrist_sign};
+          out.solution = candidate;
+          return out;
+        }
+      }
+    }
+  }
+  return out;
 }
 
 const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* q_init) {
@@ -99,8 +140,8 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     qa[k] = r.q[arm_.joint[k]];
     criteria_.reference[k] = qa[k];
     const JointRange lim = jointLimits(model_, arm_.joint[k], r.q.data());
-    criteria_.lower[k] = lim.lower;
-    criteria_.upper[k] = lim.upper;
+    criteria_.limits.lower[k] = lim.lower;
+    criteria_.limits.upper[k] = lim.upper;
   }
   if (prepareArmTarget(g, criteria_.base, target).reach_excess > ArmSolveOptions().reach_tolerance) {
     r.status = IkStatus::kOutOfReach;
@@ -115,46 +156,17 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   bool found = withinLimits(best);
 
   // Complete search, coarse to fine from the initial arm angle, the initial
-  // branch first. The target stage and the elbow do not depend on the arm
-  // angle: computed once; an elbow outside its limits rules out four
-  // branches, a shoulder outside its limits two, before any wrist is solved.
+  // branch first; the first valid sample is polished by LM, kept if the
+  // polish stays within the limits.
   if (!found) {
     r.searched = true;
-    const double psi0 = psi;
-    const ArmTarget<double> t = prepareArmTarget(g, criteria_.base, target);
-    const int elbow_signs[2] = {own.elbow, -own.elbow};
-    ElbowStage<double> elbows[2];
-    bool elbow_ok[2];
-    for (int e = 0; e < 2; ++e) {
-      elbows[e] = solveElbow(g, t, elbow_signs[e]);
-      elbow_ok[e] = elbows[e].q4 >= criteria_.lower[3] && elbows[e].q4 <= criteria_.upper[3];
-    }
-    const int samples = 1 << options_.search_levels;
-    ArmSolution<double> candidate;
-    for (int j = 0; j < samples && !found; ++j) {
-      const double value = wrapAngle(psi0 + sampleOffset(j, options_.search_levels));
-      ++r.evaluations;
-      for (int e = 0; e < 2 && !found; ++e) {
-        if (!elbow_ok[e]) continue;
-        for (int sh_sign : {own.shoulder, -own.shoulder}) {
-          const ShoulderStage<double> sh = solveShoulder(g, t, elbows[e], ArmAlgorithm::kArmAngle, value, sh_sign);
-          bool shoulder_ok = true;
-          for (int k = 0; k < 3; ++k) shoulder_ok = shoulder_ok && sh.q[k] >= criteria_.lower[k] && sh.q[k] <= criteria_.upper[k];
-          if (!shoulder_ok) continue;
-          for (int wrist_sign : {own.wrist, -own.wrist}) {
-            assembleArmSolution(g, t, elbows[e], sh, wrist_sign, ArmSolveOptions(), candidate);
-            if (!withinLimits(candidate)) continue;
-            found = true;
-            criteria_.branch = ArmBranch{sh_sign, elbow_signs[e], wrist_sign};
-            psi = value;
-            best = candidate;
-            break;
-          }
-          if (found) break;
-        }
-      }
-    }
-    if (found) {  // polish the criteria; keep the sample if LM leaves the limits
+    const ArmSearchResult sr = searchArmAngle(g, criteria_.base, target, criteria_.limits, psi, own, options_.search_levels);
+    r.evaluations = sr.samples;
+    if (sr.found) {
+      found = true;
+      criteria_.branch = sr.branch;
+      psi = sr.psi;
+      best = sr.solution;
       double refined_psi = psi;
       ArmSolution<double> refined = refine(refined_psi);
       if (withinLimits(refined)) best = refined, psi = refined_psi;

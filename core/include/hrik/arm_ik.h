@@ -68,12 +68,38 @@ struct ArmIkResult {
   ValidityReport report;
 };
 
+// The joint limits of one arm, as the solvers and searches use them.
+struct ArmLimits {
+  std::array<double, kArmJoints> lower{}, upper{};
+};
+
+// True if s reaches its target with every joint within the limits, after
+// moving each joint by a whole turn where that brings it inside.
+bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits);
+
+// Complete search of one arm's redundancy: the arm angle sampled coarse to
+// fine (bit-reversed, 2^levels samples) from psi0, the preferred branch
+// first. The target and elbow stages do not depend on the arm angle and are
+// computed once; an elbow outside its limits rules out four branches, a
+// shoulder outside its limits two, before any wrist is solved. Stops at the
+// first solution within the limits.
+struct ArmSearchResult {
+  bool found = false;
+  double psi = 0;
+  ArmBranch branch;
+  ArmSolution<double> solution;
+  int samples = 0;  // arm angles tried
+};
+ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels);
+
 // The criteria as residuals of the arm angle, for TinySolver.
 struct ArmAngleCriteria {
   const SrsGeometry* geometry = nullptr;
   Pose<double> base, target;
   ArmBranch branch;
-  std::array<double, kArmJoints> lower{}, upper{}, reference{};
+  ArmLimits limits;
+  std::array<double, kArmJoints> reference{};
   double limit_margin = 0, singular_margin = 0;
   double weight_limits = 0, weight_motion = 0, weight_singular = 0;
 
@@ -88,7 +114,7 @@ struct ArmAngleCriteria {
       // periodic everywhere (a wrapped angle jumps at +-pi and stalls LM).
       using std::sin;
       r[k] = (2.0 * weight_motion) * sin(0.5 * (s.q[k] - reference[k]));
-      const T lo = s.q[k] - lower[k], hi = upper[k] - s.q[k];
+      const T lo = s.q[k] - limits.lower[k], hi = limits.upper[k] - s.q[k];
       const T gap = lo < hi ? lo : hi;
       r[kArmJoints + k] = gap < limit_margin ? T(weight_limits * (limit_margin - gap) / limit_margin) : T(0.0);
     }
