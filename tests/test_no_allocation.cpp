@@ -137,7 +137,9 @@ TEST(NoAllocation, SingleArmSolverIncludingTheSearch) {
 
 TEST(NoAllocation, WholeBodySolverOnJustin) {
   auto m = test::loadShipped("justin");
-  WholeBodySolver solver(*m);
+  WholeBodyOptions o;
+  o.restarts = 50;  // the restart variant's searches too
+  WholeBodySolver solver(*m, o);
   std::mt19937_64 rng(53);
   std::vector<JointVector<double>> configs;
   std::vector<std::array<Pose<double>, kMaxArms>> targets;

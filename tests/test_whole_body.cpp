@@ -140,3 +140,39 @@ TEST(WholeBody, DeterministicAndRejectsBadInput) {
 
 }  // namespace
 }  // namespace hrik
+
+namespace hrik {
+namespace {
+
+// The restart variant finds valid solutions from uniformly random guesses,
+// deterministically; the plain variant is what it improves on.
+TEST(WholeBodyIterative, RandomGuessesMostlySolvedAndDeterministic) {
+  auto m = test::loadShipped("justin");
+  WholeBodyOptions o;
+  o.restarts = 400;
+  WholeBodySolver iterative(*m, o), again(*m, o), plain(*m);
+  std::mt19937_64 rng(75);
+  int valid_iterative = 0, valid_plain = 0;
+  const int n = 200;
+  for (int i = 0; i < n; ++i) {
+    const JointVector<double> q = validConfiguration(*m, rng);
+    const Targets t = tcpTargets(*m, q);
+    const JointVector<double> guess = test::randomConfiguration(*m, rng);
+    const WholeBodyResult& r = iterative.solve(t.ptr.data(), guess.data());
+    ASSERT_TRUE(r.report.finite);
+    if (r.status == BodyStatus::kSolved) {
+      ++valid_iterative;
+      ASSERT_LT(r.report.position_error, 1e-9);
+    }
+    const JointVector<double> q1 = r.q;
+    const JointVector<double> q2 = again.solve(t.ptr.data(), guess.data()).q;
+    ASSERT_EQ(0, std::memcmp(q1.data(), q2.data(), sizeof(double) * m->num_joints));
+    valid_plain += plain.solve(t.ptr.data(), guess.data()).status == BodyStatus::kSolved;
+  }
+  std::printf("random guesses: %d of %d valid with restarts, %d without\n", valid_iterative, n, valid_plain);
+  EXPECT_GE(valid_iterative, n * 93 / 100);
+  EXPECT_GT(valid_iterative, valid_plain + n / 4);
+}
+
+}  // namespace
+}  // namespace hrik

@@ -81,6 +81,7 @@ ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, c
   ArmSearchResult out;
   levels = std::clamp(levels, 0, 16);
   const ArmTarget<double> t = prepareArmTarget(g, base, target);
+  if (t.reach_excess > ArmSolveOptions().reach_tolerance) return out;  // no arm angle helps
   const int elbow_signs[2] = {preferred.elbow, -preferred.elbow};
   ElbowStage<double> elbows[2];
   bool elbow_ok[2];

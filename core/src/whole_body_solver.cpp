@@ -7,6 +7,19 @@ namespace hrik {
 
 namespace {
 
+// SplitMix64: a tiny, fixed-memory generator, reseeded every solve so that
+// the same inputs and seed give the same restarts.
+struct SplitMix64 {
+  std::uint64_t state;
+  double uniform(double lo, double hi) {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return lo + (hi - lo) * (static_cast<double>(z >> 11) * 0x1.0p-53);
+  }
+};
+
 bool validTarget(const Pose<double>& t) {
   if (!t.R.allFinite() || !t.p.allFinite()) return false;
   return (t.R.transpose() * t.R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 && t.R.determinant() > 0.0;
@@ -174,6 +187,44 @@ WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& opt
   valid_ = model.num_arms > 0 && model.num_arms <= kMaxArms;
 }
 
+bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const Pose<double>* const* targets,
+                                  WholeBodyResult& r) {
+  WholeBodyProblem& p = problem_;
+  const Model& m = model_;
+  JointVector<double> q = torso_pose;
+  applyPassiveCouplings(m, q.data());
+  for (int k = 0; k < m.num_passive; ++k) {  // a passive joint beyond its limits: no use
+    const int j = m.passive[k].joint;
+    const JointRange lim = jointLimits(m, j, q.data());
+    if (q[j] < lim.lower || q[j] > lim.upper) return false;
+  }
+  forwardKinematicsOf(m, q.data(), p.torso_links.data(), p.num_torso_links, p.frames.data());
+  Eigen::Matrix<double, kMaxBodyParameters, 1> x = Eigen::Matrix<double, kMaxBodyParameters, 1>::Zero();
+  for (int i = 0; i < p.num_torso; ++i) x(i) = q[p.torso_joint[i]];
+  std::array<ArmBranch, kMaxArms> branch = p.branch;
+  for (int a = 0; a < m.num_arms; ++a) {
+    const Arm& arm = m.arms[a];
+    double qa[kArmJoints];
+    for (int k = 0; k < kArmJoints; ++k) qa[k] = q[arm.joint[k]];
+    x(p.num_torso + a) = armAngleOf(arm.geometry, qa);
+    if (targets[a] == nullptr) continue;
+    ArmLimits limits;
+    for (int k = 0; k < kArmJoints; ++k) {
+      const JointRange lim = jointLimits(m, arm.joint[k], q.data());
+      limits.lower[k] = lim.lower, limits.upper[k] = lim.upper;
+    }
+    const ArmSearchResult s = searchArmAngle(arm.geometry, p.frames[arm.base_link], *targets[a], limits,
+                                             x(p.num_torso + a), p.branch[a], options_.restart_search_levels);
+    if (!s.found) return false;
+    x(p.num_torso + a) = s.psi;
+    branch[a] = s.branch;
+  }
+  p.branch = branch;
+  p.cached = false;
+  r.iterations += lm_.Solve(p, &x).iterations;
+  return true;
+}
+
 const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets, const double* q_init,
                                               const double* q_previous, const Pose<double>* const* previous_targets) {
   WholeBodyResult& r = result_;
@@ -224,6 +275,26 @@ const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets
   for (int round = 0; round < options_.max_recovery_rounds && !(p.best.reached && p.best.within); ++round) {
     for (int i = 0; i < kMaxBodyParameters; ++i) x(i) = p.best.x[i];
     r.iterations += lm_.Solve(p, &x).iterations;
+  }
+  // The restart variant: torso poses, each with a complete arm search.
+  if (options_.restarts > 0 && !(p.best.reached && p.best.within)) {
+    SplitMix64 rng{options_.seed};
+    JointVector<double> torso = p.best.q;
+    for (int k = 0; k < options_.restarts && !(p.best.reached && p.best.within); ++k) {
+      if (k > 0) {
+        // Anywhere within the limits, in joint order, so a variable-limit
+        // table's source joint is drawn before the joint it limits. (Draws
+        // near the initial torso did worse from random guesses.)
+        torso = p.held;
+        for (int i = 0; i < p.num_torso; ++i) {
+          const int j = p.torso_joint[i];
+          const JointRange lim = jointLimits(m, j, torso.data());
+          torso[j] = rng.uniform(std::max(lim.lower, -kPi), std::min(lim.upper, kPi));
+        }
+      }
+      ++r.restarts;
+      restartFrom(torso, targets, r);
+    }
   }
   r.q = p.best.q;  // the best point evaluated: never one that traded a TCP away
   r.report = checkValidity(m, r.q.data(), targets, options_.tolerances);

@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
   const auto model = bench::loadOrExit(args.model_path);
   const Model& m = *model;
   WholeBodySolver ours(m);
+  WholeBodyOptions iterative_options;
+  iterative_options.restarts = 100;  // the source's count
+  WholeBodySolver ours_iterative(m, iterative_options);
   if (!ours.valid()) {
     std::fprintf(stderr, "error: %s is not covered by the whole-body solver\n", args.model_path.c_str());
     return 1;
@@ -105,11 +108,13 @@ int main(int argc, char** argv) {
     o.valid += checkValidity(m, q.data(), active.data()).valid;
     o.us.push_back(us);
   };
-  auto runOurs = [&](Outcome& o, const Targets& t, const JointVector<double>& init, const Targets* previous) {
+  auto runOurs = [&](Outcome& o, const Targets& t, const JointVector<double>& init, const Targets* previous,
+                     WholeBodySolver* solver = nullptr) {
     std::array<const Pose<double>*, kMaxArms> tp{}, pp{};
     for (int a = 0; a < m.num_arms; ++a) tp[a] = &t[a], pp[a] = previous ? &(*previous)[a] : nullptr;
     const auto t0 = Clock::now();
-    const WholeBodyResult& r = ours.solve(tp.data(), init.data(), init.data(), previous ? pp.data() : nullptr);
+    const WholeBodyResult& r =
+        (solver ? *solver : ours).solve(tp.data(), init.data(), init.data(), previous ? pp.data() : nullptr);
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     record(o, t, r.q, us);
     return r.q;
@@ -139,6 +144,8 @@ int main(int argc, char** argv) {
   Outcome path_ours("hrik subchains", "smooth joint paths"), path_kdl("KDL TreeIkSolverPos_NR_JL", "smooth joint paths");
   Outcome near_ours("hrik subchains", "guess within 0.05 rad"), near_kdl("KDL TreeIkSolverPos_NR_JL", "guess within 0.05 rad");
   Outcome cold_ours("hrik subchains", "random guess"), cold_kdl("KDL TreeIkSolverPos_NR_JL", "random guess");
+  Outcome near_iter("hrik subchains-iterative (100 restarts)", "guess within 0.05 rad");
+  Outcome cold_iter("hrik subchains-iterative (100 restarts)", "random guess");
   {
     // Tray: hands forward holding it; world fixed; the base on a circle of
     // radius 0.1 m turning with its heading, one lap per 2000 steps.
@@ -194,9 +201,11 @@ int main(int argc, char** argv) {
     JointVector<double> guess = q;
     for (int j = 0; j < m.num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
     runOurs(near_ours, t, guess, nullptr);
+    runOurs(near_iter, t, guess, nullptr, &ours_iterative);
     runKdl(near_kdl, t, guess);
     const JointVector<double> random_guess = bench::randomConfiguration(m, rng);
     runOurs(cold_ours, t, random_guess, nullptr);
+    runOurs(cold_iter, t, random_guess, nullptr, &ours_iterative);
     runKdl(cold_kdl, t, random_guess);
   }
 
@@ -207,7 +216,8 @@ int main(int argc, char** argv) {
   table += line;
   table += "| workload | solver | valid | valid, coupling ignored | median (us) | p99 (us) | p99.9 (us) | max (us) |\n"
            "|---|---|---:|---:|---:|---:|---:|---:|\n";
-  for (const Outcome* o : {&tray_ours, &tray_kdl, &path_ours, &path_kdl, &near_ours, &near_kdl, &cold_ours, &cold_kdl}) {
+  for (const Outcome* o :
+       {&tray_ours, &tray_kdl, &path_ours, &path_kdl, &near_ours, &near_iter, &near_kdl, &cold_ours, &cold_iter, &cold_kdl}) {
     const bench::LatencySummary s = bench::summarize(o->us);
     char uncoupled[32] = "-";
     if (o->valid_uncoupled >= 0) std::snprintf(uncoupled, sizeof uncoupled, "%.3f %%", 100.0 * o->valid_uncoupled / o->runs);

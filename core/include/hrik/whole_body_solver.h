@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 
+#include "hrik/arm_ik.h"
 #include "hrik/srs_analysis.h"
 #include "hrik/validity.h"
 
@@ -31,6 +32,14 @@ constexpr int kMaxBodyResiduals = 2 * kMaxArms + 2 * kMaxJoints + 3 * kMaxArms;
 struct WholeBodyOptions {
   int max_iterations = 4;                    // TinySolver iterations per solve
   int max_recovery_rounds = 5;               // more rounds of max_iterations while no valid point was found
+  // The restart variant ("subchains-iterative"): while nothing valid was
+  // found, restart from torso poses (the best one first, then random within
+  // the limits), each arm placed by a complete arm-angle and branch search
+  // at that torso, then LM. 0 = the plain variant. Deterministic: the random
+  // torso poses come from `seed` afresh in every solve.
+  int restarts = 0;
+  std::uint64_t seed = 1;
+  int restart_search_levels = 5;             // 2^levels arm-angle samples per arm and restart
   double difference_step = 1e-7;             // radians, forward differences
   double limit_margin = 15.0 * kPi / 180.0;  // c2 acts within this of a limit
   double singular_margin = 0.26;             // c5 below this singularity distance
@@ -67,6 +76,7 @@ struct WholeBodyResult {
   JointVector<double> q{};
   BodyStatus status = BodyStatus::kInvalidInput;
   int iterations = 0;
+  int restarts = 0;  // restarts that ran
   ValidityReport report;
 };
 
@@ -138,6 +148,9 @@ class WholeBodySolver {
                                const Pose<double>* const* previous_targets = nullptr);
 
  private:
+  // One restart from torso pose q (arms searched there); true if LM ran.
+  bool restartFrom(const JointVector<double>& torso_pose, const Pose<double>* const* targets, WholeBodyResult& r);
+
   const Model& model_;
   WholeBodyOptions options_;
   bool valid_ = false;
