@@ -6,11 +6,6 @@ namespace hrik {
 
 namespace {
 
-bool validTarget(const Pose<double>& t) {
-  if (!t.R.allFinite() || !t.p.allFinite()) return false;
-  return (t.R.transpose() * t.R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 && t.R.determinant() > 0.0;
-}
-
 // j-th of 2^levels samples in bit-reversed order: the first samples spread
 // over the whole circle, later ones fill the gaps (coarse to fine).
 double sampleOffset(int j, int levels) {
@@ -124,7 +119,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     r.q[j] = q_init[j];
     finite = finite && std::isfinite(q_init[j]);
   }
-  if (!arm_valid_ || !finite || !validTarget(target)) {
+  if (!arm_valid_ || !finite || !isValidTarget(target)) {
     r.status = IkStatus::kInvalidInput;
     return r;
   }

@@ -4,6 +4,11 @@
 
 namespace hrik {
 
+bool isValidTarget(const Pose<double>& t) {
+  if (!t.R.allFinite() || !t.p.allFinite()) return false;
+  return (t.R.transpose() * t.R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 && t.R.determinant() > 0.0;
+}
+
 ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
                              const ValidityTolerances& tol) {
   ValidityReport r;

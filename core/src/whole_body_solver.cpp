@@ -20,11 +20,6 @@ struct SplitMix64 {
   }
 };
 
-bool validTarget(const Pose<double>& t) {
-  if (!t.R.allFinite() || !t.p.allFinite()) return false;
-  return (t.R.transpose() * t.R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 && t.R.determinant() > 0.0;
-}
-
 // Residual layout: reach per arm | limits per joint | motion per joint |
 // singularity per arm | elbow (3) per arm | zeros.
 struct Layout {
@@ -236,7 +231,7 @@ const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets
     r.q[j] = q_init[j];
     ok = ok && std::isfinite(q_init[j]) && (q_previous == nullptr || std::isfinite(q_previous[j]));
   }
-  for (int a = 0; a < m.num_arms && ok; ++a) ok = targets[a] == nullptr || validTarget(*targets[a]);
+  for (int a = 0; a < m.num_arms && ok; ++a) ok = targets[a] == nullptr || isValidTarget(*targets[a]);
   if (!ok) {
     r.status = BodyStatus::kInvalidInput;
     return r;

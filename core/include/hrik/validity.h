@@ -23,6 +23,10 @@ struct ValidityReport {
   bool finite = false;         // every joint finite
 };
 
+// A target a solver may accept: finite, with an orthonormal right-handed
+// rotation (to 1e-9).
+bool isValidTarget(const Pose<double>& target);
+
 // targets[a]: the TCP target of arm a in the root frame, or nullptr when arm a
 // is inactive (then only its limits are checked).
 ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
