@@ -84,11 +84,7 @@ bool WholeBodyProblem::evaluate(const double* x, double* r, JointVector<double>&
   }
   // The joints no arm solve wrote: torso, passive, held arms.
   for (int j = 0; j < m.num_joints; ++j) {
-    bool in_active_arm = false;
-    for (int a = 0; a < m.num_arms; ++a)
-      if (target[a] != nullptr)
-        for (int k = 0; k < kArmJoints; ++k) in_active_arm = in_active_arm || m.arms[a].joint[k] == j;
-    if (in_active_arm) continue;
+    if (solved_by_arm[j]) continue;
     r[L.limit(j)] = limitResidual(o, qv[j], jointLimits(m, j, qv.data()));
     if (!m.joints[j].passive) r[L.motion(j)] = 2.0 * motion_weight * std::sin(0.5 * (qv[j] - reference[j]));
   }
@@ -257,6 +253,7 @@ const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets
   for (int i = 0; i < p.num_torso; ++i) x(i) = r.q[p.torso_joint[i]];
   for (int a = 0; a < m.num_arms; ++a) {
     p.target[a] = targets[a];
+    for (int k = 0; k < kArmJoints; ++k) p.solved_by_arm[m.arms[a].joint[k]] = targets[a] != nullptr;
     double qa[kArmJoints];
     for (int k = 0; k < kArmJoints; ++k) qa[k] = r.q[m.arms[a].joint[k]];
     p.branch[a] = branchOf(m.arms[a].geometry, ArmAlgorithm::kArmAngle, qa);

@@ -97,6 +97,7 @@ class WholeBodyProblem {
   std::array<const Pose<double>*, kMaxArms> target{};  // nullptr: arm inactive (holds its joints)
   std::array<ArmBranch, kMaxArms> branch{};
   JointVector<double> reference{};                     // previous command (c3/c4), all joints
+  std::array<bool, kMaxJoints> solved_by_arm{};        // joint written by an active arm's closed form
   double motion_weight = 0;                            // c3 + c4 for this solve
   JointVector<double> held{};                          // the initial configuration, passive recoupled
   std::array<int, kMaxLinks> torso_links{};            // links the arm bases need, in order
