@@ -32,6 +32,8 @@ find_package(yaml-cpp REQUIRED)
 set(HRIK_MODEL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 
 add_subdirectory(core)
+add_subdirectory(lcmtypes)
+add_subdirectory(rt)
 add_subdirectory(tools)
 
 if(HRIK_BUILD_TESTS)

@@ -10,6 +10,7 @@ DEBIAN_PACKAGES=(
   libeigen3-dev libceres-dev liblcm-dev liblcm-bin liblcm-java
   liborocos-kdl-dev liburdfdom-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  iproute2 util-linux
 )
 
 missing=()

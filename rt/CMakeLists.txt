@@ -1,0 +1,22 @@
+# The real-time runtime: periodic loop, IK task, LCM bridge, statistics,
+# and the daemon hrikd.
+find_package(Threads REQUIRED)
+
+add_library(hrik_rt
+  src/latency_histogram.cpp
+  src/names.cpp
+  src/joint_interpolator.cpp
+  src/ik_task.cpp
+  src/runtime.cpp
+  src/realtime_setup.cpp
+  src/message_checks.cpp
+  src/lcm_bridge.cpp
+  src/latency_table.cpp
+  src/demo_targets.cpp
+)
+target_include_directories(hrik_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hrik_rt PUBLIC hrik_core hrik_lcmtypes Threads::Threads)
+
+add_executable(hrikd daemon/hrikd_main.cpp)
+target_link_libraries(hrikd PRIVATE hrik_rt hrik_loader)
+target_compile_definitions(hrikd PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")

@@ -1,0 +1,43 @@
+#pragma once
+// Event counters of the daemon, published by name in rt_stats_t. Each
+// counter is bumped by one thread with a relaxed atomic add: lock-free.
+#include <array>
+#include <atomic>
+#include <cstdint>
+
+namespace hrik::rt {
+
+enum class Counter : int {
+  kTargetsReceived,      // packets on the targets channel
+  kTargetsAccepted,      // passed every check, handed to the IK task
+  kSolved,               // IK found a valid solution
+  kUnreachable,          // IK found none: last valid command held
+  kInvalidNumber,        // NaN or infinite values
+  kInvalidQuaternion,    // quaternion norm off by more than the tolerance
+  kUnknownArm,           // arm name not in the model, listed twice, or too many arms
+  kStale,                // older than the staleness limit
+  kOutOfOrder,           // seq not above the last accepted one
+  kMalformed,            // truncated or undecodable packet
+  kForeign,              // another message type on our channel
+  kJointStatesReceived,
+  kJointStatesRejected,  // malformed, foreign, unknown joint names or non-finite
+  kWatchdogTrips,        // targets went stale: the last command is held
+  kCommandsPublished,
+  kCommandsDropped,      // the LCM thread fell behind the loop
+  kIkOverruns,           // IK task over its period
+  kLoopOverruns,         // loop cycle over its period
+  kCount
+};
+const char* counterName(Counter c);
+
+class Counters {
+ public:
+  void bump(Counter c) { v_[static_cast<int>(c)].fetch_add(1, std::memory_order_relaxed); }
+  std::int64_t get(Counter c) const { return v_[static_cast<int>(c)].load(std::memory_order_relaxed); }
+
+ private:
+  static_assert(std::atomic<std::int64_t>::is_always_lock_free);
+  std::array<std::atomic<std::int64_t>, static_cast<int>(Counter::kCount)> v_{};
+};
+
+}  // namespace hrik::rt

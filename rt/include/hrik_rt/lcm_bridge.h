@@ -1,0 +1,56 @@
+#pragma once
+// The non-real-time I/O thread: receives targets and joint states over LCM,
+// checks them (message_checks.h) and hands them to the runtime; publishes
+// every joint command the loop produced and, once per stats period, the
+// latency statistics. Allocation and blocking happen here, never in the
+// real-time threads.
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <string>
+
+#include "hrik_rt/message_checks.h"
+#include "hrik_rt/runtime.h"
+
+namespace hrik_lcm {
+class rt_stats_t;
+}
+
+namespace hrik::rt {
+
+struct Channels {
+  std::string targets = "HRIK_TCP_TARGETS";
+  std::string joint_state = "HRIK_JOINT_STATE";
+  std::string command = "HRIK_JOINT_COMMAND";
+  std::string stats = "HRIK_RT_STATS";
+};
+
+// The default URL keeps every packet on this machine (ttl=0).
+constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+class LcmBridge {
+ public:
+  LcmBridge(Runtime& runtime, const std::string& url, const Channels& channels, const TargetChecks& checks);
+  bool good() const { return lcm_.good(); }
+
+  // Until `stop` is set: handle incoming packets, publish commands, publish
+  // statistics every stats_period_ns.
+  void run(const std::atomic<bool>& stop, std::int64_t stats_period_ns);
+
+ private:
+  static void onTargets(const lcm::ReceiveBuffer* rbuf, const std::string& channel, LcmBridge* self);
+  static void onJointState(const lcm::ReceiveBuffer* rbuf, const std::string& channel, LcmBridge* self);
+  void publishCommands();
+  void publishStats();
+
+  Runtime& runtime_;
+  lcm::LCM lcm_;
+  Channels channels_;
+  TargetGate gate_;
+  std::int64_t start_ns_;
+};
+
+// The statistics message for the runtime's current state.
+void fillStats(const Runtime& runtime, std::int64_t uptime_ns, hrik_lcm::rt_stats_t& out);
+
+}  // namespace hrik::rt

@@ -1,0 +1,44 @@
+#pragma once
+// Start of the input path (LCM thread): decodes a raw packet from our
+// channels and checks it before anything reaches the IK task. Each failure
+// has its own status (and counter): another type's fingerprint is foreign, a
+// packet that fails to decode is malformed, NaN/inf is an invalid number, a
+// quaternion far from unit length is invalid, an arm not in the model is
+// unknown, an old utime is stale, a non-increasing seq is out of order.
+#include <cstdint>
+
+#include "hrik_rt/counters.h"
+#include "hrik_rt/messages.h"
+
+namespace hrik::rt {
+
+struct TargetChecks {
+  double quaternion_tolerance = 1e-3;     // | |q| - 1 | beyond this is invalid (below: normalised)
+  std::int64_t max_age_us = 100000;       // older targets (sender's utime) are stale
+  std::int64_t stream_restart_us = 1000000;  // a lower seq this much newer than the last one: a restarted sender
+};
+
+// The counter that goes with a rejection status.
+Counter counterFor(TargetStatus s);
+
+class TargetGate {
+ public:
+  TargetGate(const Model& model, const TargetChecks& checks) : model_(model), checks_(checks) {}
+
+  // True when the packet is a target to solve (filled into *out); otherwise
+  // *reason says why not.
+  bool admit(const void* data, int size, std::int64_t now_realtime_us, std::int64_t arrival_ns, TargetFrame* out,
+             TargetStatus* reason);
+
+ private:
+  const Model& model_;
+  TargetChecks checks_;
+  bool any_ = false;
+  std::int64_t last_seq_ = 0, last_utime_us_ = 0;
+};
+
+// Measured joints: every active joint must be named, all values finite.
+// Passive joints are recomputed from their coupling.
+bool admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns, JointStateFrame* out);
+
+}  // namespace hrik::rt

@@ -1,0 +1,69 @@
+#pragma once
+// What the threads of the runtime hand each other: plain fixed-size values
+// (no strings, no vectors), so copying them never allocates. The LCM bridge
+// converts them to and from the generated message types.
+#include <array>
+#include <cstdint>
+
+#include "hrik/kinematics.h"
+
+namespace hrik::rt {
+
+// Mirrors the STATUS_ constants of joint_command_t.lcm.
+enum class TargetStatus : std::int8_t {
+  kNoTarget = 0,
+  kSolved = 1,
+  kUnreachable = 2,
+  kInvalidNumber = 3,
+  kInvalidQuaternion = 4,
+  kUnknownArm = 5,
+  kStale = 6,
+  kOutOfOrder = 7,
+  kMalformed = 8,
+  kForeign = 9,
+};
+const char* toString(TargetStatus s);
+
+// A decoded, checked target (LCM thread -> IK task).
+struct TargetFrame {
+  std::int64_t seq = -1;
+  std::int64_t utime_us = 0;    // sender's stamp
+  std::int64_t arrival_ns = 0;  // monotonic, when the bridge received it
+  std::array<bool, kMaxArms> active{};
+  std::array<Pose<double>, kMaxArms> pose{};
+  int max_iterations = 0;       // 0: configured
+  int restarts = 0;             // -1: none, 0: configured
+};
+
+// Measured joints (LCM thread -> IK task).
+struct JointStateFrame {
+  std::int64_t arrival_ns = 0;
+  JointVector<double> q{};
+};
+
+// One IK result (IK task -> loop).
+struct IkOutput {
+  std::int64_t seq = -1;
+  std::int64_t utime_us = 0;
+  std::int64_t arrival_ns = 0;
+  TargetStatus status = TargetStatus::kNoTarget;
+  bool valid = false;           // q may be commanded
+  JointVector<double> q{};
+  int iterations = 0, restarts = 0;
+  double solve_time_us = 0;
+  double position_error = 0, rotation_error = 0;
+};
+
+// One command of the loop (loop -> LCM thread).
+struct CommandFrame {
+  std::int64_t tick = 0;
+  std::int64_t utime_us = 0;
+  JointVector<double> q{}, v{};
+  std::int64_t target_seq = -1, target_utime_us = 0;
+  TargetStatus status = TargetStatus::kNoTarget;
+  bool holding = false;
+  int iterations = 0, restarts = 0;
+  float solve_time_us = 0, position_error = 0, rotation_error = 0;
+};
+
+}  // namespace hrik::rt

@@ -1,0 +1,100 @@
+#pragma once
+// The real-time side of the daemon: a periodic loop (1 kHz by default) on
+// absolute deadlines that outputs a smooth, limit-respecting joint command
+// every cycle, and the IK task (every 10th cycle) in its own thread on the
+// same timeline, started `ik_lead` before its loop cycle so that cycle
+// already commands the new solution. The LCM bridge feeds targets and
+// joint states through lock-free latest-value buffers and drains commands
+// from a lock-free ring. After start() neither real-time thread allocates,
+// locks or blocks (tests/rt/test_rt_no_allocation.cpp counts).
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hrik_rt/ik_task.h"
+#include "hrik_rt/joint_interpolator.h"
+#include "hrik_rt/latest_value.h"
+#include "hrik_rt/realtime_setup.h"
+#include "hrik_rt/rt_stats.h"
+#include "hrik_rt/spsc_ring.h"
+
+namespace hrik::rt {
+
+struct RuntimeOptions {
+  int loop_hz = 1000;
+  int ik_divider = 10;                      // IK every ik_divider-th loop cycle (100 Hz)
+  std::int64_t ik_lead_ns = 500000;         // IK starts this long before its loop cycle
+  std::int64_t watchdog_ns = 200000000;     // no target for this long: hold and report
+  std::int64_t joint_state_max_age_ns = 50000000;  // older measured joints are not used
+  ThreadSetup loop_thread{80, -1};
+  ThreadSetup ik_thread{70, -1};
+  bool lock_memory = true;
+  InterpolatorOptions interpolator;
+  // Called once in each real-time thread right before its first cycle (tests
+  // count allocations from there on).
+  void (*on_rt_thread_start)(const char* thread_name) = nullptr;
+};
+
+class Runtime {
+ public:
+  using CommandRing = SpscRing<CommandFrame, 256>;
+
+  Runtime(const Model& model, const WholeBodyOptions& solver, const RuntimeOptions& options, const double* q_start);
+  ~Runtime();
+  Runtime(const Runtime&) = delete;
+  Runtime& operator=(const Runtime&) = delete;
+
+  bool valid() const { return ik_.valid(); }
+  // Starts both threads; lines saying what real-time setup was granted go to *report.
+  void start(std::vector<std::string>* report);
+  void stop();
+
+  // The LCM bridge's side (one writer each).
+  LatestValue<TargetFrame>& targetInput() { return targets_; }
+  LatestValue<JointStateFrame>& jointStateInput() { return joint_states_; }
+  bool popCommand(CommandFrame& c) { return commands_.pop(c); }
+
+  RtStats& stats() { return stats_; }
+  const RtStats& stats() const { return stats_; }
+  const Model& model() const { return model_; }
+  bool holding() const { return holding_.load(std::memory_order_relaxed); }
+  bool realtimeScheduling() const { return fifo_loop_.load() && fifo_ik_.load(); }
+  bool memoryLocked() const { return memory_locked_; }
+  std::int64_t loopPeriodNs() const { return loop_period_ns_; }
+
+ private:
+  void loopThread();
+  void ikThread();
+  void loopCycle(std::int64_t tick, std::int64_t deadline_ns);
+
+  const Model& model_;
+  RuntimeOptions options_;
+  std::int64_t loop_period_ns_, ik_period_ns_;
+  RtStats stats_;
+  IkTask ik_;
+  JointInterpolator interpolator_;
+  LatestValue<TargetFrame> targets_;
+  LatestValue<JointStateFrame> joint_states_;
+  LatestValue<IkOutput> ik_output_;
+  CommandRing commands_;
+
+  // Loop state (loop thread only).
+  IkOutput answered_{};               // the IK output the commands answer
+  std::int64_t last_arrival_ns_ = 0;  // of the newest target the IK task handled
+  bool any_target_ = false;
+  // IK state (IK thread only).
+  std::int64_t last_seq_solved_ = -1;
+
+  std::atomic<bool> running_{false}, holding_{false}, fifo_loop_{false}, fifo_ik_{false};
+  std::atomic<bool> loop_ready_{false}, ik_ready_{false};  // their report lines are written
+  bool memory_locked_ = false;
+  std::int64_t t0_ns_ = 0;
+  std::thread loop_, ik_thread_;
+  std::vector<std::string>* report_ = nullptr;
+  std::string loop_report_, ik_report_;
+};
+
+}  // namespace hrik::rt

@@ -1,0 +1,136 @@
+#include "hrik_rt/lcm_bridge.h"
+
+#include "hrik_lcm/joint_command_t.hpp"
+#include "hrik_lcm/rt_stats_t.hpp"
+#include "hrik_rt/clock.h"
+
+namespace hrik::rt {
+
+LcmBridge::LcmBridge(Runtime& runtime, const std::string& url, const Channels& channels, const TargetChecks& checks)
+    : runtime_(runtime), lcm_(url), channels_(channels), gate_(runtime.model(), checks), start_ns_(monotonicNs()) {
+  if (!lcm_.good()) return;
+  lcm_.subscribeFunction(channels_.targets, &LcmBridge::onTargets, this);
+  lcm_.subscribeFunction(channels_.joint_state, &LcmBridge::onJointState, this);
+}
+
+void LcmBridge::onTargets(const lcm::ReceiveBuffer* rbuf, const std::string&, LcmBridge* b) {
+  const std::int64_t arrival_ns = monotonicNs();
+  const std::int64_t now_us = realtimeUs();
+  Counters& c = b->runtime_.stats().counters;
+  c.bump(Counter::kTargetsReceived);
+  TargetFrame& slot = b->runtime_.targetInput().writeSlot();
+  TargetStatus reason = TargetStatus::kNoTarget;
+  if (!b->gate_.admit(rbuf->data, static_cast<int>(rbuf->data_size), now_us, arrival_ns, &slot, &reason)) {
+    c.bump(counterFor(reason));
+    return;
+  }
+  b->runtime_.stats().transport.record((now_us - slot.utime_us) * 1000);
+  c.bump(Counter::kTargetsAccepted);
+  b->runtime_.targetInput().publish();
+}
+
+void LcmBridge::onJointState(const lcm::ReceiveBuffer* rbuf, const std::string&, LcmBridge* b) {
+  Counters& c = b->runtime_.stats().counters;
+  c.bump(Counter::kJointStatesReceived);
+  JointStateFrame& slot = b->runtime_.jointStateInput().writeSlot();
+  if (!admitJointState(b->runtime_.model(), rbuf->data, static_cast<int>(rbuf->data_size), monotonicNs(), &slot)) {
+    c.bump(Counter::kJointStatesRejected);
+    return;
+  }
+  b->runtime_.jointStateInput().publish();
+}
+
+void LcmBridge::publishCommands() {
+  const Model& m = runtime_.model();
+  hrik_lcm::joint_command_t msg;
+  msg.num_joints = static_cast<int16_t>(m.num_joints);
+  msg.joint_name.resize(m.num_joints);
+  msg.joint_position.resize(m.num_joints);
+  msg.joint_velocity.resize(m.num_joints);
+  for (int j = 0; j < m.num_joints; ++j) msg.joint_name[j] = std::string(m.joints[j].name.view());
+  CommandFrame c;
+  while (runtime_.popCommand(c)) {
+    msg.utime = c.utime_us;
+    msg.tick = c.tick;
+    for (int j = 0; j < m.num_joints; ++j) msg.joint_position[j] = c.q[j], msg.joint_velocity[j] = c.v[j];
+    msg.target_seq = c.target_seq;
+    msg.target_utime = c.target_utime_us;
+    msg.status = static_cast<int8_t>(c.status);
+    msg.holding = c.holding;
+    msg.iterations = static_cast<int16_t>(c.iterations);
+    msg.restarts = static_cast<int16_t>(c.restarts);
+    msg.solve_time_us = c.solve_time_us;
+    msg.tcp_position_error = c.position_error;
+    msg.tcp_rotation_error = c.rotation_error;
+    if (lcm_.publish(channels_.command, &msg) == 0) runtime_.stats().counters.bump(Counter::kCommandsPublished);
+  }
+}
+
+namespace {
+
+void fillHistogram(const char* name, const LatencyHistogram& h, hrik_lcm::latency_histogram_t& out) {
+  const LatencySummary s = h.summary();
+  out.name = name;
+  out.count = s.count;
+  out.min_us = s.min_us, out.mean_us = s.mean_us, out.p50_us = s.p50_us;
+  out.p99_us = s.p99_us, out.p999_us = s.p999_us, out.max_us = s.max_us;
+  out.budget_us = s.budget_us;
+  out.deadline_misses = s.deadline_misses;
+  out.bucket_upper_us.clear();
+  out.bucket_count.clear();
+  for (int i = 0; i < kHistogramBuckets; ++i) {
+    const std::int64_t n = h.bucketCount(i);
+    if (n == 0) continue;
+    out.bucket_upper_us.push_back(bucketUpperNs(i) * 1e-3);
+    out.bucket_count.push_back(n);
+  }
+  out.num_buckets = static_cast<int16_t>(out.bucket_count.size());
+}
+
+}  // namespace
+
+void fillStats(const Runtime& runtime, std::int64_t uptime_ns, hrik_lcm::rt_stats_t& out) {
+  const Runtime& r = runtime;
+  const RtStats& s = r.stats();
+  out.utime = realtimeUs();
+  out.uptime_s = uptime_ns * 1e-9;
+  out.realtime_scheduling = r.realtimeScheduling();
+  out.memory_locked = r.memoryLocked();
+  out.holding = r.holding();
+  const std::pair<const char*, const LatencyHistogram*> histograms[] = {
+      {"loop_jitter", &s.loop_jitter}, {"loop_compute", &s.loop_compute}, {"ik_jitter", &s.ik_jitter},
+      {"ik_compute", &s.ik_compute},   {"end_to_end", &s.end_to_end},     {"transport", &s.transport}};
+  out.histogram.resize(std::size(histograms));
+  for (std::size_t i = 0; i < std::size(histograms); ++i)
+    fillHistogram(histograms[i].first, *histograms[i].second, out.histogram[i]);
+  out.num_histograms = static_cast<int8_t>(out.histogram.size());
+  out.counter_name.clear();
+  out.counter_value.clear();
+  for (int i = 0; i < static_cast<int>(Counter::kCount); ++i) {
+    out.counter_name.push_back(counterName(static_cast<Counter>(i)));
+    out.counter_value.push_back(s.counters.get(static_cast<Counter>(i)));
+  }
+  out.num_counters = static_cast<int8_t>(out.counter_name.size());
+}
+
+void LcmBridge::publishStats() {
+  hrik_lcm::rt_stats_t msg;
+  fillStats(runtime_, monotonicNs() - start_ns_, msg);
+  lcm_.publish(channels_.stats, &msg);
+}
+
+void LcmBridge::run(const std::atomic<bool>& stop, std::int64_t stats_period_ns) {
+  std::int64_t next_stats = monotonicNs() + stats_period_ns;
+  while (!stop.load()) {
+    lcm_.handleTimeout(1);
+    publishCommands();
+    if (monotonicNs() >= next_stats) {
+      publishStats();
+      next_stats += stats_period_ns;
+    }
+  }
+  publishCommands();
+  publishStats();
+}
+
+}  // namespace hrik::rt

@@ -1,0 +1,110 @@
+#include "hrik_rt/message_checks.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "hrik_lcm/joint_state_t.hpp"
+#include "hrik_lcm/tcp_targets_t.hpp"
+
+namespace hrik::rt {
+
+namespace {
+
+// The fingerprint LCM puts in front of every encoded message (big endian).
+template <class Message>
+bool hasFingerprint(const void* data, int size) {
+  if (size < 8) return false;
+  const auto* b = static_cast<const unsigned char*>(data);
+  std::uint64_t h = 0;
+  for (int i = 0; i < 8; ++i) h = (h << 8) | b[i];
+  return h == static_cast<std::uint64_t>(Message::getHash());
+}
+
+bool allFinite(const std::vector<double>& v) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+}  // namespace
+
+Counter counterFor(TargetStatus s) {
+  switch (s) {
+    case TargetStatus::kInvalidNumber: return Counter::kInvalidNumber;
+    case TargetStatus::kInvalidQuaternion: return Counter::kInvalidQuaternion;
+    case TargetStatus::kUnknownArm: return Counter::kUnknownArm;
+    case TargetStatus::kStale: return Counter::kStale;
+    case TargetStatus::kOutOfOrder: return Counter::kOutOfOrder;
+    case TargetStatus::kForeign: return Counter::kForeign;
+    case TargetStatus::kUnreachable: return Counter::kUnreachable;
+    case TargetStatus::kSolved: return Counter::kSolved;
+    case TargetStatus::kMalformed:
+    case TargetStatus::kNoTarget: break;
+  }
+  return Counter::kMalformed;
+}
+
+bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us, std::int64_t arrival_ns,
+                       TargetFrame* out, TargetStatus* reason) {
+  auto reject = [&](TargetStatus s) {
+    *reason = s;
+    return false;
+  };
+  if (size >= 8 && !hasFingerprint<hrik_lcm::tcp_targets_t>(data, size)) return reject(TargetStatus::kForeign);
+  hrik_lcm::tcp_targets_t m;
+  if (size < 8 || m.decode(data, 0, size) != size) return reject(TargetStatus::kMalformed);
+  if (m.num_arms < 0 || m.num_arms > model_.num_arms) return reject(TargetStatus::kUnknownArm);
+
+  TargetFrame f;
+  for (int i = 0; i < m.num_arms; ++i) {
+    const int a = model_.findArm(m.arm_name[i]);
+    if (a < 0 || f.active[a]) return reject(TargetStatus::kUnknownArm);
+    if (!m.active[i]) continue;
+    if (!allFinite(m.position[i]) || !allFinite(m.orientation[i])) return reject(TargetStatus::kInvalidNumber);
+    const std::vector<double>& o = m.orientation[i];
+    Eigen::Quaterniond q(o[0], o[1], o[2], o[3]);
+    const double n = q.norm();
+    if (!(std::abs(n - 1.0) <= checks_.quaternion_tolerance)) return reject(TargetStatus::kInvalidQuaternion);
+    q.coeffs() /= n;
+    f.active[a] = true;
+    f.pose[a].R = q.toRotationMatrix();
+    f.pose[a].p = Eigen::Vector3d(m.position[i][0], m.position[i][1], m.position[i][2]);
+  }
+  const std::int64_t age = now_realtime_us - m.utime;
+  if (age > checks_.max_age_us || -age > checks_.max_age_us) return reject(TargetStatus::kStale);
+  const bool restarted = m.utime - last_utime_us_ > checks_.stream_restart_us;
+  if (any_ && m.seq <= last_seq_ && !restarted) return reject(TargetStatus::kOutOfOrder);
+
+  any_ = true;
+  last_seq_ = m.seq;
+  last_utime_us_ = m.utime;
+  f.seq = m.seq;
+  f.utime_us = m.utime;
+  f.arrival_ns = arrival_ns;
+  f.max_iterations = m.max_iterations;
+  f.restarts = m.restarts;
+  *out = f;
+  return true;
+}
+
+bool admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns, JointStateFrame* out) {
+  if (!hasFingerprint<hrik_lcm::joint_state_t>(data, size)) return false;
+  hrik_lcm::joint_state_t m;
+  if (m.decode(data, 0, size) != size || m.num_joints < 0) return false;
+  JointStateFrame f;
+  std::array<bool, kMaxJoints> seen{};
+  for (int i = 0; i < m.num_joints; ++i) {
+    const int j = model.findJoint(m.joint_name[i]);
+    if (j < 0 || seen[j] || !std::isfinite(m.joint_position[i])) return false;
+    seen[j] = true;
+    f.q[j] = m.joint_position[i];
+  }
+  for (int j = 0; j < model.num_joints; ++j)
+    if (!model.joints[j].passive && !seen[j]) return false;
+  applyPassiveCouplings(model, f.q.data());
+  f.arrival_ns = arrival_ns;
+  *out = f;
+  return true;
+}
+
+}  // namespace hrik::rt

@@ -1,0 +1,48 @@
+// Names of statuses and counters, as published and printed.
+#include "hrik_rt/counters.h"
+#include "hrik_rt/messages.h"
+
+namespace hrik::rt {
+
+const char* toString(TargetStatus s) {
+  switch (s) {
+    case TargetStatus::kNoTarget: return "no-target";
+    case TargetStatus::kSolved: return "solved";
+    case TargetStatus::kUnreachable: return "unreachable";
+    case TargetStatus::kInvalidNumber: return "invalid-number";
+    case TargetStatus::kInvalidQuaternion: return "invalid-quaternion";
+    case TargetStatus::kUnknownArm: return "unknown-arm";
+    case TargetStatus::kStale: return "stale";
+    case TargetStatus::kOutOfOrder: return "out-of-order";
+    case TargetStatus::kMalformed: return "malformed";
+    case TargetStatus::kForeign: return "foreign";
+  }
+  return "?";
+}
+
+const char* counterName(Counter c) {
+  switch (c) {
+    case Counter::kTargetsReceived: return "targets_received";
+    case Counter::kTargetsAccepted: return "targets_accepted";
+    case Counter::kSolved: return "solved";
+    case Counter::kUnreachable: return "unreachable";
+    case Counter::kInvalidNumber: return "invalid_number";
+    case Counter::kInvalidQuaternion: return "invalid_quaternion";
+    case Counter::kUnknownArm: return "unknown_arm";
+    case Counter::kStale: return "stale";
+    case Counter::kOutOfOrder: return "out_of_order";
+    case Counter::kMalformed: return "malformed";
+    case Counter::kForeign: return "foreign";
+    case Counter::kJointStatesReceived: return "joint_states_received";
+    case Counter::kJointStatesRejected: return "joint_states_rejected";
+    case Counter::kWatchdogTrips: return "watchdog_trips";
+    case Counter::kCommandsPublished: return "commands_published";
+    case Counter::kCommandsDropped: return "commands_dropped";
+    case Counter::kIkOverruns: return "ik_overruns";
+    case Counter::kLoopOverruns: return "loop_overruns";
+    case Counter::kCount: break;
+  }
+  return "?";
+}
+
+}  // namespace hrik::rt

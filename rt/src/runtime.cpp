@@ -1,0 +1,151 @@
+#include "hrik_rt/runtime.h"
+
+#include <algorithm>
+
+#include "hrik_rt/clock.h"
+
+namespace hrik::rt {
+
+Runtime::Runtime(const Model& model, const WholeBodyOptions& solver, const RuntimeOptions& options,
+                 const double* q_start)
+    : model_(model),
+      options_(options),
+      loop_period_ns_(1000000000LL / std::max(1, options.loop_hz)),
+      ik_period_ns_(loop_period_ns_ * std::max(1, options.ik_divider)),
+      stats_(loop_period_ns_, ik_period_ns_),
+      ik_(model, solver, q_start),
+      interpolator_(model, options.interpolator) {
+  interpolator_.reset(ik_.lastSolution().data());
+  answered_.q = interpolator_.position();
+}
+
+Runtime::~Runtime() { stop(); }
+
+void Runtime::start(std::vector<std::string>* report) {
+  if (running_.exchange(true)) return;
+  if (options_.lock_memory) {
+    const std::string line = lockMemory(&memory_locked_);
+    if (report) report->push_back(line);
+  }
+  // Both threads share one timeline; the first cycle is far enough ahead
+  // for them to finish their start-up.
+  t0_ns_ = monotonicNs() + 50000000;
+  loop_ = std::thread([this] { loopThread(); });
+  ik_thread_ = std::thread([this] { ikThread(); });
+  // Wait for both start-up lines (threads report before their first cycle).
+  while (!(loop_ready_.load() && ik_ready_.load()) && monotonicNs() < t0_ns_) sleepUntil(monotonicNs() + 1000000);
+  if (report) {
+    report->push_back(loop_ready_.load() ? loop_report_ : "hrik-loop: no start-up report before the first cycle");
+    report->push_back(ik_ready_.load() ? ik_report_ : "hrik-ik: no start-up report before the first cycle");
+  }
+}
+
+void Runtime::stop() {
+  if (!running_.exchange(false)) return;
+  if (loop_.joinable()) loop_.join();
+  if (ik_thread_.joinable()) ik_thread_.join();
+}
+
+void Runtime::ikThread() {
+  bool fifo = false;
+  std::string line = applyThreadSetup("hrik-ik", options_.ik_thread, &fifo);
+  fifo_ik_ = fifo;
+  prefaultStack();
+  ik_report_ = line;
+  ik_ready_.store(true);
+  if (options_.on_rt_thread_start) options_.on_rt_thread_start("hrik-ik");
+  // IK cycle n starts ik_lead before loop cycle n * ik_divider.
+  const std::int64_t lead = std::clamp<std::int64_t>(options_.ik_lead_ns, 0, ik_period_ns_ - 1);
+  std::int64_t deadline = t0_ns_ + ik_period_ns_ - lead;
+  while (running_.load(std::memory_order_relaxed)) {
+    sleepUntil(deadline);
+    const std::int64_t woke = monotonicNs();
+    stats_.ik_jitter.record(woke - deadline);
+    if (targets_.update()) {
+      const TargetFrame& t = targets_.read();
+      if (t.seq != last_seq_solved_) {
+        joint_states_.update();
+        const JointStateFrame& js = joint_states_.read();
+        const bool fresh = js.arrival_ns > 0 && woke - js.arrival_ns <= options_.joint_state_max_age_ns;
+        IkOutput& out = ik_output_.writeSlot();
+        ik_.run(t, fresh ? &js : nullptr, out);
+        stats_.ik_compute.record(static_cast<std::int64_t>(out.solve_time_us * 1e3));
+        stats_.counters.bump(out.valid ? Counter::kSolved : Counter::kUnreachable);
+        ik_output_.publish();
+        last_seq_solved_ = t.seq;
+      }
+    }
+    deadline += ik_period_ns_;
+    // Overran whole periods: count them and skip ahead (no burst of late cycles).
+    const std::int64_t now = monotonicNs();
+    if (now > deadline) {
+      const std::int64_t missed = (now - deadline) / ik_period_ns_ + 1;
+      for (std::int64_t k = 0; k < missed && k < 1000; ++k) stats_.counters.bump(Counter::kIkOverruns);
+      deadline += missed * ik_period_ns_;
+    }
+  }
+}
+
+void Runtime::loopThread() {
+  bool fifo = false;
+  std::string line = applyThreadSetup("hrik-loop", options_.loop_thread, &fifo);
+  fifo_loop_ = fifo;
+  prefaultStack();
+  loop_report_ = line;
+  loop_ready_.store(true);
+  if (options_.on_rt_thread_start) options_.on_rt_thread_start("hrik-loop");
+  std::int64_t deadline = t0_ns_;
+  for (std::int64_t tick = 0; running_.load(std::memory_order_relaxed); ++tick) {
+    sleepUntil(deadline);
+    const std::int64_t woke = monotonicNs();
+    stats_.loop_jitter.record(woke - deadline);
+    loopCycle(tick, woke);
+    const std::int64_t done = monotonicNs();
+    stats_.loop_compute.record(done - woke);
+    deadline += loop_period_ns_;
+    if (done > deadline) {
+      const std::int64_t missed = (done - deadline) / loop_period_ns_ + 1;
+      for (std::int64_t k = 0; k < missed && k < 1000; ++k) stats_.counters.bump(Counter::kLoopOverruns);
+      deadline += missed * loop_period_ns_;
+      tick += missed;
+    }
+  }
+}
+
+void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
+  const double dt = loop_period_ns_ * 1e-9;
+  bool answered_now = false;
+  if (ik_output_.update()) {
+    const IkOutput& out = ik_output_.read();
+    answered_ = out;
+    if (out.valid) interpolator_.setGoal(out.q.data());  // else the last valid goal stays
+    last_arrival_ns_ = out.arrival_ns;
+    any_target_ = true;
+    answered_now = true;
+  }
+  // Watchdog: targets stopped coming. The goal stays the last valid solution.
+  const bool stale = any_target_ && now_ns - last_arrival_ns_ > options_.watchdog_ns;
+  if (stale && !holding_.load(std::memory_order_relaxed)) stats_.counters.bump(Counter::kWatchdogTrips);
+  holding_.store(stale, std::memory_order_relaxed);
+
+  interpolator_.step(dt);
+
+  CommandFrame c;
+  c.tick = tick;
+  c.utime_us = realtimeUs();
+  c.q = interpolator_.position();
+  c.v = interpolator_.velocity();
+  c.target_seq = answered_.seq;
+  c.target_utime_us = answered_.utime_us;
+  c.status = answered_.status;
+  c.holding = stale;
+  c.iterations = answered_.iterations;
+  c.restarts = answered_.restarts;
+  c.solve_time_us = static_cast<float>(answered_.solve_time_us);
+  c.position_error = static_cast<float>(answered_.position_error);
+  c.rotation_error = static_cast<float>(answered_.rotation_error);
+  if (!commands_.push(c)) stats_.counters.bump(Counter::kCommandsDropped);
+  if (answered_now) stats_.end_to_end.record(monotonicNs() - answered_.arrival_ns);
+}
+
+}  // namespace hrik::rt
