@@ -39,3 +39,22 @@ endif()
 if(HRIK_BUILD_BENCHMARKS)
   add_test(NAME bench_whole_body_quick COMMAND hrik_bench_whole_body --targets 10)
 endif()
+
+# The real-time runtime: buffers, histograms, input checks, interpolation,
+# the runtime's threads (without LCM).
+add_executable(hrik_rt_tests
+  rt/test_lockfree_buffers.cpp
+  rt/test_latency_histogram.cpp
+  rt/test_joint_interpolator.cpp
+  rt/test_message_checks.cpp
+  rt/test_runtime.cpp
+)
+target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
+target_compile_definitions(hrik_rt_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
+gtest_discover_tests(hrik_rt_tests DISCOVERY_TIMEOUT 60)
+
+# Allocation counting on the real-time threads: its own operator new.
+add_executable(hrik_rt_alloc_tests rt/test_rt_no_allocation.cpp)
+target_link_libraries(hrik_rt_alloc_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
+target_compile_definitions(hrik_rt_alloc_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
+gtest_discover_tests(hrik_rt_alloc_tests DISCOVERY_TIMEOUT 60)

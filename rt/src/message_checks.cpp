@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <exception>
 
 #include "hrik_lcm/joint_state_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
@@ -18,6 +19,18 @@ bool hasFingerprint(const void* data, int size) {
   std::uint64_t h = 0;
   for (int i = 0; i < 8; ++i) h = (h << 8) | b[i];
   return h == static_cast<std::uint64_t>(Message::getHash());
+}
+
+// The generated decoders size vectors from counts in the packet: a hostile
+// count throws (length_error, bad_alloc). This thread is not real-time;
+// such a packet is malformed, not a crash.
+template <class Message>
+bool decodeWhole(Message& m, const void* data, int size) {
+  try {
+    return m.decode(data, 0, size) == size;
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 bool allFinite(const std::vector<double>& v) {
@@ -52,7 +65,7 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
   };
   if (size >= 8 && !hasFingerprint<hrik_lcm::tcp_targets_t>(data, size)) return reject(TargetStatus::kForeign);
   hrik_lcm::tcp_targets_t m;
-  if (size < 8 || m.decode(data, 0, size) != size) return reject(TargetStatus::kMalformed);
+  if (size < 8 || !decodeWhole(m, data, size)) return reject(TargetStatus::kMalformed);
   if (m.num_arms < 0 || m.num_arms > model_.num_arms) return reject(TargetStatus::kUnknownArm);
 
   TargetFrame f;
@@ -90,7 +103,7 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
 bool admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns, JointStateFrame* out) {
   if (!hasFingerprint<hrik_lcm::joint_state_t>(data, size)) return false;
   hrik_lcm::joint_state_t m;
-  if (m.decode(data, 0, size) != size || m.num_joints < 0) return false;
+  if (!decodeWhole(m, data, size) || m.num_joints < 0) return false;
   JointStateFrame f;
   std::array<bool, kMaxJoints> seen{};
   for (int i = 0; i < m.num_joints; ++i) {

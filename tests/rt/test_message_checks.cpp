@@ -1,0 +1,174 @@
+// Every kind of bad input on the targets channel gets its own status, and a
+// good target comes through with its poses intact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "../test_support.h"
+#include "hrik_lcm/joint_command_t.hpp"
+#include "hrik_lcm/joint_state_t.hpp"
+#include "hrik_lcm/tcp_targets_t.hpp"
+#include "hrik_rt/message_checks.h"
+
+namespace hrik::rt {
+namespace {
+
+constexpr std::int64_t kNow = 1700000000000000;
+
+hrik_lcm::tcp_targets_t goodTargets(const Model& m, std::int64_t seq) {
+  hrik_lcm::tcp_targets_t t{};
+  t.utime = kNow - 1000;
+  t.seq = seq;
+  t.num_arms = static_cast<int8_t>(m.num_arms);
+  for (int a = 0; a < m.num_arms; ++a) {
+    t.arm_name.push_back(std::string(m.arms[a].name.view()));
+    t.active.push_back(true);
+    t.position.push_back({0.5, 0.1 * a, 0.3});
+    t.orientation.push_back({std::cos(0.2), std::sin(0.2), 0.0, 0.0});
+  }
+  t.max_iterations = 0;
+  t.restarts = 0;
+  return t;
+}
+
+template <class M>
+std::vector<unsigned char> encode(const M& m) {
+  std::vector<unsigned char> b(m.getEncodedSize());
+  EXPECT_EQ(m.encode(b.data(), 0, static_cast<int>(b.size())), static_cast<int>(b.size()));
+  return b;
+}
+
+class Gate : public ::testing::Test {
+ protected:
+  void SetUp() override { model = test::loadShipped("justin"); }
+  TargetStatus check(TargetGate& g, const std::vector<unsigned char>& b, bool* ok = nullptr) {
+    TargetFrame f;
+    TargetStatus s = TargetStatus::kNoTarget;
+    const bool admitted = g.admit(b.data(), static_cast<int>(b.size()), kNow, 42, &f, &s);
+    if (ok) *ok = admitted;
+    if (admitted) last = f;
+    return admitted ? TargetStatus::kSolved : s;
+  }
+  std::unique_ptr<Model> model;
+  TargetFrame last;
+};
+
+TEST_F(Gate, GoodTargetIsAdmittedWithItsPoses) {
+  TargetGate g(*model, TargetChecks{});
+  EXPECT_EQ(check(g, encode(goodTargets(*model, 1))), TargetStatus::kSolved);
+  EXPECT_EQ(last.seq, 1);
+  EXPECT_EQ(last.arrival_ns, 42);
+  for (int a = 0; a < model->num_arms; ++a) {
+    EXPECT_TRUE(last.active[a]);
+    EXPECT_NEAR(last.pose[a].p.x(), 0.5, 0);
+    EXPECT_NEAR((last.pose[a].R * last.pose[a].R.transpose() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-15);
+    EXPECT_NEAR(last.pose[a].R(1, 1), std::cos(0.4), 1e-15);
+  }
+}
+
+TEST_F(Gate, EachBadInputHasItsStatus) {
+  TargetGate g(*model, TargetChecks{});
+  ASSERT_EQ(check(g, encode(goodTargets(*model, 10))), TargetStatus::kSolved);
+
+  auto t = goodTargets(*model, 11);
+  t.position[0][1] = std::nan("");
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kInvalidNumber);
+  t = goodTargets(*model, 11);
+  t.orientation[1][0] = INFINITY;
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kInvalidNumber);
+  t = goodTargets(*model, 11);
+  t.orientation[0] = {1.0, 0.1, 0.0, 0.0};  // norm 1.005
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kInvalidQuaternion);
+  t.orientation[0] = {0.0, 0.0, 0.0, 0.0};
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kInvalidQuaternion);
+  t = goodTargets(*model, 11);
+  t.arm_name[0] = "tail";
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kUnknownArm);
+  t = goodTargets(*model, 11);
+  t.arm_name[1] = t.arm_name[0];
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kUnknownArm);
+  t = goodTargets(*model, 11);
+  t.utime = kNow - 500000;
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kStale);
+  t.utime = kNow + 500000;  // from the future: a sender's clock is off
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kStale);
+  EXPECT_EQ(check(g, encode(goodTargets(*model, 10))), TargetStatus::kOutOfOrder);
+  EXPECT_EQ(check(g, encode(goodTargets(*model, 3))), TargetStatus::kOutOfOrder);
+
+  std::vector<unsigned char> b = encode(goodTargets(*model, 11));
+  b.resize(b.size() - 5);
+  EXPECT_EQ(check(g, b), TargetStatus::kMalformed);
+  EXPECT_EQ(check(g, std::vector<unsigned char>(3, 0)), TargetStatus::kMalformed);
+  EXPECT_EQ(check(g, std::vector<unsigned char>()), TargetStatus::kMalformed);
+  b = encode(goodTargets(*model, 11));
+  b.push_back(0);  // trailing bytes: not one whole message
+  EXPECT_EQ(check(g, b), TargetStatus::kMalformed);
+  // A hostile count: num_arms = -1 makes the generated decoder size a
+  // vector to 2^64 - 1.
+  b = encode(goodTargets(*model, 11));
+  b[8 + 16] = 0xff;
+  EXPECT_EQ(check(g, b), TargetStatus::kMalformed);
+  hrik_lcm::joint_command_t other{};
+  EXPECT_EQ(check(g, encode(other)), TargetStatus::kForeign);
+
+  // After all that, the next good target still comes through.
+  EXPECT_EQ(check(g, encode(goodTargets(*model, 11))), TargetStatus::kSolved);
+  EXPECT_EQ(last.seq, 11);
+}
+
+TEST_F(Gate, SmallQuaternionErrorIsNormalisedAndInactiveArmsHold) {
+  TargetGate g(*model, TargetChecks{});
+  auto t = goodTargets(*model, 1);
+  t.orientation[0] = {1.0004, 0.0, 0.0, 0.0};
+  t.active[1] = false;
+  t.position[1] = {NAN, NAN, NAN};  // ignored: the arm is inactive
+  ASSERT_EQ(check(g, encode(t)), TargetStatus::kSolved);
+  EXPECT_TRUE(last.active[0]);
+  EXPECT_FALSE(last.active[1]);
+  EXPECT_NEAR((last.pose[0].R - Eigen::Matrix3d::Identity()).norm(), 0, 1e-15);
+}
+
+TEST_F(Gate, RestartedSenderIsAcceptedAgain) {
+  TargetGate g(*model, TargetChecks{});
+  auto t = goodTargets(*model, 500);
+  t.utime = kNow - 3000000 + 50000;
+  TargetChecks loose;
+  loose.max_age_us = 4000000;
+  TargetGate g2(*model, loose);
+  ASSERT_EQ(check(g2, encode(t)), TargetStatus::kSolved);
+  auto restarted = goodTargets(*model, 1);  // seq from 1 again, 3 s later
+  EXPECT_EQ(check(g2, encode(restarted)), TargetStatus::kSolved);
+}
+
+TEST_F(Gate, JointStateNeedsEveryActiveJointAndFiniteValues) {
+  hrik_lcm::joint_state_t s{};
+  s.utime = kNow;
+  for (int j = 0; j < model->num_joints; ++j) {
+    if (model->joints[j].passive) continue;
+    s.joint_name.push_back(std::string(model->joints[j].name.view()));
+    s.joint_position.push_back(0.01 * j);
+    s.joint_velocity.push_back(0.0);
+  }
+  s.num_joints = static_cast<int16_t>(s.joint_name.size());
+  JointStateFrame f;
+  ASSERT_TRUE(admitJointState(*model, encode(s).data(), s.getEncodedSize(), 7, &f));
+  JointVector<double> coupled = f.q;
+  applyPassiveCouplings(*model, coupled.data());
+  EXPECT_EQ(coupled, f.q);
+  EXPECT_EQ(f.q[model->findJoint("torso_2")], 0.01 * model->findJoint("torso_2"));
+  auto bad = s;
+  bad.joint_position[2] = NAN;
+  EXPECT_FALSE(admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  bad = s;
+  bad.joint_name[0] = "nope";
+  EXPECT_FALSE(admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  bad = s;
+  bad.num_joints -= 1;
+  bad.joint_name.pop_back(), bad.joint_position.pop_back(), bad.joint_velocity.pop_back();
+  EXPECT_FALSE(admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  EXPECT_FALSE(admitJointState(*model, encode(goodTargets(*model, 1)).data(), 40, 7, &f));
+}
+
+}  // namespace
+}  // namespace hrik::rt

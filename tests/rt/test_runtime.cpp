@@ -1,0 +1,151 @@
+// The runtime without LCM: targets go into its input buffer as the bridge
+// would put them, commands come out of its ring. Checks that every target is
+// answered, commands stay within limits and reach the targets, unreachable
+// targets hold the last valid command, and the watchdog holds and reports.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "../test_support.h"
+#include "hrik_rt/clock.h"
+#include "hrik_rt/demo_targets.h"
+#include "hrik_rt/runtime.h"
+
+namespace hrik::rt {
+namespace {
+
+RuntimeOptions testOptions() {
+  RuntimeOptions o;
+  o.loop_thread.priority = 0;  // shared test machines: no real-time priorities
+  o.ik_thread.priority = 0;
+  o.lock_memory = false;
+  o.watchdog_ns = 100000000;
+  return o;
+}
+
+class RuntimeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    model = test::loadShipped("justin");
+    demo = std::make_unique<TrayDemo>(*model);
+    runtime = std::make_unique<Runtime>(*model, WholeBodyOptions(), testOptions(), demo->home().data());
+    ASSERT_TRUE(runtime->valid());
+  }
+  void send(std::int64_t seq, const Pose<double>* poses) {
+    TargetFrame& f = runtime->targetInput().writeSlot();
+    f = TargetFrame();
+    f.seq = seq;
+    f.utime_us = realtimeUs();
+    f.arrival_ns = monotonicNs();
+    for (int a = 0; a < model->num_arms; ++a) f.active[a] = true, f.pose[a] = poses[a];
+    runtime->targetInput().publish();
+  }
+  // Collects commands for `ms` milliseconds, checking each one.
+  void drain(int ms) {
+    const std::int64_t end = monotonicNs() + std::int64_t{ms} * 1000000;
+    while (monotonicNs() < end) {
+      CommandFrame c;
+      while (runtime->popCommand(c)) {
+        ASSERT_LE(limitViolation(*model, c.q.data()), 0.0) << "tick " << c.tick;
+        for (int j = 0; j < model->num_joints; ++j) {
+          ASSERT_TRUE(std::isfinite(c.q[j]) && std::isfinite(c.v[j]));
+          ASSERT_LE(std::abs(c.v[j]), model->joints[j].velocity * (1 + 1e-9));
+        }
+        if (!commands.empty()) {
+          ASSERT_GT(c.tick, commands.back().tick);
+          ASSERT_GE(c.target_seq, commands.back().target_seq);
+        }
+        commands.push_back(c);
+      }
+      sleepUntil(monotonicNs() + 2000000);
+    }
+  }
+  std::unique_ptr<Model> model;
+  std::unique_ptr<TrayDemo> demo;
+  std::unique_ptr<Runtime> runtime;
+  std::vector<CommandFrame> commands;
+};
+
+TEST_F(RuntimeTest, AnswersTargetsAndItsCommandsReachThem) {
+  runtime->start(nullptr);
+  Pose<double> poses[kMaxArms];
+  // 50 targets of the tray demo, the next one sent once the last one is
+  // answered (a target superseded before the IK task runs is not answered).
+  for (int seq = 1; seq <= 50; ++seq) {
+    demo->targetsAt(seq * 0.02, poses);
+    send(seq, poses);
+    for (int wait = 0; wait < 200 && (commands.empty() || commands.back().target_seq < seq); ++wait) drain(10);
+  }
+  drain(1500);  // the interpolator settles on the last solution
+  runtime->stop();
+  ASSERT_FALSE(commands.empty());
+  std::vector<bool> answered(51, false);
+  for (const CommandFrame& c : commands)
+    if (c.target_seq > 0) answered[c.target_seq] = true;
+  for (int seq = 1; seq <= 50; ++seq) EXPECT_TRUE(answered[seq]) << "target " << seq << " never answered";
+  const CommandFrame& last = commands.back();
+  EXPECT_EQ(last.target_seq, 50);
+  EXPECT_EQ(last.status, TargetStatus::kSolved);
+  LinkFrames<double> f;
+  forwardKinematics(*model, last.q.data(), f.data());
+  for (int a = 0; a < model->num_arms; ++a) {
+    EXPECT_LT(test::positionError(f[model->arms[a].tcp_link], poses[a]), 1e-9);
+    EXPECT_LT(test::rotationError(f[model->arms[a].tcp_link], poses[a]), 1e-9);
+  }
+  EXPECT_EQ(runtime->stats().counters.get(Counter::kSolved), 50);
+  EXPECT_EQ(runtime->stats().counters.get(Counter::kCommandsDropped), 0);
+  EXPECT_GT(runtime->stats().end_to_end.count(), 0);
+}
+
+TEST_F(RuntimeTest, UnreachableTargetHoldsTheLastValidCommand) {
+  runtime->start(nullptr);
+  Pose<double> poses[kMaxArms];
+  demo->targetsAt(0.0, poses);
+  send(1, poses);
+  drain(1500);
+  const CommandFrame settled = commands.back();
+  ASSERT_EQ(settled.status, TargetStatus::kSolved);
+  poses[0].p += Eigen::Vector3d(3.0, 0, 0);  // 3 m away: nothing reaches it
+  send(2, poses);
+  commands.clear();
+  drain(300);
+  runtime->stop();
+  ASSERT_FALSE(commands.empty());
+  EXPECT_EQ(commands.back().target_seq, 2);
+  EXPECT_EQ(commands.back().status, TargetStatus::kUnreachable);
+  for (const CommandFrame& c : commands)
+    for (int j = 0; j < model->num_joints; ++j) ASSERT_NEAR(c.q[j], settled.q[j], 1e-12);
+  EXPECT_EQ(runtime->stats().counters.get(Counter::kUnreachable), 1);
+}
+
+TEST_F(RuntimeTest, WatchdogHoldsAndReportsWhenTargetsStop) {
+  runtime->start(nullptr);
+  Pose<double> poses[kMaxArms];
+  for (int seq = 1; seq <= 5; ++seq) {
+    demo->targetsAt(seq * 0.02, poses);
+    send(seq, poses);
+    drain(20);
+  }
+  EXPECT_FALSE(runtime->holding());
+  drain(1000);  // 10 watchdog periods without targets
+  EXPECT_TRUE(runtime->holding());
+  EXPECT_TRUE(commands.back().holding);
+  EXPECT_EQ(runtime->stats().counters.get(Counter::kWatchdogTrips), 1);
+  const CommandFrame held = commands.back();
+  commands.clear();
+  drain(200);
+  for (const CommandFrame& c : commands)
+    for (int j = 0; j < model->num_joints; ++j) ASSERT_EQ(c.q[j], held.q[j]);
+  // Targets again: the hold ends.
+  demo->targetsAt(0.2, poses);
+  send(6, poses);
+  drain(100);
+  runtime->stop();
+  EXPECT_FALSE(commands.back().holding);
+  EXPECT_EQ(commands.back().target_seq, 6);
+}
+
+}  // namespace
+}  // namespace hrik::rt
