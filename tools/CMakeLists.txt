@@ -27,3 +27,8 @@ if(HRIK_BUILD_BENCHMARKS)
   target_link_libraries(hrik_bench_whole_body PRIVATE hrik_loader hrik_kdl_bridge)
   target_compile_definitions(hrik_bench_whole_body PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
+
+# Sends TCP targets to the daemon over LCM (tray demo, random, replay).
+add_executable(hrik_target_sender sender/target_sender_main.cpp)
+target_link_libraries(hrik_target_sender PRIVATE hrik_rt hrik_loader)
+target_compile_definitions(hrik_target_sender PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
