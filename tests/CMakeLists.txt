@@ -15,6 +15,8 @@ add_executable(hrik_tests
   test_arm_ik.cpp
   test_whole_body.cpp
   test_validity.cpp
+  test_solver_config.cpp
+  test_solver.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge Ceres::ceres GTest::gtest_main)
 target_compile_definitions(hrik_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
