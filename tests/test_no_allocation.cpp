@@ -15,6 +15,7 @@
 #include "hrik/jacobian.h"
 #include "hrik/whole_body_solver.h"
 #include "hrik/kinematics.h"
+#include "hrik/solver.h"
 #include "hrik/srs_analysis.h"
 #include "test_support.h"
 
@@ -158,6 +159,49 @@ TEST(NoAllocation, WholeBodySolverOnJustin) {
     solver.solve(ptr.data(), guess.data(), configs[n % 64].data(), ptr.data());
   }
   EXPECT_EQ(guard.stop(), 0);
+}
+
+// The facade on both kinds of model: one-arm (ArmIkSolver with its search)
+// and whole-body with restarts; the steady clock it reads allocates nothing either.
+void solveWithoutAllocating(const char* name, const SolverSettings& settings, int solves) {
+  auto m = test::loadShipped(name);
+  Solver solver(*m, settings);
+  ASSERT_TRUE(solver.valid());
+  std::mt19937_64 rng(54);
+  std::vector<JointVector<double>> configs;
+  std::vector<std::array<Pose<double>, kMaxArms>> targets;
+  for (int i = 0; i < 64; ++i) {
+    const JointVector<double> q = test::randomConfiguration(*m, rng);
+    LinkFrames<double> f;
+    forwardKinematics(*m, q.data(), f.data());
+    std::array<Pose<double>, kMaxArms> t{};
+    for (int a = 0; a < m->num_arms; ++a) t[a] = f[m->arms[a].tcp_link];
+    targets.push_back(t);
+    configs.push_back(q);
+  }
+  int restarts = 0;
+  AllocationGuard guard;
+  for (int n = 0; n < solves; ++n) {
+    const auto& t = targets[n % 64];
+    std::array<const Pose<double>*, kMaxArms> ptr{};
+    for (int a = 0; a < m->num_arms; ++a) ptr[a] = &t[a];
+    if (n % 7 == 3) ptr[0] = nullptr;  // an inactive arm now and then
+    const SolveResult& r = solver.solve(ptr.data(), configs[(n + 1) % 64].data(), configs[n % 64].data(), ptr.data());
+    restarts += r.restarts;
+  }
+  EXPECT_EQ(guard.stop(), 0);
+  if (settings.variant == SolverVariant::kSubchainsIterative && !solver.singleArm()) {
+    EXPECT_GT(restarts, 0);
+  }
+}
+
+TEST(NoAllocation, SolverOnIiwa14) { solveWithoutAllocating("iiwa14", SolverSettings(), 3000); }
+
+TEST(NoAllocation, SolverOnJustin) {
+  SolverSettings s;
+  s.variant = SolverVariant::kSubchainsIterative;
+  s.whole_body.restarts = 30;
+  solveWithoutAllocating("justin", s, 1000);
 }
 
 }  // namespace
