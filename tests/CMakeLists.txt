@@ -41,3 +41,19 @@ endif()
 if(HRIK_BUILD_BENCHMARKS)
   add_test(NAME bench_whole_body_quick COMMAND hrik_bench_whole_body --targets 10)
 endif()
+
+# The batch tool end to end, on targets it generates: all solved on Justin (the
+# iterative variant from guesses within 0.05 rad, as in the source's
+# experiment) and on iiwa14 (from the default initial configuration);
+# malformed lines reported by line while the others are still solved.
+add_test(NAME batch_tool_justin
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/justin.yaml
+                 -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/solver_iterative.yaml -DINIT_NOISE=0.05 -DMODE=solve
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_justin -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
+add_test(NAME batch_tool_iiwa14
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml
+                 -DCONFIG=${HRIK_MODEL_DIR}/solver.yaml -DMODE=solve
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_iiwa14 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
+add_test(NAME batch_tool_malformed_lines
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml -DMODE=malformed
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_malformed -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)

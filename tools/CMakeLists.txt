@@ -10,6 +10,10 @@ target_link_libraries(hrik_kdl_bridge PUBLIC hrik_core ${orocos_kdl_LIBRARIES})
 add_executable(hrik_selfmotion selfmotion/selfmotion_main.cpp)
 target_link_libraries(hrik_selfmotion PRIVATE hrik_loader)
 
+# Solves a file of targets with the configured solver; also writes reachable targets.
+add_executable(hrik_batch batch/batch_main.cpp batch/target_line.cpp batch/configurations.cpp)
+target_link_libraries(hrik_batch PRIVATE hrik_loader)
+
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_bench_kinematics bench/bench_kinematics.cpp)
   target_link_libraries(hrik_bench_kinematics PRIVATE hrik_loader hrik_kdl_bridge)

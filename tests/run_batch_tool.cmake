@@ -1,0 +1,112 @@
+# Runs hrik_batch end to end on targets it generated itself.
+#   -DTOOL=hrik_batch -DMODEL=model.yaml -DOUT=dir -DMODE=solve|malformed [-DCONFIG=solver.yaml] [-DN=targets]
+#   [-DINIT_NOISE=rad]: initial configurations within that of the targets' own (default: the tool's default)
+# solve:     every generated target solved, one result line each, exit 0.
+# malformed: generated targets mixed with malformed lines: exit 1, stderr names
+#            each malformed line, which gets a 'malformed' result, and the
+#            good lines are still solved.
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+if(NOT N)
+  set(N 20)
+endif()
+
+set(noise_args)
+if(DEFINED INIT_NOISE)
+  set(noise_args --init-noise ${INIT_NOISE})
+endif()
+execute_process(COMMAND ${TOOL} --model ${MODEL} --make-targets ${N} --seed 5 ${noise_args} --out ${OUT}/generated.txt
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hrik_batch --make-targets failed with ${rc}: ${err}")
+endif()
+file(STRINGS ${OUT}/generated.txt generated REGEX "^[^#]")
+list(LENGTH generated count)
+if(NOT count EQUAL N)
+  message(FATAL_ERROR "--make-targets ${N} wrote ${count} targets")
+endif()
+
+# Result lines (no '#') as a list; checks that line `number` has `status`.
+function(expect_status results number status)
+  foreach(r IN LISTS results)
+    if(r MATCHES "^${number} ([a-z-]+) ")
+      if(NOT CMAKE_MATCH_1 STREQUAL status)
+        message(FATAL_ERROR "input line ${number}: status ${CMAKE_MATCH_1}, expected ${status}:\n${r}")
+      endif()
+      return()
+    endif()
+  endforeach()
+  message(FATAL_ERROR "no result for input line ${number}")
+endfunction()
+
+set(config_args)
+if(CONFIG)
+  set(config_args --config ${CONFIG})
+endif()
+
+if(MODE STREQUAL "solve")
+  execute_process(COMMAND ${TOOL} --model ${MODEL} ${config_args} --in ${OUT}/generated.txt --out ${OUT}/results.txt
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  file(STRINGS ${OUT}/results.txt results REGEX "^[^#]")
+  list(LENGTH results count)
+  if(NOT count EQUAL N)
+    message(FATAL_ERROR "${count} result lines for ${N} targets")
+  endif()
+  # The generated file has its comments on lines 1-2: targets from line 3.
+  math(EXPR last "${N} + 2")
+  foreach(line RANGE 3 ${last})
+    expect_status("${results}" ${line} solved)
+  endforeach()
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "hrik_batch exited with ${rc}, expected 0: ${err}")
+  endif()
+elseif(MODE STREQUAL "malformed")
+  list(GET generated 0 t0)
+  list(GET generated 1 t1)
+  list(GET generated 2 t2)
+  list(GET generated 3 t3)
+  # One arm (iiwa14, lwr): 7 numbers per target, 7 joints after 'init'.
+  set(lines
+      "# a comment, then a blank line"
+      ""
+      "${t0}"
+      "0.1 0.2 0.3"
+      "${t1}"
+      "0.4 abc 0.5 1 0 0 0"
+      "0.4 0.1 nan 1 0 0 0"
+      "0.4 0.1 0.5 1 1 0 0"
+      "${t2}  # trailing comment"
+      "${t3} init 0 0 0 0 0"
+      "${t3} init 0.1 0.2 0.1 -0.5 0.1 0.3 0.1"
+      "-")  # the arm inactive: the default configuration, held
+  set(expect solved malformed solved malformed malformed malformed solved malformed solved solved)
+  set(expect_lines 3 4 5 6 7 8 9 10 11 12)
+  set(malformed_lines 4 6 7 8 10)
+  file(WRITE ${OUT}/mixed.txt "")
+  foreach(l IN LISTS lines)
+    file(APPEND ${OUT}/mixed.txt "${l}\n")
+  endforeach()
+  execute_process(COMMAND ${TOOL} --model ${MODEL} ${config_args} --in ${OUT}/mixed.txt --out ${OUT}/results.txt
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 1)
+    message(FATAL_ERROR "hrik_batch exited with ${rc}, expected 1: ${err}")
+  endif()
+  foreach(line IN LISTS malformed_lines)
+    string(FIND "${err}" "mixed.txt line ${line}: " at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "stderr does not name line ${line}:\n${err}")
+    endif()
+  endforeach()
+  file(STRINGS ${OUT}/results.txt results REGEX "^[^#]")
+  list(LENGTH results count)
+  if(NOT count EQUAL 10)  # every non-blank, non-comment line
+    message(FATAL_ERROR "${count} result lines, expected 10")
+  endif()
+  foreach(i RANGE 9)
+    list(GET expect_lines ${i} line)
+    list(GET expect ${i} status)
+    expect_status("${results}" ${line} ${status})
+  endforeach()
+else()
+  message(FATAL_ERROR "unknown MODE '${MODE}'")
+endif()

@@ -1,0 +1,233 @@
+// hrik_batch: solves a file of TCP targets, one per line, and writes one
+// result line per target (docs/batch.md). With --make-targets it writes
+// reachable targets instead (forward kinematics of random valid
+// configurations), so there is always input to try.
+// Exit codes: 0 every line solved, 1 a line failed or was malformed,
+// 2 start-up errors (options, model or config file, unreadable files).
+#include <cerrno>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "configurations.h"
+#include "hrik/solver.h"
+#include "model_loader.h"
+#include "solver_config.h"
+#include "target_line.h"
+
+namespace {
+
+using namespace hrik;
+
+const char* kUsage =
+    "usage: hrik_batch --model MODEL.yaml [--config SOLVER.yaml] [--in FILE|-] [--out FILE|-]\n"
+    "       hrik_batch --model MODEL.yaml --make-targets N [--seed S] [--init-noise RAD] [--out FILE|-]\n"
+    "  --model         robot sidecar (YAML) to load (required)\n"
+    "  --config        solver configuration (default: the built-in defaults, as in models/solver.yaml)\n"
+    "  --in            targets, one per line (default -: standard input)\n"
+    "  --out           results (default -: standard output)\n"
+    "  --make-targets  write N reachable targets instead of solving (FK of random valid configurations)\n"
+    "  --seed          seed of --make-targets (default 1)\n"
+    "  --init-noise    with --make-targets: also write 'init', the generating configuration plus\n"
+    "                  uniform noise in [-RAD, RAD] per active joint (the source's experiment)\n"
+    "\n"
+    "Input line: per arm, in the model's arm order, either 'x y z qw qx qy qz' (position in metres\n"
+    "in the root frame, unit quaternion to 1e-6) or '-' for an inactive arm (it holds its joints);\n"
+    "then optionally 'init' and one value per joint (all joints in model order, passive included)\n"
+    "as the initial configuration. Without 'init' the solve starts from the middle of every active\n"
+    "joint's limits (0 for unlimited joints), passive joints coupled. '#' starts a comment; blank\n"
+    "lines are skipped.\n"
+    "Output line: input line number, status (solved, no-valid-solution, out-of-reach,\n"
+    "invalid-input, malformed), iterations, restarts, solve time in microseconds, TCP position error\n"
+    "(m) and rotation error (rad), then every joint value (%.17g). Malformed lines are reported on\n"
+    "standard error with the file and line, get a 'malformed' line with nan values, and the batch\n"
+    "goes on.\n"
+    "Exit codes: 0 every line solved, 1 some line failed or was malformed, 2 start-up error.\n";
+
+struct Options {
+  std::string model, config, in = "-", out = "-";
+  long make_targets = -1;  // -1: solve
+  std::uint64_t seed = 1;
+  double init_noise = -1;  // radians; < 0: no 'init' written
+};
+
+[[noreturn]] void startupError(const std::string& message) {
+  std::cerr << "hrik_batch: " << message << "\n";
+  std::exit(2);
+}
+[[noreturn]] void usageError(const std::string& message) {
+  startupError(message + "\n(hrik_batch --help lists the options)");
+}
+
+bool parseUnsigned(const std::string& s, unsigned long long* out) {
+  if (s.empty() || s[0] == '-' || s[0] == '+') return false;
+  char* end = nullptr;
+  errno = 0;
+  *out = std::strtoull(s.c_str(), &end, 10);
+  return *end == '\0' && errno != ERANGE;
+}
+
+Options parseOptions(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    if (a != "--model" && a != "--config" && a != "--in" && a != "--out" && a != "--make-targets" && a != "--seed" &&
+        a != "--init-noise")
+      usageError("unknown option '" + a + "'");
+    if (i + 1 >= argc) usageError("option " + a + " needs a value");
+    const std::string v = argv[++i];
+    unsigned long long n = 0;
+    if (a == "--model") o.model = v;
+    if (a == "--config") o.config = v;
+    if (a == "--in") o.in = v;
+    if (a == "--out") o.out = v;
+    if (a == "--make-targets") {
+      if (!parseUnsigned(v, &n) || n > 100000000ull)
+        usageError("--make-targets must be an integer in [0, 100000000], got '" + v + "'");
+      o.make_targets = static_cast<long>(n);
+    }
+    if (a == "--seed") {
+      if (!parseUnsigned(v, &n)) usageError("--seed must be a non-negative 64-bit integer, got '" + v + "'");
+      o.seed = n;
+    }
+    if (a == "--init-noise") {
+      char* end = nullptr;
+      o.init_noise = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(o.init_noise >= 0.0 && o.init_noise <= 10.0))
+        usageError("--init-noise must be a number of radians in [0, 10], got '" + v + "'");
+    }
+  }
+  if (o.model.empty()) usageError("--model is required");
+  if (o.make_targets >= 0 && !o.config.empty()) usageError("--config does not apply to --make-targets");
+  if (o.make_targets >= 0 && o.in != "-") usageError("--in does not apply to --make-targets");
+  if (o.make_targets < 0 && o.init_noise >= 0) usageError("--init-noise needs --make-targets");
+  return o;
+}
+
+// Standard output for "-", else the file (a start-up error if it cannot be created).
+FILE* openOutput(const std::string& path) {
+  if (path == "-") return stdout;
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) startupError(path + ": cannot create the output file");
+  return f;
+}
+
+void printPose(FILE* out, const Pose<double>& p) {
+  const Eigen::Quaterniond q(p.R);
+  std::fprintf(out, " %.17g %.17g %.17g %.17g %.17g %.17g %.17g", p.p.x(), p.p.y(), p.p.z(), q.w(), q.x(), q.y(),
+               q.z());
+}
+
+int makeTargets(const Model& m, const Options& o) {
+  FILE* out = openOutput(o.out);
+  std::mt19937_64 rng(o.seed);
+  std::fprintf(out, "# hrik_batch --make-targets %ld --seed %" PRIu64 " for model %s\n# per arm:", o.make_targets,
+               o.seed, m.name.c_str());
+  for (int a = 0; a < m.num_arms; ++a) std::fprintf(out, " %s: x y z qw qx qy qz", m.arms[a].name.c_str());
+  if (o.init_noise >= 0) std::fprintf(out, " init (%d joints, +-%g rad from the target's own)", m.num_joints, o.init_noise);
+  std::fprintf(out, "\n");
+  LinkFrames<double> frames;
+  for (long n = 0; n < o.make_targets; ++n) {
+    JointVector<double> q{};
+    if (!batch::randomValidConfiguration(m, rng, &q))
+      startupError("model '" + std::string(m.name.view()) + "': no configuration within the limits found");
+    forwardKinematics(m, q.data(), frames.data());
+    for (int a = 0; a < m.num_arms; ++a) printPose(out, frames[m.arms[a].tcp_link]);
+    if (o.init_noise >= 0) {
+      std::fprintf(out, " init");
+      for (int j = 0; j < m.num_joints; ++j) {
+        const double d = m.joints[j].passive ? 0.0 : std::uniform_real_distribution<double>(-o.init_noise, o.init_noise)(rng);
+        std::fprintf(out, " %.17g", q[j] + d);
+      }
+    }
+    std::fprintf(out, "\n");
+  }
+  return (out == stdout ? std::fflush(out) : std::fclose(out)) == 0 ? 0 : 2;
+}
+
+SolverSettings settingsFor(const Model& m, const Options& o) {
+  SolverConfig config;
+  LoadError err;
+  if (!o.config.empty() && !loadSolverConfig(o.config, &config, &err)) startupError(err.what());
+  SolverSettings s;
+  if (!toSolverSettings(config, m, &s, &err)) startupError(err.what());
+  return s;
+}
+
+void printResult(FILE* out, long line, const char* status, const SolveResult* r, int num_joints) {
+  if (r == nullptr) {  // malformed: the columns stay, filled with nan
+    std::fprintf(out, "%ld %s 0 0 0 nan nan", line, status);
+    for (int j = 0; j < num_joints; ++j) std::fprintf(out, " nan");
+  } else {
+    std::fprintf(out, "%ld %s %d %d %.3f %.17g %.17g", line, status, r->iterations, r->restarts,
+                 static_cast<double>(r->solve_time.count()) * 1e-3, r->report.position_error,
+                 r->report.rotation_error);
+    for (int j = 0; j < num_joints; ++j) std::fprintf(out, " %.17g", r->q[j]);
+  }
+  std::fprintf(out, "\n");
+}
+
+int solveAll(const Model& m, const Options& o) {
+  Solver solver(m, settingsFor(m, o));
+  if (!solver.valid()) startupError("model '" + std::string(m.name.view()) + "': no solver covers this model");
+  std::ifstream file;
+  if (o.in != "-") {
+    file.open(o.in);
+    if (!file) startupError(o.in + ": cannot open the targets file");
+  }
+  std::istream& in = o.in == "-" ? std::cin : file;
+  const std::string in_name = o.in == "-" ? "<stdin>" : o.in;
+  FILE* out = openOutput(o.out);
+
+  if (solver.singleArm()) {
+    std::fprintf(out, "# hrik_batch: model %s, single-arm solver\n", m.name.c_str());
+  } else {
+    std::fprintf(out, "# hrik_batch: model %s, whole-body solver, variant %s\n", m.name.c_str(),
+                 toString(solver.settings().variant));
+  }
+  std::fprintf(out, "# line status iterations restarts time_us position_error rotation_error");
+  for (int j = 0; j < m.num_joints; ++j) std::fprintf(out, " %s", m.joints[j].name.c_str());
+  std::fprintf(out, "\n");
+
+  const JointVector<double> mid = batch::midConfiguration(m);
+  bool all_solved = true;
+  std::string text;
+  for (long line = 1; std::getline(in, text); ++line) {
+    if (batch::isBlankOrComment(text)) continue;
+    batch::TargetLine t;
+    std::string error;
+    if (!batch::parseTargetLine(m, text, &t, &error)) {
+      std::cerr << "hrik_batch: " << in_name << " line " << line << ": " << error << "\n";
+      printResult(out, line, "malformed", nullptr, m.num_joints);
+      all_solved = false;
+      continue;
+    }
+    std::array<const Pose<double>*, kMaxArms> targets{};
+    for (int a = 0; a < m.num_arms; ++a) targets[a] = t.active[a] ? &t.target[a] : nullptr;
+    const SolveResult& r = solver.solve(targets.data(), t.has_init ? t.q_init.data() : mid.data());
+    printResult(out, line, toString(r.status), &r, m.num_joints);
+    all_solved = all_solved && r.status == SolveStatus::kSolved;
+  }
+  if (in.bad()) startupError(in_name + ": read error");
+  if ((out == stdout ? std::fflush(out) : std::fclose(out)) != 0) startupError(o.out + ": write error");
+  return all_solved ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parseOptions(argc, argv);
+  LoadError err;
+  const std::unique_ptr<Model> model = loadModel(o.model, &err);
+  if (!model) startupError(err.what());
+  return o.make_targets >= 0 ? makeTargets(*model, o) : solveAll(*model, o);
+}
