@@ -8,6 +8,7 @@ add_library(hrik_core
   src/validity.cpp
   src/arm_ik.cpp
   src/whole_body_solver.cpp
+  src/solver.cpp
 )
 target_include_directories(hrik_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Ceres REQUIRED)  # header-only parts: TinySolver and Jets
@@ -19,6 +20,7 @@ add_library(hrik_loader
   loader/model_loader.cpp
   loader/urdf_reader.cpp
   loader/sidecar_reader.cpp
+  loader/solver_config.cpp
 )
 target_include_directories(hrik_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/loader)
 target_link_libraries(hrik_loader PUBLIC hrik_core PRIVATE PkgConfig::URDFDOM yaml-cpp)

@@ -15,6 +15,8 @@ add_executable(hrik_tests
   test_arm_ik.cpp
   test_whole_body.cpp
   test_validity.cpp
+  test_solver_config.cpp
+  test_solver.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge Ceres::ceres GTest::gtest_main)
 target_compile_definitions(hrik_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
@@ -58,3 +60,19 @@ add_executable(hrik_rt_alloc_tests rt/test_rt_no_allocation.cpp)
 target_link_libraries(hrik_rt_alloc_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
 target_compile_definitions(hrik_rt_alloc_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_rt_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# The batch tool end to end, on targets it generates: all solved on Justin (the
+# iterative variant from guesses within 0.05 rad, as in the source's
+# experiment) and on iiwa14 (from the default initial configuration);
+# malformed lines reported by line while the others are still solved.
+add_test(NAME batch_tool_justin
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/justin.yaml
+                 -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/solver_iterative.yaml -DINIT_NOISE=0.05 -DMODE=solve
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_justin -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
+add_test(NAME batch_tool_iiwa14
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml
+                 -DCONFIG=${HRIK_MODEL_DIR}/solver.yaml -DMODE=solve
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_iiwa14 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
+add_test(NAME batch_tool_malformed_lines
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml -DMODE=malformed
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_malformed -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
