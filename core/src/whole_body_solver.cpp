@@ -151,7 +151,7 @@ bool WholeBodyProblem::operator()(const double* x, double* r, double* jacobian) 
 }
 
 WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& options)
-    : model_(model), options_(options) {
+    : model_(model), options_(options), configured_(options) {
   WholeBodyProblem& p = problem_;
   p.model = &model_;
   p.options = &options_;
@@ -214,6 +214,12 @@ bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const P
   p.cached = false;
   r.iterations += lm_.Solve(p, &x).iterations;
   return true;
+}
+
+void WholeBodySolver::setBudget(int max_iterations, int restarts) {
+  options_.max_iterations = max_iterations > 0 ? max_iterations : configured_.max_iterations;
+  options_.restarts = restarts >= 0 ? restarts : configured_.restarts;
+  lm_.options.max_num_iterations = options_.max_iterations;
 }
 
 const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets, const double* q_init,

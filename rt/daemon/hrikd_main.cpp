@@ -18,6 +18,7 @@
 #include "hrik_rt/latency_table.h"
 #include "hrik_rt/lcm_bridge.h"
 #include "model_loader.h"
+#include "solver_config.h"
 
 namespace {
 
@@ -32,7 +33,7 @@ struct Options {
   std::string url = kDefaultLcmUrl;
   Channels channels;
   RuntimeOptions runtime;
-  WholeBodyOptions solver;
+  std::string config;            // solver configuration (YAML); empty: the defaults
   TargetChecks checks;
   bool demo = false;
   double duration_s = 0;         // 0: until SIGINT/SIGTERM
@@ -58,8 +59,7 @@ void usage(FILE* f) {
                "  --ik-priority P       SCHED_FIFO priority of the IK task (default 70, 0: normal)\n"
                "  --loop-cpu N, --ik-cpu N   pin the threads (default: not pinned)\n"
                "  --no-mlock            do not lock memory\n"
-               "  --restarts N          restart budget of the solver (default 0: plain subchains)\n"
-               "  --iterations N        LM iterations per solve (default 4)\n"
+               "  --config FILE         solver configuration (docs/solver_config.md; default: built-in defaults)\n"
                "  --targets-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n",
                kDefaultLcmUrl);
 }
@@ -103,8 +103,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--loop-cpu") o.runtime.loop_thread.cpu = static_cast<int>(number("--loop-cpu"));
     else if (a == "--ik-cpu") o.runtime.ik_thread.cpu = static_cast<int>(number("--ik-cpu"));
     else if (a == "--no-mlock") o.runtime.lock_memory = false;
-    else if (a == "--restarts") o.solver.restarts = static_cast<int>(number("--restarts"));
-    else if (a == "--iterations") o.solver.max_iterations = std::max(1, static_cast<int>(number("--iterations")));
+    else if (a == "--config") o.config = value("--config");
     else if (a == "--targets-channel") o.channels.targets = value("--targets-channel");
     else if (a == "--joint-state-channel") o.channels.joint_state = value("--joint-state-channel");
     else if (a == "--command-channel") o.channels.command = value("--command-channel");
@@ -166,8 +165,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hrikd: %s\n", error.what().c_str());
     return 2;
   }
+  SolverSettings settings;
+  if (!o.config.empty()) {
+    SolverConfig config;
+    if (!loadSolverConfig(o.config, &config, &error) || !toSolverSettings(config, *model, &settings, &error)) {
+      std::fprintf(stderr, "hrikd: %s\n", error.what().c_str());
+      return 2;
+    }
+  }
   const TrayDemo demo(*model);
-  Runtime runtime(*model, o.solver, o.runtime, demo.home().data());
+  Runtime runtime(*model, settings, o.runtime, demo.home().data());
   if (!runtime.valid()) {
     std::fprintf(stderr, "hrikd: %s: the solver does not cover this model (too many variables)\n", o.model.c_str());
     return 2;
@@ -183,8 +190,8 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  std::printf("hrikd: model %s (%d joints, %d arms), LCM %s\n", o.model.c_str(), model->num_joints, model->num_arms,
-              o.url.c_str());
+  std::printf("hrikd: model %s (%d joints, %d arms), solver %s, LCM %s\n", o.model.c_str(), model->num_joints,
+              model->num_arms, toString(settings.variant), o.url.c_str());
   std::printf("hrikd: loop %d Hz, IK every %d cycles, channels %s -> %s, stats on %s\n", o.runtime.loop_hz,
               o.runtime.ik_divider, o.channels.targets.c_str(), o.channels.command.c_str(), o.channels.stats.c_str());
   std::vector<std::string> report;

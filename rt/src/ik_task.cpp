@@ -4,8 +4,8 @@
 
 namespace hrik::rt {
 
-IkTask::IkTask(const Model& model, const WholeBodyOptions& options, const double* q_start)
-    : model_(model), solver_(model, options) {
+IkTask::IkTask(const Model& model, const SolverSettings& settings, const double* q_start)
+    : model_(model), solver_(model, settings) {
   for (int j = 0; j < model_.num_joints; ++j) last_[j] = q_start[j];
   applyPassiveCouplings(model_, last_.data());
 }
@@ -21,8 +21,10 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkO
   }
   const double* q_init = measured ? measured->q.data() : last_.data();
 
+  // The message's budget: restarts -1 = none, 0 = configured, n = n.
+  solver_.setBudget(target.max_iterations, target.restarts < 0 ? 0 : target.restarts == 0 ? -1 : target.restarts);
   const std::int64_t t0 = monotonicNs();
-  const WholeBodyResult& r = solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
+  const SolveResult& r = solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
   const std::int64_t t1 = monotonicNs();
 
   out.seq = target.seq;
@@ -33,10 +35,10 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkO
   out.solve_time_us = (t1 - t0) * 1e-3;
   out.position_error = r.report.position_error;
   out.rotation_error = r.report.rotation_error;
-  out.valid = r.status == BodyStatus::kSolved;
+  out.valid = r.status == SolveStatus::kSolved;
   out.status = out.valid ? TargetStatus::kSolved
-               : r.status == BodyStatus::kInvalidInput ? TargetStatus::kInvalidNumber
-                                                       : TargetStatus::kUnreachable;
+               : r.status == SolveStatus::kInvalidInput ? TargetStatus::kInvalidNumber
+                                                        : TargetStatus::kUnreachable;
   if (out.valid) {
     last_ = r.q;
     for (int a = 0; a < model_.num_arms; ++a) {

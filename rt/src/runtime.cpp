@@ -6,7 +6,7 @@
 
 namespace hrik::rt {
 
-Runtime::Runtime(const Model& model, const WholeBodyOptions& solver, const RuntimeOptions& options,
+Runtime::Runtime(const Model& model, const SolverSettings& solver, const RuntimeOptions& options,
                  const double* q_start)
     : model_(model),
       options_(options),

@@ -42,7 +42,7 @@ TEST(RealTimeThreads, AllocateNothingOverThousandsOfCycles) {
   o.lock_memory = false;
   o.watchdog_ns = 50000000;
   o.on_rt_thread_start = [](const char*) { t_counting = true; };
-  Runtime runtime(*model, WholeBodyOptions(), o, demo.home().data());
+  Runtime runtime(*model, SolverSettings(), o, demo.home().data());
   runtime.start(nullptr);
   Pose<double> poses[kMaxArms];
   long commands = 0;

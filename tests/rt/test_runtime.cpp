@@ -30,7 +30,7 @@ class RuntimeTest : public ::testing::Test {
   void SetUp() override {
     model = test::loadShipped("justin");
     demo = std::make_unique<TrayDemo>(*model);
-    runtime = std::make_unique<Runtime>(*model, WholeBodyOptions(), testOptions(), demo->home().data());
+    runtime = std::make_unique<Runtime>(*model, SolverSettings(), testOptions(), demo->home().data());
     ASSERT_TRUE(runtime->valid());
   }
   void send(std::int64_t seq, const Pose<double>* poses) {

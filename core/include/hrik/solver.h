@@ -78,6 +78,9 @@ class Solver {
   bool singleArm() const { return single_arm_; }
   const SolverSettings& settings() const { return settings_; }
   const Model& model() const { return model_; }
+  // Per-solve budget of the whole-body solver (WholeBodySolver::setBudget);
+  // the one-arm solver searches completely and takes none.
+  void setBudget(int max_iterations, int restarts) { body_.setBudget(max_iterations, restarts); }
 
   // targets[a]: arm a's TCP target in the root frame (a indexes model.arms),
   // or nullptr to hold that arm's joints. q_init: the initial configuration,

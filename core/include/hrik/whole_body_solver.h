@@ -138,6 +138,10 @@ class WholeBodySolver {
   WholeBodySolver& operator=(const WholeBodySolver&) = delete;
 
   bool valid() const { return valid_; }
+  // Budget of the next solves (a target message may ask for one):
+  // max_iterations > 0 replaces the configured LM iterations, restarts >= 0
+  // the configured restarts; -1 (or 0 iterations) restores the configuration.
+  void setBudget(int max_iterations, int restarts);
   int numVariables() const { return problem_.num_torso + model_.num_arms; }
 
   // targets[a]: arm a's TCP target in the root frame, or nullptr to hold that
@@ -154,6 +158,7 @@ class WholeBodySolver {
 
   const Model& model_;
   WholeBodyOptions options_;
+  const WholeBodyOptions configured_;
   bool valid_ = false;
   WholeBodyProblem problem_;
   ceres::TinySolver<WholeBodyProblem> lm_;

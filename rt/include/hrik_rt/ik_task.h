@@ -2,7 +2,7 @@
 // The 100 Hz IK task: one solve on the newest target, warm-started from the
 // measured joints when they are fresh, else from the last solution. Holds
 // the last valid solution when a target cannot be reached. Allocation-free.
-#include "hrik/whole_body_solver.h"
+#include "hrik/solver.h"
 #include "hrik_rt/messages.h"
 
 namespace hrik::rt {
@@ -10,7 +10,7 @@ namespace hrik::rt {
 class IkTask {
  public:
   // q_start: the configuration before the first target (e.g. the robot's home).
-  IkTask(const Model& model, const WholeBodyOptions& options, const double* q_start);
+  IkTask(const Model& model, const SolverSettings& settings, const double* q_start);
   bool valid() const { return solver_.valid(); }
 
   // Solves `target`; `measured` (or null) is the initial configuration.
@@ -20,7 +20,7 @@ class IkTask {
 
  private:
   const Model& model_;
-  WholeBodySolver solver_;
+  Solver solver_;
   JointVector<double> last_{};                  // last valid solution (the command's goal)
   std::array<Pose<double>, kMaxArms> last_targets_{};
   std::array<bool, kMaxArms> last_active_{};

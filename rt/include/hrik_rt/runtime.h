@@ -42,7 +42,7 @@ class Runtime {
  public:
   using CommandRing = SpscRing<CommandFrame, 256>;
 
-  Runtime(const Model& model, const WholeBodyOptions& solver, const RuntimeOptions& options, const double* q_start);
+  Runtime(const Model& model, const SolverSettings& solver, const RuntimeOptions& options, const double* q_start);
   ~Runtime();
   Runtime(const Runtime&) = delete;
   Runtime& operator=(const Runtime&) = delete;
