@@ -76,3 +76,14 @@ add_test(NAME batch_tool_iiwa14
 add_test(NAME batch_tool_malformed_lines
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml -DMODE=malformed
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_malformed -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
+
+# The daemon and a sender as separate processes over LCM, inside a private
+# network namespace (nothing leaves loopback).
+add_executable(hrik_integration_tests integration/test_daemon_over_lcm.cpp)
+target_link_libraries(hrik_integration_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
+target_compile_definitions(hrik_integration_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}"
+                           HRIKD="$<TARGET_FILE:hrikd>" SENDER="$<TARGET_FILE:hrik_target_sender>")
+add_dependencies(hrik_integration_tests hrikd hrik_target_sender)
+add_test(NAME daemon_over_lcm_in_private_network
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_integration_tests>)
+set_tests_properties(daemon_over_lcm_in_private_network PROPERTIES TIMEOUT 300)

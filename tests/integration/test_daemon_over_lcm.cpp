@@ -1,0 +1,361 @@
+// The daemon and a sender as separate processes, talking LCM (udpm, ttl=0).
+// Runs inside a private network namespace (tools/in_private_network.sh, as
+// CTest starts it): nothing leaves loopback. Checks that targets are
+// answered, the commanded joints reach the targets through FK, each kind of
+// bad input is counted and survived with the command held, the watchdog
+// holds when the sender is killed, and SIGTERM shuts down cleanly.
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../test_support.h"
+#include "hrik_lcm/joint_command_t.hpp"
+#include "hrik_lcm/joint_state_t.hpp"
+#include "hrik_lcm/rt_stats_t.hpp"
+#include "hrik_lcm/tcp_targets_t.hpp"
+#include "hrik_rt/clock.h"
+#include "hrik_rt/demo_targets.h"
+
+namespace hrik {
+namespace {
+
+using rt::monotonicNs;
+using rt::realtimeUs;
+constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& out_file) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!out_file.empty()) {
+      FILE* f = std::fopen(out_file.c_str(), "w");
+      if (f) dup2(fileno(f), 1);
+    }
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int waitExit(pid_t pid, double timeout_s) {
+  const std::int64_t end = monotonicNs() + static_cast<std::int64_t>(timeout_s * 1e9);
+  int status = 0;
+  while (monotonicNs() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    usleep(10000);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+// Everything the daemon publishes, collected by a listener thread.
+class Listener {
+ public:
+  Listener() : lcm_(kUrl) {
+    lcm_.subscribe("HRIK_JOINT_COMMAND", &Listener::onCommand, this);
+    lcm_.subscribe("HRIK_RT_STATS", &Listener::onStats, this);
+    thread_ = std::thread([this] {
+      while (!stop_) lcm_.handleTimeout(10);
+    });
+  }
+  ~Listener() {
+    stop_ = true;
+    thread_.join();
+  }
+  void onCommand(const lcm::ReceiveBuffer*, const std::string&, const hrik_lcm::joint_command_t* c) {
+    std::lock_guard<std::mutex> l(m_);
+    commands_.push_back(*c);
+  }
+  void onStats(const lcm::ReceiveBuffer*, const std::string&, const hrik_lcm::rt_stats_t* s) {
+    std::lock_guard<std::mutex> l(m_);
+    stats_ = *s;
+    ++stats_count_;
+  }
+  std::vector<hrik_lcm::joint_command_t> commands() {
+    std::lock_guard<std::mutex> l(m_);
+    return commands_;
+  }
+  void clearCommands() {
+    std::lock_guard<std::mutex> l(m_);
+    commands_.clear();
+  }
+  // Waits for a stats message newer than now, then returns a counter.
+  std::int64_t counterAfterNextStats(const std::string& name) {
+    const hrik_lcm::rt_stats_t s = nextStats();
+    for (int i = 0; i < s.num_counters; ++i)
+      if (s.counter_name[i] == name) return s.counter_value[i];
+    ADD_FAILURE() << "no counter " << name;
+    return -1;
+  }
+  hrik_lcm::rt_stats_t nextStats() {
+    int seen;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      seen = stats_count_;
+    }
+    for (int i = 0; i < 300; ++i) {
+      usleep(10000);
+      std::lock_guard<std::mutex> l(m_);
+      if (stats_count_ > seen) return stats_;
+    }
+    ADD_FAILURE() << "no stats message within 3 s";
+    return stats_;
+  }
+  lcm::LCM& lcm() { return lcm_; }
+
+ private:
+  lcm::LCM lcm_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::mutex m_;
+  std::vector<hrik_lcm::joint_command_t> commands_;
+  hrik_lcm::rt_stats_t stats_{};
+  int stats_count_ = 0;
+};
+
+class DaemonOverLcm : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    model = test::loadShipped("justin");
+    ASSERT_TRUE(listener.lcm().good()) << "LCM needs a multicast route: run inside tools/in_private_network.sh";
+    out_file = ::testing::TempDir() + "hrikd_out.txt";
+    daemon = spawn({HRIKD, "--model", test::modelPath("justin"), "--lcm-url", kUrl, "--print-period", "0",
+                    "--loop-priority", "0", "--ik-priority", "0", "--no-mlock", "--watchdog-ms", "300",
+                    "--stale-ms", "500"},
+                   out_file);
+    // Up when it publishes statistics.
+    listener.nextStats();
+  }
+  void TearDown() override {
+    if (daemon > 0) {
+      kill(daemon, SIGKILL);
+      waitpid(daemon, nullptr, 0);
+    }
+  }
+  int sender(const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {SENDER, "--model", test::modelPath("justin"), "--lcm-url", kUrl};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return spawn(args, "");
+  }
+  hrik_lcm::tcp_targets_t targets(std::int64_t seq, const Pose<double>* poses) {
+    hrik_lcm::tcp_targets_t t{};
+    t.utime = realtimeUs();
+    t.seq = seq;
+    t.num_arms = static_cast<int8_t>(model->num_arms);
+    for (int a = 0; a < model->num_arms; ++a) {
+      const Eigen::Quaterniond q(poses[a].R);
+      t.arm_name.push_back(std::string(model->arms[a].name.view()));
+      t.active.push_back(true);
+      t.position.push_back({poses[a].p.x(), poses[a].p.y(), poses[a].p.z()});
+      t.orientation.push_back({q.w(), q.x(), q.y(), q.z()});
+    }
+    return t;
+  }
+  void expectSafe(const std::vector<hrik_lcm::joint_command_t>& cs) {
+    for (const auto& c : cs) {
+      ASSERT_EQ(c.num_joints, model->num_joints);
+      JointVector<double> q{};
+      for (int j = 0; j < c.num_joints; ++j) {
+        ASSERT_EQ(c.joint_name[j], std::string(model->joints[j].name.view()));
+        ASSERT_TRUE(std::isfinite(c.joint_position[j]) && std::isfinite(c.joint_velocity[j]));
+        ASSERT_LE(std::abs(c.joint_velocity[j]), model->joints[j].velocity * (1 + 1e-9));
+        q[j] = c.joint_position[j];
+      }
+      ASSERT_LE(limitViolation(*model, q.data()), 0.0);
+    }
+  }
+  void expectReaches(const hrik_lcm::joint_command_t& c, const Pose<double>* poses) {
+    JointVector<double> q{};
+    for (int j = 0; j < c.num_joints; ++j) q[j] = c.joint_position[j];
+    LinkFrames<double> f;
+    forwardKinematics(*model, q.data(), f.data());
+    for (int a = 0; a < model->num_arms; ++a) {
+      EXPECT_LT(test::positionError(f[model->arms[a].tcp_link], poses[a]), 1e-9) << "arm " << a;
+      EXPECT_LT(test::rotationError(f[model->arms[a].tcp_link], poses[a]), 1e-9) << "arm " << a;
+    }
+  }
+
+  std::unique_ptr<Model> model;
+  Listener listener;
+  std::string out_file;
+  pid_t daemon = -1;
+};
+
+TEST_F(DaemonOverLcm, AnswersTheSendersTargetsAndReachesThem) {
+  // 150 tray targets at 50 Hz: each one lives longer than an IK period.
+  const pid_t s = sender({"--mode", "tray", "--rate", "50", "--count", "150"});
+  ASSERT_EQ(waitExit(s, 30), 0);
+  usleep(1500000);  // the interpolator settles on the last solution
+  const auto cs = listener.commands();
+  ASSERT_GT(cs.size(), 2000u);
+  expectSafe(cs);
+  std::map<std::int64_t, bool> answered;
+  for (const auto& c : cs) {
+    if (c.target_seq <= 0) continue;
+    answered[c.target_seq] = true;
+    if (c.status == hrik_lcm::joint_command_t::STATUS_SOLVED) {
+      EXPECT_LT(c.tcp_position_error, 1e-9);
+      EXPECT_LT(c.tcp_rotation_error, 1e-9);
+    }
+  }
+  EXPECT_GE(answered.size(), 145u) << "targets answered of 150 (a target superseded within one IK period is not)";
+  EXPECT_TRUE(answered.count(150));
+  EXPECT_EQ(listener.counterAfterNextStats("targets_accepted"), 150);
+  EXPECT_EQ(listener.counterAfterNextStats("unreachable"), 0);
+  // The last command: the sender's last target through FK.
+  const rt::TrayDemo demo(*model);
+  Pose<double> last[kMaxArms];
+  demo.targetsAt(149 / 50.0, last);
+  EXPECT_EQ(cs.back().target_seq, 150);
+  expectReaches(cs.back(), last);
+}
+
+TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
+  const rt::TrayDemo demo(*model);
+  Pose<double> poses[kMaxArms];
+  demo.targetsAt(0.0, poses);
+  lcm::LCM& lcm = listener.lcm();
+  std::int64_t seq = 100;
+  auto good = targets(seq, poses);
+  lcm.publish("HRIK_TCP_TARGETS", &good);
+  usleep(1500000);
+  const hrik_lcm::joint_command_t settled = listener.commands().back();
+  ASSERT_EQ(settled.target_seq, 100);
+  ASSERT_EQ(settled.status, hrik_lcm::joint_command_t::STATUS_SOLVED);
+  expectReaches(settled, poses);
+
+  // Each case's packets are made when sent (utime fresh), last one the bad one.
+  using Packets = std::vector<std::vector<unsigned char>>;
+  struct Case {
+    const char* counter;
+    std::function<Packets()> make;
+  };
+  auto bytes = [](const auto& m) {
+    std::vector<unsigned char> b(m.getEncodedSize());
+    m.encode(b.data(), 0, static_cast<int>(b.size()));
+    return b;
+  };
+  const std::vector<Case> cases = {
+      {"invalid_number",
+       [&] {
+         auto t = targets(++seq, poses);
+         t.position[0][0] = NAN;
+         return Packets{bytes(t)};
+       }},
+      {"invalid_quaternion",
+       [&] {
+         auto t = targets(++seq, poses);
+         t.orientation[1] = {2.0, 0.0, 0.0, 0.0};
+         return Packets{bytes(t)};
+       }},
+      {"unknown_arm",
+       [&] {
+         auto t = targets(++seq, poses);
+         t.arm_name[0] = "third_arm";
+         return Packets{bytes(t)};
+       }},
+      {"stale",
+       [&] {
+         auto t = targets(++seq, poses);
+         t.utime -= 5000000;
+         return Packets{bytes(t)};
+       }},
+      // Out of order: right after a newer good one (the same poses again). A
+      // lower seq a second later would be a restarted sender (docs/lcm_messages.md).
+      {"out_of_order",
+       [&] {
+         const auto newer = targets(++seq, poses);
+         return Packets{bytes(newer), bytes(targets(seq - 1, poses))};
+       }},
+      {"malformed",
+       [&] {
+         auto b = bytes(targets(++seq, poses));
+         b.resize(b.size() / 2);
+         return Packets{b};
+       }},
+      {"foreign",
+       [&] {
+         hrik_lcm::joint_state_t other{};
+         return Packets{bytes(other)};
+       }},
+      {"malformed", [&] { return Packets{std::vector<unsigned char>(5, 0xab)}; }},
+  };
+
+  listener.clearCommands();
+  bool good_sent = false;  // the out_of_order case sends a good target first
+  for (const Case& c : cases) {
+    const std::int64_t before = listener.counterAfterNextStats(c.counter);
+    for (const auto& b : c.make()) lcm.publish("HRIK_TCP_TARGETS", b.data(), static_cast<unsigned>(b.size()));
+    EXPECT_EQ(listener.counterAfterNextStats(c.counter), before + 1) << c.counter;
+    good_sent = good_sent || std::string(c.counter) == "out_of_order";
+    if (good_sent) continue;
+    // Held: every command since the good target is the settled one.
+    for (const auto& cmd : listener.commands())
+      for (int j = 0; j < cmd.num_joints; ++j) ASSERT_EQ(cmd.joint_position[j], settled.joint_position[j]) << c.counter;
+  }
+  usleep(1500000);
+  const hrik_lcm::joint_command_t held = listener.commands().back();
+  listener.clearCommands();
+  // An unreachable target: solved for, not found, the command held.
+  demo.targetsAt(0.0, poses);
+  poses[0].p.x() += 3.0;
+  auto far = targets(++seq, poses);
+  lcm.publish("HRIK_TCP_TARGETS", &far);
+  EXPECT_EQ(listener.counterAfterNextStats("unreachable"), 1);
+  const auto cs = listener.commands();
+  ASSERT_GT(cs.size(), 200u);  // the daemon kept running throughout
+  expectSafe(cs);
+  for (const auto& c : cs)
+    for (int j = 0; j < c.num_joints; ++j) ASSERT_EQ(c.joint_position[j], held.joint_position[j]);
+  EXPECT_EQ(cs.back().target_seq, far.seq);
+  EXPECT_EQ(cs.back().status, hrik_lcm::joint_command_t::STATUS_UNREACHABLE);
+  EXPECT_EQ(waitpid(daemon, nullptr, WNOHANG), 0) << "the daemon died";
+}
+
+TEST_F(DaemonOverLcm, WatchdogHoldsWhenTheSenderIsKilledAndShutdownIsClean) {
+  const pid_t s = sender({"--mode", "tray", "--rate", "100"});
+  usleep(1500000);
+  EXPECT_FALSE(listener.nextStats().holding);
+  kill(s, SIGKILL);
+  waitpid(s, nullptr, 0);
+  usleep(1500000);  // 300 ms watchdog, then the command settles on the last solution
+  const hrik_lcm::rt_stats_t stats = listener.nextStats();
+  EXPECT_TRUE(stats.holding);
+  listener.clearCommands();
+  usleep(300000);
+  const auto cs = listener.commands();
+  ASSERT_GT(cs.size(), 100u);
+  expectSafe(cs);
+  for (const auto& c : cs) {
+    EXPECT_TRUE(c.holding);
+    for (int j = 0; j < c.num_joints; ++j) ASSERT_EQ(c.joint_position[j], cs.front().joint_position[j]);
+  }
+  EXPECT_EQ(listener.counterAfterNextStats("watchdog_trips"), 1);
+
+  kill(daemon, SIGTERM);
+  EXPECT_EQ(waitExit(daemon, 10), 0);
+  daemon = -1;
+  std::ifstream out(out_file);
+  std::stringstream text;
+  text << out.rdbuf();
+  EXPECT_NE(text.str().find("latency over"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("end_to_end"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hrik
