@@ -8,6 +8,8 @@ add_library(hrik_core
   src/validity.cpp
   src/arm_ik.cpp
   src/whole_body_solver.cpp
+  src/nonlinear_problem.cpp
+  src/nonlinear_solver.cpp
 )
 target_include_directories(hrik_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Ceres REQUIRED)  # header-only parts: TinySolver and Jets

@@ -13,8 +13,8 @@
 //   c3/c4  joint motion from the previous command, weighted more when the
 //          TCP targets move little (no null-space drift when they stand still);
 //   c5     singularity margins of the closed forms.
-// Status in progress: the restart variant and the nonlinear baseline of the
-// source are not here yet (see docs/architecture.md).
+// The restart variant is WholeBodyOptions::restarts; the source's nonlinear
+// baseline, for comparison, is NonlinearSolver (nonlinear_solver.h).
 #include <ceres/tiny_solver.h>
 
 #include <array>
