@@ -14,6 +14,7 @@ add_executable(hrik_tests
   test_fast_atan2.cpp
   test_arm_ik.cpp
   test_whole_body.cpp
+  test_nonlinear.cpp
   test_validity.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge Ceres::ceres GTest::gtest_main)

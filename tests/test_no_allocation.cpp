@@ -13,6 +13,7 @@
 
 #include "hrik/arm_ik.h"
 #include "hrik/jacobian.h"
+#include "hrik/nonlinear_solver.h"
 #include "hrik/whole_body_solver.h"
 #include "hrik/kinematics.h"
 #include "hrik/srs_analysis.h"
@@ -158,6 +159,31 @@ TEST(NoAllocation, WholeBodySolverOnJustin) {
     solver.solve(ptr.data(), guess.data(), configs[n % 64].data(), ptr.data());
   }
   EXPECT_EQ(guard.stop(), 0);
+}
+
+TEST(NoAllocation, NonlinearSolverOnJustin) {
+  auto m = test::loadShipped("justin");
+  NonlinearSolver solver(*m);
+  std::mt19937_64 rng(54);
+  std::vector<JointVector<double>> configs;
+  std::vector<std::array<Pose<double>, kMaxArms>> targets;
+  for (int i = 0; i < 64; ++i) {
+    const JointVector<double> q = test::randomConfiguration(*m, rng);
+    LinkFrames<double> f;
+    forwardKinematics(*m, q.data(), f.data());
+    targets.push_back({f[m->arms[0].tcp_link], f[m->arms[1].tcp_link]});
+    configs.push_back(q);
+  }
+  int iterations = 0;
+  AllocationGuard guard;
+  for (int n = 0; n < 500; ++n) {
+    const auto& t = targets[n % 64];
+    const std::array<const Pose<double>*, kMaxArms> both{&t[0], &t[1]}, right_only{&t[0], nullptr};
+    // Far guesses (long LM runs), and a held arm every third solve.
+    iterations += solver.solve((n % 3 ? both : right_only).data(), configs[(n + 1) % 64].data(), configs[n % 64].data()).iterations;
+  }
+  EXPECT_EQ(guard.stop(), 0);
+  EXPECT_GT(iterations, 500);
 }
 
 }  // namespace
