@@ -1,10 +1,13 @@
 // Whole-body IK benchmark on Justin: ours (closed-form arms inside LM over
-// torso and arm angles) against Orocos KDL's TreeIkSolverPos_NR_JL on the
-// same tree, targets and initial guesses, in the same process. Every result
+// torso and arm angles) against the source's nonlinear baseline (plain LM
+// over all joints, NonlinearSolver) and Orocos KDL's TreeIkSolverPos_NR_JL on
+// the same tree, targets and initial guesses, in the same process. Every result
 // goes through the same validity check (both TCPs within 1e-6 m / 1e-6 rad,
 // passive joint on its coupling, all joints within their limits, q2 within
 // its q1-dependent limits). KDL knows neither the passive coupling nor the
-// variable limits: its torso_4 is recoupled before the check.
+// variable limits: its torso_4 is recoupled before the check. The baseline
+// returns its joints recoupled too; for both, "coupling ignored" checks the
+// solver's own joint vector with torso_4 free.
 // Workloads:
 //   tray: the source's demo. The base drives a 0.2 m circle (turning with
 //         it) while both hands hold a tray fixed in the world: in the base
@@ -17,9 +20,11 @@
 #include <kdl/treeiksolverpos_nr_jl.hpp>
 #include <kdl/treeiksolvervel_wdls.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <string>
@@ -27,6 +32,7 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "hrik/nonlinear_solver.h"
 #include "hrik/whole_body_solver.h"
 #include "kdl_from_model.h"
 #include "latency_stats.h"
@@ -41,8 +47,9 @@ struct Outcome {
   Outcome(std::string s, std::string w) : solver(std::move(s)), workload(std::move(w)) {}
   std::string solver, workload;
   int runs = 0, valid = 0;
-  int valid_uncoupled = -1;  // KDL: valid when torso_4 may move freely (coupling not checked)
+  int valid_uncoupled = -1;  // KDL, baseline: valid when torso_4 may move freely (coupling not checked)
   std::vector<double> us;
+  std::vector<double> tcp_error;  // worst of position (m) and rotation (rad) over both arms
 };
 
 JointVector<double> validConfiguration(const Model& m, std::mt19937_64& rng) {
@@ -70,7 +77,8 @@ int main(int argc, char** argv) {
   WholeBodyOptions iterative_options;
   iterative_options.restarts = 100;  // the source's count
   WholeBodySolver ours_iterative(m, iterative_options);
-  if (!ours.valid()) {
+  NonlinearSolver baseline(m);
+  if (!ours.valid() || !baseline.valid()) {
     std::fprintf(stderr, "error: %s is not covered by the whole-body solver\n", args.model_path.c_str());
     return 1;
   }
@@ -105,7 +113,10 @@ int main(int argc, char** argv) {
   auto record = [&](Outcome& o, const Targets& t, const JointVector<double>& q, double us) {
     for (int a = 0; a < m.num_arms; ++a) active[a] = &t[a];
     ++o.runs;
-    o.valid += checkValidity(m, q.data(), active.data()).valid;
+    const ValidityReport report = checkValidity(m, q.data(), active.data());
+    o.valid += report.valid;
+    o.tcp_error.push_back(report.finite ? std::max(report.position_error, report.rotation_error)
+                                        : std::numeric_limits<double>::infinity());  // no error measured: NaN joints
     o.us.push_back(us);
   };
   auto runOurs = [&](Outcome& o, const Targets& t, const JointVector<double>& init, const Targets* previous,
@@ -116,6 +127,19 @@ int main(int argc, char** argv) {
     const WholeBodyResult& r =
         (solver ? *solver : ours).solve(tp.data(), init.data(), init.data(), previous ? pp.data() : nullptr);
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    record(o, t, r.q, us);
+    return r.q;
+  };
+  auto runBaseline = [&](Outcome& o, const Targets& t, const JointVector<double>& init) {
+    std::array<const Pose<double>*, kMaxArms> tp{};
+    for (int a = 0; a < m.num_arms; ++a) tp[a] = &t[a];
+    const auto t0 = Clock::now();
+    const WholeBodyResult& r = baseline.solve(tp.data(), init.data(), init.data());
+    const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    ValidityTolerances uncoupled;
+    uncoupled.coupling = 1e300;
+    if (o.valid_uncoupled < 0) o.valid_uncoupled = 0;
+    o.valid_uncoupled += checkValidity(m, baseline.iterate().data(), tp.data(), uncoupled).valid;
     record(o, t, r.q, us);
     return r.q;
   };
@@ -144,6 +168,9 @@ int main(int argc, char** argv) {
   Outcome path_ours("hrik subchains", "smooth joint paths"), path_kdl("KDL TreeIkSolverPos_NR_JL", "smooth joint paths");
   Outcome near_ours("hrik subchains", "guess within 0.05 rad"), near_kdl("KDL TreeIkSolverPos_NR_JL", "guess within 0.05 rad");
   Outcome cold_ours("hrik subchains", "random guess"), cold_kdl("KDL TreeIkSolverPos_NR_JL", "random guess");
+  const char* base_name = "hrik nonlinear (baseline)";
+  Outcome tray_base(base_name, "tray (base drives a circle)"), path_base(base_name, "smooth joint paths");
+  Outcome near_base(base_name, "guess within 0.05 rad"), cold_base(base_name, "random guess");
   Outcome near_iter("hrik subchains-iterative (100 restarts)", "guess within 0.05 rad");
   Outcome cold_iter("hrik subchains-iterative (100 restarts)", "random guess");
   {
@@ -159,7 +186,7 @@ int main(int argc, char** argv) {
     start[m.findJoint("torso_2")] = 0.3, start[m.findJoint("torso_3")] = -0.6;
     applyPassiveCouplings(m, start.data());
     const Targets world = tcpTargets(m, start);
-    JointVector<double> q_ours = start, q_kdl = start;
+    JointVector<double> q_ours = start, q_kdl = start, q_base = start;
     Targets previous = world;
     for (int i = 0; i < n; ++i) {
       const double a = 2.0 * kPi * i / 2000.0;
@@ -169,6 +196,7 @@ int main(int argc, char** argv) {
       Targets t;
       for (int arm = 0; arm < m.num_arms; ++arm) t[arm] = base.inverse() * world[arm];
       q_ours = runOurs(tray_ours, t, q_ours, &previous);
+      q_base = runBaseline(tray_base, t, q_base);
       q_kdl = runKdl(tray_kdl, t, q_kdl);
       previous = t;
     }
@@ -186,11 +214,12 @@ int main(int argc, char** argv) {
       applyPassiveCouplings(m, q.data());
       return q;
     };
-    JointVector<double> q_ours = at(0), q_kdl = q_ours;
+    JointVector<double> q_ours = at(0), q_kdl = q_ours, q_base = q_ours;
     Targets previous = tcpTargets(m, q_ours);
     for (int step = 1; step <= 500 && done < n; ++step, ++done) {
       const Targets t = tcpTargets(m, at(step));
       q_ours = runOurs(path_ours, t, q_ours, &previous);
+      q_base = runBaseline(path_base, t, q_base);
       q_kdl = runKdl(path_kdl, t, q_kdl);
       previous = t;
     }
@@ -202,27 +231,33 @@ int main(int argc, char** argv) {
     for (int j = 0; j < m.num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
     runOurs(near_ours, t, guess, nullptr);
     runOurs(near_iter, t, guess, nullptr, &ours_iterative);
+    runBaseline(near_base, t, guess);
     runKdl(near_kdl, t, guess);
     const JointVector<double> random_guess = bench::randomConfiguration(m, rng);
     runOurs(cold_ours, t, random_guess, nullptr);
     runOurs(cold_iter, t, random_guess, nullptr, &ours_iterative);
+    runBaseline(cold_base, t, random_guess);
     runKdl(cold_kdl, t, random_guess);
   }
 
   std::string table;
   char line[512];
   std::snprintf(line, sizeof line, "%s: %d solves per workload and solver; valid = both TCPs within 1e-6 m / 1e-6 rad, "
-                "passive joint on its coupling, every joint within its (variable) limits\n\n", m.name.c_str(), n);
+                "passive joint on its coupling, every joint within its (variable) limits; TCP error: the worse of metres and radians\n\n", m.name.c_str(), n);
   table += line;
-  table += "| workload | solver | valid | valid, coupling ignored | median (us) | p99 (us) | p99.9 (us) | max (us) |\n"
-           "|---|---|---:|---:|---:|---:|---:|---:|\n";
+  table += "| workload | solver | valid | valid, coupling ignored | median TCP error | median (us) | p99 (us) | p99.9 (us) | max (us) |\n"
+           "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Outcome* o :
-       {&tray_ours, &tray_kdl, &path_ours, &path_kdl, &near_ours, &near_iter, &near_kdl, &cold_ours, &cold_iter, &cold_kdl}) {
+       {&tray_ours, &tray_base, &tray_kdl, &path_ours, &path_base, &path_kdl, &near_ours, &near_iter, &near_base,
+        &near_kdl, &cold_ours, &cold_iter, &cold_base, &cold_kdl}) {
     const bench::LatencySummary s = bench::summarize(o->us);
     char uncoupled[32] = "-";
     if (o->valid_uncoupled >= 0) std::snprintf(uncoupled, sizeof uncoupled, "%.3f %%", 100.0 * o->valid_uncoupled / o->runs);
-    std::snprintf(line, sizeof line, "| %s | %s | %.3f %% | %s | %.2f | %.2f | %.2f | %.2f |\n", o->workload.c_str(),
-                  o->solver.c_str(), 100.0 * o->valid / o->runs, uncoupled, s.median, s.p99, s.p999, s.max);
+    std::vector<double> err = o->tcp_error;
+    std::nth_element(err.begin(), err.begin() + err.size() / 2, err.end());
+    std::snprintf(line, sizeof line, "| %s | %s | %.3f %% | %s | %.1e | %.2f | %.2f | %.2f | %.2f |\n", o->workload.c_str(),
+                  o->solver.c_str(), 100.0 * o->valid / o->runs, uncoupled, err[err.size() / 2], s.median, s.p99, s.p999,
+                  s.max);
     table += line;
   }
   std::fputs(table.c_str(), stdout);
