@@ -162,7 +162,7 @@ TEST(Nonlinear, NearbyGuessMostlyValid) {
   }
   std::printf("%d of %d valid from guesses within 0.05 rad; %.1f iterations on average; worst |q_p - g(q)| of LM %.2g\n",
               valid, n, double(iterations) / n, worst_coupling);
-  EXPECT_GE(valid, n * 80 / 100);
+  EXPECT_GE(valid, n * 90 / 100);  // 981 measured
 }
 
 TEST(Nonlinear, InactiveArmHoldsItsJoints) {
