@@ -14,6 +14,7 @@ add_executable(hrik_tests
   test_fast_atan2.cpp
   test_arm_ik.cpp
   test_whole_body.cpp
+  test_nonlinear.cpp
   test_validity.cpp
   test_solver_config.cpp
   test_solver.cpp
