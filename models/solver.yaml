@@ -1,9 +1,10 @@
 # Solver configuration: the defaults, written out (docs/solver_config.md).
 # Every key is optional; a missing key keeps the value shown here.
 
-# Whole-body algorithm: subchains (real time, no restarts) or
+# Whole-body algorithm: subchains (real time, no restarts),
 # subchains-iterative (restarts from random torso poses while nothing valid
-# was found: planning and reachability checks).
+# was found: planning and reachability checks), or nonlinear (the source's
+# baseline, LM over every joint: for comparison only).
 variant: subchains
 
 # Models with a torso or several arms (justin).

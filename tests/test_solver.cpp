@@ -95,6 +95,28 @@ TEST(Solver, TheIterativeVariantRestartsWhereThePlainOneGivesUp) {
   EXPECT_GT(iterative_solved, plain_solved);
 }
 
+TEST(Solver, TheNonlinearVariantIsTheBaselineOnEveryModel) {
+  for (const char* name : {"justin", "iiwa14"}) {
+    auto m = test::loadShipped(name);
+    SolverSettings settings;
+    settings.variant = SolverVariant::kNonlinear;
+    Solver s(*m, settings);
+    ASSERT_TRUE(s.valid()) << name;
+    int solved = 0;
+    for (const Case& c : makeCases(*m, 20, 0.02, 13)) {
+      const auto t = pointers(*m, c);
+      const SolveResult& r = s.solve(t.data(), c.q_init.data());
+      EXPECT_EQ(r.restarts, 0);
+      for (int j = 0; j < m->num_joints; ++j) ASSERT_TRUE(std::isfinite(r.q[j]));
+      if (r.status != SolveStatus::kSolved) continue;
+      ++solved;
+      EXPECT_TRUE(r.report.valid);
+      EXPECT_GT(r.iterations, 3);  // no closed form: LM does all the work
+    }
+    EXPECT_GE(solved, 17) << name;  // 98.7 % from close guesses on justin (docs/architecture.md)
+  }
+}
+
 TEST(Solver, OutOfReachAndInvalidInput) {
   auto m = test::loadShipped("iiwa14");
   Solver s(*m);

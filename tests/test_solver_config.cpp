@@ -200,7 +200,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"negative_seed", "whole_body:\n  seed: -1\n", "whole_body.seed (line 2)",
                 "not a non-negative 64-bit integer"},
         BadCase{"variant", "variant: nonsense\n", "variant (line 1)",
-                "'nonsense' is not one of: subchains, subchains-iterative"},
+                "'nonsense' is not one of: subchains, subchains-iterative, nonlinear"},
         BadCase{"iterative_no_restarts", "variant: subchains-iterative\nwhole_body:\n  restarts: 0\n",
                 "whole_body.restarts (line 3)", "needs at least 1 restart"},
         BadCase{"derivatives", "arm:\n  derivatives: symbolic\n", "arm.derivatives (line 2)",

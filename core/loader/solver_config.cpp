@@ -320,6 +320,7 @@ bool toSolverSettings(const SolverConfig& config, const Model& model, SolverSett
   s.arm = config.arm;
   s.whole_body.tolerances = config.tolerances;
   s.arm.tolerances = config.tolerances;
+  s.nonlinear.tolerances = config.tolerances;
   std::array<bool, kMaxArms> has_point{};
   for (const ElbowPointConfig& p : config.elbow_points) {
     const int a = model.findArm(p.arm);

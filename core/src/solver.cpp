@@ -23,7 +23,8 @@ WholeBodyOptions bodyOptions(const SolverSettings& s) {
   WholeBodyOptions o = s.whole_body;
   switch (s.variant) {
     case SolverVariant::kSubchains: o.restarts = 0; break;
-    case SolverVariant::kSubchainsIterative: break;
+    case SolverVariant::kSubchainsIterative:
+    case SolverVariant::kNonlinear: break;
   }
   return o;
 }
@@ -86,8 +87,10 @@ Solver::Solver(const Model& model, const SolverSettings& settings)
       settings_(settings),
       single_arm_(isSingleArm(model)),
       arm_(model, 0, settings.arm),
-      body_(model, bodyOptions(settings)) {
-  valid_ = model.num_arms > 0 && (single_arm_ || body_.valid());
+      body_(model, bodyOptions(settings)),
+      nonlinear_(model, settings.nonlinear) {
+  valid_ = model.num_arms > 0 && (settings.variant == SolverVariant::kNonlinear ? nonlinear_.valid()
+                                                                                : single_arm_ || body_.valid());
 }
 
 const SolveResult& Solver::solve(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
@@ -97,6 +100,8 @@ const SolveResult& Solver::solve(const Pose<double>* const* targets, const doubl
   if (!valid_ || targets == nullptr || q_init == nullptr) {
     if (q_init != nullptr)
       for (int j = 0; j < model_.num_joints; ++j) result_.q[j] = q_init[j];
+  } else if (settings_.variant == SolverVariant::kNonlinear) {
+    solveNonlinear(targets, q_init, q_previous);
   } else if (single_arm_) {
     solveSingleArm(targets, q_init);
   } else {
@@ -139,6 +144,15 @@ void Solver::solveWholeBody(const Pose<double>* const* targets, const double* q_
   r.status = fromBodyStatus(b.status);
   r.iterations = b.iterations;
   r.restarts = b.restarts;
+  r.report = b.report;
+}
+
+void Solver::solveNonlinear(const Pose<double>* const* targets, const double* q_init, const double* q_previous) {
+  const WholeBodyResult& b = nonlinear_.solve(targets, q_init, q_previous);
+  SolveResult& r = result_;
+  r.q = b.q;
+  r.status = fromBodyStatus(b.status);
+  r.iterations = b.iterations;
   r.report = b.report;
 }
 

@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "hrik/arm_ik.h"
+#include "hrik/nonlinear_solver.h"
 #include "hrik/whole_body_solver.h"
 
 namespace hrik {
@@ -20,6 +21,7 @@ namespace hrik {
 enum class SolverVariant : std::uint8_t {
   kSubchains,           // closed-form sub-chains under LM, no restarts (real time)
   kSubchainsIterative,  // the same plus restarts from random torso poses (planning, reachability)
+  kNonlinear,           // the source's baseline: LM over every joint, TCPs as residuals (comparison only)
 };
 
 struct SolverVariantName {
@@ -29,6 +31,7 @@ struct SolverVariantName {
 inline constexpr SolverVariantName kSolverVariants[] = {
     {SolverVariant::kSubchains, "subchains"},
     {SolverVariant::kSubchainsIterative, "subchains-iterative"},
+    {SolverVariant::kNonlinear, "nonlinear"},
 };
 
 const char* toString(SolverVariant v);
@@ -46,6 +49,7 @@ struct SolverSettings {
   // with 0 whatever it holds.
   WholeBodyOptions whole_body = defaultWholeBodySettings();
   ArmIkOptions arm;  // single-arm mode
+  NonlinearOptions nonlinear;  // the nonlinear variant (any model)
 };
 
 enum class SolveStatus : std::uint8_t {
@@ -96,6 +100,7 @@ class Solver {
   void solveSingleArm(const Pose<double>* const* targets, const double* q_init);
   void solveWholeBody(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
                       const Pose<double>* const* previous_targets);
+  void solveNonlinear(const Pose<double>* const* targets, const double* q_init, const double* q_previous);
 
   const Model& model_;
   SolverSettings settings_;
@@ -103,6 +108,7 @@ class Solver {
   bool valid_ = false;
   ArmIkSolver arm_;        // used in single-arm mode
   WholeBodySolver body_;   // used otherwise
+  NonlinearSolver nonlinear_;  // the nonlinear variant, on any model
   SolveResult result_;
 };
 
