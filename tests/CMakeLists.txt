@@ -88,3 +88,11 @@ add_dependencies(hrik_integration_tests hrikd hrik_target_sender)
 add_test(NAME daemon_over_lcm_in_private_network
          COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_integration_tests>)
 set_tests_properties(daemon_over_lcm_in_private_network PROPERTIES TIMEOUT 300)
+
+# The Python tools (monitor, log plotter) against a running daemon, with
+# lcm-logger in between; same private network namespace.
+add_test(NAME python_tools_in_private_network
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_python_tools.sh
+                 $<TARGET_FILE:hrikd> ${CMAKE_SOURCE_DIR}/.venv/bin/python ${HRIK_LCM_PYTHONPATH} ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/python_tools_out)
+set_tests_properties(python_tools_in_private_network PROPERTIES TIMEOUT 120)
