@@ -39,6 +39,7 @@ struct Options {
   double duration_s = 0;         // 0: until SIGINT/SIGTERM
   double print_period_s = 1.0;   // status line; 0: none
   double demo_rate_hz = 100;
+  ThreadSetup lcm_thread{0, -1, 0};  // the LCM I/O thread: normal scheduling by default
 };
 
 void usage(FILE* f) {
@@ -58,6 +59,9 @@ void usage(FILE* f) {
                "  --loop-priority P     SCHED_FIFO priority of the loop (default 80, 0: normal)\n"
                "  --ik-priority P       SCHED_FIFO priority of the IK task (default 70, 0: normal)\n"
                "  --loop-cpu N, --ik-cpu N   pin the threads (default: not pinned)\n"
+               "  --loop-spin-us US, --ik-spin-us US   poll the clock this long before each deadline\n"
+               "                        (default 200: late timer wake-ups on virtual machines; 0: sleep only)\n"
+               "  --lcm-priority P, --lcm-cpu N   the LCM I/O thread (default: normal scheduling, not pinned)\n"
                "  --no-mlock            do not lock memory\n"
                "  --config FILE         solver configuration (docs/solver_config.md; default: built-in defaults)\n"
                "  --targets-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n",
@@ -102,6 +106,10 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--ik-priority") o.runtime.ik_thread.priority = static_cast<int>(number("--ik-priority"));
     else if (a == "--loop-cpu") o.runtime.loop_thread.cpu = static_cast<int>(number("--loop-cpu"));
     else if (a == "--ik-cpu") o.runtime.ik_thread.cpu = static_cast<int>(number("--ik-cpu"));
+    else if (a == "--loop-spin-us") o.runtime.loop_thread.spin_ns = static_cast<std::int64_t>(number("--loop-spin-us") * 1e3);
+    else if (a == "--ik-spin-us") o.runtime.ik_thread.spin_ns = static_cast<std::int64_t>(number("--ik-spin-us") * 1e3);
+    else if (a == "--lcm-priority") o.lcm_thread.priority = static_cast<int>(number("--lcm-priority"));
+    else if (a == "--lcm-cpu") o.lcm_thread.cpu = static_cast<int>(number("--lcm-cpu"));
     else if (a == "--no-mlock") o.runtime.lock_memory = false;
     else if (a == "--config") o.config = value("--config");
     else if (a == "--targets-channel") o.channels.targets = value("--targets-channel");
@@ -202,7 +210,19 @@ int main(int argc, char** argv) {
   std::thread demo_thread;
   if (o.demo) demo_thread = std::thread([&] { runDemo(*model, o); });
   std::atomic<bool> bridge_stop{false};
-  std::thread bridge_thread([&] { bridge.run(bridge_stop, 1000000000); });
+  // The LCM thread may run at a (lower) SCHED_FIFO priority too: it only
+  // shortens transport latency; it stays out of the real-time guarantees.
+  std::string lcm_report;
+  std::atomic<bool> lcm_ready{false};
+  std::thread bridge_thread([&] {
+    bool fifo = false;
+    lcm_report = applyThreadSetup("hrik-lcm", o.lcm_thread, &fifo);
+    lcm_ready = true;
+    bridge.run(bridge_stop, 1000000000);
+  });
+  while (!lcm_ready) sleepUntil(monotonicNs() + 1000000);
+  std::printf("hrikd: %s\n", lcm_report.c_str());
+  std::fflush(stdout);
 
   const std::int64_t start = monotonicNs();
   std::int64_t next_print = start + static_cast<std::int64_t>(o.print_period_s * 1e9);

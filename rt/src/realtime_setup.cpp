@@ -35,6 +35,7 @@ std::string applyThreadSetup(const char* thread_name, const ThreadSetup& setup, 
     line += e == 0 ? ", pinned to CPU " + std::to_string(setup.cpu)
                    : ", CPU " + std::to_string(setup.cpu) + " NOT granted (" + std::strerror(e) + ")";
   }
+  if (setup.spin_ns > 0) line += ", polls the clock for the last " + std::to_string(setup.spin_ns / 1000) + " us before each deadline";
   return line;
 }
 

@@ -58,7 +58,7 @@ void Runtime::ikThread() {
   const std::int64_t lead = std::clamp<std::int64_t>(options_.ik_lead_ns, 0, ik_period_ns_ - 1);
   std::int64_t deadline = t0_ns_ + ik_period_ns_ - lead;
   while (running_.load(std::memory_order_relaxed)) {
-    sleepUntil(deadline);
+    waitUntil(deadline, options_.ik_thread.spin_ns);
     const std::int64_t woke = monotonicNs();
     stats_.ik_jitter.record(woke - deadline);
     if (targets_.update()) {
@@ -96,7 +96,7 @@ void Runtime::loopThread() {
   if (options_.on_rt_thread_start) options_.on_rt_thread_start("hrik-loop");
   std::int64_t deadline = t0_ns_;
   for (std::int64_t tick = 0; running_.load(std::memory_order_relaxed); ++tick) {
-    sleepUntil(deadline);
+    waitUntil(deadline, options_.loop_thread.spin_ns);
     const std::int64_t woke = monotonicNs();
     stats_.loop_jitter.record(woke - deadline);
     loopCycle(tick, woke);

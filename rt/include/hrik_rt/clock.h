@@ -36,4 +36,15 @@ inline void sleepUntil(std::int64_t deadline_ns) {
   }
 }
 
+// Sleeps until spin_ns before the deadline, then polls the clock until it.
+// Timer wake-ups on virtual machines arrive tens to hundreds of microseconds
+// late; the short spin takes that out of the loop's jitter at the price of
+// spin_ns of CPU per cycle (docs/runtime.md has the figures).
+inline void waitUntil(std::int64_t deadline_ns, std::int64_t spin_ns) {
+  if (spin_ns > 0) sleepUntil(deadline_ns - spin_ns);
+  else sleepUntil(deadline_ns);
+  while (monotonicNs() < deadline_ns) {
+  }
+}
+
 }  // namespace hrik::rt

@@ -2,6 +2,7 @@
 // Start-up of a real-time thread: SCHED_FIFO at a priority, CPU affinity,
 // and a pre-faulted stack; and mlockall for the process. Each step reports
 // plainly whether it was granted, so the daemon can say so at start-up.
+#include <cstdint>
 #include <string>
 
 namespace hrik::rt {
@@ -9,6 +10,7 @@ namespace hrik::rt {
 struct ThreadSetup {
   int priority = 0;  // SCHED_FIFO priority, 0: normal scheduling
   int cpu = -1;      // -1: any CPU
+  std::int64_t spin_ns = 0;  // poll the clock this long before each deadline (waitUntil)
 };
 
 // For the calling thread. Returns a line saying what was granted; sets

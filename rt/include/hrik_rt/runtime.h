@@ -29,8 +29,8 @@ struct RuntimeOptions {
   std::int64_t ik_lead_ns = 500000;         // IK starts this long before its loop cycle
   std::int64_t watchdog_ns = 200000000;     // no target for this long: hold and report
   std::int64_t joint_state_max_age_ns = 50000000;  // older measured joints are not used
-  ThreadSetup loop_thread{80, -1};
-  ThreadSetup ik_thread{70, -1};
+  ThreadSetup loop_thread{80, -1, 200000};
+  ThreadSetup ik_thread{70, -1, 200000};
   bool lock_memory = true;
   InterpolatorOptions interpolator;
   // Called once in each real-time thread right before its first cycle (tests
