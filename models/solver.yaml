@@ -11,9 +11,11 @@ variant: subchains
 whole_body:
   max_iterations: 4         # LM iterations per run (at least 1)
   max_recovery_rounds: 5    # more runs from the best point while nothing valid was found
-  restarts: 100             # subchains-iterative only: restarts at most (at least 1 there)
+  restarts: 1000            # subchains-iterative only: restarts at most (at least 1 there)
   seed: 1                   # random torso poses of the restarts, reseeded every solve
   restart_search_levels: 5  # 2^levels arm-angle samples per arm and restart, 0..16
+  restart_draws: 16         # random torso poses tried per restart for one that keeps every wrist
+                            # in reach and elbow within its limits (cheap test: torso chain only)
   difference_step: 1.0e-7   # radians, forward-difference Jacobian
   limit_margin_deg: 15      # c2 acts within this of a joint limit
   singular_margin: 0.26     # c5 acts below this singularity distance (a sine: ~ 15 deg)

@@ -25,6 +25,7 @@ void expectSameWholeBody(const WholeBodyOptions& a, const WholeBodyOptions& b) {
   EXPECT_EQ(a.restarts, b.restarts);
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.restart_search_levels, b.restart_search_levels);
+  EXPECT_EQ(a.restart_draws, b.restart_draws);
   EXPECT_EQ(a.difference_step, b.difference_step);
   EXPECT_EQ(a.limit_margin, b.limit_margin);  // bit for bit: 15 deg read back as 15 * pi / 180
   EXPECT_EQ(a.singular_margin, b.singular_margin);

@@ -149,11 +149,11 @@ namespace {
 TEST(WholeBodyIterative, RandomGuessesMostlySolvedAndDeterministic) {
   auto m = test::loadShipped("justin");
   WholeBodyOptions o;
-  o.restarts = 400;
+  o.restarts = 1000;
   WholeBodySolver iterative(*m, o), again(*m, o), plain(*m);
   std::mt19937_64 rng(75);
   int valid_iterative = 0, valid_plain = 0;
-  const int n = 200;
+  const int n = 1000;
   for (int i = 0; i < n; ++i) {
     const JointVector<double> q = validConfiguration(*m, rng);
     const Targets t = tcpTargets(*m, q);
@@ -170,7 +170,7 @@ TEST(WholeBodyIterative, RandomGuessesMostlySolvedAndDeterministic) {
     valid_plain += plain.solve(t.ptr.data(), guess.data()).status == BodyStatus::kSolved;
   }
   std::printf("random guesses: %d of %d valid with restarts, %d without\n", valid_iterative, n, valid_plain);
-  EXPECT_GE(valid_iterative, n * 93 / 100);
+  EXPECT_GE(valid_iterative, n * 995 / 1000);  // 99.96 % measured on 5,000 (docs/benchmarks.md)
   EXPECT_GT(valid_iterative, valid_plain + n / 4);
 }
 

@@ -184,7 +184,7 @@ bool readWholeBody(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
   const std::string e = "whole_body";
   WholeBodyOptions& o = out.whole_body;
   if (!r.section(n, e,
-                 {"max_iterations", "max_recovery_rounds", "restarts", "seed", "restart_search_levels",
+                 {"max_iterations", "max_recovery_rounds", "restarts", "seed", "restart_search_levels", "restart_draws",
                   "difference_step", "limit_margin_deg", "singular_margin", "reach_margin", "still_scale", "weights",
                   "elbow_points"}))
     return false;
@@ -195,6 +195,7 @@ bool readWholeBody(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
          r.integer(n, e, "max_recovery_rounds", o.max_recovery_rounds, 0, kIntMax) &&
          r.integer(n, e, "restarts", o.restarts, 0, kIntMax) && r.unsignedInteger(n, e, "seed", o.seed) &&
          r.integer(n, e, "restart_search_levels", o.restart_search_levels, 0, 16) &&
+         r.integer(n, e, "restart_draws", o.restart_draws, 1, 100000) &&
          r.real(n, e, "difference_step", o.difference_step, 0.0, false, 0.1) &&
          degrees(r, n, e, "limit_margin_deg", o.limit_margin) &&
          r.real(n, e, "singular_margin", o.singular_margin, 0.0, false, 1.0) &&

@@ -222,6 +222,35 @@ void WholeBodySolver::setBudget(int max_iterations, int restarts) {
   lm_.options.max_num_iterations = options_.max_iterations;
 }
 
+bool WholeBodySolver::torsoCanReach(const JointVector<double>& torso_pose, const Pose<double>* const* targets) {
+  WholeBodyProblem& p = problem_;
+  const Model& m = model_;
+  JointVector<double> q = torso_pose;
+  applyPassiveCouplings(m, q.data());
+  for (int k = 0; k < m.num_passive; ++k) {
+    const int j = m.passive[k].joint;
+    const JointRange lim = jointLimits(m, j, q.data());
+    if (q[j] < lim.lower || q[j] > lim.upper) return false;
+  }
+  forwardKinematicsOf(m, q.data(), p.torso_links.data(), p.num_torso_links, p.frames.data());
+  for (int a = 0; a < m.num_arms; ++a) {
+    if (targets[a] == nullptr) continue;
+    const Arm& arm = m.arms[a];
+    const ArmTarget<double> t = prepareArmTarget(arm.geometry, p.frames[arm.base_link], *targets[a]);
+    if (t.reach_excess > 0.0) return false;
+    // The shoulder-wrist distance fixes the elbow up to its sign: one of the
+    // two must be within joint 4's limits.
+    const JointRange lim = jointLimits(m, arm.joint[3], q.data());
+    const double half = std::acos(t.elbow_cos);
+    bool elbow_ok = false;
+    for (const double q4 : {arm.geometry.reach_phase + half, arm.geometry.reach_phase - half})
+      for (const double turn : {-2.0 * kPi, 0.0, 2.0 * kPi})
+        elbow_ok = elbow_ok || (q4 + turn >= lim.lower && q4 + turn <= lim.upper);
+    if (!elbow_ok) return false;
+  }
+  return true;
+}
+
 const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets, const double* q_init,
                                               const double* q_previous, const Pose<double>* const* previous_targets) {
   WholeBodyResult& r = result_;
@@ -283,11 +312,17 @@ const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets
         // Anywhere within the limits, in joint order, so a variable-limit
         // table's source joint is drawn before the joint it limits. (Draws
         // near the initial torso did worse from random guesses.)
-        torso = p.held;
-        for (int i = 0; i < p.num_torso; ++i) {
-          const int j = p.torso_joint[i];
-          const JointRange lim = jointLimits(m, j, torso.data());
-          torso[j] = rng.uniform(std::max(lim.lower, -kPi), std::min(lim.upper, kPi));
+        // Most random torso poses leave a wrist out of reach or the passive
+        // joint beyond its limits; such a draw is rejected for the price of
+        // the torso chain instead of costing a whole arm search.
+        for (int draw = 0; draw < options_.restart_draws; ++draw) {
+          torso = p.held;
+          for (int i = 0; i < p.num_torso; ++i) {
+            const int j = p.torso_joint[i];
+            const JointRange lim = jointLimits(m, j, torso.data());
+            torso[j] = rng.uniform(std::max(lim.lower, -kPi), std::min(lim.upper, kPi));
+          }
+          if (torsoCanReach(torso, targets)) break;
         }
       }
       ++r.restarts;

@@ -33,6 +33,7 @@
 
 #include "bench_common.h"
 #include "hrik/nonlinear_solver.h"
+#include "hrik/solver.h"
 #include "hrik/whole_body_solver.h"
 #include "kdl_from_model.h"
 #include "latency_stats.h"
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
   const Model& m = *model;
   WholeBodySolver ours(m);
   WholeBodyOptions iterative_options;
-  iterative_options.restarts = 100;  // the source's count
+  iterative_options.restarts = kDefaultIterativeRestarts;  // the iterative variant's default
   WholeBodySolver ours_iterative(m, iterative_options);
   NonlinearSolver baseline(m);
   if (!ours.valid() || !baseline.valid()) {
@@ -171,8 +172,8 @@ int main(int argc, char** argv) {
   const char* base_name = "hrik nonlinear (baseline)";
   Outcome tray_base(base_name, "tray (base drives a circle)"), path_base(base_name, "smooth joint paths");
   Outcome near_base(base_name, "guess within 0.05 rad"), cold_base(base_name, "random guess");
-  Outcome near_iter("hrik subchains-iterative (100 restarts)", "guess within 0.05 rad");
-  Outcome cold_iter("hrik subchains-iterative (100 restarts)", "random guess");
+  Outcome near_iter("hrik subchains-iterative (" + std::to_string(kDefaultIterativeRestarts) + " restarts)", "guess within 0.05 rad");
+  Outcome cold_iter("hrik subchains-iterative (" + std::to_string(kDefaultIterativeRestarts) + " restarts)", "random guess");
   {
     // Tray: hands forward holding it; world fixed; the base on a circle of
     // radius 0.1 m turning with its heading, one lap per 2000 steps.

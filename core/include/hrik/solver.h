@@ -38,8 +38,10 @@ const char* toString(SolverVariant v);
 // False if name is not one of kSolverVariants.
 bool solverVariantFromName(std::string_view name, SolverVariant* out);
 
-// Restarts of subchains-iterative unless configured (the source used up to 100).
-constexpr int kDefaultIterativeRestarts = 100;
+// Restarts of subchains-iterative unless configured (the source used up to 100;
+// ours cost 4 us each when the cheap reach test rejects the torso pose, and
+// 1000 take random guesses from 99.90 % valid at 400 to 99.96 %: docs/benchmarks.md).
+constexpr int kDefaultIterativeRestarts = 1000;
 
 WholeBodyOptions defaultWholeBodySettings();  // WholeBodyOptions with restarts = kDefaultIterativeRestarts
 

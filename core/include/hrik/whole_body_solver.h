@@ -40,6 +40,8 @@ struct WholeBodyOptions {
   int restarts = 0;
   std::uint64_t seed = 1;
   int restart_search_levels = 5;             // 2^levels arm-angle samples per arm and restart
+  int restart_draws = 16;                    // random torso poses tried per restart for one that
+                                             // keeps both wrists in reach (cheap: torso chain only)
   double difference_step = 1e-7;             // radians, forward differences
   double limit_margin = 15.0 * kPi / 180.0;  // c2 acts within this of a limit
   double singular_margin = 0.26;             // c5 below this singularity distance
@@ -153,6 +155,9 @@ class WholeBodySolver {
                                const Pose<double>* const* previous_targets = nullptr);
 
  private:
+  // Whether at torso pose q every active arm's wrist is within its reach and
+  // the passive joints within their limits (the cheap test before a restart).
+  bool torsoCanReach(const JointVector<double>& torso_pose, const Pose<double>* const* targets);
   // One restart from torso pose q (arms searched there); true if LM ran.
   bool restartFrom(const JointVector<double>& torso_pose, const Pose<double>* const* targets, WholeBodyResult& r);
 
