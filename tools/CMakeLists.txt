@@ -36,3 +36,15 @@ endif()
 add_executable(hrik_target_sender sender/target_sender_main.cpp)
 target_link_libraries(hrik_target_sender PRIVATE hrik_rt hrik_loader)
 target_compile_definitions(hrik_target_sender PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
+
+# The source's experiment (docs/experiments.md): error rate and solve time of
+# every variant and KDL against the deviation of the initial guess.
+if(HRIK_BUILD_BENCHMARKS)
+  add_executable(hrik_experiment experiments/experiment_main.cpp experiments/experiment_options.cpp
+                 experiments/experiment_workload.cpp experiments/experiment_cases.cpp
+                 experiments/experiment_report.cpp experiments/progress.cpp
+                 experiments/parametrisation_search.cpp)
+  target_link_libraries(hrik_experiment PRIVATE hrik_loader hrik_kdl_bridge)
+  target_compile_definitions(hrik_experiment PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}"
+                             HRIK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
