@@ -119,7 +119,7 @@ class KdlChainCase : public Case {
 
 // One arm, one parametrisation, a bounded search (no criteria, no LM): the
 // arm base and limits come from q_init outside the timed call, the search
-// inside it.
+// inside it, timed warm (see below).
 class SearchCase : public Case {
  public:
   SearchCase(const Model& m, ArmAlgorithm algorithm, int levels)
@@ -135,6 +135,9 @@ class SearchCase : public Case {
       limits.lower[k] = lim.lower, limits.upper[k] = lim.upper;
       qa[k] = q_init[arm.joint[k]];
     }
+    // One untimed call first: whichever search followed a solver found its
+    // code cold (twice the time in trials), so all are timed warm.
+    searchParametrisation(arm.geometry, frames[arm.base_link], targets[0], limits, algorithm_, qa, levels_);
     const auto t0 = Clock::now();
     const ParametrisationSearch s =
         searchParametrisation(arm.geometry, frames[arm.base_link], targets[0], limits, algorithm_, qa, levels_);
