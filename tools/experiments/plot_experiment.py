@@ -29,8 +29,8 @@ def eps_key(label):
 
 
 def load(paths):
-    """{model: {(solver, n, eps): (runs, valid, times)}} with n an int or None."""
-    cells = collections.defaultdict(lambda: collections.defaultdict(lambda: [0, 0, []]))
+    """{model: {(solver, n, eps): [runs, valid, times, motions]}} with n an int or None."""
+    cells = collections.defaultdict(lambda: collections.defaultdict(lambda: [0, 0, [], []]))
     for path in paths:
         with open(path, newline="") as f:
             for row in csv.DictReader(f):
@@ -39,6 +39,7 @@ def load(paths):
                 c[0] += 1
                 c[1] += int(row["valid"])
                 c[2].append(float(row["time_us"]))
+                c[3].append(float(row["max_motion_rad"]))
     return cells
 
 
@@ -135,25 +136,37 @@ def plot_model(model, cells, out):
 
     searches = sorted({k[0] for k in cells if k[0].startswith("search")})
     if searches:
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
-        for solver in searches:
+        # Not found vs budget from a random start (none) and from a near one;
+        # time over every eps (eps only moves the starting value); how far
+        # the first valid sample lies from the near guess.
+        near = next((e for e in eps_labels if e != "none" and float(e) > 0), eps_labels[0])
+        fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 4.5))
+        for i, solver in enumerate(searches):
+            colour = f"C{i}"
+            label = solver[len("search "):]
             ns = sorted({k[1] for k in cells if k[0] == solver})
-            # Over every eps together: the search starts from the guess, eps
-            # moves only its starting point.
-            def pooled(n):
-                cs = [cells[(solver, n, e)] for e in eps_labels]
-                return [sum(c[0] for c in cs), sum(c[1] for c in cs), [t for c in cs for t in c[2]]]
-            a1.plot(ns, [error_rate(pooled(n)) for n in ns], marker="o", label=solver[len("search "):])
-            a2.plot(ns, [median(pooled(n)) for n in ns], marker="o", label=solver[len("search "):])
+            a1.plot(ns, [error_rate(cells[(solver, n, "none")]) for n in ns], marker="o", color=colour,
+                    label=f"{label}, eps none")
+            a1.plot(ns, [error_rate(cells[(solver, n, near)]) for n in ns], marker="s", ls="--", color=colour,
+                    label=f"{label}, eps {near}")
+            a2.plot(ns, [float(np.median([t for e in eps_labels for t in cells[(solver, n, e)][2]])) for n in ns],
+                    marker="o", color=colour, label=label)
+            a3.plot(ns, [float(np.median(cells[(solver, n, near)][3])) for n in ns], marker="s", ls="--",
+                    color=colour, label=label)
         a1.set_ylabel("not found (%)")
         a1.set_yscale("symlog", linthresh=0.1)
-        a2.set_ylabel("median search time (us)")
-        for a in (a1, a2):
+        a2.set_ylabel("median search time (us), all eps")
+        a3.set_ylabel("median largest joint motion (rad)")
+        a3.set_title(f"motion from the guess, eps {near}", fontsize=10)
+        a1.set_title("no valid sample found", fontsize=10)
+        a2.set_title("search time", fontsize=10)
+        for a in (a1, a2, a3):
             a.set_xscale("log", base=2)
             a.set_xlabel("samples of the parameter (budget)")
             a.grid(alpha=0.3, which="both")
-        a1.legend()
-        fig.suptitle(f"{model}: one arm, search over each parametrisation (all eps pooled)")
+        a1.legend(fontsize=8)
+        a2.legend(fontsize=8)
+        fig.suptitle(f"{model}: one arm, first valid sample of a search over each parametrisation")
         save(fig, out, model, "search_vs_samples")
 
 
