@@ -42,6 +42,15 @@ endif()
 if(HRIK_BUILD_BENCHMARKS)
   add_test(NAME bench_whole_body_quick COMMAND hrik_bench_whole_body --targets 10)
 endif()
+# The source's experiment, quick: the tree (KDL's tree solver) and one arm
+# (KDL's LMA, the parametrisation searches).
+if(HRIK_BUILD_BENCHMARKS)
+  foreach(model justin lwr)
+    add_test(NAME experiment_quick_${model}
+             COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_experiment> -DMODEL=${model}
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_${model} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_experiment_tool.cmake)
+  endforeach()
+endif()
 
 # The real-time runtime: buffers, histograms, input checks, interpolation,
 # the runtime's threads (without LCM).
