@@ -161,6 +161,7 @@ class SearchCase : public Case {
 
 std::vector<std::unique_ptr<Case>> makeCases(const Model& m, const std::vector<int>& n,
                                              const std::vector<int>& iterative_n,
+                                             const std::vector<int>& iterative_restarts,
                                              const std::vector<int>& search_levels) {
   std::vector<std::unique_ptr<Case>> cases;
   const bool one_arm = Solver(m).singleArm();
@@ -179,7 +180,12 @@ std::vector<std::unique_ptr<Case>> makeCases(const Model& m, const std::vector<i
     for (int budget : iterative_n) {
       s.whole_body.max_iterations = budget;
       s.whole_body.max_recovery_rounds = 0;
-      cases.push_back(std::make_unique<OurCase>(m, "subchains-iterative", budget, s));
+      if (iterative_restarts.empty()) cases.push_back(std::make_unique<OurCase>(m, "subchains-iterative", budget, s));
+      for (int restarts : iterative_restarts) {
+        s.whole_body.restarts = restarts;
+        const std::string name = "subchains-iterative " + std::to_string(restarts) + " restarts";
+        cases.push_back(std::make_unique<OurCase>(m, name, budget, s));
+      }
     }
   }
   // The sub-microsecond searches run right after the small subchains

@@ -35,13 +35,15 @@ class Case {
 // Every case for the model: subchains for each n (with
 // max_recovery_rounds = 0, so n bounds the LM iterations of the solve),
 // subchains-iterative with its default configuration (whole body only; one
-// arm has no torso to restart from) and with each of iterative_n per restart,
+// arm has no torso to restart from) and with each of iterative_n per restart
+// (times each of iterative_restarts, if given, named "... R restarts"),
 // nonlinear, and KDL (TreeIkSolverPos_NR_JL on a tree, ChainIkSolverPos_LMA
 // on one arm). One arm also gets the parametrisation searches
 // (parametrisation_search.h) for fixed joint 1, fixed joint 3 and the arm
 // angle, 2^levels samples for each of search_levels (n = the samples).
 std::vector<std::unique_ptr<Case>> makeCases(const Model& m, const std::vector<int>& n,
                                              const std::vector<int>& iterative_n,
+                                             const std::vector<int>& iterative_restarts,
                                              const std::vector<int>& search_levels);
 
 }  // namespace hrik::experiment

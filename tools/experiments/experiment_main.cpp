@@ -8,7 +8,7 @@
 // (plot_experiment.py, run with the project's .venv).
 //
 //   hrik_experiment [--model justin|lwr|iiwa14|FILE.yaml] [--targets 5000] [--eps 0,2,...,none] [--n 5,10,...]
-//                   [--iterative-n LIST] [--kdl-targets M] [--out DIR] [--plots] [--quick]
+//                   [--iterative-n LIST] [--iterative-restarts LIST] [--kdl-targets M] [--out DIR] [--plots] [--quick]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  auto cases = makeCases(m, o.n, o.iterative_n, o.search_levels);
+  auto cases = makeCases(m, o.n, o.iterative_n, o.iterative_restarts, o.search_levels);
   for (const auto& c : cases)
     if (!c->ready()) {
       std::fprintf(stderr, "error: %s does not cover %s\n", caseLabel(c->solver(), c->n()).c_str(), name.c_str());

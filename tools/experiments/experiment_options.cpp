@@ -12,7 +12,7 @@ namespace {
 [[noreturn]] void usage(const char* argv0) {
   std::fprintf(stderr,
                "usage: %s [--model NAME|FILE.yaml] [--targets N] [--seed S] [--eps LIST] [--n LIST]\n"
-               "          [--iterative-n LIST] [--kdl-targets M] [--search-levels LIST] [--out DIR] [--plots] [--quick]\n"
+               "          [--iterative-n LIST] [--iterative-restarts LIST] [--kdl-targets M] [--search-levels LIST] [--out DIR] [--plots] [--quick]\n"
                "  LIST: comma-separated; --eps in degrees, 'none' = uniformly random guess\n",
                argv0);
   std::exit(2);
@@ -58,6 +58,7 @@ Options parseOptions(int argc, char** argv) {
     else if (a == "--eps" && has_value) o.eps_deg = parseList<double>(argv[++i], argv[0], true), eps_set = true;
     else if (a == "--n" && has_value) o.n = parseList<int>(argv[++i], argv[0]), n_set = true;
     else if (a == "--iterative-n" && has_value) o.iterative_n = parseList<int>(argv[++i], argv[0]);
+    else if (a == "--iterative-restarts" && has_value) o.iterative_restarts = parseList<int>(argv[++i], argv[0]);
     else if (a == "--kdl-targets" && has_value) o.kdl_targets = std::atoi(argv[++i]), kdl_set = true;
     else if (a == "--search-levels" && has_value) o.search_levels = parseList<int>(argv[++i], argv[0]);
     else if (a == "--out" && has_value) o.out_dir = argv[++i];

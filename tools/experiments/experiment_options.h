@@ -17,6 +17,7 @@ struct Options {
   std::vector<double> eps_deg{0, 2, 5, 10, 20, 45, 90, 180, kNoGuess};
   std::vector<int> n{5, 10, 20, 50, 150};  // subchains iteration budgets
   std::vector<int> iterative_n;        // also run subchains-iterative with these budgets per restart
+  std::vector<int> iterative_restarts; // ... and with these restart counts (empty: the configured count)
   int kdl_targets = -1;                // KDL on the first this many targets per eps (-1: all)
   std::vector<int> search_levels{0, 1, 2, 4, 8};  // single arm: parametrisation searches, 2^levels samples
   std::string out_dir = "experiment_out";
