@@ -92,26 +92,28 @@ def plot_model(model, cells, out):
     ax.legend(fontsize=8, ncol=2)
     save(fig, out, model, "subchains_time_vs_n")
 
-    # The variants: subchains at its smallest and largest n, the iterative
-    # variant as configured (n empty), the nonlinear baseline, KDL.
+    # The variants: subchains at its smallest and largest n, every other
+    # solver at each of its budgets (the iterative variant as configured has
+    # n empty), the nonlinear baseline, KDL.
     variants = []
     if sub_n:
         variants += [("subchains", sub_n[0]), ("subchains", sub_n[-1])] if len(sub_n) > 1 else [("subchains", sub_n[0])]
-    for solver in sorted({k[0] for k in cells}):
-        if solver == "subchains" or solver.startswith("search"):
-            continue
-        if (solver, None, eps_labels[0]) in cells:
-            variants.append((solver, None))
-    for what, fn, ylabel, log in (("error", error_rate, "error rate (%)", False),
-                                  ("time", median, "median solve time (us)", True)):
+    others = {(k[0], k[1]) for k in cells if k[0] != "subchains" and not k[0].startswith("search")}
+    variants += sorted(others, key=lambda v: (v[0], -1 if v[1] is None else v[1]))
+    # Errors on a symmetric log scale: 0.02 % and 60 % on one figure.
+    for what, fn, ylabel, log in (("error", error_rate, "error rate (%)", "symlog"),
+                                  ("time", median, "median solve time (us)", "log")):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for solver, n in variants:
             ys = [fn(cells[(solver, n, e)]) if (solver, n, e) in cells else np.nan for e in eps_labels]
             ax.plot(x, ys, marker="o", label=solver + (f" n = {n}" if n is not None else ""))
         eps_axis(ax, eps_labels)
         ax.set_ylabel(ylabel)
-        if log:
-            ax.set_yscale("log")
+        if log == "symlog":
+            ax.set_yscale("symlog", linthresh=0.1)
+            ax.set_ylim(bottom=0)
+        else:
+            ax.set_yscale(log)
         ax.set_title(f"{model}: variants, {what} vs initial-guess deviation")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
