@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
     }
   }
   progress.finish();
+  csv.close();
 
   std::vector<std::pair<std::string, int>> rows;
   for (const auto& c : cases) rows.push_back({c->solver(), c->n()});

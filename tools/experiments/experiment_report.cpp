@@ -41,8 +41,11 @@ CsvWriter::CsvWriter(const std::string& path, const std::string& model)
                "iterations,restarts,max_motion_rad\n", file_);
 }
 
-CsvWriter::~CsvWriter() {
+CsvWriter::~CsvWriter() { close(); }
+
+void CsvWriter::close() {
   if (file_) std::fclose(file_);
+  file_ = nullptr;
 }
 
 void CsvWriter::write(const Run& r) {

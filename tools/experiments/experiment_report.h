@@ -29,6 +29,7 @@ class CsvWriter {
   ~CsvWriter();
   bool ok() const { return file_ != nullptr; }
   void write(const Run& r);
+  void close();  // flushes: the plot script reads the file while this process still runs
 
  private:
   std::FILE* file_;
