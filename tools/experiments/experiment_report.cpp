@@ -76,7 +76,7 @@ std::string summaryMarkdown(const std::string& model, int targets, const Cells& 
                             const std::vector<std::pair<std::string, int>>& rows,
                             const std::vector<double>& eps_order) {
   std::string s = "# Experiment summary: " + model + "\n\n";
-  s += std::to_string(targets) + " reachable targets per eps (KDL: see runs); error = checkValidity fails "
+  s += std::to_string(targets) + " reachable targets per eps (\"runs per eps\": KDL may run on fewer, --kdl-targets); error = checkValidity fails "
        "(TCP beyond 1e-6 m / 1e-6 rad, a joint beyond its limits, passive joint off its coupling). "
        "Cells: error rate %, median / p99 solve time in microseconds.\n\n";
   s += "| solver | runs per eps |";
