@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -38,6 +39,8 @@ constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
 pid_t spawn(const std::vector<std::string>& args, const std::string& out_file) {
   const pid_t pid = fork();
   if (pid == 0) {
+    // Dies with the test: a failing test never leaves a daemon holding CTest's pipes.
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (!out_file.empty()) {
       FILE* f = std::fopen(out_file.c_str(), "w");
       if (f) dup2(fileno(f), 1);
@@ -67,8 +70,10 @@ int waitExit(pid_t pid, double timeout_s) {
 class Listener {
  public:
   Listener() : lcm_(kUrl) {
-    lcm_.subscribe("HRIK_JOINT_COMMAND", &Listener::onCommand, this);
-    lcm_.subscribe("HRIK_RT_STATS", &Listener::onStats, this);
+    // Raw subscriptions, decoded here (as the daemon does): LCM 1.3's typed
+    // C++ subscription trips UBSan in its own header.
+    lcm_.subscribeFunction("HRIK_JOINT_COMMAND", &Listener::onRaw, this);
+    lcm_.subscribeFunction("HRIK_RT_STATS", &Listener::onRaw, this);
     thread_ = std::thread([this] {
       while (!stop_) lcm_.handleTimeout(10);
     });
@@ -77,14 +82,19 @@ class Listener {
     stop_ = true;
     thread_.join();
   }
-  void onCommand(const lcm::ReceiveBuffer*, const std::string&, const hrik_lcm::joint_command_t* c) {
-    std::lock_guard<std::mutex> l(m_);
-    commands_.push_back(*c);
-  }
-  void onStats(const lcm::ReceiveBuffer*, const std::string&, const hrik_lcm::rt_stats_t* s) {
-    std::lock_guard<std::mutex> l(m_);
-    stats_ = *s;
-    ++stats_count_;
+  static void onRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Listener* self) {
+    const int size = static_cast<int>(rbuf->data_size);
+    std::lock_guard<std::mutex> l(self->m_);
+    if (channel == "HRIK_JOINT_COMMAND") {
+      hrik_lcm::joint_command_t c;
+      if (c.decode(rbuf->data, 0, size) == size) self->commands_.push_back(c);
+    } else {
+      hrik_lcm::rt_stats_t s;
+      if (s.decode(rbuf->data, 0, size) == size) {
+        self->stats_ = s;
+        ++self->stats_count_;
+      }
+    }
   }
   std::vector<hrik_lcm::joint_command_t> commands() {
     std::lock_guard<std::mutex> l(m_);
