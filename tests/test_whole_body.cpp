@@ -174,5 +174,37 @@ TEST(WholeBodyIterative, RandomGuessesMostlySolvedAndDeterministic) {
   EXPECT_GT(valid_iterative, valid_plain + n / 4);
 }
 
+// A target message may lower the budget, never raise it: no restarts where
+// none are configured, no more iterations than configured.
+TEST(WholeBodyIterative, BudgetCanOnlyBeLowered) {
+  auto m = test::loadShipped("justin");
+  WholeBodyOptions o;
+  o.restarts = 0;
+  o.max_iterations = 3;
+  o.max_recovery_rounds = 0;
+  WholeBodySolver s(*m, o);
+  s.setBudget(30000, 30000);
+  std::mt19937_64 rng(81);
+  for (int i = 0; i < 50; ++i) {
+    const Targets t = tcpTargets(*m, validConfiguration(*m, rng));
+    const JointVector<double> guess = test::randomConfiguration(*m, rng);
+    const WholeBodyResult& r = s.solve(t.ptr.data(), guess.data());
+    EXPECT_EQ(r.restarts, 0);
+    EXPECT_LE(r.iterations, 3);
+  }
+  WholeBodyOptions iterative;
+  iterative.restarts = 50;
+  WholeBodySolver it(*m, iterative);
+  it.setBudget(0, 2);
+  int most = 0;
+  for (int i = 0; i < 50; ++i) {
+    const Targets t = tcpTargets(*m, validConfiguration(*m, rng));
+    const JointVector<double> guess = test::randomConfiguration(*m, rng);
+    most = std::max(most, it.solve(t.ptr.data(), guess.data()).restarts);
+  }
+  EXPECT_LE(most, 2);
+  EXPECT_GT(most, 0);  // some of 50 random guesses need a restart (60 % do without them)
+}
+
 }  // namespace
 }  // namespace hrik

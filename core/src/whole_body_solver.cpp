@@ -217,8 +217,11 @@ bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const P
 }
 
 void WholeBodySolver::setBudget(int max_iterations, int restarts) {
-  options_.max_iterations = max_iterations > 0 ? max_iterations : configured_.max_iterations;
-  options_.restarts = restarts >= 0 ? restarts : configured_.restarts;
+  // Never above the configuration: a target message must not be able to
+  // stretch a real-time solve (or turn restarts on where none are configured).
+  options_.max_iterations =
+      max_iterations > 0 ? std::min(max_iterations, configured_.max_iterations) : configured_.max_iterations;
+  options_.restarts = restarts >= 0 ? std::min(restarts, configured_.restarts) : configured_.restarts;
   lm_.options.max_num_iterations = options_.max_iterations;
 }
 

@@ -78,12 +78,13 @@ bool parse(int argc, char** argv, Options& o) {
       }
       return argv[++i];
     };
-    auto number = [&](const char* name) {
+    // A number in [lo, hi]; anything else is a start-up error naming the option.
+    auto number = [&](const char* name, double lo = 0.0, double hi = 1e9) {
       const char* v = value(name);
       char* end = nullptr;
       const double d = std::strtod(v, &end);
-      if (end == v || *end != '\0' || !(d == d) || d < 0) {
-        std::fprintf(stderr, "hrikd: %s: '%s' is not a non-negative number\n", name, v);
+      if (end == v || *end != '\0' || !(d >= lo && d <= hi)) {
+        std::fprintf(stderr, "hrikd: %s: '%s' is not a number in [%g, %g]\n", name, v, lo, hi);
         std::exit(2);
       }
       return d;
@@ -94,22 +95,22 @@ bool parse(int argc, char** argv, Options& o) {
     } else if (a == "--model") o.model = value("--model");
     else if (a == "--lcm-url") o.url = value("--lcm-url");
     else if (a == "--demo") o.demo = true;
-    else if (a == "--demo-rate") o.demo_rate_hz = number("--demo-rate");
-    else if (a == "--duration") o.duration_s = number("--duration");
-    else if (a == "--print-period") o.print_period_s = number("--print-period");
-    else if (a == "--loop-hz") o.runtime.loop_hz = static_cast<int>(number("--loop-hz"));
-    else if (a == "--ik-divider") o.runtime.ik_divider = static_cast<int>(number("--ik-divider"));
-    else if (a == "--ik-lead-us") o.runtime.ik_lead_ns = static_cast<std::int64_t>(number("--ik-lead-us") * 1e3);
-    else if (a == "--watchdog-ms") o.runtime.watchdog_ns = static_cast<std::int64_t>(number("--watchdog-ms") * 1e6);
-    else if (a == "--stale-ms") o.checks.max_age_us = static_cast<std::int64_t>(number("--stale-ms") * 1e3);
-    else if (a == "--loop-priority") o.runtime.loop_thread.priority = static_cast<int>(number("--loop-priority"));
-    else if (a == "--ik-priority") o.runtime.ik_thread.priority = static_cast<int>(number("--ik-priority"));
-    else if (a == "--loop-cpu") o.runtime.loop_thread.cpu = static_cast<int>(number("--loop-cpu"));
-    else if (a == "--ik-cpu") o.runtime.ik_thread.cpu = static_cast<int>(number("--ik-cpu"));
-    else if (a == "--loop-spin-us") o.runtime.loop_thread.spin_ns = static_cast<std::int64_t>(number("--loop-spin-us") * 1e3);
-    else if (a == "--ik-spin-us") o.runtime.ik_thread.spin_ns = static_cast<std::int64_t>(number("--ik-spin-us") * 1e3);
-    else if (a == "--lcm-priority") o.lcm_thread.priority = static_cast<int>(number("--lcm-priority"));
-    else if (a == "--lcm-cpu") o.lcm_thread.cpu = static_cast<int>(number("--lcm-cpu"));
+    else if (a == "--demo-rate") o.demo_rate_hz = number("--demo-rate", 0.1, 10000);
+    else if (a == "--duration") o.duration_s = number("--duration", 0, 1e7);
+    else if (a == "--print-period") o.print_period_s = number("--print-period", 0, 1e6);
+    else if (a == "--loop-hz") o.runtime.loop_hz = static_cast<int>(number("--loop-hz", 1, 20000));
+    else if (a == "--ik-divider") o.runtime.ik_divider = static_cast<int>(number("--ik-divider", 1, 1000));
+    else if (a == "--ik-lead-us") o.runtime.ik_lead_ns = static_cast<std::int64_t>(number("--ik-lead-us", 0, 1e6) * 1e3);
+    else if (a == "--watchdog-ms") o.runtime.watchdog_ns = static_cast<std::int64_t>(number("--watchdog-ms", 1, 1e6) * 1e6);
+    else if (a == "--stale-ms") o.checks.max_age_us = static_cast<std::int64_t>(number("--stale-ms", 1, 1e6) * 1e3);
+    else if (a == "--loop-priority") o.runtime.loop_thread.priority = static_cast<int>(number("--loop-priority", 0, 99));
+    else if (a == "--ik-priority") o.runtime.ik_thread.priority = static_cast<int>(number("--ik-priority", 0, 99));
+    else if (a == "--loop-cpu") o.runtime.loop_thread.cpu = static_cast<int>(number("--loop-cpu", 0, 1023));
+    else if (a == "--ik-cpu") o.runtime.ik_thread.cpu = static_cast<int>(number("--ik-cpu", 0, 1023));
+    else if (a == "--loop-spin-us") o.runtime.loop_thread.spin_ns = static_cast<std::int64_t>(number("--loop-spin-us", 0, 1000) * 1e3);
+    else if (a == "--ik-spin-us") o.runtime.ik_thread.spin_ns = static_cast<std::int64_t>(number("--ik-spin-us", 0, 10000) * 1e3);
+    else if (a == "--lcm-priority") o.lcm_thread.priority = static_cast<int>(number("--lcm-priority", 0, 99));
+    else if (a == "--lcm-cpu") o.lcm_thread.cpu = static_cast<int>(number("--lcm-cpu", 0, 1023));
     else if (a == "--no-mlock") o.runtime.lock_memory = false;
     else if (a == "--config") o.config = value("--config");
     else if (a == "--targets-channel") o.channels.targets = value("--targets-channel");
@@ -120,10 +121,6 @@ bool parse(int argc, char** argv, Options& o) {
       std::fprintf(stderr, "hrikd: unknown option '%s' (--help lists them)\n", a.c_str());
       return false;
     }
-  }
-  if (o.runtime.loop_hz < 1 || o.runtime.loop_hz > 20000 || o.runtime.ik_divider < 1 || o.demo_rate_hz <= 0) {
-    std::fprintf(stderr, "hrikd: --loop-hz must be 1..20000, --ik-divider >= 1, --demo-rate > 0\n");
-    return false;
   }
   return true;
 }
@@ -183,8 +180,13 @@ int main(int argc, char** argv) {
   }
   const TrayDemo demo(*model);
   Runtime runtime(*model, settings, o.runtime, demo.home().data());
-  if (!runtime.valid()) {
+  if (!runtime.solverValid()) {
     std::fprintf(stderr, "hrikd: %s: the solver does not cover this model (too many variables)\n", o.model.c_str());
+    return 2;
+  }
+  if (!runtime.valid()) {
+    std::fprintf(stderr, "hrikd: %s: the start configuration breaks a joint limit even clamped (a passive joint)\n",
+                 o.model.c_str());
     return 2;
   }
   LcmBridge bridge(runtime, o.url, o.channels, o.checks);

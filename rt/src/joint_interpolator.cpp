@@ -18,20 +18,20 @@ JointInterpolator::JointInterpolator(const Model& model, const InterpolatorOptio
   }
 }
 
-void JointInterpolator::reset(const double* q) {
-  for (int j = 0; j < model_.num_joints; ++j) {
-    const JointRange r = jointLimits(model_, j, q_.data());
-    q_[j] = std::isfinite(q[j]) ? q[j] : 0.0;
-    q_[j] = std::clamp(q_[j], r.lower, r.upper);
+bool JointInterpolator::reset(const double* q) {
+  for (int j = 0; j < model_.num_joints; ++j) q_[j] = std::isfinite(q[j]) ? q[j] : 0.0;
+  // Twice: variable limits depend on joints clamped in the first pass.
+  // min/max rather than std::clamp: a table may give lower > upper.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int j = 0; j < model_.num_joints; ++j) {
+      const JointRange r = jointLimits(model_, j, q_.data());
+      q_[j] = std::min(std::max(q_[j], r.lower), r.upper);
+    }
+    applyPassiveCouplings(model_, q_.data());
   }
-  // Clamp again: variable limits depend on joints clamped above.
-  for (int j = 0; j < model_.num_joints; ++j) {
-    const JointRange r = jointLimits(model_, j, q_.data());
-    q_[j] = std::clamp(q_[j], r.lower, r.upper);
-  }
-  applyPassiveCouplings(model_, q_.data());
   v_.fill(0.0);
   goal_ = q_;
+  return limitViolation(model_, q_.data()) <= 0.0;
 }
 
 bool JointInterpolator::setGoal(const double* q) {
@@ -44,13 +44,16 @@ bool JointInterpolator::setGoal(const double* q) {
 bool JointInterpolator::safe(const JointVector<double>& q_next, double dt) const {
   for (int j = 0; j < model_.num_joints; ++j) {
     if (!std::isfinite(q_next[j])) return false;
-    const JointRange r = jointLimits(model_, j, q_next.data());
-    const bool moves = q_next[j] != q_[j];
-    // A joint already beyond a limit (never after reset) may only move back.
-    if (moves && (q_next[j] < r.lower || q_next[j] > r.upper) &&
-        std::abs(q_next[j] - std::clamp(q_next[j], r.lower, r.upper)) >=
-            std::abs(q_[j] - std::clamp(q_[j], r.lower, r.upper)))
-      return false;
+    // Beyond a limit (its own limits at q_next: a variable limit moves with
+    // its source joint even when this joint stands still) only if it was
+    // further beyond before, i.e. the step moves it back.
+    const JointRange next = jointLimits(model_, j, q_next.data());
+    const double beyond_next = std::max(next.lower - q_next[j], q_next[j] - next.upper);
+    if (beyond_next > 0.0) {
+      const JointRange now = jointLimits(model_, j, q_.data());
+      const double beyond_now = std::max(now.lower - q_[j], q_[j] - now.upper);
+      if (beyond_next >= beyond_now) return false;
+    }
     if (std::abs(q_next[j] - q_[j]) > vmax_[j] * dt * (1.0 + 1e-12)) return false;
   }
   return true;

@@ -69,9 +69,11 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
   if (m.num_arms < 0 || m.num_arms > model_.num_arms) return reject(TargetStatus::kUnknownArm);
 
   TargetFrame f;
+  std::array<bool, kMaxArms> listed{};
   for (int i = 0; i < m.num_arms; ++i) {
     const int a = model_.findArm(m.arm_name[i]);
-    if (a < 0 || f.active[a]) return reject(TargetStatus::kUnknownArm);
+    if (a < 0 || listed[a]) return reject(TargetStatus::kUnknownArm);
+    listed[a] = true;
     if (!m.active[i]) continue;
     if (!allFinite(m.position[i]) || !allFinite(m.orientation[i])) return reject(TargetStatus::kInvalidNumber);
     const std::vector<double>& o = m.orientation[i];
@@ -83,9 +85,10 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
     f.pose[a].R = q.toRotationMatrix();
     f.pose[a].p = Eigen::Vector3d(m.position[i][0], m.position[i][1], m.position[i][2]);
   }
-  const std::int64_t age = now_realtime_us - m.utime;
-  if (age > checks_.max_age_us || -age > checks_.max_age_us) return reject(TargetStatus::kStale);
-  const bool restarted = m.utime - last_utime_us_ > checks_.stream_restart_us;
+  // Compared without subtracting a sender's value (no overflow on hostile stamps).
+  if (m.utime < now_realtime_us - checks_.max_age_us || m.utime > now_realtime_us + checks_.max_age_us)
+    return reject(TargetStatus::kStale);
+  const bool restarted = m.utime > last_utime_us_ + checks_.stream_restart_us;  // both near now: no overflow
   if (any_ && m.seq <= last_seq_ && !restarted) return reject(TargetStatus::kOutOfOrder);
 
   any_ = true;

@@ -15,7 +15,7 @@ Runtime::Runtime(const Model& model, const SolverSettings& solver, const Runtime
       stats_(loop_period_ns_, ik_period_ns_),
       ik_(model, solver, q_start),
       interpolator_(model, options.interpolator) {
-  interpolator_.reset(ik_.lastSolution().data());
+  start_valid_ = interpolator_.reset(ik_.lastSolution().data());
   answered_.q = interpolator_.position();
 }
 
@@ -61,9 +61,9 @@ void Runtime::ikThread() {
     waitUntil(deadline, options_.ik_thread.spin_ns);
     const std::int64_t woke = monotonicNs();
     stats_.ik_jitter.record(woke - deadline);
-    if (targets_.update()) {
+    if (targets_.update()) {  // a target the IK task has not seen
       const TargetFrame& t = targets_.read();
-      if (t.seq != last_seq_solved_) {
+      {
         joint_states_.update();
         const JointStateFrame& js = joint_states_.read();
         const bool fresh = js.arrival_ns > 0 && woke - js.arrival_ns <= options_.joint_state_max_age_ns;
@@ -72,7 +72,6 @@ void Runtime::ikThread() {
         stats_.ik_compute.record(static_cast<std::int64_t>(out.solve_time_us * 1e3));
         stats_.counters.bump(out.valid ? Counter::kSolved : Counter::kUnreachable);
         ik_output_.publish();
-        last_seq_solved_ = t.seq;
       }
     }
     deadline += ik_period_ns_;

@@ -27,11 +27,18 @@ void expectSafe(const Model& m, const JointInterpolator& ip, const JointVector<d
 
 class Interpolator : public ::testing::TestWithParam<const char*> {};
 
+JointVector<double> validConfiguration(const Model& m, std::mt19937_64& rng) {
+  for (;;) {
+    const JointVector<double> q = test::randomConfiguration(m, rng);
+    if (limitViolation(m, q.data()) <= 0) return q;
+  }
+}
+
 TEST_P(Interpolator, RandomGoalsNeverBreakALimit) {
   const auto m = test::loadShipped(GetParam());
   JointInterpolator ip(*m, InterpolatorOptions{});
   std::mt19937_64 rng(17);
-  ip.reset(test::randomConfiguration(*m, rng).data());
+  ASSERT_TRUE(ip.reset(validConfiguration(*m, rng).data()));
   const double dt = 1e-3;
   for (int goal = 0; goal < 200; ++goal) {
     // Valid goals, goals beyond the limits and wild ones: the command stays safe.
@@ -61,7 +68,7 @@ TEST_P(Interpolator, ReachesAValidGoalAndStopsThere) {
     for (int j = 0; j < m->num_joints; ++j) goal[j] += std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
     applyPassiveCouplings(*m, goal.data());
   } while (limitViolation(*m, goal.data()) > 0);
-  ip.reset(start.data());
+  ASSERT_TRUE(ip.reset(start.data()));
   ASSERT_TRUE(ip.setGoal(goal.data()));
   for (int k = 0; k < 5000; ++k) {
     const JointVector<double> before = ip.position();
@@ -78,7 +85,7 @@ TEST_P(Interpolator, NonFiniteGoalIsRefusedAndTheCommandHolds) {
   const auto m = test::loadShipped(GetParam());
   JointInterpolator ip(*m, InterpolatorOptions{});
   std::mt19937_64 rng(29);
-  ip.reset(test::randomConfiguration(*m, rng).data());
+  ASSERT_TRUE(ip.reset(validConfiguration(*m, rng).data()));
   const JointVector<double> goal = ip.goal();
   JointVector<double> bad = goal;
   bad[1] = std::nan("");
@@ -88,6 +95,26 @@ TEST_P(Interpolator, NonFiniteGoalIsRefusedAndTheCommandHolds) {
   EXPECT_EQ(ip.goal(), goal);
   ip.step(1e-3);
   for (int j = 0; j < m->num_joints; ++j) EXPECT_TRUE(std::isfinite(ip.position()[j]));
+}
+
+TEST(InterpolatorJustin, ResetClampsIntoTheLimitsAndSaysWhenItCannot) {
+  const auto m = test::loadShipped("justin");
+  JointInterpolator ip(*m, InterpolatorOptions{});
+  JointVector<double> q{};
+  for (int j = 0; j < m->num_joints; ++j) q[j] = 10.0;  // every joint far beyond its upper limit
+  q[1] = NAN;
+  EXPECT_TRUE(ip.reset(q.data()));  // clamped, NaN replaced, passive recoupled: a valid start
+  EXPECT_LE(limitViolation(*m, ip.position().data()), 0.0);
+  // torso_2 and torso_3 at their lower limits put torso_4 = -(q2 + q3) = 2.8 beyond its upper
+  // one (2.5): no clamp of the active joints alone can fix that, and reset says so.
+  JointVector<double> bad{};
+  bad[m->findJoint("torso_2")] = m->joints[m->findJoint("torso_2")].lower;
+  bad[m->findJoint("torso_3")] = m->joints[m->findJoint("torso_3")].lower;
+  JointVector<double> coupled = bad;
+  applyPassiveCouplings(*m, coupled.data());
+  const int p = m->findJoint("torso_4");
+  ASSERT_GT(coupled[p], m->joints[p].upper);
+  EXPECT_FALSE(ip.reset(bad.data()));
 }
 
 TEST(InterpolatorJustin, PassiveJointVelocityLimitHoldsWhenTorsoJointsAdd) {

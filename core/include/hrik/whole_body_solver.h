@@ -140,9 +140,9 @@ class WholeBodySolver {
   WholeBodySolver& operator=(const WholeBodySolver&) = delete;
 
   bool valid() const { return valid_; }
-  // Budget of the next solves (a target message may ask for one):
-  // max_iterations > 0 replaces the configured LM iterations, restarts >= 0
-  // the configured restarts; -1 (or 0 iterations) restores the configuration.
+  // Budget of the next solves (a target message may ask for one), at most
+  // the configured one: max_iterations > 0 and restarts >= 0 lower the
+  // configured LM iterations and restarts; -1 (or 0 iterations) restores them.
   void setBudget(int max_iterations, int restarts);
   int numVariables() const { return problem_.num_torso + model_.num_arms; }
 

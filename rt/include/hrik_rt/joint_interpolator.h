@@ -21,7 +21,9 @@ class JointInterpolator {
   JointInterpolator(const Model& model, const InterpolatorOptions& options);
 
   // Starts at q (clamped into the limits, passive joints recoupled), at rest.
-  void reset(const double* q);
+  // False when that start still breaks a limit (a passive joint's, through
+  // its coupling): the caller must not command it.
+  bool reset(const double* q);
   // False (goal unchanged) when q has a non-finite value.
   bool setGoal(const double* q);
   // One cycle of dt seconds.

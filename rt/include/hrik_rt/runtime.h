@@ -47,7 +47,10 @@ class Runtime {
   Runtime(const Runtime&) = delete;
   Runtime& operator=(const Runtime&) = delete;
 
-  bool valid() const { return ik_.valid(); }
+  // The solver covers the model and the start configuration is within every
+  // limit (passive joints through their coupling).
+  bool valid() const { return ik_.valid() && start_valid_; }
+  bool solverValid() const { return ik_.valid(); }
   // Starts both threads; lines saying what real-time setup was granted go to *report.
   void start(std::vector<std::string>* report);
   void stop();
@@ -85,12 +88,11 @@ class Runtime {
   IkOutput answered_{};               // the IK output the commands answer
   std::int64_t last_arrival_ns_ = 0;  // of the newest target the IK task handled
   bool any_target_ = false;
-  // IK state (IK thread only).
-  std::int64_t last_seq_solved_ = -1;
 
   std::atomic<bool> running_{false}, holding_{false}, fifo_loop_{false}, fifo_ik_{false};
   std::atomic<bool> loop_ready_{false}, ik_ready_{false};  // their report lines are written
   bool memory_locked_ = false;
+  bool start_valid_ = false;
   std::int64_t t0_ns_ = 0;
   std::thread loop_, ik_thread_;
   std::vector<std::string>* report_ = nullptr;
