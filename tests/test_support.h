@@ -40,6 +40,31 @@ inline std::array<double, kArmJoints> armJoints(const Arm& arm, const JointVecto
   return a;
 }
 
+// A random configuration within every limit (passive and variable ones too),
+// by rejection sampling (about a third of draws qualify on Justin).
+inline JointVector<double> validConfiguration(const Model& m, std::mt19937_64& rng) {
+  for (;;) {
+    const JointVector<double> q = randomConfiguration(m, rng);
+    if (limitViolation(m, q.data()) <= 0.0) return q;
+  }
+}
+
+// Every arm's TCP at q, with the pointer array the solvers take.
+struct Targets {
+  std::array<Pose<double>, kMaxArms> pose;
+  std::array<const Pose<double>*, kMaxArms> ptr{};
+};
+inline Targets tcpTargets(const Model& m, const JointVector<double>& q) {
+  Targets t;
+  LinkFrames<double> f;
+  forwardKinematics(m, q.data(), f.data());
+  for (int a = 0; a < m.num_arms; ++a) {
+    t.pose[a] = f[m.arms[a].tcp_link];
+    t.ptr[a] = &t.pose[a];
+  }
+  return t;
+}
+
 inline double positionError(const Pose<double>& a, const Pose<double>& b) { return (a.p - b.p).norm(); }
 inline double rotationError(const Pose<double>& a, const Pose<double>& b) { return rotationDistance(a.R, b.R); }
 

@@ -11,28 +11,9 @@
 namespace hrik {
 namespace {
 
-// A random configuration within every limit (passive and variable ones too).
-JointVector<double> validConfiguration(const Model& m, std::mt19937_64& rng) {
-  for (;;) {  // rejection sampling; about a third of draws qualify on Justin
-    const JointVector<double> q = test::randomConfiguration(m, rng);
-    if (limitViolation(m, q.data()) <= 0.0) return q;
-  }
-}
-
-struct Targets {
-  std::array<Pose<double>, kMaxArms> pose;
-  std::array<const Pose<double>*, kMaxArms> ptr{};
-};
-Targets tcpTargets(const Model& m, const JointVector<double>& q) {
-  Targets t;
-  LinkFrames<double> f;
-  forwardKinematics(m, q.data(), f.data());
-  for (int a = 0; a < m.num_arms; ++a) {
-    t.pose[a] = f[m.arms[a].tcp_link];
-    t.ptr[a] = &t.pose[a];
-  }
-  return t;
-}
+using test::Targets;
+using test::tcpTargets;
+using test::validConfiguration;
 
 TEST(WholeBody, CoversJustinWithFiveVariables) {
   auto m = test::loadShipped("justin");

@@ -27,12 +27,7 @@ void expectSafe(const Model& m, const JointInterpolator& ip, const JointVector<d
 
 class Interpolator : public ::testing::TestWithParam<const char*> {};
 
-JointVector<double> validConfiguration(const Model& m, std::mt19937_64& rng) {
-  for (;;) {
-    const JointVector<double> q = test::randomConfiguration(m, rng);
-    if (limitViolation(m, q.data()) <= 0) return q;
-  }
-}
+using test::validConfiguration;
 
 TEST_P(Interpolator, RandomGoalsNeverBreakALimit) {
   const auto m = test::loadShipped(GetParam());
