@@ -22,13 +22,8 @@ const WholeBodyResult& NonlinearSolver::solve(const Pose<double>* const* targets
   WholeBodyResult& r = result_;
   r = WholeBodyResult();
   const Model& m = model_;
-  bool ok = valid_;
-  for (int j = 0; j < m.num_joints; ++j) {
-    r.q[j] = q_init[j];
-    ok = ok && std::isfinite(q_init[j]) && (q_previous == nullptr || std::isfinite(q_previous[j]));
-  }
-  for (int a = 0; a < m.num_arms && ok; ++a) ok = targets[a] == nullptr || isValidTarget(*targets[a]);
-  if (!ok) {
+  for (int j = 0; j < m.num_joints; ++j) r.q[j] = q_init[j];
+  if (!valid_ || !isValidSolveInput(m, targets, q_init, q_previous)) {
     r.status = BodyStatus::kInvalidInput;
     return r;
   }

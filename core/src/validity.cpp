@@ -9,6 +9,15 @@ bool isValidTarget(const Pose<double>& t) {
   return (t.R.transpose() * t.R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 && t.R.determinant() > 0.0;
 }
 
+bool isValidSolveInput(const Model& m, const Pose<double>* const* targets, const double* q_init,
+                       const double* q_previous) {
+  for (int j = 0; j < m.num_joints; ++j)
+    if (!std::isfinite(q_init[j]) || (q_previous != nullptr && !std::isfinite(q_previous[j]))) return false;
+  for (int a = 0; a < m.num_arms; ++a)
+    if (targets[a] != nullptr && !isValidTarget(*targets[a])) return false;
+  return true;
+}
+
 ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
                              const ValidityTolerances& tol) {
   ValidityReport r;

@@ -27,6 +27,11 @@ struct ValidityReport {
 // rotation (to 1e-9).
 bool isValidTarget(const Pose<double>& target);
 
+// The input every solver accepts: finite q_init and q_previous (may be null)
+// for all joints, and a valid target for every active arm (null: inactive).
+bool isValidSolveInput(const Model& m, const Pose<double>* const* targets, const double* q_init,
+                       const double* q_previous);
+
 // targets[a]: the TCP target of arm a in the root frame, or nullptr when arm a
 // is inactive (then only its limits are checked).
 ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
