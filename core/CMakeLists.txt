@@ -7,7 +7,9 @@ add_library(hrik_core
   src/srs_analysis.cpp
   src/validity.cpp
   src/arm_ik.cpp
+  src/arm_rates.cpp
   src/whole_body_solver.cpp
+  src/whole_body_jacobian.cpp
   src/solver.cpp
   src/nonlinear_problem.cpp
   src/nonlinear_solver.cpp

@@ -10,6 +10,8 @@ add_executable(hrik_tests
   test_closed_form.cpp
   test_closed_form_edges.cpp
   test_closed_form_derivatives.cpp
+  test_arm_rates.cpp
+  test_whole_body_jacobian.cpp
   test_arm_choice.cpp
   test_fast_atan2.cpp
   test_arm_ik.cpp

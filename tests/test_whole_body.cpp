@@ -20,6 +20,8 @@ TEST(WholeBody, CoversJustinWithFiveVariables) {
   WholeBodySolver solver(*m);
   ASSERT_TRUE(solver.valid());
   EXPECT_EQ(solver.numVariables(), 5);  // torso q1..q3 and two arm angles
+  EXPECT_EQ(solver.lmParameters(), 5);  // TinySolver at the model's size
+  EXPECT_EQ(solver.lmResiduals(), 48);
 }
 
 TEST(WholeBody, TracksSmoothTwoArmPathsExactly) {

@@ -3,7 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "whole_body_residuals.h"
+
 namespace hrik {
+
+using whole_body::Layout;
+using whole_body::limitResidual;
 
 namespace {
 
@@ -19,24 +24,6 @@ struct SplitMix64 {
     return lo + (hi - lo) * (static_cast<double>(z >> 11) * 0x1.0p-53);
   }
 };
-
-// Residual layout: reach per arm | limits per joint | motion per joint |
-// singularity per arm | elbow (3) per arm | zeros.
-struct Layout {
-  int arms, joints;
-  int reach(int a) const { return a; }
-  int limit(int j) const { return arms + j; }
-  int motion(int j) const { return arms + joints + j; }
-  int singular(int a) const { return arms + 2 * joints + a; }
-  int elbow(int a) const { return 2 * arms + 2 * joints + 3 * a; }
-};
-
-// c2: linear within the margin, steep beyond the limit itself.
-double limitResidual(const WholeBodyOptions& o, double q, const JointRange& lim) {
-  const double gap = std::min(q - lim.lower, lim.upper - q);
-  if (gap >= o.limit_margin) return 0.0;
-  return o.weight_limits * (o.limit_margin - gap) / o.limit_margin + (gap < 0.0 ? -o.weight_beyond_limit * gap : 0.0);
-}
 
 }  // namespace
 
@@ -64,23 +51,24 @@ void WholeBodyProblem::armResiduals(int a, const ArmSolution<double>& s, const P
   }
 }
 
-bool WholeBodyProblem::evaluate(const double* x, double* r, JointVector<double>& qv) const {
+bool WholeBodyProblem::evaluate(const double* x, double* r, Evaluation& e) const {
   const Model& m = *model;
   const WholeBodyOptions& o = *options;
   const Layout L{m.num_arms, m.num_joints};
+  JointVector<double>& qv = e.q;
   for (int i = 0; i < NUM_RESIDUALS; ++i) r[i] = 0.0;
   qv = held;
   for (int i = 0; i < num_torso; ++i) qv[torso_joint[i]] = x[i];
   applyPassiveCouplings(m, qv.data());
-  forwardKinematicsOf(m, qv.data(), torso_links.data(), num_torso_links, frames.data());
+  forwardKinematicsOf(m, qv.data(), torso_links.data(), num_torso_links, e.frames.data());
   bool reached = true;
   for (int a = 0; a < m.num_arms; ++a) {
     if (target[a] == nullptr) continue;
     const Arm& arm = m.arms[a];
-    const ArmSolution<double> s = solveArm(arm.geometry, frames[arm.base_link], *target[a], ArmAlgorithm::kArmAngle,
-                                           x[armAngleIndex(a)], branch[a]);
+    const ArmSolution<double>& s = e.arm[a] = solveArm(arm.geometry, e.frames[arm.base_link], *target[a],
+                                                       ArmAlgorithm::kArmAngle, x[armAngleIndex(a)], branch[a]);
     reached = reached && reachesTarget(s.status);
-    armResiduals(a, s, frames[arm.base_link], qv, r);
+    armResiduals(a, s, e.frames[arm.base_link], qv, r);
   }
   // The joints no arm solve wrote: torso, passive, held arms.
   for (int j = 0; j < m.num_joints; ++j) {
@@ -102,80 +90,116 @@ void WholeBodyProblem::consider(const double* x, const double* r, bool reached) 
   if (!better) return;
   best.any = true, best.reached = reached, best.within = within, best.cost = cost;
   std::copy(x, x + NUM_PARAMETERS, best.x.begin());
-  best.q = q;
+  best.q = point.q;
 }
 
-bool WholeBodyProblem::operator()(const double* x, double* r, double* jacobian) const {
+bool WholeBodyProblem::compute(const double* x_in, int num_parameters, double* r_out, int num_residuals,
+                               double* jacobian) const {
+  std::array<double, NUM_PARAMETERS> x{};
+  std::copy(x_in, x_in + num_parameters, x.begin());
   // TinySolver evaluates an accepted point twice (without, then with the
   // Jacobian): reuse the first.
-  const bool hit = cached && std::equal(x, x + NUM_PARAMETERS, cached_x.begin());
-  if (hit) {
-    std::copy(cached_r.begin(), cached_r.end(), r);
-  } else {
-    consider(x, r, evaluate(x, r, q));
-    std::copy(x, x + NUM_PARAMETERS, cached_x.begin());
-    std::copy(r, r + NUM_RESIDUALS, cached_r.begin());
+  const bool hit = cached && x == cached_x;
+  if (!hit) {
+    consider(x.data(), cached_r.data(), evaluate(x.data(), cached_r.data(), point));
+    cached_x = x;
     cached = true;
   }
-  if (jacobian == nullptr) return true;
-  Eigen::Map<Eigen::Matrix<double, NUM_RESIDUALS, NUM_PARAMETERS>> J(jacobian);
-  J.setZero();
-  const double h = options->difference_step;
-  std::array<double, NUM_PARAMETERS> xp;
-  std::copy(x, x + NUM_PARAMETERS, xp.begin());
-  std::array<double, NUM_RESIDUALS> rp;
-  JointVector<double> qp;
-  // Torso variables move everything: full evaluations. (frames is left at
-  // the last perturbation; the arm columns below recompute their own base.)
-  for (int i = 0; i < num_torso; ++i) {
-    xp[i] = x[i] + h;
-    evaluate(xp.data(), rp.data(), qp);
-    xp[i] = x[i];
-    for (int k = 0; k < NUM_RESIDUALS; ++k) J(k, i) = (rp[k] - r[k]) / h;
+  const double* r = cached_r.data();
+  std::copy(r, r + num_residuals, r_out);  // residualCount() <= num_residuals <= NUM_RESIDUALS
+  if (jacobian == nullptr) {
+    ++trials;
+    return true;
   }
-  // An arm angle moves its own arm only: one closed form per column.
-  qp = q;
-  forwardKinematicsOf(*model, q.data(), torso_links.data(), num_torso_links, frames.data());
-  for (int a = 0; a < model->num_arms; ++a) {
-    if (target[a] == nullptr) continue;
-    const Arm& arm = model->arms[a];
-    std::copy(r, r + NUM_RESIDUALS, rp.begin());
-    const ArmSolution<double> s = solveArm(arm.geometry, frames[arm.base_link], *target[a], ArmAlgorithm::kArmAngle,
-                                           x[armAngleIndex(a)] + h, branch[a]);
-    armResiduals(a, s, frames[arm.base_link], qp, rp.data());
-    for (int k = 0; k < kArmJoints; ++k) qp[arm.joint[k]] = q[arm.joint[k]];
-    const int c = armAngleIndex(a);
-    for (int k = 0; k < NUM_RESIDUALS; ++k) J(k, c) = (rp[k] - r[k]) / h;
+  const JacobianView J{jacobian, num_residuals};
+  std::fill(jacobian, jacobian + num_residuals * num_parameters, 0.0);
+  // After the last allowed step TinySolver only tests the gradient to stop:
+  // a zero Jacobian stops it just the same, without the work.
+  if (trials + 1 >= options->max_iterations) return true;
+  if (options->derivatives == Derivatives::kFiniteDifferences) {
+    differenceJacobian(x.data(), r, J);
+  } else {
+    implicitJacobian(x.data(), r, J);
   }
   return true;
+}
+
+bool WholeBodyProblem::configure(const Model& m, const WholeBodyOptions* o) {
+  *this = WholeBodyProblem();
+  model = &m;
+  options = o;
+  if (m.num_arms <= 0 || m.num_arms > kMaxArms) return false;
+  // Torso variables: active joints outside every arm.
+  for (int j = 0; j < m.num_joints; ++j) {
+    if (m.joints[j].passive) continue;
+    bool in_arm = false;
+    for (int a = 0; a < m.num_arms; ++a)
+      for (int k = 0; k < kArmJoints; ++k) in_arm = in_arm || m.arms[a].joint[k] == j;
+    if (in_arm) continue;
+    if (num_torso + m.num_arms >= kMaxBodyParameters) return false;  // not covered
+    torso_joint[num_torso++] = j;
+  }
+  // The links whose frames the arm bases need: their ancestors, in order.
+  std::array<bool, kMaxLinks> needed{};
+  for (int a = 0; a < m.num_arms; ++a)
+    for (int l = m.arms[a].base_link; l > 0; l = m.links[l].parent) needed[l] = true;
+  for (int l = 1; l < m.num_links; ++l)
+    if (needed[l]) torso_links[num_torso_links++] = l;
+  for (int a = 0; a < m.num_arms; ++a)
+    for (int l = m.arms[a].base_link; l > 0; l = m.links[l].parent)
+      if (m.links[l].kind == JointKind::kRevolute) base_chain[a][base_chain_length[a]++] = l;
+  return residualCount() <= NUM_RESIDUALS;
+}
+
+void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+                               const Pose<double>* const* previous_targets, double* x) {
+  const Model& m = *model;
+  const WholeBodyOptions& o = *options;
+  for (int j = 0; j < m.num_joints; ++j) held[j] = q_init[j];
+  applyPassiveCouplings(m, held.data());
+  for (int j = 0; j < m.num_joints; ++j) reference[j] = q_previous ? q_previous[j] : held[j];
+  // c4: the less the targets moved since the last command, the more motion costs.
+  double tcp_motion = 0.0;
+  bool known = previous_targets != nullptr;
+  for (int a = 0; a < m.num_arms && known; ++a) {
+    if (targets[a] == nullptr) continue;
+    if (previous_targets[a] == nullptr) {
+      known = false;
+      break;
+    }
+    tcp_motion = std::max(tcp_motion, (targets[a]->p - previous_targets[a]->p).norm() +
+                                          rotationDistance(targets[a]->R, previous_targets[a]->R));
+  }
+  motion_weight = o.weight_motion + (known ? o.weight_motion_still / (1.0 + tcp_motion / o.still_scale) : 0.0);
+  std::fill(x, x + NUM_PARAMETERS, 0.0);
+  for (int i = 0; i < num_torso; ++i) x[i] = held[torso_joint[i]];
+  for (int a = 0; a < m.num_arms; ++a) {
+    target[a] = targets[a];
+    for (int k = 0; k < kArmJoints; ++k) solved_by_arm[m.arms[a].joint[k]] = targets[a] != nullptr;
+    double qa[kArmJoints];
+    for (int k = 0; k < kArmJoints; ++k) qa[k] = held[m.arms[a].joint[k]];
+    branch[a] = branchOf(m.arms[a].geometry, ArmAlgorithm::kArmAngle, qa);
+    x[armAngleIndex(a)] = armAngleOf(m.arms[a].geometry, qa);
+  }
+  cached = false;
+  best = Best();
 }
 
 WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& options)
     : model_(model), options_(options), configured_(options) {
   WholeBodyProblem& p = problem_;
-  p.model = &model_;
-  p.options = &options_;
-  // Torso variables: active joints outside every arm.
-  for (int j = 0; j < model.num_joints; ++j) {
-    if (model.joints[j].passive) continue;
-    bool in_arm = false;
-    for (int a = 0; a < model.num_arms; ++a)
-      for (int k = 0; k < kArmJoints; ++k) in_arm = in_arm || model.arms[a].joint[k] == j;
-    if (in_arm) continue;
-    if (p.num_torso + model.num_arms >= kMaxBodyParameters) return;  // not covered: valid_ stays false
-    p.torso_joint[p.num_torso++] = j;
-  }
-  // The links whose frames the arm bases need: their ancestors, in order.
-  std::array<bool, kMaxLinks> needed{};
-  for (int a = 0; a < model.num_arms; ++a)
-    for (int l = model.arms[a].base_link; l > 0; l = model.links[l].parent) needed[l] = true;
-  for (int l = 1; l < model.num_links; ++l)
-    if (needed[l]) p.torso_links[p.num_torso_links++] = l;
-  lm_.options.max_num_iterations = options.max_iterations;
-  lm_.options.gradient_tolerance = 1e-10;
-  lm_.options.parameter_tolerance = 1e-6;
-  lm_.options.function_tolerance = 1e-10;
-  valid_ = model.num_arms > 0 && model.num_arms <= kMaxArms;
+  if (!p.configure(model_, &options_)) return;  // not covered: valid_ stays false
+  valid_ = true;
+  small_.problem = large_.problem = &problem_;
+  use_small_ = p.variableCount() <= SmallLm::NUM_PARAMETERS && p.residualCount() <= SmallLm::NUM_RESIDUALS;
+  auto configure = [&](auto& o) {
+    o.max_num_iterations = options.max_iterations;
+    o.gradient_tolerance = 1e-10;
+    o.parameter_tolerance = 1e-6;
+    o.function_tolerance = 1e-10;
+  };
+  configure(lm_small_.options);
+  configure(lm_large_.options);
 }
 
 bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const Pose<double>* const* targets,
@@ -189,7 +213,7 @@ bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const P
     const JointRange lim = jointLimits(m, j, q.data());
     if (q[j] < lim.lower || q[j] > lim.upper) return false;
   }
-  forwardKinematicsOf(m, q.data(), p.torso_links.data(), p.num_torso_links, p.frames.data());
+  forwardKinematicsOf(m, q.data(), p.torso_links.data(), p.num_torso_links, p.scratch.frames.data());
   Eigen::Matrix<double, kMaxBodyParameters, 1> x = Eigen::Matrix<double, kMaxBodyParameters, 1>::Zero();
   for (int i = 0; i < p.num_torso; ++i) x(i) = q[p.torso_joint[i]];
   std::array<ArmBranch, kMaxArms> branch = p.branch;
@@ -204,7 +228,7 @@ bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const P
       const JointRange lim = jointLimits(m, arm.joint[k], q.data());
       limits.lower[k] = lim.lower, limits.upper[k] = lim.upper;
     }
-    const ArmSearchResult s = searchArmAngle(arm.geometry, p.frames[arm.base_link], *targets[a], limits,
+    const ArmSearchResult s = searchArmAngle(arm.geometry, p.scratch.frames[arm.base_link], *targets[a], limits,
                                              x(p.num_torso + a), p.branch[a], options_.restart_search_levels);
     if (!s.found) return false;
     x(p.num_torso + a) = s.psi;
@@ -212,8 +236,26 @@ bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const P
   }
   p.branch = branch;
   p.cached = false;
-  r.iterations += lm_.Solve(p, &x).iterations;
+  runLm(x, r);
   return true;
+}
+
+template <class Function>
+void WholeBodySolver::runLmWith(ceres::TinySolver<Function>& lm, const Function& f,
+                                Eigen::Matrix<double, kMaxBodyParameters, 1>& x, WholeBodyResult& r) {
+  constexpr int P = Function::NUM_PARAMETERS;
+  Eigen::Matrix<double, P, 1> xs = x.template head<P>();
+  problem_.trials = 0;
+  r.iterations += lm.Solve(f, &xs).iterations;
+  x.template head<P>() = xs;
+}
+
+void WholeBodySolver::runLm(Eigen::Matrix<double, kMaxBodyParameters, 1>& x, WholeBodyResult& r) {
+  if (use_small_) {
+    runLmWith(lm_small_, small_, x, r);
+  } else {
+    runLmWith(lm_large_, large_, x, r);
+  }
 }
 
 void WholeBodySolver::setBudget(int max_iterations, int restarts) {
@@ -222,7 +264,7 @@ void WholeBodySolver::setBudget(int max_iterations, int restarts) {
   options_.max_iterations =
       max_iterations > 0 ? std::min(max_iterations, configured_.max_iterations) : configured_.max_iterations;
   options_.restarts = restarts >= 0 ? std::min(restarts, configured_.restarts) : configured_.restarts;
-  lm_.options.max_num_iterations = options_.max_iterations;
+  lm_small_.options.max_num_iterations = lm_large_.options.max_num_iterations = options_.max_iterations;
 }
 
 bool WholeBodySolver::torsoCanReach(const JointVector<double>& torso_pose, const Pose<double>* const* targets) {
@@ -235,11 +277,11 @@ bool WholeBodySolver::torsoCanReach(const JointVector<double>& torso_pose, const
     const JointRange lim = jointLimits(m, j, q.data());
     if (q[j] < lim.lower || q[j] > lim.upper) return false;
   }
-  forwardKinematicsOf(m, q.data(), p.torso_links.data(), p.num_torso_links, p.frames.data());
+  forwardKinematicsOf(m, q.data(), p.torso_links.data(), p.num_torso_links, p.scratch.frames.data());
   for (int a = 0; a < m.num_arms; ++a) {
     if (targets[a] == nullptr) continue;
     const Arm& arm = m.arms[a];
-    const ArmTarget<double> t = prepareArmTarget(arm.geometry, p.frames[arm.base_link], *targets[a]);
+    const ArmTarget<double> t = prepareArmTarget(arm.geometry, p.scratch.frames[arm.base_link], *targets[a]);
     if (t.reach_excess > 0.0) return false;
     // The shoulder-wrist distance fixes the elbow up to its sign: one of the
     // two must be within joint 4's limits.
@@ -265,41 +307,14 @@ const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets
     r.status = BodyStatus::kInvalidInput;
     return r;
   }
-  applyPassiveCouplings(m, r.q.data());
-  p.held = r.q;
-  for (int j = 0; j < m.num_joints; ++j) p.reference[j] = q_previous ? q_previous[j] : r.q[j];
-  // c4: the less the targets moved since the last command, the more motion costs.
-  double tcp_motion = 0.0;
-  bool known = previous_targets != nullptr;
-  for (int a = 0; a < m.num_arms && known; ++a) {
-    if (targets[a] == nullptr) continue;
-    if (previous_targets[a] == nullptr) {
-      known = false;
-      break;
-    }
-    tcp_motion = std::max(tcp_motion, (targets[a]->p - previous_targets[a]->p).norm() +
-                                          rotationDistance(targets[a]->R, previous_targets[a]->R));
-  }
-  p.motion_weight = options_.weight_motion + (known ? options_.weight_motion_still / (1.0 + tcp_motion / options_.still_scale) : 0.0);
-
-  Eigen::Matrix<double, kMaxBodyParameters, 1> x = Eigen::Matrix<double, kMaxBodyParameters, 1>::Zero();
-  for (int i = 0; i < p.num_torso; ++i) x(i) = r.q[p.torso_joint[i]];
-  for (int a = 0; a < m.num_arms; ++a) {
-    p.target[a] = targets[a];
-    for (int k = 0; k < kArmJoints; ++k) p.solved_by_arm[m.arms[a].joint[k]] = targets[a] != nullptr;
-    double qa[kArmJoints];
-    for (int k = 0; k < kArmJoints; ++k) qa[k] = r.q[m.arms[a].joint[k]];
-    p.branch[a] = branchOf(m.arms[a].geometry, ArmAlgorithm::kArmAngle, qa);
-    x(p.num_torso + a) = armAngleOf(m.arms[a].geometry, qa);
-  }
-  p.cached = false;
-  p.best = WholeBodyProblem::Best();
-  r.iterations = lm_.Solve(p, &x).iterations;
+  Eigen::Matrix<double, kMaxBodyParameters, 1> x;
+  p.prepare(targets, q_init, q_previous, previous_targets, x.data());
+  runLm(x, r);
   // Not yet valid (e.g. a wrist out of reach for the initial torso): go on
   // from the best point, a bounded number of rounds.
   for (int round = 0; round < options_.max_recovery_rounds && !(p.best.reached && p.best.within); ++round) {
     for (int i = 0; i < kMaxBodyParameters; ++i) x(i) = p.best.x[i];
-    r.iterations += lm_.Solve(p, &x).iterations;
+    runLm(x, r);
   }
   // The restart variant: torso poses, each with a complete arm search.
   if (options_.restarts > 0 && !(p.best.reached && p.best.within)) {

@@ -23,7 +23,18 @@ namespace hrik {
 enum class Derivatives : std::uint8_t {
   kFiniteDifferences,   // one extra closed-form solve per slope (the source used numerical derivatives)
   kAutomatic,           // forward-mode ceres::Jet through the closed form
+  kImplicit,            // the closed form's joint rates from the implicit function theorem
+                        // (arm_rates.h); whole-body solver only
 };
+
+inline const char* toString(Derivatives d) {
+  switch (d) {
+    case Derivatives::kFiniteDifferences: return "finite-differences";
+    case Derivatives::kAutomatic: return "automatic";
+    case Derivatives::kImplicit: return "implicit";
+  }
+  return "?";
+}
 
 struct ArmIkOptions {
   // LM iterations per solve (TinySolver counts the first evaluation as one).

@@ -112,6 +112,35 @@ inline JointRange jointLimits(const Model& m, int j, const double* q) {
   return r;
 }
 
+// jointLimits with first derivatives, for analytic Jacobians: each bound
+// is static (source -1) or a table segment over joint `source`, changing by
+// `slope` per radian of it (0 beyond the table's ends).
+struct JointRangeSlopes {
+  JointRange range;
+  int lower_source = -1, upper_source = -1;
+  double lower_slope = 0.0, upper_slope = 0.0;
+};
+inline JointRangeSlopes jointLimitSlopes(const Model& m, int j, const double* q) {
+  JointRangeSlopes r{{m.joints[j].lower, m.joints[j].upper}};
+  for (int k = 0; k < m.num_variable_limits; ++k) {
+    const VariableLimit& v = m.variable_limits[k];
+    if (v.joint != j) continue;
+    const double x = q[v.depends_on];
+    const JointRange t = interpolateLimit(v, x);
+    double lower_slope = 0.0, upper_slope = 0.0;
+    if (x > v.x[0] && x < v.x[v.num_points - 1]) {
+      int i = 1;
+      while (i < v.num_points - 1 && v.x[i] < x) ++i;  // the segment interpolateLimit used
+      const double dx = v.x[i] - v.x[i - 1];
+      lower_slope = (v.lower[i] - v.lower[i - 1]) / dx;
+      upper_slope = (v.upper[i] - v.upper[i - 1]) / dx;
+    }
+    if (t.lower > r.range.lower) r.range.lower = t.lower, r.lower_source = v.depends_on, r.lower_slope = lower_slope;
+    if (t.upper < r.range.upper) r.range.upper = t.upper, r.upper_source = v.depends_on, r.upper_slope = upper_slope;
+  }
+  return r;
+}
+
 // Largest violation of any joint limit (0 if all are respected), radians.
 inline double limitViolation(const Model& m, const double* q) {
   double worst = 0.0;

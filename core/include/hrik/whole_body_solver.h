@@ -42,6 +42,7 @@ struct WholeBodyOptions {
   int restart_search_levels = 5;             // 2^levels arm-angle samples per arm and restart
   int restart_draws = 16;                    // random torso poses tried per restart for one that
                                              // keeps both wrists in reach (cheap: torso chain only)
+  Derivatives derivatives = Derivatives::kImplicit;  // or kFiniteDifferences (comparison)
   double difference_step = 1e-7;             // radians, forward differences
   double limit_margin = 15.0 * kPi / 180.0;  // c2 acts within this of a limit
   double singular_margin = 0.26;             // c5 below this singularity distance
@@ -82,16 +83,35 @@ struct WholeBodyResult {
   ValidityReport report;
 };
 
-// What TinySolver sees: residuals of the optimisation variables, with a
-// forward-difference Jacobian that re-solves only the arm an arm angle moves.
+// The residuals of the optimisation variables and their Jacobian, by the
+// arms' implicit joint rates (arm_rates.h) chained with the torso's geometric
+// Jacobian, or by forward differences (options). Works at full capacity;
+// TinySolver sees it through WholeBodyLmProblem, sized to the model.
 class WholeBodyProblem {
  public:
-  using Scalar = double;
   enum { NUM_RESIDUALS = kMaxBodyResiduals, NUM_PARAMETERS = kMaxBodyParameters };
+  // Column-major, `rows` per column: TinySolver's own storage.
+  struct JacobianView {
+    double* data;
+    int rows;
+    double& operator()(int k, int c) const { return data[c * rows + k]; }
+  };
 
-  bool operator()(const double* x, double* r, double* jacobian) const;
+  // Once per model: the variables, the torso chain. False for a model this
+  // problem does not cover (too many variables or residuals, no arm).
+  bool configure(const Model& model, const WholeBodyOptions* options);
+  // Once per solve (arguments as WholeBodySolver::solve; q_init must be
+  // valid input): the held joints, c3/c4 references, branches, and the
+  // initial variables x (NUM_PARAMETERS, padded with zeros).
+  void prepare(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+               const Pose<double>* const* previous_targets, double* x);
+  // x: num_parameters values; r: num_residuals (>= residualCount()); the
+  // Jacobian (may be null) num_residuals x num_parameters.
+  bool compute(const double* x, int num_parameters, double* r, int num_residuals, double* jacobian) const;
+  int residualCount() const { return 5 * model->num_arms + 2 * model->num_joints; }
+  int variableCount() const { return num_torso + model->num_arms; }
 
-  // Set up per solve by WholeBodySolver.
+  // Set up by configure() and prepare().
   const Model* model = nullptr;
   const WholeBodyOptions* options = nullptr;
   int num_torso = 0;                                   // torso variables, then one arm angle per arm
@@ -104,13 +124,24 @@ class WholeBodyProblem {
   JointVector<double> held{};                          // the initial configuration, passive recoupled
   std::array<int, kMaxLinks> torso_links{};            // links the arm bases need, in order
   int num_torso_links = 0;
-  // The joint vector of the point last evaluated (not a perturbation), the
-  // cache of that evaluation, and frame scratch.
-  mutable JointVector<double> q{};
+  // The revolute links between the root and each arm base: what moves it.
+  std::array<std::array<int, kMaxLinks>, kMaxArms> base_chain{};
+  std::array<int, kMaxArms> base_chain_length{};
+  // One evaluated point: its joints, the torso frames and each arm's solution.
+  struct Evaluation {
+    JointVector<double> q{};
+    LinkFrames<double> frames;
+    std::array<ArmSolution<double>, kMaxArms> arm{};
+  };
+  // The point last evaluated (not a perturbation), reused when TinySolver
+  // asks for its Jacobian, and the scratch of the difference columns.
+  mutable Evaluation point, scratch;
   mutable bool cached = false;
-  mutable std::array<double, NUM_PARAMETERS> cached_x{};
+  mutable std::array<double, NUM_PARAMETERS> cached_x{};  // padded with zeros
   mutable std::array<double, NUM_RESIDUALS> cached_r{};
-  mutable LinkFrames<double> frames;
+  // Trial points evaluated in this LM run: the Jacobian after the last
+  // allowed step would only be used to stop, so it is not computed.
+  mutable int trials = 0;
   // The best point evaluated so far, by (every active TCP reached, every
   // joint within its limits, cost): what solve() returns, so a step that
   // trades reach or limits for the other criteria is never handed out.
@@ -122,13 +153,31 @@ class WholeBodyProblem {
   };
   mutable Best best;
 
- private:
   // Returns whether every active arm reached its TCP.
-  bool evaluate(const double* x, double* r, JointVector<double>& q_out) const;
+  bool evaluate(const double* x, double* r, Evaluation& e) const;
+  // Jacobian at `point` (x, residuals r): implicit rates, or forward
+  // differences per arm where those do not apply (an arm out of reach, near
+  // a singularity or with c5 acting, whose slope the rates do not give).
+  void implicitJacobian(const double* x, const double* r, const JacobianView& J) const;
+  void differenceJacobian(const double* x, const double* r, const JacobianView& J) const;
+
+ private:
   void consider(const double* x, const double* r, bool reached) const;
   void armResiduals(int a, const ArmSolution<double>& s, const Pose<double>& base, JointVector<double>& qv,
                     double* r) const;
   int armAngleIndex(int a) const { return num_torso + a; }
+};
+
+// What TinySolver sees: the problem at the model's size, so its normal
+// equations are no larger than the model needs (Justin: 5 x 46 of 8 x 84).
+template <int P, int R>
+struct WholeBodyLmProblem {
+  using Scalar = double;
+  enum { NUM_RESIDUALS = R, NUM_PARAMETERS = P };
+  const WholeBodyProblem* problem = nullptr;
+  bool operator()(const double* x, double* r, double* jacobian) const {
+    return problem->compute(x, P, r, R, jacobian);
+  }
 };
 
 class WholeBodySolver {
@@ -144,7 +193,10 @@ class WholeBodySolver {
   // the configured one: max_iterations > 0 and restarts >= 0 lower the
   // configured LM iterations and restarts; -1 (or 0 iterations) restores them.
   void setBudget(int max_iterations, int restarts);
-  int numVariables() const { return problem_.num_torso + model_.num_arms; }
+  int numVariables() const { return problem_.variableCount(); }
+  // The fixed sizes TinySolver runs at for this model.
+  int lmParameters() const { return use_small_ ? int(SmallLm::NUM_PARAMETERS) : int(LargeLm::NUM_PARAMETERS); }
+  int lmResiduals() const { return use_small_ ? int(SmallLm::NUM_RESIDUALS) : int(LargeLm::NUM_RESIDUALS); }
 
   // targets[a]: arm a's TCP target in the root frame, or nullptr to hold that
   // arm. q_init: the initial configuration (all joints); q_previous: the last
@@ -158,6 +210,11 @@ class WholeBodySolver {
   // Whether at torso pose q every active arm's wrist is within its reach and
   // the passive joints within their limits (the cheap test before a restart).
   bool torsoCanReach(const JointVector<double>& torso_pose, const Pose<double>* const* targets);
+  // One LM run from x (counted into r.iterations).
+  void runLm(Eigen::Matrix<double, kMaxBodyParameters, 1>& x, WholeBodyResult& r);
+  template <class Function>
+  void runLmWith(ceres::TinySolver<Function>& lm, const Function& f, Eigen::Matrix<double, kMaxBodyParameters, 1>& x,
+                 WholeBodyResult& r);
   // One restart from torso pose q (arms searched there); true if LM ran.
   bool restartFrom(const JointVector<double>& torso_pose, const Pose<double>* const* targets, WholeBodyResult& r);
 
@@ -166,7 +223,14 @@ class WholeBodySolver {
   const WholeBodyOptions configured_;
   bool valid_ = false;
   WholeBodyProblem problem_;
-  ceres::TinySolver<WholeBodyProblem> lm_;
+  // Two arms on up to three torso joints (Justin), and anything else.
+  using SmallLm = WholeBodyLmProblem<5, 48>;
+  using LargeLm = WholeBodyLmProblem<kMaxBodyParameters, kMaxBodyResiduals>;
+  SmallLm small_;
+  LargeLm large_;
+  bool use_small_ = false;
+  ceres::TinySolver<SmallLm> lm_small_;
+  ceres::TinySolver<LargeLm> lm_large_;
   WholeBodyResult result_;
 };
 

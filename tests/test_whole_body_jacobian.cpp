@@ -1,0 +1,95 @@
+// The whole-body Jacobian (implicit arm rates chained with the torso's
+// geometric Jacobian, and its forward-difference fallback per arm) against
+// Richardson-extrapolated central differences of the residuals themselves, at
+// random points of Justin (passive coupling and variable limits included),
+// with every criterion acting: c1 elbow points, c2 near limits, c3/c4 motion,
+// c5 near singularities (always, never, and the default margin).
+#include <gtest/gtest.h>
+
+#include "hrik/whole_body_solver.h"
+#include "test_support.h"
+
+namespace hrik {
+namespace {
+
+using Residuals = std::array<double, kMaxBodyResiduals>;
+
+struct Case {
+  const char* name;
+  double singular_margin;  // 0: c5 never acts (rates everywhere); 1: always (differences per arm)
+  Derivatives derivatives;
+};
+
+class WholeBodyJacobian : public ::testing::TestWithParam<Case> {};
+
+TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
+  const Case& c = GetParam();
+  auto m = test::loadShipped("justin");
+  WholeBodyOptions o;
+  o.derivatives = c.derivatives;
+  o.singular_margin = c.singular_margin;
+  o.weight_elbow = 0.3;
+  o.elbow_points[0] = Eigen::Vector3d(0.2, -0.5, 0.8);
+  o.elbow_points[1] = Eigen::Vector3d(0.2, 0.5, 0.8);
+  o.limit_margin = 0.5;  // c2 acts on more joints
+  WholeBodyProblem p;
+  ASSERT_TRUE(p.configure(*m, &o));
+  const int P = p.variableCount(), R = WholeBodyProblem::NUM_RESIDUALS;
+  std::mt19937_64 rng(41);
+  int compared = 0, skipped = 0, nonzero = 0;
+  for (int n = 0; n < 300; ++n) {
+    const JointVector<double> q = test::validConfiguration(*m, rng);
+    JointVector<double> previous = q, other = q;
+    for (int j = 0; j < m->num_joints; ++j) {
+      previous[j] += std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
+      other[j] += std::uniform_real_distribution<double>(-0.02, 0.02)(rng);
+    }
+    const test::Targets t = test::tcpTargets(*m, other);  // targets near q: every arm reaches
+    std::array<double, WholeBodyProblem::NUM_PARAMETERS> x;
+    p.prepare(t.ptr.data(), q.data(), previous.data(), nullptr, x.data());
+    Residuals r;
+    std::array<double, kMaxBodyResiduals * kMaxBodyParameters> jac;
+    p.trials = 0;
+    ASSERT_TRUE(p.compute(x.data(), P, r.data(), R, jac.data()));
+    auto residualsAt = [&](int column, double step) {
+      auto xs = x;
+      xs[column] += step;
+      Residuals rs;
+      p.compute(xs.data(), P, rs.data(), R, nullptr);
+      return rs;
+    };
+    const double h = 1e-5;
+    for (int col = 0; col < P; ++col) {
+      const Residuals plus = residualsAt(col, h), minus = residualsAt(col, -h);
+      const Residuals plus2 = residualsAt(col, h / 2), minus2 = residualsAt(col, -h / 2);
+      for (int k = 0; k < p.residualCount(); ++k) {
+        const double forward = (plus[k] - r[k]) / h, backward = (r[k] - minus[k]) / h;
+        const double scale = 1.0 + std::abs(forward) + std::abs(backward);
+        // A kink within h (a margin's edge, a min switching): no derivative to compare.
+        if (std::abs(forward - backward) > 1e-3 * scale) {
+          ++skipped;
+          continue;
+        }
+        const double numeric = (4.0 * (plus2[k] - minus2[k]) / h - (plus[k] - minus[k]) / (2 * h)) / 3.0;
+        ASSERT_NEAR(jac[col * R + k], numeric, 1e-5 * scale)
+            << c.name << " sample " << n << " residual " << k << " variable " << col;
+        ++compared;
+        nonzero += std::abs(numeric) > 1e-6;
+      }
+    }
+  }
+  EXPECT_GT(compared, 300 * 5 * 30);
+  EXPECT_GT(nonzero, 300 * 5 * 10) << "slopes that are not zero";
+  std::printf("%s: %d compared, %d non-zero, %d at kinks\n", c.name, compared, nonzero, skipped);
+  EXPECT_LT(skipped, compared / 20);
+}
+
+INSTANTIATE_TEST_SUITE_P(Derivatives, WholeBodyJacobian,
+                         ::testing::Values(Case{"implicit", 0.26, Derivatives::kImplicit},
+                                           Case{"implicit_rates_everywhere", 0.0, Derivatives::kImplicit},
+                                           Case{"implicit_differences_per_arm", 1.0, Derivatives::kImplicit},
+                                           Case{"finite_differences", 0.26, Derivatives::kFiniteDifferences}),
+                         [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace hrik
