@@ -84,5 +84,29 @@ TEST(ArmRates, RefusedAtSingularities) {
   EXPECT_FALSE(prepareArmRates(g, q, rates));
 }
 
+// The singularity distance rebuilt from the joints is the closed form's own,
+// on every branch, at random configurations.
+TEST(ArmRates, SingularityDistanceFromTheJointsIsTheClosedFormsOwn) {
+  for (const char* name : {"justin", "lwr", "iiwa14"}) {
+    auto m = test::loadShipped(name);
+    const SrsGeometry& g = m->arms[0].geometry;
+    std::mt19937_64 rng(32);
+    int compared = 0, near = 0;
+    for (int n = 0; n < 2000; ++n) {
+      const auto q = test::armJoints(m->arms[0], test::randomConfiguration(*m, rng));
+      const Pose<double> target = armForwardKinematics(g, q.data());
+      const double psi = armAngleOf(g, q.data());
+      const ArmBranch b = branchOf(g, ArmAlgorithm::kArmAngle, q.data());
+      const ArmSolution<double> s = solveArm(g, Pose<double>(), target, ArmAlgorithm::kArmAngle, psi, b);
+      if (!reachesTarget(s.status)) continue;
+      EXPECT_NEAR(armAngleSingularityDistance(g, s.q.data(), b), s.singularity_distance, 1e-9) << name << " " << n;
+      ++compared;
+      near += s.singularity_distance < 0.26;
+    }
+    EXPECT_GT(compared, 1900) << name;
+    EXPECT_GT(near, 100) << name;  // c5's range is well covered
+  }
+}
+
 }  // namespace
 }  // namespace hrik

@@ -3,7 +3,8 @@
 // Richardson-extrapolated central differences of the residuals themselves, at
 // random points of Justin (passive coupling and variable limits included),
 // with every criterion acting: c1 elbow points, c2 near limits, c3/c4 motion,
-// c5 near singularities (always, never, and the default margin).
+// c5 near singularities (always, never, and the default margin), and an arm
+// out of reach (its columns by forward differences).
 #include <gtest/gtest.h>
 
 #include "hrik/whole_body_solver.h"
@@ -16,8 +17,9 @@ using Residuals = std::array<double, kMaxBodyResiduals>;
 
 struct Case {
   const char* name;
-  double singular_margin;  // 0: c5 never acts (rates everywhere); 1: always (differences per arm)
+  double singular_margin;  // 0: c5 never acts; 1: c5 always acts
   Derivatives derivatives;
+  bool out_of_reach;       // the first arm's target 0.4 m out: that arm by differences
 };
 
 class WholeBodyJacobian : public ::testing::TestWithParam<Case> {};
@@ -44,7 +46,8 @@ TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
       previous[j] += std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
       other[j] += std::uniform_real_distribution<double>(-0.02, 0.02)(rng);
     }
-    const test::Targets t = test::tcpTargets(*m, other);  // targets near q: every arm reaches
+    test::Targets t = test::tcpTargets(*m, other);  // targets near q: every arm reaches
+    if (c.out_of_reach) t.pose[0].p += 0.4 * (t.pose[0].p - test::tcpTargets(*m, q).pose[1].p).normalized();
     std::array<double, WholeBodyProblem::NUM_PARAMETERS> x;
     p.prepare(t.ptr.data(), q.data(), previous.data(), nullptr, x.data());
     Residuals r;
@@ -85,10 +88,11 @@ TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Derivatives, WholeBodyJacobian,
-                         ::testing::Values(Case{"implicit", 0.26, Derivatives::kImplicit},
-                                           Case{"implicit_rates_everywhere", 0.0, Derivatives::kImplicit},
-                                           Case{"implicit_differences_per_arm", 1.0, Derivatives::kImplicit},
-                                           Case{"finite_differences", 0.26, Derivatives::kFiniteDifferences}),
+                         ::testing::Values(Case{"implicit", 0.26, Derivatives::kImplicit, false},
+                                           Case{"implicit_without_c5", 0.0, Derivatives::kImplicit, false},
+                                           Case{"implicit_c5_everywhere", 1.0, Derivatives::kImplicit, false},
+                                           Case{"implicit_one_arm_out_of_reach", 0.26, Derivatives::kImplicit, true},
+                                           Case{"finite_differences", 0.26, Derivatives::kFiniteDifferences, false}),
                          [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 }  // namespace

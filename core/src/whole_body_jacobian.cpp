@@ -6,10 +6,13 @@
 // through the couplings); the arm bases then move by the torso's geometric
 // Jacobian, and each arm's joints follow by its closed form's implicit rates
 // (arm_rates.h): one 4 x 4 and one 3 x 3 factorisation per arm instead of one
-// closed form per column. An arm whose rates do not apply (out of reach, near
-// a closed-form singularity, or c5 acting, whose slope the rates do not give)
-// gets its columns by forward differences, as the whole Jacobian does with
+// closed form per column. c5 takes its slope from the singularity distance
+// rebuilt from the joints (Jets along the rates). An arm whose rates do not
+// apply (out of reach, or within 1e-6 of a closed-form singularity) gets its
+// columns by forward differences, as the whole Jacobian does with
 // Derivatives::kFiniteDifferences.
+#include <ceres/jet.h>
+
 #include <cmath>
 
 #include "hrik/arm_rates.h"
@@ -79,8 +82,7 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
     const Arm& arm = m.arms[a];
     const SrsGeometry& g = arm.geometry;
     const ArmSolution<double>& s = e.arm[a];
-    if (!reachesTarget(s.status) || s.singularity_distance < o.singular_margin ||
-        !prepareArmRates(g, s.q.data(), arm_rates)) {
+    if (!reachesTarget(s.status) || !prepareArmRates(g, s.q.data(), arm_rates)) {
       by_differences[a] = any_by_differences = true;
       continue;
     }
@@ -117,6 +119,19 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
         const Eigen::Vector3d slope = o.weight_elbow * (base.R * velocity);
         for (int i = 0; i < 3; ++i) J(L.elbow(a) + i, c) = slope(i);
       }
+    }
+    if (s.singularity_distance < o.singular_margin && o.weight_singular > 0.0) {
+      // c5: the closed form's singularity distance as a function of the
+      // joints, in forward mode along their rates.
+      using Jet = ceres::Jet<double, NUM_PARAMETERS>;
+      std::array<Jet, kArmJoints> qj;
+      for (int k = 0; k < kArmJoints; ++k) {
+        qj[k] = Jet(s.q[k]);
+        for (int c = 0; c < num_columns; ++c) qj[k].v(c) = rates(arm.joint[k], c);
+      }
+      const Jet sigma = armAngleSingularityDistance(g, qj.data(), branch[a]);
+      for (int c = 0; c < num_columns; ++c)
+        J(L.singular(a), c) = -o.weight_singular / o.singular_margin * sigma.v(c);
     }
   }
 

@@ -156,8 +156,8 @@ class WholeBodyProblem {
   // Returns whether every active arm reached its TCP.
   bool evaluate(const double* x, double* r, Evaluation& e) const;
   // Jacobian at `point` (x, residuals r): implicit rates, or forward
-  // differences per arm where those do not apply (an arm out of reach, near
-  // a singularity or with c5 acting, whose slope the rates do not give).
+  // differences per arm where those do not apply (out of reach, at a
+  // closed-form singularity).
   void implicitJacobian(const double* x, const double* r, const JacobianView& J) const;
   void differenceJacobian(const double* x, const double* r, const JacobianView& J) const;
 
