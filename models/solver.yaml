@@ -11,12 +11,15 @@ variant: subchains
 whole_body:
   max_iterations: 4         # LM iterations per run (at least 1)
   max_recovery_rounds: 5    # more runs from the best point while nothing valid was found
+  cost_change_tolerance: 1.0e-10  # stop when a step lowers the cost by less than this
+  step_tolerance: 1.0e-6    # ... or moves the variables by less than this times their norm
   restarts: 1000            # subchains-iterative only: restarts at most (at least 1 there)
   seed: 1                   # random torso poses of the restarts, reseeded every solve
   restart_search_levels: 5  # 2^levels arm-angle samples per arm and restart, 0..16
   restart_draws: 16         # random torso poses tried per restart for one that keeps every wrist
                             # in reach and elbow within its limits (cheap test: torso chain only)
-  difference_step: 1.0e-7   # radians, forward-difference Jacobian
+  derivatives: implicit     # implicit (the closed forms' joint rates) or finite-differences
+  difference_step: 1.0e-7   # radians: differences where the rates do not apply (or everywhere)
   limit_margin_deg: 15      # c2 acts within this of a joint limit
   singular_margin: 0.26     # c5 acts below this singularity distance (a sine: ~ 15 deg)
   reach_margin: 1.0e-4      # metres: aim this far inside an arm's reach

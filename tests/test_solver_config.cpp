@@ -22,6 +22,9 @@ std::string writeConfig(const std::string& name, const std::string& text) {
 void expectSameWholeBody(const WholeBodyOptions& a, const WholeBodyOptions& b) {
   EXPECT_EQ(a.max_iterations, b.max_iterations);
   EXPECT_EQ(a.max_recovery_rounds, b.max_recovery_rounds);
+  EXPECT_EQ(a.cost_change_tolerance, b.cost_change_tolerance);
+  EXPECT_EQ(a.step_tolerance, b.step_tolerance);
+  EXPECT_EQ(a.derivatives, b.derivatives);
   EXPECT_EQ(a.restarts, b.restarts);
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.restart_search_levels, b.restart_search_levels);
@@ -92,6 +95,8 @@ TEST(SolverConfig, GoodValuesAreRead) {
                                        "variant: subchains-iterative\n"
                                        "whole_body:\n"
                                        "  max_iterations: 12\n"
+                                       "  derivatives: finite-differences\n"
+                                       "  cost_change_tolerance: 1e-8\n"
                                        "  restarts: 7\n"
                                        "  seed: 18446744073709551615\n"
                                        "  limit_margin_deg: 10\n"
@@ -110,6 +115,8 @@ TEST(SolverConfig, GoodValuesAreRead) {
   EXPECT_EQ(c.file, path);
   EXPECT_EQ(c.variant, SolverVariant::kSubchainsIterative);
   EXPECT_EQ(c.whole_body.max_iterations, 12);
+  EXPECT_EQ(c.whole_body.derivatives, Derivatives::kFiniteDifferences);
+  EXPECT_EQ(c.whole_body.cost_change_tolerance, 1e-8);
   EXPECT_EQ(c.whole_body.restarts, 7);
   EXPECT_EQ(c.whole_body.seed, 18446744073709551615ull);
   EXPECT_DOUBLE_EQ(c.whole_body.limit_margin, 10.0 * kPi / 180.0);
@@ -174,6 +181,8 @@ TEST_P(SolverConfigBad, NamesFileKeyLineAndProblem) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, SolverConfigBad,
     testing::Values(
+        BadCase{"body_derivatives", "whole_body:\n  derivatives: automatic\n", "whole_body.derivatives (line 2)",
+                "'automatic' is not one of: implicit, finite-differences"},
         BadCase{"unknown_top", "variant: subchains\nsolver: x\n", "solver (line 2)", "unknown key"},
         BadCase{"unknown_nested", "whole_body:\n  max_iterations: 3\n  max_iteration: 4\n",
                 "whole_body.max_iteration (line 3)", "unknown key (expected one of: max_iterations"},

@@ -24,6 +24,41 @@ TEST(WholeBody, CoversJustinWithFiveVariables) {
   EXPECT_EQ(solver.lmResiduals(), 48);
 }
 
+// The criteria reported with a result are those of the returned joints:
+// recomputed here from q alone for c2 (static and variable limits) and c3.
+TEST(WholeBody, ReportsEachCriterionOfTheResult) {
+  auto m = test::loadShipped("justin");
+  WholeBodyOptions o;
+  WholeBodySolver solver(*m, o);
+  std::mt19937_64 rng(72);
+  int with_limits = 0, solved = 0;
+  for (int n = 0; n < 200; ++n) {
+    const JointVector<double> q = validConfiguration(*m, rng);
+    JointVector<double> guess = q;
+    for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
+    const Targets t = tcpTargets(*m, q);
+    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
+    if (r.status != BodyStatus::kSolved) continue;
+    ++solved;
+    JointVector<double> recoupled = guess;
+    applyPassiveCouplings(*m, recoupled.data());
+    double limits = 0, motion = 0;
+    for (int j = 0; j < m->num_joints; ++j) {
+      const JointRange lim = jointLimits(*m, j, r.q.data());
+      const double gap = std::min(r.q[j] - lim.lower, lim.upper - r.q[j]);
+      if (gap < o.limit_margin) limits += std::pow(o.weight_limits * (o.limit_margin - gap) / o.limit_margin, 2);
+      if (!m->joints[j].passive) motion += std::pow(2.0 * o.weight_motion * std::sin(0.5 * (r.q[j] - recoupled[j])), 2);
+    }
+    EXPECT_NEAR(r.criteria.limits, limits, 1e-12 + 1e-9 * limits) << n;
+    EXPECT_NEAR(r.criteria.motion, motion, 1e-12 + 1e-9 * motion) << n;
+    EXPECT_EQ(r.criteria.elbow, 0.0);  // c1 off by default
+    EXPECT_GE(r.criteria.singular, 0.0);
+    with_limits += limits > 0;
+  }
+  EXPECT_GT(solved, 150);
+  EXPECT_GT(with_limits, 50);  // c2 acted in many of them
+}
+
 TEST(WholeBody, TracksSmoothTwoArmPathsExactly) {
   auto m = test::loadShipped("justin");
   WholeBodySolver solver(*m);

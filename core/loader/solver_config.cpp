@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 
@@ -180,19 +181,39 @@ bool noteElbowWeight(ConfigReader& r, const YAML::Node& weights, SolverConfig& o
   return true;
 }
 
+// `<section>.derivatives`: one of `allowed`, by name (toString).
+bool readDerivatives(ConfigReader& r, const YAML::Node& n, const std::string& section,
+                     std::initializer_list<Derivatives> allowed, Derivatives& out) {
+  const YAML::Node d = n["derivatives"];
+  if (!d) return true;
+  std::string names;
+  for (const Derivatives a : allowed) names += std::string(names.empty() ? "" : ", ") + toString(a);
+  const std::string key = section + ".derivatives";
+  if (!d.IsScalar()) return r.fail(key, d, "expected one of: " + names);
+  for (const Derivatives a : allowed) {
+    if (d.Scalar() != toString(a)) continue;
+    out = a;
+    return true;
+  }
+  return r.fail(key, d, "'" + d.Scalar() + "' is not one of: " + names);
+}
+
 bool readWholeBody(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
   const std::string e = "whole_body";
   WholeBodyOptions& o = out.whole_body;
   if (!r.section(n, e,
-                 {"max_iterations", "max_recovery_rounds", "restarts", "seed", "restart_search_levels", "restart_draws",
-                  "difference_step", "limit_margin_deg", "singular_margin", "reach_margin", "still_scale", "weights",
+                 {"max_iterations", "max_recovery_rounds", "cost_change_tolerance", "step_tolerance", "restarts", "seed",
+                  "restart_search_levels", "restart_draws", "derivatives", "difference_step", "limit_margin_deg", "singular_margin", "reach_margin", "still_scale", "weights",
                   "elbow_points"}))
     return false;
   if (!n || n.IsNull()) return true;
   const std::string w = e + ".weights";
   const YAML::Node weights = n["weights"];
-  return r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&
+  return readDerivatives(r, n, e, {Derivatives::kImplicit, Derivatives::kFiniteDifferences}, o.derivatives) &&
+         r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&
          r.integer(n, e, "max_recovery_rounds", o.max_recovery_rounds, 0, kIntMax) &&
+         r.real(n, e, "cost_change_tolerance", o.cost_change_tolerance, 0.0, true, 1.0) &&
+         r.real(n, e, "step_tolerance", o.step_tolerance, 0.0, true, 1.0) &&
          r.integer(n, e, "restarts", o.restarts, 0, kIntMax) && r.unsignedInteger(n, e, "seed", o.seed) &&
          r.integer(n, e, "restart_search_levels", o.restart_search_levels, 0, 16) &&
          r.integer(n, e, "restart_draws", o.restart_draws, 1, 100000) &&
@@ -223,17 +244,8 @@ bool readArm(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
                   "singular_margin", "weights"}))
     return false;
   if (!n || n.IsNull()) return true;
-  if (const YAML::Node d = n["derivatives"]) {
-    const std::string de = e + ".derivatives";
-    if (!d.IsScalar()) return r.fail(de, d, "expected finite-differences or automatic");
-    if (d.Scalar() == "finite-differences") {
-      o.derivatives = Derivatives::kFiniteDifferences;
-    } else if (d.Scalar() == "automatic") {
-      o.derivatives = Derivatives::kAutomatic;
-    } else {
-      return r.fail(de, d, "'" + d.Scalar() + "' is not one of: finite-differences, automatic");
-    }
-  }
+  if (!readDerivatives(r, n, e, {Derivatives::kFiniteDifferences, Derivatives::kAutomatic}, o.derivatives))
+    return false;
   const std::string w = e + ".weights";
   const YAML::Node weights = n["weights"];
   return r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&

@@ -58,6 +58,15 @@ ArmSolution<double> ArmIkSolver::refine(double& psi) {
   return solveArm(arm_.geometry, criteria_.base, criteria_.target, ArmAlgorithm::kArmAngle, psi, criteria_.branch);
 }
 
+CriteriaValues ArmAngleCriteria::valuesOf(const ArmSolution<double>& s) const {
+  double r[kResiduals];
+  residualsOf(s, r);
+  CriteriaValues v;
+  for (int k = 0; k < kArmJoints; ++k) v.motion += r[k] * r[k], v.limits += r[kArmJoints + k] * r[kArmJoints + k];
+  v.singular = r[2 * kArmJoints] * r[2 * kArmJoints];
+  return v;
+}
+
 bool ArmIkSolver::withinLimits(ArmSolution<double>& s) const { return fitArmToLimits(s, criteria_.limits); }
 
 bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits) {
@@ -171,6 +180,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
 
   r.branch = criteria_.branch;
   r.arm_angle = psi;
+  r.criteria = criteria_.valuesOf(best);
   for (int k = 0; k < kArmJoints; ++k) r.q[arm_.joint[k]] = best.q[k];
   applyPassiveCouplings(model_, r.q.data());
   std::array<const Pose<double>*, kMaxArms> targets{};

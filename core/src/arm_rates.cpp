@@ -31,6 +31,7 @@ bool prepareArmRates(const SrsGeometry& g, const double* q, ArmRates& out, doubl
   Eigen::Matrix3d shoulder;
   for (int k = 0; k < kArmJoints; ++k) {
     out.omega[k] = R * g.axis[k];
+    if (k == kArmJoints - 1) break;  // joint 7 turns no axis
     R = R * jointRotation(g, k, q[k]);
     if (k == 2) shoulder = R;
   }

@@ -118,6 +118,7 @@ void Solver::solveSingleArm(const Pose<double>* const* targets, const double* q_
     r.q = a.q;
     r.status = fromArmStatus(a.status);
     r.iterations = a.iterations;
+    r.criteria = a.criteria;
     r.report = a.report;
     return;
   }
@@ -144,6 +145,7 @@ void Solver::solveWholeBody(const Pose<double>* const* targets, const double* q_
   r.status = fromBodyStatus(b.status);
   r.iterations = b.iterations;
   r.restarts = b.restarts;
+  r.criteria = b.criteria;
   r.report = b.report;
 }
 

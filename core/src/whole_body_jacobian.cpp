@@ -7,12 +7,10 @@
 // Jacobian, and each arm's joints follow by its closed form's implicit rates
 // (arm_rates.h): one 4 x 4 and one 3 x 3 factorisation per arm instead of one
 // closed form per column. c5 takes its slope from the singularity distance
-// rebuilt from the joints (Jets along the rates). An arm whose rates do not
+// rebuilt from the joints, differenced along the rates. An arm whose rates do not
 // apply (out of reach, or within 1e-6 of a closed-form singularity) gets its
 // columns by forward differences, as the whole Jacobian does with
 // Derivatives::kFiniteDifferences.
-#include <ceres/jet.h>
-
 #include <cmath>
 
 #include "hrik/arm_rates.h"
@@ -122,16 +120,28 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
     }
     if (s.singularity_distance < o.singular_margin && o.weight_singular > 0.0) {
       // c5: the closed form's singularity distance as a function of the
-      // joints, in forward mode along their rates.
-      using Jet = ceres::Jet<double, NUM_PARAMETERS>;
-      std::array<Jet, kArmJoints> qj;
-      for (int k = 0; k < kArmJoints; ++k) {
-        qj[k] = Jet(s.q[k]);
-        for (int c = 0; c < num_columns; ++c) qj[k].v(c) = rates(arm.joint[k], c);
+      // joints (a few rotations, no closed form), differenced along each
+      // column's joint rates.
+      const double h = o.difference_step;
+      double cq[kArmJoints], sq[kArmJoints];
+      for (int k = 0; k < kArmJoints; ++k) cq[k] = std::cos(s.q[k]), sq[k] = std::sin(s.q[k]);
+      const double sigma = armAngleSingularityDistance(g, cq, sq, branch[a]);
+      for (int c = 0; c < num_columns; ++c) {
+        // cos and sin of q + delta by the addition formulas: delta <= 1e-6
+        // here, where 1 - delta^2 / 2 and delta - delta^3 / 6 are exact.
+        double cp[kArmJoints], sp[kArmJoints];
+        bool moves = false;
+        for (int k = 0; k < kArmJoints; ++k) {
+          const double delta = h * rates(arm.joint[k], c);
+          const double cd = 1.0 - 0.5 * delta * delta, sd = delta * (1.0 - delta * delta / 6.0);
+          cp[k] = cq[k] * cd - sq[k] * sd;
+          sp[k] = sq[k] * cd + cq[k] * sd;
+          moves = moves || delta != 0.0;
+        }
+        if (!moves) continue;
+        const double slope = (armAngleSingularityDistance(g, cp, sp, branch[a]) - sigma) / h;
+        J(L.singular(a), c) = -o.weight_singular / o.singular_margin * slope;
       }
-      const Jet sigma = armAngleSingularityDistance(g, qj.data(), branch[a]);
-      for (int c = 0; c < num_columns; ++c)
-        J(L.singular(a), c) = -o.weight_singular / o.singular_margin * sigma.v(c);
     }
   }
 

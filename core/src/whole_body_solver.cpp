@@ -91,6 +91,15 @@ void WholeBodyProblem::consider(const double* x, const double* r, bool reached) 
   best.any = true, best.reached = reached, best.within = within, best.cost = cost;
   std::copy(x, x + NUM_PARAMETERS, best.x.begin());
   best.q = point.q;
+  CriteriaValues& v = best.criteria;
+  v = CriteriaValues();
+  for (int a = 0; a < L.arms; ++a) {
+    v.reach += r[L.reach(a)] * r[L.reach(a)];
+    v.singular += r[L.singular(a)] * r[L.singular(a)];
+    for (int i = 0; i < 3; ++i) v.elbow += r[L.elbow(a) + i] * r[L.elbow(a) + i];
+  }
+  for (int j = 0; j < L.joints; ++j)
+    v.limits += r[L.limit(j)] * r[L.limit(j)], v.motion += r[L.motion(j)] * r[L.motion(j)];
 }
 
 bool WholeBodyProblem::compute(const double* x_in, int num_parameters, double* r_out, int num_residuals,
@@ -195,8 +204,8 @@ WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& opt
   auto configure = [&](auto& o) {
     o.max_num_iterations = options.max_iterations;
     o.gradient_tolerance = 1e-10;
-    o.parameter_tolerance = 1e-6;
-    o.function_tolerance = 1e-10;
+    o.parameter_tolerance = options.step_tolerance;
+    o.function_tolerance = 2.0 * options.cost_change_tolerance;  // TinySolver compares twice the change
   };
   configure(lm_small_.options);
   configure(lm_large_.options);
@@ -343,6 +352,7 @@ const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets
     }
   }
   r.q = p.best.q;  // the best point evaluated: never one that traded a TCP away
+  r.criteria = p.best.criteria;
   r.report = checkValidity(m, r.q.data(), targets, options_.tolerances);
   r.status = r.report.valid ? BodyStatus::kSolved : BodyStatus::kNoValidSolution;
   return r;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "hrik/criteria.h"
 #include "hrik/srs_analysis.h"
 #include "hrik/validity.h"
 
@@ -76,6 +77,7 @@ struct ArmIkResult {
   int iterations = 0;       // LM iterations, all refinements together
   int evaluations = 0;      // closed-form evaluations of the search (per arm angle, all branches)
   bool searched = false;    // the warm start failed and the complete search ran
+  CriteriaValues criteria;  // c2, c3, c5 at q
   ValidityReport report;
 };
 
@@ -120,6 +122,13 @@ struct ArmAngleCriteria {
   bool operator()(const T* psi, T* r) const {
     const ArmSolution<T> s = solveArm<T>(*geometry, base.cast<T>(), target.cast<T>(), ArmAlgorithm::kArmAngle,
                                          psi[0], branch);
+    residualsOf(s, r);
+    return true;
+  }
+
+  // The residuals of one closed-form solution (kResiduals values).
+  template <class T>
+  void residualsOf(const ArmSolution<T>& s, T* r) const {
     for (int k = 0; k < kArmJoints; ++k) {
       // Chord 2 sin(d/2) of the motion d: the angle for small d, smooth and
       // periodic everywhere (a wrapped angle jumps at +-pi and stalls LM).
@@ -131,8 +140,8 @@ struct ArmAngleCriteria {
     }
     const T& sd = s.singularity_distance;
     r[2 * kArmJoints] = sd < singular_margin ? T(weight_singular * (singular_margin - sd) / singular_margin) : T(0.0);
-    return true;
   }
+  CriteriaValues valuesOf(const ArmSolution<double>& s) const;
 };
 
 // The same criteria with finite differences, in TinySolver's interface. One

@@ -68,6 +68,7 @@ struct SolveResult {
   SolveStatus status = SolveStatus::kInvalidInput;
   int iterations = 0;       // LM iterations, all runs together
   int restarts = 0;         // restarts that ran (subchains-iterative)
+  CriteriaValues criteria;  // each criterion at q (subchains and single arm; zeros from the nonlinear baseline)
   ValidityReport report;    // TCP errors, limit and coupling violations of q
   std::chrono::nanoseconds solve_time{0};  // steady clock, the whole of solve()
 };

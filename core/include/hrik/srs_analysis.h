@@ -34,36 +34,43 @@ ArmPosture armPosture(const SrsGeometry& g, const double* q);
 
 // The singularity distance solveArm(kArmAngle) reports for the solution q
 // on branch b, rebuilt from q alone (the same measures: shoulder and wrist
-// subproblems, arm-angle reference, stretched elbow, elbow angle). Templated
-// so that Jets seeded with joint rates give its slope.
+// subproblems, arm-angle reference, stretched elbow, elbow angle), from the
+// cosines and sines of joints 1-6, so that a caller differencing it can move
+// them by the angle-addition formulas instead of calling sin and cos again.
 template <class T>
-T armAngleSingularityDistance(const SrsGeometry& g, const T* q, ArmBranch b) {
-  using std::cos;
-  using std::sin;
-  const Vec3<T> w1 = g.axis[0].template cast<T>(), w2 = g.axis[1].template cast<T>(), w3 = g.axis[2].template cast<T>();
-  const Vec3<T> v = g.e.template cast<T>() + rotateVector<T>(g.axis[3], T(cos(q[3])), T(sin(q[3])), g.u);
-  Vec3<T> d = rotateVector<T>(g.axis[2], T(cos(q[2])), T(sin(q[2])), v);
-  d = rotateVector<T>(g.axis[1], T(cos(q[1])), T(sin(q[1])), d);
-  d = rotateVector<T>(g.axis[0], T(cos(q[0])), T(sin(q[0])), d);
+T armAngleSingularityDistance(const SrsGeometry& g, const T* c, const T* s, ArmBranch b) {
+  const Vec3<T> w3 = g.axis[2].template cast<T>();
+  const Vec3<T> v = g.e.template cast<T>() + rotateVector<T>(g.axis[3], c[3], s[3], g.u);
+  Vec3<T> d = rotateVector<T>(g.axis[2], c[2], s[2], v);
+  d = rotateVector<T>(g.axis[1], c[1], s[1], d);
+  d = rotateVector<T>(g.axis[0], c[0], s[0], d);
   // Elbow angle (prepareArmTarget), from |d| = |v|.
-  const T c = clampTo(T((v.squaredNorm() - g.reach_k0) * g.inv_reach_amp), -1.0, 1.0);
-  T sigma = finiteSqrt(T((1.0 - c) * (1.0 + c)));
+  const T ce = clampTo(T((v.squaredNorm() - g.reach_k0) * g.inv_reach_amp), -1.0, 1.0);
+  T sigma = finiteSqrt(T((1.0 - ce) * (1.0 + ce)));
   // Shoulder (solveShoulder, kArmAngle): R_sh w3 = R1 R2 w3.
-  const Vec3<T> target3 = rotateVector<T>(g.axis[0], T(cos(q[0])), T(sin(q[0])),
-                                          rotateVector<T>(g.axis[1], T(cos(q[1])), T(sin(q[1])), w3));
-  const T shoulder = twoAngles<T>(w1, w2, w3, target3, b.shoulder).singular_distance;
+  const Vec3<T> target3 = rotateVector<T>(g.axis[0], c[0], s[0], rotateVector<T>(g.axis[1], c[1], s[1], w3));
+  const T shoulder =
+      twoAngles<T>(g.axis[0].template cast<T>(), g.axis[1].template cast<T>(), w3, target3, b.shoulder).singular_distance;
   const T reference = armAngleFrame(g, d).distance;
   const Vec3<T> vh = v * T(1.0 / finiteSqrt(T(v.squaredNorm())));
   const Vec3<T> e = g.e.template cast<T>();
   const T stretched = finiteSqrt(T((e - vh * vh.dot(e)).squaredNorm())) * (1.0 / g.e.norm());
   // Wrist (solveWrist): axis 7 seen from the frame after joint 4 is R5 R6 w7.
-  const Vec3<T> z = rotateVector<T>(g.axis[4], T(cos(q[4])), T(sin(q[4])),
-                                    rotateVector<T>(g.axis[5], T(cos(q[5])), T(sin(q[5])), g.axis[6]));
+  const Vec3<T> z = rotateVector<T>(g.axis[4], c[4], s[4], rotateVector<T>(g.axis[5], c[5], s[5], g.axis[6]));
   const T wrist = twoAngles<T>(g.axis[4].template cast<T>(), g.axis[5].template cast<T>(),
                                g.axis[6].template cast<T>(), z, b.wrist).singular_distance;
   for (const T& m : {shoulder, reference, stretched, wrist})
     if (m < sigma) sigma = m;
   return sigma;
+}
+
+template <class T>
+T armAngleSingularityDistance(const SrsGeometry& g, const T* q, ArmBranch b) {
+  using std::cos;
+  using std::sin;
+  T c[kArmJoints], s[kArmJoints];
+  for (int k = 0; k < kArmJoints; ++k) c[k] = cos(q[k]), s[k] = sin(q[k]);
+  return armAngleSingularityDistance(g, c, s, b);
 }
 
 // Arm angle psi of a configuration, as solveShoulder(kArmAngle) defines it.

@@ -21,6 +21,7 @@
 #include <cstdint>
 
 #include "hrik/arm_ik.h"
+#include "hrik/criteria.h"
 #include "hrik/srs_analysis.h"
 #include "hrik/validity.h"
 
@@ -32,6 +33,11 @@ constexpr int kMaxBodyResiduals = 2 * kMaxArms + 2 * kMaxJoints + 3 * kMaxArms;
 struct WholeBodyOptions {
   int max_iterations = 4;                    // TinySolver iterations per solve
   int max_recovery_rounds = 5;               // more rounds of max_iterations while no valid point was found
+  // The notes' stop rules besides n: LM stops when a step lowers the cost
+  // (sum of squared residuals / 2) by less than this, or moves x by less
+  // than step_tolerance * |x|.
+  double cost_change_tolerance = 1e-10;
+  double step_tolerance = 1e-6;
   // The restart variant ("subchains-iterative"): while nothing valid was
   // found, restart from torso poses (the best one first, then random within
   // the limits), each arm placed by a complete arm-angle and branch search
@@ -80,6 +86,7 @@ struct WholeBodyResult {
   BodyStatus status = BodyStatus::kInvalidInput;
   int iterations = 0;
   int restarts = 0;  // restarts that ran
+  CriteriaValues criteria;  // at q
   ValidityReport report;
 };
 
@@ -150,6 +157,7 @@ class WholeBodyProblem {
     double cost = 0;
     std::array<double, NUM_PARAMETERS> x{};
     JointVector<double> q{};
+    CriteriaValues criteria;
   };
   mutable Best best;
 
