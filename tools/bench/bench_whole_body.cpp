@@ -13,6 +13,8 @@
 //         it) while both hands hold a tray fixed in the world: in the base
 //         frame both TCP targets move; each solver warm-starts from its last result.
 //   paths: smooth random joint-space paths (their TCPs are the targets), tracked.
+//   (tracking: 100,000 solves each for ours, with the implicit and the
+//   finite-difference Jacobian; the first 1000 for the baseline and KDL)
 //   nearby: random valid configurations, guess within 0.05 rad of them.
 //
 //   hrik_bench_whole_body [--model models/justin.yaml] [--targets N] [--quick] [--markdown FILE]
@@ -28,6 +30,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -174,6 +177,18 @@ int main(int argc, char** argv) {
   Outcome near_base(base_name, "guess within 0.05 rad"), cold_base(base_name, "random guess");
   Outcome near_iter("hrik subchains-iterative (" + std::to_string(kDefaultIterativeRestarts) + " restarts)", "guess within 0.05 rad");
   Outcome cold_iter("hrik subchains-iterative (" + std::to_string(kDefaultIterativeRestarts) + " restarts)", "random guess");
+  // Tracking: 100,000 solves per workload for ours (the count), the
+  // first kCompared of the same steps for the baseline and KDL (KDL takes
+  // ~60 ms a solve). Each solver runs the whole sequence on its own, so none
+  // finds its caches evicted by another between two steps.
+  const int n_track = n <= 300 ? n : 100000;
+  const int n_compared = std::min(n_track, 1000);
+  struct Step {
+    Targets t, previous;
+    bool restart = false;         // a new path: every solver starts again from `start`
+    JointVector<double> start{};
+  };
+  std::vector<Step> tray(n_track), paths(n_track);
   {
     // Tray: hands forward holding it; world fixed; the base on a circle of
     // radius 0.1 m turning with its heading, one lap per 2000 steps.
@@ -187,22 +202,22 @@ int main(int argc, char** argv) {
     start[m.findJoint("torso_2")] = 0.3, start[m.findJoint("torso_3")] = -0.6;
     applyPassiveCouplings(m, start.data());
     const Targets world = tcpTargets(m, start);
-    JointVector<double> q_ours = start, q_kdl = start, q_base = start;
     Targets previous = world;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n_track; ++i) {
       const double a = 2.0 * kPi * i / 2000.0;
       Pose<double> base;
       base.R = Eigen::AngleAxisd(0.3 * std::sin(a), Eigen::Vector3d::UnitZ()).toRotationMatrix();
       base.p = Eigen::Vector3d(0.1 * (std::cos(a) - 1.0), 0.1 * std::sin(a), 0.0);
-      Targets t;
-      for (int arm = 0; arm < m.num_arms; ++arm) t[arm] = base.inverse() * world[arm];
-      q_ours = runOurs(tray_ours, t, q_ours, &previous);
-      q_base = runBaseline(tray_base, t, q_base);
-      q_kdl = runKdl(tray_kdl, t, q_kdl);
-      previous = t;
+      Step& st = tray[i];
+      for (int arm = 0; arm < m.num_arms; ++arm) st.t[arm] = base.inverse() * world[arm];
+      st.previous = previous;
+      st.restart = i == 0;
+      st.start = start;
+      previous = st.t;
     }
   }
-  for (int path = 0, done = 0; done < n; ++path) {
+  for (int done = 0; done < n_track;) {
+    // Smooth random joint-space paths of 500 steps (their TCPs are the targets).
     const JointVector<double> centre = validConfiguration(m, rng);
     JointVector<double> amplitude{}, phase{};
     for (int j = 0; j < m.num_joints; ++j) {
@@ -215,15 +230,51 @@ int main(int argc, char** argv) {
       applyPassiveCouplings(m, q.data());
       return q;
     };
-    JointVector<double> q_ours = at(0), q_kdl = q_ours, q_base = q_ours;
-    Targets previous = tcpTargets(m, q_ours);
-    for (int step = 1; step <= 500 && done < n; ++step, ++done) {
-      const Targets t = tcpTargets(m, at(step));
-      q_ours = runOurs(path_ours, t, q_ours, &previous);
-      q_base = runBaseline(path_base, t, q_base);
-      q_kdl = runKdl(path_kdl, t, q_kdl);
-      previous = t;
+    Targets previous = tcpTargets(m, at(0));
+    for (int step = 1; step <= 500 && done < n_track; ++step, ++done) {
+      Step& st = paths[done];
+      st.t = tcpTargets(m, at(step));
+      st.previous = previous;
+      st.restart = step == 1;
+      st.start = at(0);
+      previous = st.t;
     }
+  }
+  // Runs `solve(step, q_init) -> q` over the first `count` steps, warm-started.
+  auto track = [&](const std::vector<Step>& steps, int count, auto&& solve) {
+    JointVector<double> q{};
+    for (int i = 0; i < count; ++i) {
+      if (steps[i].restart) q = steps[i].start;
+      q = solve(steps[i], q);
+    }
+  };
+  WholeBodyOptions fd_options;
+  fd_options.derivatives = Derivatives::kFiniteDifferences;
+  WholeBodySolver ours_fd(m, fd_options);
+  Outcome tray_fd("hrik subchains, finite-difference Jacobian", "tray (base drives a circle)");
+  Outcome path_fd("hrik subchains, finite-difference Jacobian", "smooth joint paths");
+  Outcome tray_own("hrik subchains, own time (min of 3 runs of each solve)", "tray (base drives a circle)");
+  Outcome path_own("hrik subchains, own time (min of 3 runs of each solve)", "smooth joint paths");
+  for (auto [steps, o_ours, o_fd, o_own, o_base, o_kdl] :
+       {std::make_tuple(&tray, &tray_ours, &tray_fd, &tray_own, &tray_base, &tray_kdl),
+        std::make_tuple(&paths, &path_ours, &path_fd, &path_own, &path_base, &path_kdl)}) {
+    track(*steps, n_track, [&](const Step& st, const JointVector<double>& q) { return runOurs(*o_ours, st.t, q, &st.previous); });
+    track(*steps, n_track,
+          [&](const Step& st, const JointVector<double>& q) { return runOurs(*o_fd, st.t, q, &st.previous, &ours_fd); });
+    // The solver's own time: each solve three times from the same inputs
+    // (bit-identical results), the fastest kept; what remains of the tail is
+    // the solver's, not the host's interruptions.
+    track(*steps, n_track, [&](const Step& st, const JointVector<double>& q) {
+      Outcome scratch("", "");
+      JointVector<double> r = runOurs(*o_own, st.t, q, &st.previous);
+      for (int k = 0; k < 2; ++k) {
+        runOurs(scratch, st.t, q, &st.previous);
+        o_own->us.back() = std::min(o_own->us.back(), scratch.us.back());
+      }
+      return r;
+    });
+    track(*steps, n_compared, [&](const Step& st, const JointVector<double>& q) { return runBaseline(*o_base, st.t, q); });
+    track(*steps, n_compared, [&](const Step& st, const JointVector<double>& q) { return runKdl(*o_kdl, st.t, q); });
   }
   for (int i = 0; i < n; ++i) {
     const JointVector<double> q = validConfiguration(m, rng);
@@ -243,13 +294,16 @@ int main(int argc, char** argv) {
 
   std::string table;
   char line[512];
-  std::snprintf(line, sizeof line, "%s: %d solves per workload and solver; valid = both TCPs within 1e-6 m / 1e-6 rad, "
-                "passive joint on its coupling, every joint within its (variable) limits; TCP error: the worse of metres and radians\n\n", m.name.c_str(), n);
+  std::snprintf(line, sizeof line, "%s: tracking %d solves per workload for hrik, the first %d of them for the baseline and KDL; "
+                "nearby and random guesses %d targets per solver; valid = both TCPs within 1e-6 m / 1e-6 rad, "
+                "passive joint on its coupling, every joint within its (variable) limits; TCP error: the worse of metres and radians\n\n",
+                m.name.c_str(), n_track, n_compared, n);
   table += line;
   table += "| workload | solver | valid | valid, coupling ignored | median TCP error | median (us) | p99 (us) | p99.9 (us) | max (us) |\n"
            "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Outcome* o :
-       {&tray_ours, &tray_base, &tray_kdl, &path_ours, &path_base, &path_kdl, &near_ours, &near_iter, &near_base,
+       {&tray_ours, &tray_own, &tray_fd, &tray_base, &tray_kdl, &path_ours, &path_own, &path_fd, &path_base, &path_kdl,
+        &near_ours, &near_iter, &near_base,
         &near_kdl, &cold_ours, &cold_iter, &cold_base, &cold_kdl}) {
     const bench::LatencySummary s = bench::summarize(o->us);
     char uncoupled[32] = "-";
