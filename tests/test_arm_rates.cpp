@@ -85,7 +85,7 @@ TEST(ArmRates, RefusedAtSingularities) {
 }
 
 // The singularity distance rebuilt from the joints is the closed form's own,
-// on every branch, at random configurations.
+// on every branch, at random configurations; so are the cosines and sines.
 TEST(ArmRates, SingularityDistanceFromTheJointsIsTheClosedFormsOwn) {
   for (const char* name : {"justin", "lwr", "iiwa14"}) {
     auto m = test::loadShipped(name);
@@ -100,6 +100,10 @@ TEST(ArmRates, SingularityDistanceFromTheJointsIsTheClosedFormsOwn) {
       const ArmSolution<double> s = solveArm(g, Pose<double>(), target, ArmAlgorithm::kArmAngle, psi, b);
       if (!reachesTarget(s.status)) continue;
       EXPECT_NEAR(armAngleSingularityDistance(g, s.q.data(), b), s.singularity_distance, 1e-9) << name << " " << n;
+      for (int k = 0; k < kArmJoints; ++k) {  // the cosines and sines the closed form hands on
+        EXPECT_NEAR(s.cos_q[k], std::cos(s.q[k]), 1e-12) << name << " " << n << " joint " << k;
+        EXPECT_NEAR(s.sin_q[k], std::sin(s.q[k]), 1e-12) << name << " " << n << " joint " << k;
+      }
       ++compared;
       near += s.singularity_distance < 0.26;
     }

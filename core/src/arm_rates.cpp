@@ -11,10 +11,6 @@ namespace hrik {
 
 namespace {
 
-Eigen::Matrix3d jointRotation(const SrsGeometry& g, int i, double angle) {
-  return rotationAbout<double>(g.axis[i], std::cos(angle), std::sin(angle));
-}
-
 // |det| over the product of the column norms (Hadamard's ratio): 1 for
 // orthogonal columns, 0 for dependent ones, whatever their units.
 template <int N>
@@ -27,16 +23,22 @@ double independence(const Eigen::Matrix<double, N, N>& m) {
 }  // namespace
 
 bool prepareArmRates(const SrsGeometry& g, const double* q, ArmRates& out, double min_sine) {
+  double c[kArmJoints], s[kArmJoints];
+  for (int k = 0; k < kArmJoints; ++k) c[k] = std::cos(q[k]), s[k] = std::sin(q[k]);
+  return prepareArmRates(g, c, s, out, min_sine);
+}
+
+bool prepareArmRates(const SrsGeometry& g, const double* c, const double* s, ArmRates& out, double min_sine) {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d shoulder;
   for (int k = 0; k < kArmJoints; ++k) {
     out.omega[k] = R * g.axis[k];
     if (k == kArmJoints - 1) break;  // joint 7 turns no axis
-    R = R * jointRotation(g, k, q[k]);
+    R = R * rotationAbout<double>(g.axis[k], c[k], s[k]);
     if (k == 2) shoulder = R;
   }
   out.es = shoulder * g.e;
-  out.d = shoulder * (g.e + jointRotation(g, 3, q[3]) * g.u);
+  out.d = shoulder * (g.e + rotateVector<double>(g.axis[3], c[3], s[3], g.u));
   // How the wrist centre (relative to the shoulder) and the elbow point move
   // with joints 1-4: joints 1-3 turn both about the shoulder, joint 4 turns
   // the forearm about the elbow axis.

@@ -24,8 +24,15 @@ ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>
   r.finite = true;
   for (int j = 0; j < m.num_joints; ++j) r.finite = r.finite && std::isfinite(q[j]);
   if (!r.finite) return r;
+  // Only the chains to the active TCPs (parents come before children).
+  std::array<bool, kMaxLinks> needed{};
+  for (int a = 0; a < m.num_arms; ++a)
+    if (targets[a] != nullptr)
+      for (int l = m.arms[a].tcp_link; l > 0 && !needed[l]; l = m.links[l].parent) needed[l] = true;
   LinkFrames<double> frames;
-  forwardKinematics(m, q, frames.data());
+  frames[0] = Pose<double>();
+  for (int l = 1; l < m.num_links; ++l)
+    if (needed[l]) linkFrame(m, l, q, frames.data());
   for (int a = 0; a < m.num_arms; ++a) {
     if (targets[a] == nullptr) continue;
     const Pose<double>& tcp = frames[m.arms[a].tcp_link];

@@ -80,7 +80,7 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
     const Arm& arm = m.arms[a];
     const SrsGeometry& g = arm.geometry;
     const ArmSolution<double>& s = e.arm[a];
-    if (!reachesTarget(s.status) || !prepareArmRates(g, s.q.data(), arm_rates)) {
+    if (!reachesTarget(s.status) || !prepareArmRates(g, s.cos_q.data(), s.sin_q.data(), arm_rates)) {
       by_differences[a] = any_by_differences = true;
       continue;
     }
@@ -123,9 +123,11 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
       // joints (a few rotations, no closed form), differenced along each
       // column's joint rates.
       const double h = o.difference_step;
-      double cq[kArmJoints], sq[kArmJoints];
-      for (int k = 0; k < kArmJoints; ++k) cq[k] = std::cos(s.q[k]), sq[k] = std::sin(s.q[k]);
-      const double sigma = armAngleSingularityDistance(g, cq, sq, branch[a]);
+      const double* cq = s.cos_q.data();
+      const double* sq = s.sin_q.data();
+      // Only the smallest measure is differenced: the minimum's slope is its.
+      ArmSingularity nearest;
+      const double sigma = armAngleSingularityDistance(g, cq, sq, branch[a], &nearest);
       for (int c = 0; c < num_columns; ++c) {
         // cos and sin of q + delta by the addition formulas: delta <= 1e-6
         // here, where 1 - delta^2 / 2 and delta - delta^3 / 6 are exact.
@@ -139,7 +141,7 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
           moves = moves || delta != 0.0;
         }
         if (!moves) continue;
-        const double slope = (armAngleSingularityDistance(g, cp, sp, branch[a]) - sigma) / h;
+        const double slope = (armAngleSingularityMeasure(g, cp, sp, branch[a], nearest) - sigma) / h;
         J(L.singular(a), c) = -o.weight_singular / o.singular_margin * slope;
       }
     }

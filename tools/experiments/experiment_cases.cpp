@@ -170,6 +170,7 @@ std::vector<std::unique_ptr<Case>> makeCases(const Model& m, const std::vector<i
     s.variant = SolverVariant::kSubchains;
     s.whole_body.max_iterations = budget;
     s.whole_body.max_recovery_rounds = 0;  // else up to 6 x n iterations
+    s.whole_body.cost_change_tolerance = 1e-10;  // the source's n iterations, as measured in docs/experiments.md
     s.arm.max_iterations = budget;         // one arm: the warm start's LM (the search follows regardless)
     cases.push_back(std::make_unique<OurCase>(m, "subchains", budget, s));
   }
@@ -180,6 +181,7 @@ std::vector<std::unique_ptr<Case>> makeCases(const Model& m, const std::vector<i
     for (int budget : iterative_n) {
       s.whole_body.max_iterations = budget;
       s.whole_body.max_recovery_rounds = 0;
+      s.whole_body.cost_change_tolerance = 1e-10;
       if (iterative_restarts.empty()) cases.push_back(std::make_unique<OurCase>(m, "subchains-iterative", budget, s));
       for (int restarts : iterative_restarts) {
         s.whole_body.restarts = restarts;

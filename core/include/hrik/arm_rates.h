@@ -27,6 +27,9 @@ struct ArmRates {
 // block is singular to within `min_sine` (a sine-like measure of how far
 // its columns are from dependent).
 bool prepareArmRates(const SrsGeometry& g, const double* q, ArmRates& out, double min_sine = 1e-6);
+// The same from the joints' cosines and sines (ArmSolution::cos_q, sin_q).
+bool prepareArmRates(const SrsGeometry& g, const double* cos_q, const double* sin_q, ArmRates& out,
+                     double min_sine = 1e-6);
 
 // Joint rates dq (7) for a motion of the target relative to the arm base
 // (base frame): wrist-centre velocity, angular velocity, arm-angle rate.

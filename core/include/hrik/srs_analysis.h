@@ -2,6 +2,8 @@
 // Analysis of an S-R-S arm configuration, all in the arm base frame: its TCP
 // by product of exponentials, its arm angle, which closed-form branch it lies
 // on, and the feasible set of a fixed joint for a given wrist target.
+#include <cstdint>
+
 #include "hrik/srs_closed_form.h"
 
 namespace hrik {
@@ -33,34 +35,60 @@ struct ArmPosture {
 ArmPosture armPosture(const SrsGeometry& g, const double* q);
 
 // The singularity distance solveArm(kArmAngle) reports for the solution q
-// on branch b, rebuilt from q alone (the same measures: shoulder and wrist
-// subproblems, arm-angle reference, stretched elbow, elbow angle), from the
-// cosines and sines of joints 1-6, so that a caller differencing it can move
-// them by the angle-addition formulas instead of calling sin and cos again.
+// on branch b, rebuilt from q alone: the minimum of the same measures
+// (elbow angle, shoulder subproblem, arm-angle reference, stretched elbow,
+// wrist subproblem). From the cosines and sines of joints 1-6, so that a
+// caller differencing it can move them by the angle-addition formulas, and
+// one measure at a time, so that it can difference only the smallest.
+enum class ArmSingularity : std::uint8_t { kElbow, kShoulder, kReference, kStretched, kWrist };
+constexpr int kNumArmSingularities = 5;
+
 template <class T>
-T armAngleSingularityDistance(const SrsGeometry& g, const T* c, const T* s, ArmBranch b) {
-  const Vec3<T> w3 = g.axis[2].template cast<T>();
+T armAngleSingularityMeasure(const SrsGeometry& g, const T* c, const T* s, ArmBranch b, ArmSingularity which) {
   const Vec3<T> v = g.e.template cast<T>() + rotateVector<T>(g.axis[3], c[3], s[3], g.u);
-  Vec3<T> d = rotateVector<T>(g.axis[2], c[2], s[2], v);
-  d = rotateVector<T>(g.axis[1], c[1], s[1], d);
-  d = rotateVector<T>(g.axis[0], c[0], s[0], d);
-  // Elbow angle (prepareArmTarget), from |d| = |v|.
-  const T ce = clampTo(T((v.squaredNorm() - g.reach_k0) * g.inv_reach_amp), -1.0, 1.0);
-  T sigma = finiteSqrt(T((1.0 - ce) * (1.0 + ce)));
-  // Shoulder (solveShoulder, kArmAngle): R_sh w3 = R1 R2 w3.
-  const Vec3<T> target3 = rotateVector<T>(g.axis[0], c[0], s[0], rotateVector<T>(g.axis[1], c[1], s[1], w3));
-  const T shoulder =
-      twoAngles<T>(g.axis[0].template cast<T>(), g.axis[1].template cast<T>(), w3, target3, b.shoulder).singular_distance;
-  const T reference = armAngleFrame(g, d).distance;
-  const Vec3<T> vh = v * T(1.0 / finiteSqrt(T(v.squaredNorm())));
-  const Vec3<T> e = g.e.template cast<T>();
-  const T stretched = finiteSqrt(T((e - vh * vh.dot(e)).squaredNorm())) * (1.0 / g.e.norm());
-  // Wrist (solveWrist): axis 7 seen from the frame after joint 4 is R5 R6 w7.
-  const Vec3<T> z = rotateVector<T>(g.axis[4], c[4], s[4], rotateVector<T>(g.axis[5], c[5], s[5], g.axis[6]));
-  const T wrist = twoAngles<T>(g.axis[4].template cast<T>(), g.axis[5].template cast<T>(),
-                               g.axis[6].template cast<T>(), z, b.wrist).singular_distance;
-  for (const T& m : {shoulder, reference, stretched, wrist})
-    if (m < sigma) sigma = m;
+  switch (which) {
+    case ArmSingularity::kElbow: {  // prepareArmTarget's elbow_sin, from |d| = |v|
+      const T ce = clampTo(T((v.squaredNorm() - g.reach_k0) * g.inv_reach_amp), -1.0, 1.0);
+      return finiteSqrt(T((1.0 - ce) * (1.0 + ce)));
+    }
+    case ArmSingularity::kShoulder: {  // solveShoulder(kArmAngle): R_sh w3 = R1 R2 w3
+      const Vec3<T> w3 = g.axis[2].template cast<T>();
+      const Vec3<T> target3 = rotateVector<T>(g.axis[0], c[0], s[0], rotateVector<T>(g.axis[1], c[1], s[1], w3));
+      return twoAngles<T>(g.axis[0].template cast<T>(), g.axis[1].template cast<T>(), w3, target3, b.shoulder)
+          .singular_distance;
+    }
+    case ArmSingularity::kReference: {
+      Vec3<T> d = rotateVector<T>(g.axis[2], c[2], s[2], v);
+      d = rotateVector<T>(g.axis[1], c[1], s[1], d);
+      d = rotateVector<T>(g.axis[0], c[0], s[0], d);
+      return armAngleFrame(g, d).distance;
+    }
+    case ArmSingularity::kStretched: {
+      const Vec3<T> vh = v * T(1.0 / finiteSqrt(T(v.squaredNorm())));
+      const Vec3<T> e = g.e.template cast<T>();
+      return finiteSqrt(T((e - vh * vh.dot(e)).squaredNorm())) * (1.0 / g.e.norm());
+    }
+    case ArmSingularity::kWrist: {  // solveWrist: axis 7 seen from the frame after joint 4 is R5 R6 w7
+      const Vec3<T> z = rotateVector<T>(g.axis[4], c[4], s[4], rotateVector<T>(g.axis[5], c[5], s[5], g.axis[6]));
+      return twoAngles<T>(g.axis[4].template cast<T>(), g.axis[5].template cast<T>(), g.axis[6].template cast<T>(), z,
+                          b.wrist)
+          .singular_distance;
+    }
+  }
+  return T(0.0);
+}
+
+// The minimum of the measures, and which one it is.
+template <class T>
+T armAngleSingularityDistance(const SrsGeometry& g, const T* c, const T* s, ArmBranch b,
+                              ArmSingularity* nearest = nullptr) {
+  T sigma = armAngleSingularityMeasure(g, c, s, b, ArmSingularity::kElbow);
+  ArmSingularity which = ArmSingularity::kElbow;
+  for (int k = 1; k < kNumArmSingularities; ++k) {
+    const T m = armAngleSingularityMeasure(g, c, s, b, static_cast<ArmSingularity>(k));
+    if (m < sigma) sigma = m, which = static_cast<ArmSingularity>(k);
+  }
+  if (nearest != nullptr) *nearest = which;
   return sigma;
 }
 

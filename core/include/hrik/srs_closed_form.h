@@ -205,6 +205,9 @@ void solveWrist(const SrsGeometry& g, const ArmTarget<T>& t, const ElbowStage<T>
   out.q[4] = r.a.angle;
   out.q[5] = r.b.angle;
   out.q[6] = a7.angle;
+  out.cos_q[4] = r.a.cos, out.sin_q[4] = r.a.sin;
+  out.cos_q[5] = r.b.cos, out.sin_q[5] = r.b.sin;
+  out.cos_q[6] = a7.cos, out.sin_q[6] = a7.sin;
   out.wrist_feasibility = r.k;
   if (r.singular_distance < out.singularity_distance) out.singularity_distance = r.singular_distance;
 }
@@ -226,6 +229,8 @@ void assembleArmSolution(const SrsGeometry& g, const ArmTarget<T>& t, const Elbo
   out.q[1] = sh.q[1];
   out.q[2] = sh.q[2];
   out.q[3] = el.q4;
+  for (int i = 0; i < 3; ++i) out.cos_q[i] = sh.c[i], out.sin_q[i] = sh.s[i];
+  out.cos_q[3] = el.c4, out.sin_q[3] = el.s4;
   out.reach_excess = t.reach_excess;
   out.feasibility = sh.k;
   out.singularity_distance = sh.singular < t.elbow_sin ? sh.singular : t.elbow_sin;

@@ -83,6 +83,7 @@ struct ArmSolveOptions {
 template <class T>
 struct ArmSolution {
   std::array<T, kArmJoints> q;
+  std::array<T, kArmJoints> cos_q, sin_q;  // as the closed form computed them (no second sin/cos)
   ArmStatus status = ArmStatus::kSolved;
   T reach_excess;          // metres outside the reachable shell; <= 0 inside
   T feasibility;           // k of the shoulder subproblem: < 0 infeasible (sign only; unbounded below)
