@@ -166,12 +166,14 @@ SolverSettings settingsFor(const Model& m, const Options& o) {
 void printResult(FILE* out, long line, const char* status, const SolveResult* r, int num_joints) {
   if (r == nullptr) {  // malformed: the columns stay, filled with nan
     std::fprintf(out, "%ld %s 0 0 0 nan nan", line, status);
-    for (int j = 0; j < num_joints; ++j) std::fprintf(out, " nan");
+    for (int j = 0; j < num_joints + 5; ++j) std::fprintf(out, " nan");  // joints, then the criteria
   } else {
     std::fprintf(out, "%ld %s %d %d %.3f %.17g %.17g", line, status, r->iterations, r->restarts,
                  static_cast<double>(r->solve_time.count()) * 1e-3, r->report.position_error,
                  r->report.rotation_error);
     for (int j = 0; j < num_joints; ++j) std::fprintf(out, " %.17g", r->q[j]);
+    const CriteriaValues& c = r->criteria;
+    std::fprintf(out, " %.6g %.6g %.6g %.6g %.6g", c.reach, c.elbow, c.limits, c.motion, c.singular);
   }
   std::fprintf(out, "\n");
 }
@@ -196,7 +198,7 @@ int solveAll(const Model& m, const Options& o) {
   }
   std::fprintf(out, "# line status iterations restarts time_us position_error rotation_error");
   for (int j = 0; j < m.num_joints; ++j) std::fprintf(out, " %s", m.joints[j].name.c_str());
-  std::fprintf(out, "\n");
+  std::fprintf(out, " reach c1_elbow c2_limits c3_c4_motion c5_singular\n");
 
   const JointVector<double> mid = batch::midConfiguration(m);
   bool all_solved = true;

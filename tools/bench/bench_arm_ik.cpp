@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <random>
 #include <string>
 #include <utility>
@@ -101,14 +102,29 @@ int main(int argc, char** argv) {
     record(o, target, r.q, us);
     return r.q;
   };
+  // The solver's own time: the same solve three times (bit-identical
+  // results), the fastest kept, so that host interruptions drop out of the tail.
+  auto runOursOwn = [&](Outcome& o, const Pose<double>& target, const JointVector<double>& init, ArmIkSolver& solver) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      const auto t0 = Clock::now();
+      solver.solve(target, init.data());
+      best = std::min(best, std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    }
+    const ArmIkResult& r = solver.solve(target, init.data());
+    record(o, target, r.q, best);
+    return r.q;
+  };
 
   std::vector<Outcome> outcomes;
   // Cold: random target, random guess.
   Outcome cold_jets{"hrik, Jet derivatives", "random guess"};
+  Outcome cold_own{"hrik (finite differences), own time (min of 3 runs of each solve)", "random guess"};
   Outcome cold_ours{"hrik (finite differences)", "random guess"}, cold_lma{"KDL ChainIkSolverPos_LMA", "random guess"},
       cold_nrjl{"KDL ChainIkSolverPos_NR_JL", "random guess"};
   for (int i = 0; i < targets; ++i) {
     runOurs(cold_ours, goal[i], guess[i], ours);
+    runOursOwn(cold_own, goal[i], guess[i], ours);
     runOurs(cold_jets, goal[i], guess[i], ours_jets);
     runKdl(cold_lma, lmaIk, goal[i], guess[i]);
     runKdl(cold_nrjl, nrjlIk, goal[i], guess[i]);
@@ -116,6 +132,7 @@ int main(int argc, char** argv) {
   // Tracking: the TCP circles (radius 0.1 m, 2 mm steps) about a reachable
   // pose with its orientation held; each solver warm-starts from its own last result.
   Outcome track_jets{"hrik, Jet derivatives", "tracking"};
+  Outcome track_own{"hrik (finite differences), own time (min of 3 runs of each solve)", "tracking"};
   Outcome track_ours{"hrik (finite differences)", "tracking"}, track_lma{"KDL ChainIkSolverPos_LMA", "tracking"},
       track_nrjl{"KDL ChainIkSolverPos_NR_JL", "tracking"};
   {
@@ -125,18 +142,20 @@ int main(int argc, char** argv) {
     LinkFrames<double> f;
     forwardKinematics(m, start.data(), f.data());
     const Pose<double> centre = f[arm.tcp_link];
-    JointVector<double> q_ours = start, q_jets = start, q_lma = start, q_nrjl = start;
+    JointVector<double> q_ours = start, q_own = start, q_jets = start, q_lma = start, q_nrjl = start;
     for (int i = 0; i < targets; ++i) {
       const double a = 2.0 * kPi * i * 0.002 / (2.0 * kPi * 0.1);
       Pose<double> t = centre;
       t.p += 0.1 * Eigen::Vector3d(std::cos(a) - 1.0, std::sin(a), 0.0);
       q_ours = runOurs(track_ours, t, q_ours, ours);
+      q_own = runOursOwn(track_own, t, q_own, ours);
       q_jets = runOurs(track_jets, t, q_jets, ours_jets);
       q_lma = runKdl(track_lma, lmaIk, t, q_lma);
       q_nrjl = runKdl(track_nrjl, nrjlIk, t, q_nrjl);
     }
   }
-  for (Outcome* o : {&cold_ours, &cold_jets, &cold_lma, &cold_nrjl, &track_ours, &track_jets, &track_lma, &track_nrjl})
+  for (Outcome* o : {&cold_ours, &cold_own, &cold_jets, &cold_lma, &cold_nrjl, &track_ours, &track_own, &track_jets,
+                     &track_lma, &track_nrjl})
     outcomes.push_back(*o);
 
   std::string table;
