@@ -89,6 +89,7 @@ void WholeBodyProblem::consider(const double* x, const double* r, bool reached) 
                       (reached == best.reached && ((within && !best.within) || (within == best.within && cost < best.cost)));
   if (!better) return;
   best.any = true, best.reached = reached, best.within = within, best.cost = cost;
+  ++best.updates;
   std::copy(x, x + NUM_PARAMETERS, best.x.begin());
   best.q = point.q;
   CriteriaValues& v = best.criteria;
@@ -320,10 +321,14 @@ const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets
   p.prepare(targets, q_init, q_previous, previous_targets, x.data());
   runLm(x, r);
   // Not yet valid (e.g. a wrist out of reach for the initial torso): go on
-  // from the best point, a bounded number of rounds.
+  // from the best point, a bounded number of rounds. A round that found no
+  // better point leaves the next one starting where it started, and the
+  // solve is deterministic: it would only repeat itself, so stop.
   for (int round = 0; round < options_.max_recovery_rounds && !(p.best.reached && p.best.within); ++round) {
     for (int i = 0; i < kMaxBodyParameters; ++i) x(i) = p.best.x[i];
+    const int updates = p.best.updates;
     runLm(x, r);
+    if (p.best.updates == updates) break;
   }
   // The restart variant: torso poses, each with a complete arm search.
   if (options_.restarts > 0 && !(p.best.reached && p.best.within)) {

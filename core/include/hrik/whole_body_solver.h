@@ -158,6 +158,7 @@ class WholeBodyProblem {
   struct Best {
     bool any = false, reached = false, within = false;
     double cost = 0;
+    int updates = 0;  // how often a better point replaced it
     std::array<double, NUM_PARAMETERS> x{};
     JointVector<double> q{};
     CriteriaValues criteria;
