@@ -54,6 +54,7 @@ void usage(FILE* f) {
                "  --loop-hz N           loop rate (default 1000)\n"
                "  --ik-divider N        IK every N loop cycles (default 10: 100 Hz)\n"
                "  --ik-lead-us US       IK starts this long before its loop cycle (default 500)\n"
+               "  --ik-warmup-us US     and wakes this much earlier for a warm-up solve, 0 = none (default 300)\n"
                "  --watchdog-ms MS      hold the command after MS without targets (default 200)\n"
                "  --stale-ms MS         reject targets older than MS (sender utime, default 100)\n"
                "  --loop-priority P     SCHED_FIFO priority of the loop (default 80, 0: normal)\n"
@@ -101,6 +102,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--loop-hz") o.runtime.loop_hz = static_cast<int>(number("--loop-hz", 1, 20000));
     else if (a == "--ik-divider") o.runtime.ik_divider = static_cast<int>(number("--ik-divider", 1, 1000));
     else if (a == "--ik-lead-us") o.runtime.ik_lead_ns = static_cast<std::int64_t>(number("--ik-lead-us", 0, 1e6) * 1e3);
+    else if (a == "--ik-warmup-us") o.runtime.ik_warmup_ns = static_cast<std::int64_t>(number("--ik-warmup-us", 0, 5e3) * 1e3);
     else if (a == "--watchdog-ms") o.runtime.watchdog_ns = static_cast<std::int64_t>(number("--watchdog-ms", 1, 1e6) * 1e6);
     else if (a == "--stale-ms") o.checks.max_age_us = static_cast<std::int64_t>(number("--stale-ms", 1, 1e6) * 1e3);
     else if (a == "--loop-priority") o.runtime.loop_thread.priority = static_cast<int>(number("--loop-priority", 0, 99));

@@ -50,4 +50,12 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkO
   out.q = last_;  // the last valid solution: what the loop keeps commanding
 }
 
+bool IkTask::warmUp() {
+  if (!have_last_targets_) return false;
+  const Pose<double>* targets[kMaxArms] = {};
+  for (int a = 0; a < model_.num_arms; ++a) targets[a] = last_active_[a] ? &last_targets_[a] : nullptr;
+  solver_.solve(targets, last_.data(), last_.data(), targets);
+  return true;
+}
+
 }  // namespace hrik::rt

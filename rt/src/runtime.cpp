@@ -57,8 +57,16 @@ void Runtime::ikThread() {
   // IK cycle n starts ik_lead before loop cycle n * ik_divider.
   const std::int64_t lead = std::clamp<std::int64_t>(options_.ik_lead_ns, 0, ik_period_ns_ - 1);
   std::int64_t deadline = t0_ns_ + ik_period_ns_ - lead;
+  const std::int64_t warmup = std::clamp<std::int64_t>(options_.ik_warmup_ns, 0, ik_period_ns_ / 2);
   while (running_.load(std::memory_order_relaxed)) {
-    waitUntil(deadline, options_.ik_thread.spin_ns);
+    if (warmup > 0) {
+      // After 10 ms asleep the first solve runs several times slower than
+      // the next (docs/runtime.md); spend that on a throw-away solve, then
+      // poll the clock to the deadline rather than risk a second wake-up.
+      waitUntil(deadline - warmup, options_.ik_thread.spin_ns);
+      ik_.warmUp();
+    }
+    waitUntil(deadline, options_.ik_thread.spin_ns + warmup);
     const std::int64_t woke = monotonicNs();
     stats_.ik_jitter.record(woke - deadline);
     if (targets_.update()) {  // a target the IK task has not seen

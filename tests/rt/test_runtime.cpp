@@ -68,6 +68,32 @@ class RuntimeTest : public ::testing::Test {
   std::vector<CommandFrame> commands;
 };
 
+// The IK thread's warm-up solve changes no output: two tasks on the same
+// demo stream, one warmed up before every solve, answer bit for bit alike.
+TEST(IkTask, WarmUpChangesNoResult) {
+  auto model = test::loadShipped("justin");
+  TrayDemo demo(*model);
+  IkTask plain(*model, SolverSettings(), demo.home().data());
+  IkTask warmed(*model, SolverSettings(), demo.home().data());
+  EXPECT_FALSE(warmed.warmUp());  // nothing solved yet
+  int warmups = 0;
+  for (int i = 1; i <= 300; ++i) {
+    TargetFrame t;
+    t.seq = i;
+    demo.targetsAt(0.01 * i, t.pose.data());
+    for (int a = 0; a < model->num_arms; ++a) t.active[a] = true;
+    if (i % 50 == 0) t.pose[0].p.x() += 5.0;  // now and then out of reach: the held solution is warmed from
+    IkOutput a, b;
+    plain.run(t, nullptr, a);
+    warmups += warmed.warmUp();
+    warmed.run(t, nullptr, b);
+    ASSERT_EQ(a.valid, b.valid) << i;
+    ASSERT_EQ(a.iterations, b.iterations) << i;
+    for (int j = 0; j < model->num_joints; ++j) ASSERT_EQ(a.q[j], b.q[j]) << "step " << i << " joint " << j;
+  }
+  EXPECT_EQ(warmups, 299);  // every step but the first
+}
+
 TEST_F(RuntimeTest, AnswersTargetsAndItsCommandsReachThem) {
   runtime->start(nullptr);
   Pose<double> poses[kMaxArms];

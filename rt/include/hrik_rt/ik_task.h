@@ -16,6 +16,14 @@ class IkTask {
   // Solves `target`; `measured` (or null) is the initial configuration.
   void run(const TargetFrame& target, const JointStateFrame* measured, IkOutput& out);
 
+  // Solves the last solved target again from the last solution and drops
+  // the result: run shortly before a cycle's solve, it brings the solver's
+  // code and data back into the caches and predictors a 10 ms sleep (and a
+  // virtual machine's host) took them from. Changes nothing that run() uses:
+  // solves are deterministic whatever came before. False if nothing was
+  // solved yet.
+  bool warmUp();
+
   const JointVector<double>& lastSolution() const { return last_; }
 
  private:

@@ -27,6 +27,7 @@ struct RuntimeOptions {
   int loop_hz = 1000;
   int ik_divider = 10;                      // IK every ik_divider-th loop cycle (100 Hz)
   std::int64_t ik_lead_ns = 500000;         // IK starts this long before its loop cycle
+  std::int64_t ik_warmup_ns = 300000;       // and wakes this much earlier for a warm-up solve (0: none)
   std::int64_t watchdog_ns = 200000000;     // no target for this long: hold and report
   std::int64_t joint_state_max_age_ns = 50000000;  // older measured joints are not used
   ThreadSetup loop_thread{80, -1, 200000};
