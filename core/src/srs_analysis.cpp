@@ -79,16 +79,21 @@ double redundancyValueOf(const SrsGeometry& g, ArmAlgorithm algorithm, const dou
 
 ArmBranch branchOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q) {
   const Eigen::Vector3d* w = g.axis;
-  const Eigen::Matrix3d R2 = jointRotation(g, 1, q[1]), R3 = jointRotation(g, 2, q[2]);
-  const Eigen::Vector3d v = g.e + jointRotation(g, 3, q[3]) * g.u;
   // Each two-axis subproblem picks c = alpha wa + beta wb + gamma (wa x wb);
-  // the branch is the sign of gamma, i.e. of c . (wa x wb).
+  // the branch is the sign of gamma, i.e. of c . (wa x wb). The arm angle's
+  // needs joint 2 only (the whole-body solver asks at every solve).
   double gamma = 0.0;
-  switch (algorithm) {
-    case ArmAlgorithm::kFixedJoint1: gamma = (R3 * v).dot(w[1].cross(w[2])); break;
-    case ArmAlgorithm::kFixedJoint2: gamma = (R2 * R3 * v).dot(w[0].cross(R2 * w[2])); break;
-    case ArmAlgorithm::kFixedJoint3: gamma = (R2 * R3 * v).dot(w[0].cross(w[1])); break;
-    case ArmAlgorithm::kArmAngle: gamma = (R2 * w[2]).dot(w[0].cross(w[1])); break;
+  if (algorithm == ArmAlgorithm::kArmAngle) {
+    gamma = (jointRotation(g, 1, q[1]) * w[2]).dot(w[0].cross(w[1]));
+  } else {
+    const Eigen::Matrix3d R2 = jointRotation(g, 1, q[1]), R3 = jointRotation(g, 2, q[2]);
+    const Eigen::Vector3d v = g.e + jointRotation(g, 3, q[3]) * g.u;
+    switch (algorithm) {
+      case ArmAlgorithm::kFixedJoint1: gamma = (R3 * v).dot(w[1].cross(w[2])); break;
+      case ArmAlgorithm::kFixedJoint2: gamma = (R2 * R3 * v).dot(w[0].cross(R2 * w[2])); break;
+      case ArmAlgorithm::kFixedJoint3: gamma = (R2 * R3 * v).dot(w[0].cross(w[1])); break;
+      case ArmAlgorithm::kArmAngle: break;
+    }
   }
   const double gamma_wrist = (jointRotation(g, 5, q[5]) * w[6]).dot(w[4].cross(w[5]));
   ArmBranch b;

@@ -24,7 +24,7 @@ void WholeBodyProblem::differenceJacobian(const double* x, const double* r, cons
   const double h = options->difference_step;
   std::array<double, NUM_PARAMETERS> xp;
   std::copy(x, x + NUM_PARAMETERS, xp.begin());
-  std::array<double, NUM_RESIDUALS> rp;
+  std::array<double, NUM_RESIDUALS> rp{};  // evaluate() writes the model's residuals only
   // Torso variables move everything: full evaluations.
   for (int i = 0; i < num_torso; ++i) {
     xp[i] = x[i] + h;

@@ -56,7 +56,7 @@ bool WholeBodyProblem::evaluate(const double* x, double* r, Evaluation& e) const
   const WholeBodyOptions& o = *options;
   const Layout L{m.num_arms, m.num_joints};
   JointVector<double>& qv = e.q;
-  for (int i = 0; i < NUM_RESIDUALS; ++i) r[i] = 0.0;
+  std::fill(r, r + residualCount(), 0.0);  // the rest are never written: callers pass zeros
   qv = held;
   for (int i = 0; i < num_torso; ++i) qv[torso_joint[i]] = x[i];
   applyPassiveCouplings(m, qv.data());
@@ -84,7 +84,7 @@ void WholeBodyProblem::consider(const double* x, const double* r, bool reached) 
   bool within = true;  // a limit residual above its weight means beyond the limit
   for (int j = 0; j < model->num_joints; ++j) within = within && r[L.limit(j)] <= options->weight_limits;
   double cost = 0;
-  for (int i = 0; i < NUM_RESIDUALS; ++i) cost += r[i] * r[i];
+  for (int i = 0; i < residualCount(); ++i) cost += r[i] * r[i];
   const bool better = !best.any || (reached && !best.reached) ||
                       (reached == best.reached && ((within && !best.within) || (within == best.within && cost < best.cost)));
   if (!better) return;
@@ -192,6 +192,7 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
     x[armAngleIndex(a)] = armAngleOf(m.arms[a].geometry, qa);
   }
   cached = false;
+  cached_r.fill(0.0);
   best = Best();
 }
 
