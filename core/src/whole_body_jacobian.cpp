@@ -91,6 +91,8 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
     const double reach_sign = distance - g.max_reach > g.min_reach - distance ? 1.0 : -1.0;
     const Eigen::Vector3d elbow = g.shoulder + arm_rates.es;
     for (int c = 0; c < num_columns; ++c) {
+      const bool own_angle = c == armAngleIndex(a);
+      if (c >= num_torso && !own_angle) continue;  // another arm's angle: nothing of this arm moves
       // The base's body twist (v, w) for this column: torso columns only.
       Eigen::Vector3d v = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
       for (int n = 0; n < base_chain_length[a] && c < num_torso; ++n) {
@@ -103,8 +105,6 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
       }
       w = base.R.transpose() * w;
       v = base.R.transpose() * v;
-      const bool own_angle = c == armAngleIndex(a);
-      if (c >= num_torso && !own_angle) continue;  // another arm's angle: nothing moves
       // The target moves the other way relative to the base.
       const Eigen::Vector3d wrist_velocity = -(v + w.cross(wrist));
       double dq[kArmJoints];
