@@ -1,3 +1,8 @@
+// TinySolver forms J^T J (Justin: 5 x 5 over 48 rows) with Eigen's blocked
+// GEMM, whose packing costs more than the product at this size; the
+// coefficient-based product takes a third of the instructions. Must precede
+// every Eigen include; TinySolver is instantiated in this file only.
+#define EIGEN_GEMM_TO_COEFFBASED_THRESHOLD 128
 #include "hrik/whole_body_solver.h"
 
 #include <algorithm>
