@@ -14,6 +14,7 @@ add_executable(hrik_tests
   test_whole_body_jacobian.cpp
   test_arm_choice.cpp
   test_fast_atan2.cpp
+  test_fast_sincos.cpp
   test_arm_ik.cpp
   test_whole_body.cpp
   test_nonlinear.cpp

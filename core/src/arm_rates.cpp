@@ -24,7 +24,7 @@ double independence(const Eigen::Matrix<double, N, N>& m) {
 
 bool prepareArmRates(const SrsGeometry& g, const double* q, ArmRates& out, double min_sine) {
   double c[kArmJoints], s[kArmJoints];
-  for (int k = 0; k < kArmJoints; ++k) c[k] = std::cos(q[k]), s[k] = std::sin(q[k]);
+  for (int k = 0; k < kArmJoints; ++k) sinCos(q[k], s[k], c[k]);
   return prepareArmRates(g, c, s, out, min_sine);
 }
 

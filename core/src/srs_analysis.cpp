@@ -8,7 +8,8 @@ namespace hrik {
 namespace {
 
 Eigen::Matrix3d jointRotation(const SrsGeometry& g, int i, double angle) {
-  return rotationAbout<double>(g.axis[i], std::cos(angle), std::sin(angle));
+  const SinCos v = fastSinCos(angle);
+  return rotationAbout<double>(g.axis[i], v.cos, v.sin);
 }
 
 int signOf(double x) { return x >= 0.0 ? 1 : -1; }

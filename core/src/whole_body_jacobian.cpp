@@ -198,7 +198,7 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
       for (int c = 0; c < num_columns; ++c) J(L.limit(j), c) = slope * d_gap(c);
     }
     if (m.joints[j].passive) continue;
-    const double slope = motion_weight * std::cos(0.5 * (q - reference[j]));
+    const double slope = motion_weight * fastSinCos(0.5 * (q - reference[j])).cos;
     for (int c = 0; c < num_columns; ++c) J(L.motion(j), c) = slope * rates(j, c);
   }
 }

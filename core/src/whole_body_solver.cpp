@@ -46,7 +46,7 @@ void WholeBodyProblem::armResiduals(int a, const ArmSolution<double>& s, const P
   for (int k = 0; k < kArmJoints; ++k) {
     const int j = arm.joint[k];
     r[L.limit(j)] = limitResidual(o, qv[j], jointLimits(m, j, qv.data()));
-    r[L.motion(j)] = 2.0 * motion_weight * std::sin(0.5 * (qv[j] - reference[j]));
+    r[L.motion(j)] = 2.0 * motion_weight * fastSinCos(0.5 * (qv[j] - reference[j])).sin;
   }
   if (o.weight_elbow > 0.0) {
     const ArmPosture p = armPosture(arm.geometry, s.q.data());
@@ -79,7 +79,7 @@ bool WholeBodyProblem::evaluate(const double* x, double* r, Evaluation& e) const
   for (int j = 0; j < m.num_joints; ++j) {
     if (solved_by_arm[j]) continue;
     r[L.limit(j)] = limitResidual(o, qv[j], jointLimits(m, j, qv.data()));
-    if (!m.joints[j].passive) r[L.motion(j)] = 2.0 * motion_weight * std::sin(0.5 * (qv[j] - reference[j]));
+    if (!m.joints[j].passive) r[L.motion(j)] = 2.0 * motion_weight * fastSinCos(0.5 * (qv[j] - reference[j])).sin;
   }
   return reached;
 }

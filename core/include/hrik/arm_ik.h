@@ -132,8 +132,9 @@ struct ArmAngleCriteria {
     for (int k = 0; k < kArmJoints; ++k) {
       // Chord 2 sin(d/2) of the motion d: the angle for small d, smooth and
       // periodic everywhere (a wrapped angle jumps at +-pi and stalls LM).
-      using std::sin;
-      r[k] = (2.0 * weight_motion) * sin(0.5 * (s.q[k] - reference[k]));
+      T sin_half, cos_half;
+      sinCos(T(0.5 * (s.q[k] - reference[k])), sin_half, cos_half);
+      r[k] = (2.0 * weight_motion) * sin_half;
       const T lo = s.q[k] - limits.lower[k], hi = limits.upper[k] - s.q[k];
       const T gap = lo < hi ? lo : hi;
       r[kArmJoints + k] = gap < limit_margin ? T(weight_limits * (limit_margin - gap) / limit_margin) : T(0.0);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 
+#include "hrik/fast_sincos.h"
 #include "hrik/model.h"
 #include "hrik/pose.h"
 #include "hrik/scalar.h"
@@ -44,10 +45,9 @@ void linkFrame(const Model& m, int i, const T* q, Pose<T>* frames) {
   Pose<T>& f = frames[i];
   f.p = parent.p + parent.R * l.origin.p.template cast<T>();
   if (l.kind == JointKind::kRevolute) {
-    using std::cos;
-    using std::sin;
-    const T& a = q[l.joint];
-    const T s = sin(a), versin = T(1.0) - cos(a);
+    T s, c;
+    sinCos(q[l.joint], s, c);
+    const T versin = T(1.0) - c;
     Mat3<T> local;
     for (int k = 0; k < 9; ++k)
       local.data()[k] = l.origin.R.data()[k] + s * l.rot_sin.data()[k] + versin * l.rot_versin.data()[k];

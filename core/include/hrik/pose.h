@@ -4,6 +4,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "hrik/fast_sincos.h"
+
 namespace hrik {
 
 template <class T> using Vec3 = Eigen::Matrix<T, 3, 1>;
@@ -47,9 +49,9 @@ Mat3<T> rotationAbout(const Eigen::MatrixBase<A>& w, const T& c, const T& s) {
 
 template <class T, class A>
 Mat3<T> rotationAbout(const Eigen::MatrixBase<A>& w, const T& angle) {
-  using std::cos;
-  using std::sin;
-  return rotationAbout<T>(w, T(cos(angle)), T(sin(angle)));
+  T s, c;
+  sinCos(angle, s, c);
+  return rotationAbout<T>(w, c, s);
 }
 
 // Rotates vector v by angle (c, s) about unit axis w without forming a matrix.

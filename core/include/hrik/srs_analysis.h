@@ -94,10 +94,8 @@ T armAngleSingularityDistance(const SrsGeometry& g, const T* c, const T* s, ArmB
 
 template <class T>
 T armAngleSingularityDistance(const SrsGeometry& g, const T* q, ArmBranch b) {
-  using std::cos;
-  using std::sin;
   T c[kArmJoints], s[kArmJoints];
-  for (int k = 0; k < kArmJoints; ++k) c[k] = cos(q[k]), s[k] = sin(q[k]);
+  for (int k = 0; k < kArmJoints; ++k) sinCos(q[k], s[k], c[k]);
   return armAngleSingularityDistance(g, c, s, b);
 }
 

@@ -93,8 +93,6 @@ ArmAngleFrame<T> armAngleFrame(const SrsGeometry& g, const Vec3<T>& d) {
 template <class T>
 ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget<T>& t, const ElbowStage<T>& el,
                                ArmAlgorithm algorithm, const T& value, int sign) {
-  using std::cos;
-  using std::sin;
   const Vec3<T> w1 = g.axis[0].cast<T>(), w2 = g.axis[1].cast<T>(), w3 = g.axis[2].cast<T>();
   ShoulderStage<T> sh;
   auto take = [&sh](int i, const AxisAngle<T>& a) {
@@ -104,8 +102,7 @@ ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget<T>& t, cons
   };
   auto fix = [&sh, &value](int i) {
     sh.q[i] = value;
-    sh.c[i] = cos(value);
-    sh.s[i] = sin(value);
+    sinCos(value, sh.s[i], sh.c[i]);
   };
   switch (algorithm) {
     case ArmAlgorithm::kFixedJoint1: {  // R2 R3 v = R1^T d
@@ -143,7 +140,9 @@ ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget<T>& t, cons
       // The shoulder rotation maps (v, e) onto (d, E - S); E - S lies at arm
       // angle psi in the plane normal to d. Then R1 R2 R3 = R_sh.
       const ArmAngleFrame<T> f = armAngleFrame(g, t.d);
-      const Vec3<T> m = f.y * T(cos(value)) + f.z * T(sin(value));
+      T sv, cv;
+      sinCos(value, sv, cv);
+      const Vec3<T> m = f.y * cv + f.z * sv;
       const Vec3<T> e = g.e.cast<T>();
       const Vec3<T> vh = el.v * T(1.0 / finiteSqrt(T(el.v.squaredNorm())));
       const Vec3<T> ep = e - vh * vh.dot(e);
