@@ -189,6 +189,34 @@ TEST_P(ForwardKinematics, ElbowAndWristAtZero) {
   }
 }
 
+// linkFrame's short path (axis along +-x, y or z; origin without rotation)
+// against its general Rodrigues form on the same links, with every other
+// axis flipped so that both signs are covered.
+TEST_P(ForwardKinematics, ShortPathMatchesGeneralRodrigues) {
+  auto short_path = std::make_unique<Model>(*model_);
+  int principal = 0, unrotated = 0;
+  for (int l = 1; l < short_path->num_links; ++l) {
+    Link& link = short_path->links[l];
+    if (link.kind == JointKind::kRevolute && link.joint % 2 == 1) link.axis = -link.axis;
+    completeLink(link);
+    principal += link.principal_axis >= 0;
+    unrotated += !link.origin_rotates;
+  }
+  ASSERT_GT(principal, 0);  // the shipped models take the short path
+  ASSERT_GT(unrotated, 0);
+  auto general = std::make_unique<Model>(*short_path);
+  for (int l = 1; l < general->num_links; ++l) general->links[l].principal_axis = -1, general->links[l].origin_rotates = true;
+  std::mt19937_64 rng(13);
+  double worst = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const JointVector<double> q = test::randomConfiguration(*model_, rng);
+    const LinkFrames<double> a = fk(*short_path, q), b = fk(*general, q);
+    for (int l = 1; l < model_->num_links; ++l)
+      worst = std::max({worst, test::positionError(a[l], b[l]), test::rotationError(a[l], b[l])});
+  }
+  EXPECT_LT(worst, 1e-14);
+}
+
 INSTANTIATE_TEST_SUITE_P(Forward, ForwardKinematics, ::testing::ValuesIn(kShippedModels), modelName);
 
 // --------------------------------------------------- (b) geometric Jacobian

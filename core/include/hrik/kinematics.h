@@ -44,7 +44,17 @@ void linkFrame(const Model& m, int i, const T* q, Pose<T>* frames) {
   const Pose<T>& parent = frames[l.parent];
   Pose<T>& f = frames[i];
   f.p = parent.p + parent.R * l.origin.p.template cast<T>();
-  if (l.kind == JointKind::kRevolute) {
+  if (l.kind == JointKind::kRevolute && l.principal_axis >= 0) {
+    // parent.R origin.R Rot(+-e_i, q): two columns turn, a quarter of the work.
+    T s, c;
+    sinCos(q[l.joint], s, c);
+    if (l.axis_sign < 0.0) s = -s;
+    const Mat3<T> A = l.origin_rotates ? Mat3<T>(parent.R * l.origin.R.template cast<T>()) : parent.R;
+    const int i0 = l.principal_axis, j = (i0 + 1) % 3, k = (i0 + 2) % 3;
+    f.R.col(i0) = A.col(i0);
+    f.R.col(j) = c * A.col(j) + s * A.col(k);
+    f.R.col(k) = c * A.col(k) - s * A.col(j);
+  } else if (l.kind == JointKind::kRevolute) {
     T s, c;
     sinCos(q[l.joint], s, c);
     const T versin = T(1.0) - c;
@@ -52,8 +62,10 @@ void linkFrame(const Model& m, int i, const T* q, Pose<T>* frames) {
     for (int k = 0; k < 9; ++k)
       local.data()[k] = l.origin.R.data()[k] + s * l.rot_sin.data()[k] + versin * l.rot_versin.data()[k];
     f.R = parent.R * local;
-  } else {
+  } else if (l.origin_rotates) {
     f.R = parent.R * l.origin.R.template cast<T>();
+  } else {
+    f.R = parent.R;
   }
 }
 

@@ -28,6 +28,11 @@ struct Link {
   // origin.R * Rot(axis, q) = origin.R + sin q * rot_sin + (1 - cos q) * rot_versin
   // (Rodrigues with the origin folded in; see completeLink).
   Eigen::Matrix3d rot_sin = Eigen::Matrix3d::Zero(), rot_versin = Eigen::Matrix3d::Zero();
+  // The common URDF case, for linkFrame's short path: an origin without
+  // rotation (rpy 0) and an axis along +-x, y or z of the joint frame.
+  bool origin_rotates = true;   // origin.R is not exactly the identity
+  int principal_axis = -1;      // i when axis = axis_sign * e_i exactly, else -1
+  double axis_sign = 1.0;
 };
 
 // Fills a link's derived members from its origin and axis.
