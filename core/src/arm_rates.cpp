@@ -1,7 +1,5 @@
 #include "hrik/arm_rates.h"
 
-#include <ceres/jet.h>
-
 #include <Eigen/LU>
 #include <cmath>
 
@@ -45,21 +43,30 @@ bool prepareArmRates(const SrsGeometry& g, const double* c, const double* s, Arm
   Eigen::Vector3d d_rate[4], es_rate[4];
   for (int k = 0; k < 3; ++k) d_rate[k] = out.omega[k].cross(out.d), es_rate[k] = out.omega[k].cross(out.es);
   d_rate[3] = out.omega[3].cross(out.d - out.es), es_rate[3].setZero();
-  // The arm angle's gradient over joints 1-4, forward mode through the same
-  // frame the closed form uses (armAngleFrame), seeded with those rates.
-  using J4 = ceres::Jet<double, 4>;
-  Vec3<J4> dj, esj;
-  for (int i = 0; i < 3; ++i) {
-    dj(i) = J4(out.d(i));
-    esj(i) = J4(out.es(i));
-    for (int k = 0; k < 4; ++k) dj(i).v(k) = d_rate[k](i), esj(i).v(k) = es_rate[k](i);
-  }
-  const ArmAngleFrame<J4> f = armAngleFrame(g, dj);
-  const J4 psi = atan2(f.z.dot(esj), f.y.dot(esj));
+  // The arm angle's gradient over joints 1-4. psi = atan2(Z, Y) with
+  // Y = y . es, Z = z . es in the closed form's reference frame
+  // (armAngleFrame: dh = d / |d|, y = r / |r| for r = w1 - dh (dh . w1),
+  // z = dh x y) is linear in its first order in (delta d, delta es):
+  // delta Y = gY . delta d + y . delta es, delta Z = gZ . delta d + z . delta es,
+  // with gY, gZ pulled back through y's and dh's projections once.
+  const ArmAngleFrame<double> f = armAngleFrame(g, out.d);
+  const Eigen::Vector3d& w1 = g.axis[0];
+  const double inv_d = 1.0 / out.d.norm(), inv_r = 1.0 / f.distance, dh_w1 = f.dh.dot(w1);
+  // u . delta y = pull(u) . delta dh, for delta y = Q delta r / |r|, Q = I - y y^T.
+  auto through_y = [&](const Eigen::Vector3d& u) -> Eigen::Vector3d {
+    const Eigen::Vector3d qu = (u - f.y * f.y.dot(u)) * inv_r;
+    return -(dh_w1 * qu + qu.dot(f.dh) * w1);
+  };
+  // c . delta dh = pull(c) . delta d, for delta dh = (I - dh dh^T) delta d / |d|.
+  auto through_dh = [&](const Eigen::Vector3d& c) -> Eigen::Vector3d { return (c - f.dh * f.dh.dot(c)) * inv_d; };
+  const double Y = f.y.dot(out.es), Z = f.z.dot(out.es), inv_yz = 1.0 / (Y * Y + Z * Z);
+  const Eigen::Vector3d gY = through_dh(through_y(out.es));
+  const Eigen::Vector3d gZ = through_dh(through_y(out.es.cross(f.dh)) + f.y.cross(out.es));
+  const Eigen::Vector3d psi_d = (Y * gZ - Z * gY) * inv_yz, psi_es = (Y * f.z - Z * f.y) * inv_yz;
   Eigen::Matrix4d m;
   for (int k = 0; k < 4; ++k) {
     m.block<3, 1>(0, k) = d_rate[k];
-    m(3, k) = psi.v(k);
+    m(3, k) = psi_d.dot(d_rate[k]) + psi_es.dot(es_rate[k]);
   }
   Eigen::Matrix3d wrist;
   wrist << out.omega[4], out.omega[5], out.omega[6];
