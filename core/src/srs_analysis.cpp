@@ -12,6 +12,12 @@ Eigen::Matrix3d jointRotation(const SrsGeometry& g, int i, double angle) {
   return rotationAbout<double>(g.axis[i], v.cos, v.sin);
 }
 
+// v turned by joint i's angle about its axis.
+Eigen::Vector3d rotateBy(const SrsGeometry& g, int i, double angle, const Eigen::Vector3d& v) {
+  const SinCos a = fastSinCos(angle);
+  return rotateVector<double>(g.axis[i], a.cos, a.sin, v);
+}
+
 int signOf(double x) { return x >= 0.0 ? 1 : -1; }
 
 // A discriminant that is mathematically >= 0 where the target is reachable:
@@ -67,10 +73,16 @@ ArmPosture armPosture(const SrsGeometry& g, const double* q) {
 }
 
 double armAngleOf(const SrsGeometry& g, const double* q) {
-  const ArmPosture p = armPosture(g, q);
-  const Eigen::Vector3d es = p.shoulder_rotation * g.e;
-  const ArmAngleFrame<double> f = armAngleFrame(g, p.d);
-  return std::atan2(f.z.dot(es), f.y.dot(es));
+  // Elbow and wrist centre relative to the shoulder, turned by R1 R2 R3 one
+  // axis at a time (the whole-body solver asks at every solve).
+  Eigen::Vector3d es = g.e, d = g.e + rotateBy(g, 3, q[3], g.u);
+  for (int k = 2; k >= 0; --k) {
+    const SinCos v = fastSinCos(q[k]);
+    es = rotateVector<double>(g.axis[k], v.cos, v.sin, es);
+    d = rotateVector<double>(g.axis[k], v.cos, v.sin, d);
+  }
+  const ArmAngleFrame<double> f = armAngleFrame(g, d);
+  return fastAtan2(f.z.dot(es), f.y.dot(es));
 }
 
 double redundancyValueOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q) {
@@ -85,7 +97,7 @@ ArmBranch branchOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q
   // needs joint 2 only (the whole-body solver asks at every solve).
   double gamma = 0.0;
   if (algorithm == ArmAlgorithm::kArmAngle) {
-    gamma = (jointRotation(g, 1, q[1]) * w[2]).dot(w[0].cross(w[1]));
+    gamma = rotateBy(g, 1, q[1], w[2]).dot(w[0].cross(w[1]));
   } else {
     const Eigen::Matrix3d R2 = jointRotation(g, 1, q[1]), R3 = jointRotation(g, 2, q[2]);
     const Eigen::Vector3d v = g.e + jointRotation(g, 3, q[3]) * g.u;
@@ -96,7 +108,7 @@ ArmBranch branchOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q
       case ArmAlgorithm::kArmAngle: break;
     }
   }
-  const double gamma_wrist = (jointRotation(g, 5, q[5]) * w[6]).dot(w[4].cross(w[5]));
+  const double gamma_wrist = rotateBy(g, 5, q[5], w[6]).dot(w[4].cross(w[5]));
   ArmBranch b;
   b.shoulder = signOf(gamma);
   b.elbow = signOf(wrapAngle(q[3] - g.reach_phase));
