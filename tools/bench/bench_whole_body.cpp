@@ -54,6 +54,7 @@ struct Outcome {
   int valid_uncoupled = -1;  // KDL, baseline: valid when torso_4 may move freely (coupling not checked)
   std::vector<double> us;
   std::vector<double> tcp_error;  // worst of position (m) and rotation (rad) over both arms
+  std::vector<double> criteria;    // ours: each result's criteria total (twice the LM cost)
 };
 
 JointVector<double> validConfiguration(const Model& m, std::mt19937_64& rng) {
@@ -132,6 +133,7 @@ int main(int argc, char** argv) {
         (solver ? *solver : ours).solve(tp.data(), init.data(), init.data(), previous ? pp.data() : nullptr);
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     record(o, t, r.q, us);
+    o.criteria.push_back(r.criteria.total());
     return r.q;
   };
   auto runBaseline = [&](Outcome& o, const Targets& t, const JointVector<double>& init) {
@@ -251,16 +253,23 @@ int main(int argc, char** argv) {
   WholeBodyOptions fd_options;
   fd_options.derivatives = Derivatives::kFiniteDifferences;
   WholeBodySolver ours_fd(m, fd_options);
+  WholeBodyOptions tight_options;  // the stop rule's trade: criteria against time
+  tight_options.cost_change_tolerance = 1e-10;
+  WholeBodySolver ours_tight(m, tight_options);
+  Outcome tray_tight("hrik subchains, cost-change tolerance 1e-10", "tray (base drives a circle)");
+  Outcome path_tight("hrik subchains, cost-change tolerance 1e-10", "smooth joint paths");
   Outcome tray_fd("hrik subchains, finite-difference Jacobian", "tray (base drives a circle)");
   Outcome path_fd("hrik subchains, finite-difference Jacobian", "smooth joint paths");
   Outcome tray_own("hrik subchains, own time (min of 3 runs of each solve)", "tray (base drives a circle)");
   Outcome path_own("hrik subchains, own time (min of 3 runs of each solve)", "smooth joint paths");
-  for (auto [steps, o_ours, o_fd, o_own, o_base, o_kdl] :
-       {std::make_tuple(&tray, &tray_ours, &tray_fd, &tray_own, &tray_base, &tray_kdl),
-        std::make_tuple(&paths, &path_ours, &path_fd, &path_own, &path_base, &path_kdl)}) {
+  for (auto [steps, o_ours, o_fd, o_tight, o_own, o_base, o_kdl] :
+       {std::make_tuple(&tray, &tray_ours, &tray_fd, &tray_tight, &tray_own, &tray_base, &tray_kdl),
+        std::make_tuple(&paths, &path_ours, &path_fd, &path_tight, &path_own, &path_base, &path_kdl)}) {
     track(*steps, n_track, [&](const Step& st, const JointVector<double>& q) { return runOurs(*o_ours, st.t, q, &st.previous); });
     track(*steps, n_track,
           [&](const Step& st, const JointVector<double>& q) { return runOurs(*o_fd, st.t, q, &st.previous, &ours_fd); });
+    track(*steps, n_track,
+          [&](const Step& st, const JointVector<double>& q) { return runOurs(*o_tight, st.t, q, &st.previous, &ours_tight); });
     // The solver's own time: each solve three times from the same inputs
     // (bit-identical results), the fastest kept; what remains of the tail is
     // the solver's, not the host's interruptions.
@@ -296,13 +305,15 @@ int main(int argc, char** argv) {
   char line[512];
   std::snprintf(line, sizeof line, "%s: tracking %d solves per workload for hrik, the first %d of them for the baseline and KDL; "
                 "nearby and random guesses %d targets per solver; valid = both TCPs within 1e-6 m / 1e-6 rad, "
-                "passive joint on its coupling, every joint within its (variable) limits; TCP error: the worse of metres and radians\n\n",
+                "passive joint on its coupling, every joint within its (variable) limits; TCP error: the worse of metres and radians; "
+                "criteria: the median over the results of the criteria total (sum of squared weighted residuals, ours only)\n\n",
                 m.name.c_str(), n_track, n_compared, n);
   table += line;
-  table += "| workload | solver | valid | valid, coupling ignored | median TCP error | median (us) | p99 (us) | p99.9 (us) | max (us) |\n"
-           "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  table += "| workload | solver | valid | valid, coupling ignored | median TCP error | criteria, median | median (us) | p99 (us) | p99.9 (us) | max (us) |\n"
+           "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Outcome* o :
-       {&tray_ours, &tray_own, &tray_fd, &tray_base, &tray_kdl, &path_ours, &path_own, &path_fd, &path_base, &path_kdl,
+       {&tray_ours, &tray_own, &tray_fd, &tray_tight, &tray_base, &tray_kdl, &path_ours, &path_own, &path_fd, &path_tight,
+        &path_base, &path_kdl,
         &near_ours, &near_iter, &near_base,
         &near_kdl, &cold_ours, &cold_iter, &cold_base, &cold_kdl}) {
     const bench::LatencySummary s = bench::summarize(o->us);
@@ -310,9 +321,15 @@ int main(int argc, char** argv) {
     if (o->valid_uncoupled >= 0) std::snprintf(uncoupled, sizeof uncoupled, "%.3f %%", 100.0 * o->valid_uncoupled / o->runs);
     std::vector<double> err = o->tcp_error;
     std::nth_element(err.begin(), err.begin() + err.size() / 2, err.end());
-    std::snprintf(line, sizeof line, "| %s | %s | %.3f %% | %s | %.1e | %.2f | %.2f | %.2f | %.2f |\n", o->workload.c_str(),
-                  o->solver.c_str(), 100.0 * o->valid / o->runs, uncoupled, err[err.size() / 2], s.median, s.p99, s.p999,
-                  s.max);
+    char criteria[32] = "-";
+    if (!o->criteria.empty()) {
+      std::vector<double> c = o->criteria;
+      std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+      std::snprintf(criteria, sizeof criteria, "%.3g", c[c.size() / 2]);
+    }
+    std::snprintf(line, sizeof line, "| %s | %s | %.3f %% | %s | %.1e | %s | %.2f | %.2f | %.2f | %.2f |\n",
+                  o->workload.c_str(), o->solver.c_str(), 100.0 * o->valid / o->runs, uncoupled, err[err.size() / 2],
+                  criteria, s.median, s.p99, s.p999, s.max);
     table += line;
   }
   std::fputs(table.c_str(), stdout);
