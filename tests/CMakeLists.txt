@@ -17,6 +17,7 @@ add_executable(hrik_tests
   test_fast_sincos.cpp
   test_arm_ik.cpp
   test_whole_body.cpp
+  test_whole_body_skewed.cpp
   test_nonlinear.cpp
   test_validity.cpp
   test_solver_config.cpp

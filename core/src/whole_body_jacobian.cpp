@@ -38,8 +38,9 @@ void WholeBodyProblem::differenceJacobian(const double* x, const double* r, cons
     const Arm& arm = model->arms[a];
     std::copy(r, r + NUM_RESIDUALS, rp.begin());
     scratch.q = point.q;
-    const ArmSolution<double> s = solveArm(arm.geometry, point.frames[arm.base_link], *target[a],
-                                           ArmAlgorithm::kArmAngle, x[armAngleIndex(a)] + h, branch[a]);
+    const Pose<double>& base = point.frames[arm.base_link];
+    const ArmSolution<double> s = solveArm(arm.geometry, base, *target[a], ArmAlgorithm::kArmAngle,
+                                           armAngleAt(a, x[armAngleIndex(a)] + h, base), branch[a]);
     armResiduals(a, s, point.frames[arm.base_link], scratch.q, rp.data());
     const int c = armAngleIndex(a);
     for (int k = 0; k < J.rows; ++k) J(k, c) = (rp[k] - r[k]) / h;
@@ -80,7 +81,8 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
     const Arm& arm = m.arms[a];
     const SrsGeometry& g = arm.geometry;
     const ArmSolution<double>& s = e.arm[a];
-    if (!reachesTarget(s.status) || !prepareArmRates(g, s.cos_q.data(), s.sin_q.data(), arm_rates)) {
+    // A mapped arm's angle moves with the torso (its arc does): differences.
+    if (mapped[a] || !reachesTarget(s.status) || !prepareArmRates(g, s.cos_q.data(), s.sin_q.data(), arm_rates)) {
       by_differences[a] = any_by_differences = true;
       continue;
     }
@@ -166,8 +168,9 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
         const int column = angle ? armAngleIndex(a) : c;
         if (angle) scratch.q = e.q;
         const Pose<double>& base = angle ? e.frames[arm.base_link] : scratch.frames[arm.base_link];
-        const ArmSolution<double> s = solveArm(arm.geometry, base, *target[a], ArmAlgorithm::kArmAngle,
-                                               x[armAngleIndex(a)] + (angle ? h : 0.0), branch[a]);
+        const ArmSolution<double> s =
+            solveArm(arm.geometry, base, *target[a], ArmAlgorithm::kArmAngle,
+                     armAngleAt(a, x[armAngleIndex(a)] + (angle ? h : 0.0), base), branch[a]);
         std::copy(r, r + NUM_RESIDUALS, rp.begin());
         JointVector<double> qv = scratch.q;
         armResiduals(a, s, base, qv, rp.data());

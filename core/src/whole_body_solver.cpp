@@ -70,8 +70,9 @@ bool WholeBodyProblem::evaluate(const double* x, double* r, Evaluation& e) const
   for (int a = 0; a < m.num_arms; ++a) {
     if (target[a] == nullptr) continue;
     const Arm& arm = m.arms[a];
-    const ArmSolution<double>& s = e.arm[a] = solveArm(arm.geometry, e.frames[arm.base_link], *target[a],
-                                                       ArmAlgorithm::kArmAngle, x[armAngleIndex(a)], branch[a]);
+    const Pose<double>& base = e.frames[arm.base_link];
+    const ArmSolution<double>& s = e.arm[a] = solveArm(arm.geometry, base, *target[a], ArmAlgorithm::kArmAngle,
+                                                       armAngleAt(a, x[armAngleIndex(a)], base), branch[a]);
     reached = reached && reachesTarget(s.status);
     armResiduals(a, s, e.frames[arm.base_link], qv, r);
   }
@@ -82,6 +83,42 @@ bool WholeBodyProblem::evaluate(const double* x, double* r, Evaluation& e) const
     if (!m.joints[j].passive) r[L.motion(j)] = 2.0 * motion_weight * fastSinCos(0.5 * (qv[j] - reference[j])).sin;
   }
   return reached;
+}
+
+namespace {
+
+// The arc of f nearest (by centre) to an earlier arc's centre.
+const AngleInterval& nearestArc(const FeasibleSet& f, double centre) {
+  const bool second = f.count == 2 && std::abs(wrapAngle(f.interval[1].centre - centre)) <
+                                          std::abs(wrapAngle(f.interval[0].centre - centre));
+  return f.interval[second ? 1 : 0];
+}
+
+FeasibleSet armAngleArcs(const Arm& arm, const Pose<double>& base, const Pose<double>& target, int elbow_sign) {
+  return feasibleSet(arm.geometry, prepareArmTarget(arm.geometry, base, target), elbow_sign, ArmAlgorithm::kArmAngle);
+}
+
+}  // namespace
+
+double WholeBodyProblem::armAngleAt(int a, double u, const Pose<double>& base) const {
+  if (!mapped[a]) return u;
+  const FeasibleSet f = armAngleArcs(model->arms[a], base, *target[a], branch[a].elbow);
+  if (f.count == 0) return u;  // out of reach: the reach residual leads back
+  const AngleInterval& arc = nearestArc(f, arc_centre[a]);
+  return wrapAngle(arc.centre + arc.half_width * fastSinCos(u).sin);
+}
+
+double WholeBodyProblem::armVariableFor(int a, double psi, const Pose<double>& base) {
+  if (!mapped[a]) return psi;
+  const FeasibleSet f = armAngleArcs(model->arms[a], base, *target[a], branch[a].elbow);
+  if (f.count == 0) return psi;
+  int k = 0;
+  if (f.count == 2 && (f.interval[1].half_width - std::abs(wrapAngle(psi - f.interval[1].centre))) >
+                          (f.interval[0].half_width - std::abs(wrapAngle(psi - f.interval[0].centre))))
+    k = 1;  // the arc psi is in, or nearer to
+  const AngleInterval& arc = f.interval[k];
+  arc_centre[a] = arc.centre;
+  return std::asin(std::clamp(wrapAngle(psi - arc.centre) / arc.half_width, -1.0, 1.0));
 }
 
 void WholeBodyProblem::consider(const double* x, const double* r, bool reached) const {
@@ -163,6 +200,10 @@ bool WholeBodyProblem::configure(const Model& m, const WholeBodyOptions* o) {
   for (int a = 0; a < m.num_arms; ++a)
     for (int l = m.arms[a].base_link; l > 0; l = m.links[l].parent)
       if (m.links[l].kind == JointKind::kRevolute) base_chain[a][base_chain_length[a]++] = l;
+  for (int a = 0; a < m.num_arms; ++a) {
+    const Eigen::Vector3d* w = m.arms[a].geometry.axis;  // feasibleSet's test for an arc-free arm angle
+    mapped[a] = !(std::abs(w[0].dot(w[1])) < 1e-12 && std::abs(w[1].dot(w[2])) < 1e-12);
+  }
   return residualCount() <= NUM_RESIDUALS;
 }
 
@@ -195,6 +236,13 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
     for (int k = 0; k < kArmJoints; ++k) qa[k] = held[m.arms[a].joint[k]];
     branch[a] = branchOf(m.arms[a].geometry, ArmAlgorithm::kArmAngle, qa);
     x[armAngleIndex(a)] = armAngleOf(m.arms[a].geometry, qa);
+  }
+  bool torso_frames = false;  // the arm bases at x0, for the arcs of mapped arms
+  for (int a = 0; a < m.num_arms; ++a) {
+    if (!mapped[a] || target[a] == nullptr) continue;
+    if (!torso_frames) forwardKinematicsOf(m, held.data(), torso_links.data(), num_torso_links, scratch.frames.data());
+    torso_frames = true;
+    x[armAngleIndex(a)] = armVariableFor(a, x[armAngleIndex(a)], scratch.frames[m.arms[a].base_link]);
   }
   cached = false;
   cached_r.fill(0.0);
@@ -251,6 +299,9 @@ bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const P
     branch[a] = s.branch;
   }
   p.branch = branch;
+  for (int a = 0; a < m.num_arms; ++a)
+    if (targets[a] != nullptr)
+      x(p.num_torso + a) = p.armVariableFor(a, x(p.num_torso + a), p.scratch.frames[m.arms[a].base_link]);
   p.cached = false;
   runLm(x, r);
   return true;

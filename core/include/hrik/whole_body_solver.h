@@ -137,6 +137,18 @@ class WholeBodyProblem {
   // The revolute links between the root and each arm base: what moves it.
   std::array<std::array<int, kMaxLinks>, kMaxArms> base_chain{};
   std::array<int, kMaxArms> base_chain_length{};
+  // Arms whose arm angle has gaps (a skewed shoulder; no shipped arm): their
+  // LM variable u picks the arm angle inside one feasible arc,
+  // psi = centre + half_width * sin(u) (design notes, point 3), the arc
+  // recomputed for the arm base pose of every evaluation, so every iterate
+  // reaches the TCP. Elsewhere psi = u.
+  std::array<bool, kMaxArms> mapped{};
+  std::array<double, kMaxArms> arc_centre{};  // this solve's arc, by its centre where it was chosen
+  // The arm angle of arm a for its LM variable u with the arm base at `base`.
+  double armAngleAt(int a, double u, const Pose<double>& base) const;
+  // The LM variable that gives arm angle psi at `base`, choosing the arc
+  // that contains psi (the nearest if none does) for the rest of the solve.
+  double armVariableFor(int a, double psi, const Pose<double>& base);
   // One evaluated point: its joints, the torso frames and each arm's solution.
   struct Evaluation {
     JointVector<double> q{};
