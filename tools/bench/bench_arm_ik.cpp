@@ -122,13 +122,13 @@ int main(int argc, char** argv) {
   Outcome cold_own{"hrik (finite differences), own time (min of 3 runs of each solve)", "random guess"};
   Outcome cold_ours{"hrik (finite differences)", "random guess"}, cold_lma{"KDL ChainIkSolverPos_LMA", "random guess"},
       cold_nrjl{"KDL ChainIkSolverPos_NR_JL", "random guess"};
-  for (int i = 0; i < targets; ++i) {
-    runOurs(cold_ours, goal[i], guess[i], ours);
-    runOursOwn(cold_own, goal[i], guess[i], ours);
-    runOurs(cold_jets, goal[i], guess[i], ours_jets);
-    runKdl(cold_lma, lmaIk, goal[i], guess[i]);
-    runKdl(cold_nrjl, nrjlIk, goal[i], guess[i]);
-  }
+  // Each solver runs the whole sequence on its own: KDL's millisecond
+  // solves between two of ours would evict our caches and time that instead.
+  for (int i = 0; i < targets; ++i) runOurs(cold_ours, goal[i], guess[i], ours);
+  for (int i = 0; i < targets; ++i) runOursOwn(cold_own, goal[i], guess[i], ours);
+  for (int i = 0; i < targets; ++i) runOurs(cold_jets, goal[i], guess[i], ours_jets);
+  for (int i = 0; i < targets; ++i) runKdl(cold_lma, lmaIk, goal[i], guess[i]);
+  for (int i = 0; i < targets; ++i) runKdl(cold_nrjl, nrjlIk, goal[i], guess[i]);
   // Tracking: the TCP circles (radius 0.1 m, 2 mm steps) about a reachable
   // pose with its orientation held; each solver warm-starts from its own last result.
   Outcome track_jets{"hrik, Jet derivatives", "tracking"};
@@ -142,17 +142,20 @@ int main(int argc, char** argv) {
     LinkFrames<double> f;
     forwardKinematics(m, start.data(), f.data());
     const Pose<double> centre = f[arm.tcp_link];
-    JointVector<double> q_ours = start, q_own = start, q_jets = start, q_lma = start, q_nrjl = start;
+    std::vector<Pose<double>> circle(targets, centre);
     for (int i = 0; i < targets; ++i) {
       const double a = 2.0 * kPi * i * 0.002 / (2.0 * kPi * 0.1);
-      Pose<double> t = centre;
-      t.p += 0.1 * Eigen::Vector3d(std::cos(a) - 1.0, std::sin(a), 0.0);
-      q_ours = runOurs(track_ours, t, q_ours, ours);
-      q_own = runOursOwn(track_own, t, q_own, ours);
-      q_jets = runOurs(track_jets, t, q_jets, ours_jets);
-      q_lma = runKdl(track_lma, lmaIk, t, q_lma);
-      q_nrjl = runKdl(track_nrjl, nrjlIk, t, q_nrjl);
+      circle[i].p += 0.1 * Eigen::Vector3d(std::cos(a) - 1.0, std::sin(a), 0.0);
     }
+    auto track = [&](auto&& solve) {  // one solver over the whole circle, warm-started
+      JointVector<double> q = start;
+      for (int i = 0; i < targets; ++i) q = solve(circle[i], q);
+    };
+    track([&](const Pose<double>& t, const JointVector<double>& q) { return runOurs(track_ours, t, q, ours); });
+    track([&](const Pose<double>& t, const JointVector<double>& q) { return runOursOwn(track_own, t, q, ours); });
+    track([&](const Pose<double>& t, const JointVector<double>& q) { return runOurs(track_jets, t, q, ours_jets); });
+    track([&](const Pose<double>& t, const JointVector<double>& q) { return runKdl(track_lma, lmaIk, t, q); });
+    track([&](const Pose<double>& t, const JointVector<double>& q) { return runKdl(track_nrjl, nrjlIk, t, q); });
   }
   for (Outcome* o : {&cold_ours, &cold_own, &cold_jets, &cold_lma, &cold_nrjl, &track_ours, &track_own, &track_jets,
                      &track_lma, &track_nrjl})
