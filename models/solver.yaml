@@ -11,7 +11,7 @@ variant: subchains
 whole_body:
   max_iterations: 4         # LM iterations per run (at least 1)
   max_recovery_rounds: 5    # more runs from the best point while nothing valid was found
-  cost_change_tolerance: 1.0e-5   # stop when a step lowers the cost by less than this
+  cost_change_tolerance: 1.0e-4   # stop when a step lowers the cost by less than this
   step_tolerance: 1.0e-6    # ... or moves the variables by less than this times their norm
   restarts: 1000            # subchains-iterative only: restarts at most (at least 1 there)
   seed: 1                   # random torso poses of the restarts, reseeded every solve

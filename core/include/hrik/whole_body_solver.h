@@ -35,11 +35,12 @@ struct WholeBodyOptions {
   int max_recovery_rounds = 5;               // more rounds of max_iterations while no valid point was found
   // The notes' stop rules besides n: LM stops when a step lowers the cost
   // (sum of squared residuals / 2) by less than this, or moves x by less
-  // than step_tolerance * |x|. 1e-5: while tracking, the first step from the
+  // than step_tolerance * |x|. 1e-4: while tracking, the first step from the
   // warm start leaves less than that to gain (the tray demo's whole cost is
-  // ~2e-6), so one Jacobian serves the solve; 1e-10 optimises the criteria
-  // further (5 % lower on the tray) for about 1.5x the time.
-  double cost_change_tolerance = 1e-5;
+  // ~2e-6; where joint limits act, ~0.1), so one Jacobian serves most
+  // solves, and the criteria end as low as with 1e-5 (docs/benchmarks.md);
+  // 1e-10 optimises them further (5 % lower on the tray) for about 1.5x the time.
+  double cost_change_tolerance = 1e-4;
   double step_tolerance = 1e-6;
   // The restart variant ("subchains-iterative"): while nothing valid was
   // found, restart from torso poses (the best one first, then random within
