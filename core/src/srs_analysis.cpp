@@ -116,6 +116,10 @@ ArmBranch branchOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q
   return b;
 }
 
+bool armAngleHasGaps(const SrsGeometry& g) {
+  return !(std::abs(g.axis[0].dot(g.axis[1])) < 1e-12 && std::abs(g.axis[1].dot(g.axis[2])) < 1e-12);
+}
+
 FeasibleSet feasibleSet(const SrsGeometry& g, const ArmTarget<double>& t, int elbow_sign,
                         ArmAlgorithm algorithm) {
   if (t.reach_excess > 0.0) return FeasibleSet();
@@ -125,7 +129,7 @@ FeasibleSet feasibleSet(const SrsGeometry& g, const ArmTarget<double>& t, int el
   const Eigen::Vector3d v = solveElbow(g, t, elbow_sign).v;
   if (algorithm == ArmAlgorithm::kArmAngle) {
     FeasibleSet f;
-    if (std::abs(w1.dot(w2)) < 1e-12 && std::abs(w2.dot(w3)) < 1e-12) {  // orthogonal shoulder: no gaps
+    if (!armAngleHasGaps(g)) {
       f.count = 1, f.interval[0] = {0.0, kPi};
       return f;
     }

@@ -200,10 +200,7 @@ bool WholeBodyProblem::configure(const Model& m, const WholeBodyOptions* o) {
   for (int a = 0; a < m.num_arms; ++a)
     for (int l = m.arms[a].base_link; l > 0; l = m.links[l].parent)
       if (m.links[l].kind == JointKind::kRevolute) base_chain[a][base_chain_length[a]++] = l;
-  for (int a = 0; a < m.num_arms; ++a) {
-    const Eigen::Vector3d* w = m.arms[a].geometry.axis;  // feasibleSet's test for an arc-free arm angle
-    mapped[a] = !(std::abs(w[0].dot(w[1])) < 1e-12 && std::abs(w[1].dot(w[2])) < 1e-12);
-  }
+  for (int a = 0; a < m.num_arms; ++a) mapped[a] = armAngleHasGaps(m.arms[a].geometry);
   return residualCount() <= NUM_RESIDUALS;
 }
 

@@ -123,6 +123,11 @@ struct FeasibleSet {
   double margin(double angle) const;
 };
 
+// Whether the arm angle can have gaps for some target: only on a skewed
+// shoulder (axis 2 not orthogonal to axis 1 or 3); an orthogonal one reaches
+// every arm angle wherever the wrist is in reach.
+bool armAngleHasGaps(const SrsGeometry& g);
+
 // Where the fixed joint (or arm angle) may lie for this wrist target and
 // elbow sign, from the same condition as k >= 0, in closed form: the
 // subproblem's k is a downward quadratic in a sinusoid of the fixed angle.
