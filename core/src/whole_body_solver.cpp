@@ -118,6 +118,7 @@ double WholeBodyProblem::armVariableFor(int a, double psi, const Pose<double>& b
     k = 1;  // the arc psi is in, or nearer to
   const AngleInterval& arc = f.interval[k];
   arc_centre[a] = arc.centre;
+  if (!(arc.half_width > 1e-12)) return 0.0;  // an arc shrunk to a point: its centre (no 0 / 0)
   return std::asin(std::clamp(wrapAngle(psi - arc.centre) / arc.half_width, -1.0, 1.0));
 }
 
