@@ -49,6 +49,29 @@ inline JointVector<double> validConfiguration(const Model& m, std::mt19937_64& r
   }
 }
 
+// A smooth joint-space path around a valid configuration: every joint a
+// sinusoid of up to 0.15 rad, 0.01 rad of phase per step (passive joints
+// recoupled), for tracking tests.
+struct SmoothPath {
+  const Model* model;
+  JointVector<double> centre{}, amplitude{}, phase{};
+  JointVector<double> at(int step) const {
+    JointVector<double> q = centre;
+    for (int j = 0; j < model->num_joints; ++j) q[j] += amplitude[j] * std::sin(0.01 * step + phase[j]);
+    applyPassiveCouplings(*model, q.data());
+    return q;
+  }
+};
+inline SmoothPath smoothPath(const Model& m, std::mt19937_64& rng) {
+  SmoothPath p{&m};
+  p.centre = validConfiguration(m, rng);
+  for (int j = 0; j < m.num_joints; ++j) {
+    p.amplitude[j] = std::uniform_real_distribution<double>(0.0, 0.15)(rng);
+    p.phase[j] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
+  }
+  return p;
+}
+
 // Every arm's TCP at q, with the pointer array the solvers take.
 struct Targets {
   std::array<Pose<double>, kMaxArms> pose;

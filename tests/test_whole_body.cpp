@@ -67,22 +67,11 @@ TEST(WholeBody, TracksSmoothTwoArmPathsExactly) {
   double worst_p = 0, worst_r = 0;
   for (int path = 0; path < 10; ++path) {
     // A smooth joint-space path inside the limits; its TCPs are the targets.
-    const JointVector<double> centre = validConfiguration(*m, rng);
-    JointVector<double> amplitude{}, phase{};
-    for (int j = 0; j < m->num_joints; ++j) {
-      amplitude[j] = std::uniform_real_distribution<double>(0.0, 0.15)(rng);
-      phase[j] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
-    }
-    auto pathAt = [&](int step) {
-      JointVector<double> q = centre;
-      for (int j = 0; j < m->num_joints; ++j) q[j] += amplitude[j] * std::sin(0.01 * step + phase[j]);
-      applyPassiveCouplings(*m, q.data());
-      return q;
-    };
-    JointVector<double> command = pathAt(0);  // the robot stands at the path's start
+    const test::SmoothPath smooth = test::smoothPath(*m, rng);
+    JointVector<double> command = smooth.at(0);  // the robot stands at the path's start
     Targets previous = tcpTargets(*m, command);
     for (int step = 1; step <= 500; ++step) {
-      const JointVector<double> q = pathAt(step);
+      const JointVector<double> q = smooth.at(step);
       const Targets t = tcpTargets(*m, q);
       const WholeBodyResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
       ASSERT_NE(r.status, BodyStatus::kInvalidInput);

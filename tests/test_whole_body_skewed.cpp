@@ -93,22 +93,11 @@ TEST(WholeBodySkewed, TracksSmoothPathsExactly) {
   std::mt19937_64 rng(92);
   int solves = 0, valid = 0;
   for (int path = 0; path < 6; ++path) {
-    const JointVector<double> centre = test::validConfiguration(*m, rng);
-    JointVector<double> amplitude{}, phase{};
-    for (int j = 0; j < m->num_joints; ++j) {
-      amplitude[j] = std::uniform_real_distribution<double>(0.0, 0.15)(rng);
-      phase[j] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
-    }
-    auto pathAt = [&](int step) {
-      JointVector<double> q = centre;
-      for (int j = 0; j < m->num_joints; ++j) q[j] += amplitude[j] * std::sin(0.01 * step + phase[j]);
-      applyPassiveCouplings(*m, q.data());
-      return q;
-    };
-    JointVector<double> command = pathAt(0);
+    const test::SmoothPath smooth = test::smoothPath(*m, rng);
+    JointVector<double> command = smooth.at(0);
     test::Targets previous = test::tcpTargets(*m, command);
     for (int step = 1; step <= 300; ++step) {
-      const test::Targets t = test::tcpTargets(*m, pathAt(step));
+      const test::Targets t = test::tcpTargets(*m, smooth.at(step));
       const WholeBodyResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
       ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
       ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
