@@ -9,6 +9,7 @@ add_library(hrik_rt
   src/ik_task.cpp
   src/runtime.cpp
   src/realtime_setup.cpp
+  src/wire_messages.cpp
   src/message_checks.cpp
   src/lcm_bridge.cpp
   src/latency_table.cpp

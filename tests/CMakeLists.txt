@@ -62,6 +62,7 @@ add_executable(hrik_rt_tests
   rt/test_lockfree_buffers.cpp
   rt/test_latency_histogram.cpp
   rt/test_joint_interpolator.cpp
+  rt/test_wire_messages.cpp
   rt/test_message_checks.cpp
   rt/test_runtime.cpp
 )

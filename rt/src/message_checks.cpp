@@ -1,41 +1,16 @@
 #include "hrik_rt/message_checks.h"
 
 #include <cmath>
-#include <cstring>
-#include <exception>
 
-#include "hrik_lcm/joint_state_t.hpp"
-#include "hrik_lcm/tcp_targets_t.hpp"
+#include "hrik_rt/wire_messages.h"
 
 namespace hrik::rt {
 
 namespace {
 
-// The fingerprint LCM puts in front of every encoded message (big endian).
-template <class Message>
-bool hasFingerprint(const void* data, int size) {
-  if (size < 8) return false;
-  const auto* b = static_cast<const unsigned char*>(data);
-  std::uint64_t h = 0;
-  for (int i = 0; i < 8; ++i) h = (h << 8) | b[i];
-  return h == static_cast<std::uint64_t>(Message::getHash());
-}
-
-// The generated decoders size vectors from counts in the packet: a hostile
-// count throws (length_error, bad_alloc). This thread is not real-time;
-// such a packet is malformed, not a crash.
-template <class Message>
-bool decodeWhole(Message& m, const void* data, int size) {
-  try {
-    return m.decode(data, 0, size) == size;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-bool allFinite(const std::vector<double>& v) {
-  for (double x : v)
-    if (!std::isfinite(x)) return false;
+bool allFinite(const double* v, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
   return true;
 }
 
@@ -63,10 +38,13 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
     *reason = s;
     return false;
   };
-  if (size >= 8 && !hasFingerprint<hrik_lcm::tcp_targets_t>(data, size)) return reject(TargetStatus::kForeign);
-  hrik_lcm::tcp_targets_t m;
-  if (size < 8 || !decodeWhole(m, data, size)) return reject(TargetStatus::kMalformed);
-  if (m.num_arms < 0 || m.num_arms > model_.num_arms) return reject(TargetStatus::kUnknownArm);
+  TcpTargetsWire m;
+  switch (decodeTcpTargets(data, size, &m)) {
+    case WireResult::kOk: break;
+    case WireResult::kForeign: return reject(size < 8 ? TargetStatus::kMalformed : TargetStatus::kForeign);
+    case WireResult::kMalformed: return reject(TargetStatus::kMalformed);
+  }
+  if (m.num_arms > model_.num_arms) return reject(TargetStatus::kUnknownArm);
 
   TargetFrame f;
   std::array<bool, kMaxArms> listed{};
@@ -75,8 +53,9 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
     if (a < 0 || listed[a]) return reject(TargetStatus::kUnknownArm);
     listed[a] = true;
     if (!m.active[i]) continue;
-    if (!allFinite(m.position[i]) || !allFinite(m.orientation[i])) return reject(TargetStatus::kInvalidNumber);
-    const std::vector<double>& o = m.orientation[i];
+    if (!allFinite(m.position[i].data(), 3) || !allFinite(m.orientation[i].data(), 4))
+      return reject(TargetStatus::kInvalidNumber);
+    const std::array<double, 4>& o = m.orientation[i];
     Eigen::Quaterniond q(o[0], o[1], o[2], o[3]);
     const double n = q.norm();
     if (!(std::abs(n - 1.0) <= checks_.quaternion_tolerance)) return reject(TargetStatus::kInvalidQuaternion);
@@ -104,16 +83,15 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
 }
 
 bool admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns, JointStateFrame* out) {
-  if (!hasFingerprint<hrik_lcm::joint_state_t>(data, size)) return false;
-  hrik_lcm::joint_state_t m;
-  if (!decodeWhole(m, data, size) || m.num_joints < 0) return false;
+  JointStateWire m;
+  if (decodeJointState(data, size, &m) != WireResult::kOk || m.num_joints > model.num_joints) return false;
   JointStateFrame f;
   std::array<bool, kMaxJoints> seen{};
   for (int i = 0; i < m.num_joints; ++i) {
     const int j = model.findJoint(m.joint_name[i]);
-    if (j < 0 || seen[j] || !std::isfinite(m.joint_position[i])) return false;
+    if (j < 0 || seen[j] || !std::isfinite(m.position[i])) return false;
     seen[j] = true;
-    f.q[j] = m.joint_position[i];
+    f.q[j] = m.position[i];
   }
   for (int j = 0; j < model.num_joints; ++j)
     if (!model.joints[j].passive && !seen[j]) return false;

@@ -304,6 +304,15 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
          return Packets{bytes(other)};
        }},
       {"malformed", [&] { return Packets{std::vector<unsigned char>(5, 0xab)}; }},
+      // The packet that once crashed the daemon: the first arm name's length
+      // 0x80000000 (negative), let through by the generated decoder.
+      {"malformed",
+       [&] {
+         auto b = bytes(targets(++seq, poses));
+         const std::size_t first_length = 8 + 8 + 8 + 1;  // fingerprint, utime, seq, num_arms
+         b[first_length] = 0x80, b[first_length + 1] = b[first_length + 2] = b[first_length + 3] = 0;
+         return Packets{b};
+       }},
   };
 
   listener.clearCommands();
@@ -317,6 +326,19 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
     // Held: every command since the good target is the settled one.
     for (const auto& cmd : listener.commands())
       for (int j = 0; j < cmd.num_joints; ++j) ASSERT_EQ(cmd.joint_position[j], settled.joint_position[j]) << c.counter;
+  }
+  // The same hostile length in a joint state's first name.
+  {
+    hrik_lcm::joint_state_t state{};
+    state.num_joints = 1;
+    state.joint_name = {"torso_1"};
+    state.joint_position = {0.0};
+    state.joint_velocity = {0.0};
+    auto b = bytes(state);
+    b[8 + 8 + 2] = 0x80;  // fingerprint, utime, num_joints, then the length
+    const std::int64_t before = listener.counterAfterNextStats("joint_states_rejected");
+    lcm.publish("HRIK_JOINT_STATE", b.data(), static_cast<unsigned>(b.size()));
+    EXPECT_EQ(listener.counterAfterNextStats("joint_states_rejected"), before + 1);
   }
   usleep(1500000);
   const hrik_lcm::joint_command_t held = listener.commands().back();
