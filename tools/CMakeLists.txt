@@ -48,3 +48,16 @@ if(HRIK_BUILD_BENCHMARKS)
   target_compile_definitions(hrik_experiment PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}"
                              HRIK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+
+# Tracking workloads: smooth joint-space paths mapped to TCP targets, and the
+# sequence measures a robot sees (largest step, jumps, reacquisition).
+add_library(hrik_tracking_workloads tracking/tracking_paths.cpp)
+target_include_directories(hrik_tracking_workloads PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tracking)
+target_link_libraries(hrik_tracking_workloads PUBLIC hrik_core)
+
+if(HRIK_BUILD_BENCHMARKS)
+  add_executable(hrik_bench_tracking tracking/bench_tracking.cpp)
+  target_include_directories(hrik_bench_tracking PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+  target_link_libraries(hrik_bench_tracking PRIVATE hrik_tracking_workloads hrik_loader hrik_rt hrik_kdl_bridge)
+  target_compile_definitions(hrik_bench_tracking PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
+endif()

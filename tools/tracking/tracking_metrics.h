@@ -1,0 +1,87 @@
+#pragma once
+// What a user sees of a tracking run, step by step: whether each target was
+// solved, how far the command moved (the largest joint step), whether that
+// was a jump, how long unsolved stretches lasted. One definition for the
+// tracking benchmark, the LCM tracking client and the tests.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "hrik/kinematics.h"
+
+namespace hrik::workloads {
+
+// A jump: a joint moving more than this in one IK period (seconds): more than
+// 0.1 rad, or more than its velocity limit allows in the period.
+inline double jumpThreshold(const Model& m, int j, double period) {
+  const double v = m.joints[j].velocity;
+  return std::min(0.1, std::isfinite(v) && v > 0 ? v * period : 0.1);
+}
+
+// The largest joint step from a to b, and whether any joint jumped.
+struct Step {
+  double largest = 0;
+  int joint = -1;  // the joint of the largest step
+  bool jump = false;
+};
+inline Step stepBetween(const Model& m, const JointVector<double>& a, const JointVector<double>& b, double period) {
+  Step s;
+  for (int j = 0; j < m.num_joints; ++j) {
+    const double d = std::abs(b[j] - a[j]);
+    if (d > s.largest) s.largest = d, s.joint = j;
+    s.jump = s.jump || d > jumpThreshold(m, j, period) * (1.0 + 1e-9);
+  }
+  return s;
+}
+
+// A tracking run's sequence, fed one IK step at a time.
+class SequenceStats {
+ public:
+  explicit SequenceStats(double period) : period_(period) {}
+  // solved: this target was solved; step: the command's step (solved steps
+  // after the first; ignored otherwise). acquired(): a solved step seen.
+  void add(bool solved, const Step& step, double solve_us, bool reconfiguration = false) {
+    ++steps_;
+    solve_us_.push_back(solve_us);
+    if (!acquired_) {
+      if (!solved) {
+        ++acquire_steps_;
+        return;
+      }
+      acquired_ = true;  // the move to the first solution is the acquisition, not a jump
+      return;
+    }
+    if (!solved) {
+      ++unsolved_;
+      ++stretch_;
+      return;
+    }
+    if (stretch_ > 0) reacquire_.push_back(stretch_ * period_), stretch_ = 0;
+    ++solved_;
+    largest_step_.push_back(step.largest);
+    if (step.jump) (reconfiguration ? flagged_ : jumps_) += 1;
+  }
+  void finish() {
+    if (stretch_ > 0) reacquire_.push_back(stretch_ * period_), stretch_ = 0;
+  }
+
+  int steps() const { return steps_; }
+  bool acquired() const { return acquired_; }
+  int acquireSteps() const { return acquire_steps_; }
+  int solvedAfterAcquisition() const { return solved_; }
+  int unsolvedAfterAcquisition() const { return unsolved_; }
+  int jumps() const { return jumps_; }            // unflagged
+  int flagged() const { return flagged_; }        // flagged reconfigurations that jumped
+  const std::vector<double>& largestSteps() const { return largest_step_; }
+  const std::vector<double>& reacquireSeconds() const { return reacquire_; }
+  const std::vector<double>& solveMicroseconds() const { return solve_us_; }
+  double period() const { return period_; }
+
+ private:
+  double period_;
+  int steps_ = 0, acquire_steps_ = 0, solved_ = 0, unsolved_ = 0, stretch_ = 0, jumps_ = 0, flagged_ = 0;
+  bool acquired_ = false;
+  std::vector<double> largest_step_, reacquire_, solve_us_;
+};
+
+}  // namespace hrik::workloads
