@@ -61,3 +61,10 @@ if(HRIK_BUILD_BENCHMARKS)
   target_link_libraries(hrik_bench_tracking PRIVATE hrik_tracking_workloads hrik_loader hrik_rt hrik_kdl_bridge)
   target_compile_definitions(hrik_bench_tracking PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
+
+# A user's program tracking a path through hrikd over LCM: streams targets,
+# checks every command (tools/tracking/run_tracking_over_lcm.sh runs it).
+add_executable(hrik_tracking_client tracking/tracking_client_main.cpp)
+target_include_directories(hrik_tracking_client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+target_link_libraries(hrik_tracking_client PRIVATE hrik_tracking_workloads hrik_rt hrik_loader)
+target_compile_definitions(hrik_tracking_client PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
