@@ -1,5 +1,8 @@
 #include "hrik_rt/ik_task.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "hrik_rt/clock.h"
 
 namespace hrik::rt {
@@ -40,7 +43,11 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkO
                : r.status == SolveStatus::kInvalidInput ? TargetStatus::kInvalidNumber
                                                         : TargetStatus::kUnreachable;
   if (out.valid) {
-    last_ = r.q;
+    // A solution that differs from the last one only by rounding (a target
+    // sent again) keeps the last one bit for bit: the command stays still.
+    double change = 0.0;
+    for (int j = 0; j < model_.num_joints; ++j) change = std::max(change, std::abs(r.q[j] - last_[j]));
+    if (change > kStillTolerance) last_ = r.q;
     for (int a = 0; a < model_.num_arms; ++a) {
       last_active_[a] = target.active[a];
       last_targets_[a] = target.pose[a];
@@ -48,6 +55,13 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkO
     have_last_targets_ = true;
   }
   out.q = last_;  // the last valid solution: what the loop keeps commanding
+}
+
+void IkTask::restartFrom(const double* q) {
+  for (int j = 0; j < model_.num_joints; ++j) last_[j] = q[j];
+  applyPassiveCouplings(model_, last_.data());
+  last_active_.fill(false);
+  have_last_targets_ = false;
 }
 
 bool IkTask::warmUp() {

@@ -6,16 +6,54 @@
 namespace hrik::rt {
 
 namespace {
-// Halvings tried before a cycle holds instead: bounded work per cycle.
-constexpr int kMaxStepHalvings = 12;
+
+// Blends tried between the wanted step of the coupled joints and their
+// braking step (which is always safe) before braking: bounded work per tick.
+constexpr double kBlends[] = {1.0, 0.5, 0.25, 0.125, 0.0625};
+
+// The fastest speed toward a point d ahead from which a joint braking at a
+// per tick of dt stops at or before it, counting this tick's move. The
+// braking sequence after speed s moves dt * sum_i max(0, s - i a dt); that
+// is at most s^2 / (2a) + s dt / 2 + a dt^2 / 8, which is <= d for
+// s <= sqrt(2 a d) - a dt / 2, and the next tick's s - a dt meets the same
+// bound for d - s dt, so braking stays possible all the way. Besides, any
+// s <= a dt that lands on or before the point can stop at the next tick.
+double approachSpeed(double d, double a, double dt) {
+  if (!(d > 0.0)) return 0.0;
+  return std::max(std::sqrt(2.0 * a * d) - 0.5 * a * dt, std::min(d / dt, a * dt));
+}
+
 }  // namespace
 
 JointInterpolator::JointInterpolator(const Model& model, const InterpolatorOptions& options)
     : model_(model), options_(options) {
-  for (int j = 0; j < model_.num_joints; ++j) {
-    const double v = model_.joints[j].velocity;
+  const Model& m = model_;
+  for (int j = 0; j < m.num_joints; ++j) {
+    const double v = m.joints[j].velocity;
     vmax_[j] = options_.velocity_scale * (std::isfinite(v) && v > 0 ? v : options_.default_velocity);
+    amax_[j] = options_.acceleration;
   }
+  // Which joints move together (see the header), and the acceleration share
+  // of a joint that drives passive joints.
+  for (int k = 0; k < m.num_passive; ++k) {
+    const PassiveCoupling& c = m.passive[k];
+    coupled_[c.joint] = true;
+    if (c.function != nullptr) {  // depends on anything: every joint is coupled
+      for (int j = 0; j < m.num_joints; ++j) coupled_[j] = true;
+      continue;
+    }
+    double sum = 0.0;
+    for (int i = 0; i < c.num_terms; ++i) sum += std::abs(c.coeff[i]);
+    for (int i = 0; i < c.num_terms; ++i) {
+      coupled_[c.source[i]] = true;
+      if (sum > 1.0) amax_[c.source[i]] = std::min(amax_[c.source[i]], options_.acceleration / sum);
+    }
+  }
+  for (int k = 0; k < m.num_variable_limits; ++k) {
+    coupled_[m.variable_limits[k].joint] = true;
+    coupled_[m.variable_limits[k].depends_on] = true;
+  }
+  for (int j = 0; j < m.num_joints; ++j) any_coupled_ = any_coupled_ || coupled_[j];
 }
 
 bool JointInterpolator::reset(const double* q) {
@@ -30,7 +68,9 @@ bool JointInterpolator::reset(const double* q) {
     applyPassiveCouplings(model_, q_.data());
   }
   v_.fill(0.0);
+  v_out_.fill(0.0);
   goal_ = q_;
+  braking_ = false;
   return limitViolation(model_, q_.data()) <= 0.0;
 }
 
@@ -38,50 +78,123 @@ bool JointInterpolator::setGoal(const double* q) {
   for (int j = 0; j < model_.num_joints; ++j)
     if (!std::isfinite(q[j])) return false;
   std::copy(q, q + model_.num_joints, goal_.begin());
+  braking_ = false;
   return true;
 }
 
-bool JointInterpolator::safe(const JointVector<double>& q_next, double dt) const {
-  for (int j = 0; j < model_.num_joints; ++j) {
-    if (!std::isfinite(q_next[j])) return false;
-    // Beyond a limit (its own limits at q_next: a variable limit moves with
-    // its source joint even when this joint stands still) only if it was
-    // further beyond before, i.e. the step moves it back.
-    const JointRange next = jointLimits(model_, j, q_next.data());
-    const double beyond_next = std::max(next.lower - q_next[j], q_next[j] - next.upper);
-    if (beyond_next > 0.0) {
-      const JointRange now = jointLimits(model_, j, q_.data());
-      const double beyond_now = std::max(now.lower - q_[j], q_[j] - now.upper);
-      if (beyond_next >= beyond_now) return false;
-    }
-    if (std::abs(q_next[j] - q_[j]) > vmax_[j] * dt * (1.0 + 1e-12)) return false;
-  }
+void JointInterpolator::brake() { braking_ = true; }
+
+bool JointInterpolator::atRest() const {
+  for (int j = 0; j < model_.num_joints; ++j)
+    if (v_out_[j] != 0.0) return false;
   return true;
+}
+
+void JointInterpolator::brakeVelocities(const JointVector<double>& v, double dt, JointVector<double>* out) const {
+  for (int j = 0; j < model_.num_joints; ++j) {
+    const double dv = amax_[j] * dt;
+    (*out)[j] = model_.joints[j].passive ? 0.0 : v[j] > dv ? v[j] - dv : v[j] < -dv ? v[j] + dv : 0.0;
+  }
+}
+
+void JointInterpolator::advance(const JointVector<double>& q, const JointVector<double>& v, double dt,
+                                bool coupled_only, JointVector<double>* out) const {
+  *out = q;
+  for (int j = 0; j < model_.num_joints; ++j)
+    if (!model_.joints[j].passive && (coupled_[j] || !coupled_only)) (*out)[j] = q[j] + v[j] * dt;
+  applyPassiveCouplings(model_, out->data());
+}
+
+bool JointInterpolator::coupledSequenceSafe(const JointVector<double>& v_first, double dt) const {
+  JointVector<double> q = q_, v = v_first, next;
+  for (int tick = 0; tick <= max_brake_ticks_; ++tick) {
+    advance(q, v, dt, true, &next);
+    bool moving = false;
+    for (int j = 0; j < model_.num_joints; ++j) {
+      if (!coupled_[j]) continue;
+      if (!std::isfinite(next[j])) return false;
+      const JointRange r = jointLimits(model_, j, next.data());
+      if (next[j] < r.lower || next[j] > r.upper) return false;
+      if (model_.joints[j].passive && std::abs(next[j] - q[j]) > vmax_[j] * dt) return false;
+      moving = moving || v[j] != 0.0;
+    }
+    if (!moving) return true;  // at rest within every limit: it stays there
+    q = next;
+    brakeVelocities(v, dt, &v);
+  }
+  return false;  // not at rest within the bound: cannot happen with finite limits
+}
+
+void JointInterpolator::commit(const JointVector<double>& q_next, const JointVector<double>& v, double dt) {
+  for (int j = 0; j < model_.num_joints; ++j) v_out_[j] = (q_next[j] - q_[j]) / dt;
+  q_ = q_next;
+  v_ = v;
 }
 
 void JointInterpolator::step(double dt) {
-  const double a = options_.acceleration;
-  JointVector<double> v_next{};
-  for (int j = 0; j < model_.num_joints; ++j) {
-    if (model_.joints[j].passive) continue;
-    const double e = goal_[j] - q_[j];
-    // Fastest speed from which the joint can still stop at the goal.
-    const double cap = std::min(vmax_[j], std::sqrt(2.0 * a * std::abs(e)));
-    const double wanted = std::clamp(e / dt, -cap, cap);
-    v_next[j] = std::clamp(std::clamp(wanted, v_[j] - a * dt, v_[j] + a * dt), -vmax_[j], vmax_[j]);
+  const Model& m = model_;
+  if (dt != dt_) {
+    dt_ = dt;
+    double ticks = 0.0;
+    for (int j = 0; j < m.num_joints; ++j)
+      if (!m.joints[j].passive) ticks = std::max(ticks, vmax_[j] / (amax_[j] * dt));
+    max_brake_ticks_ = static_cast<int>(std::ceil(ticks)) + 3;
   }
-  double scale = 1.0;
-  for (int h = 0; h <= kMaxStepHalvings; ++h, scale *= 0.5) {
-    JointVector<double> q_next = q_;
-    for (int j = 0; j < model_.num_joints; ++j)
-      if (!model_.joints[j].passive) q_next[j] = q_[j] + scale * v_next[j] * dt;
-    applyPassiveCouplings(model_, q_next.data());
-    if (!safe(q_next, dt)) continue;
-    for (int j = 0; j < model_.num_joints; ++j) v_[j] = (q_next[j] - q_[j]) / dt;
-    q_ = q_next;
-    return;
+  JointVector<double> brake_v{}, v_next{}, q_next{};
+  brakeVelocities(v_, dt, &brake_v);
+
+  if (braking_) {
+    v_next = brake_v;
+  } else {
+    // The coupled joints' path parameter: the largest rates of the straight
+    // line to their goals that no coupled joint's limits exceed.
+    // A goal beyond a static limit counts as on it: the joint stops there.
+    double line_v = INFINITY, line_a = INFINITY;
+    for (int j = 0; j < m.num_joints; ++j) {
+      const double e = std::abs(std::clamp(goal_[j], m.joints[j].lower, m.joints[j].upper) - q_[j]);
+      if (!coupled_[j] || m.joints[j].passive || !(e > 0.0)) continue;
+      line_v = std::min(line_v, vmax_[j] / e);
+      line_a = std::min(line_a, amax_[j] / e);
+    }
+    for (int j = 0; j < m.num_joints; ++j) {
+      if (m.joints[j].passive) continue;
+      const double e = goal_[j] - q_[j];
+      const double d = std::abs(e);
+      const double line_d = std::abs(std::clamp(goal_[j], m.joints[j].lower, m.joints[j].upper) - q_[j]);
+      const double vmax = coupled_[j] ? std::min(vmax_[j], line_v * line_d) : vmax_[j];
+      const double a = coupled_[j] ? std::min(amax_[j], line_a * line_d) : amax_[j];
+      double wanted = std::min({vmax, d / dt, approachSpeed(d, a, dt)});
+      if (e < 0) wanted = -wanted;
+      // Never toward a static limit faster than braking allows.
+      const Joint& jt = m.joints[j];
+      wanted = std::min(wanted, approachSpeed(jt.upper - q_[j], amax_[j], dt));
+      wanted = std::max(wanted, -approachSpeed(q_[j] - jt.lower, amax_[j], dt));
+      const double dv = amax_[j] * dt;
+      v_next[j] = std::clamp(std::clamp(wanted, v_[j] - dv, v_[j] + dv), -vmax_[j], vmax_[j]);
+    }
+    if (any_coupled_) {
+      bool safe = false;
+      JointVector<double> blended = v_next;
+      for (double w : kBlends) {
+        for (int j = 0; j < m.num_joints; ++j)
+          if (coupled_[j]) blended[j] = brake_v[j] + w * (v_next[j] - brake_v[j]);
+        if (coupledSequenceSafe(blended, dt)) {
+          safe = true;
+          break;
+        }
+      }
+      // The braking step continues the sequence the last tick verified.
+      for (int j = 0; j < m.num_joints; ++j)
+        if (coupled_[j]) v_next[j] = safe ? blended[j] : brake_v[j];
+    }
   }
-  v_.fill(0.0);  // nothing safe: hold
+  advance(q_, v_next, dt, false, &q_next);
+  // A joint on its own stops at its static limits by its approach speed;
+  // the clamp only takes out rounding.
+  for (int j = 0; j < m.num_joints; ++j)
+    if (!coupled_[j]) q_next[j] = std::min(std::max(q_next[j], m.joints[j].lower), m.joints[j].upper);
+  commit(q_next, v_next, dt);
+  if (braking_ && atRest()) goal_ = q_;  // stopped: hold here
 }
 
 }  // namespace hrik::rt

@@ -69,6 +69,9 @@ void Runtime::ikThread() {
     waitUntil(deadline, options_.ik_thread.spin_ns + warmup);
     const std::int64_t woke = monotonicNs();
     stats_.ik_jitter.record(woke - deadline);
+    // The command came to rest after a watchdog stop: solve on from there,
+    // not from a goal it never reached.
+    if (rest_after_stop_.update()) ik_.restartFrom(rest_after_stop_.read().data());
     if (targets_.update()) {  // a target the IK task has not seen
       const TargetFrame& t = targets_.read();
       {
@@ -130,12 +133,22 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
     any_target_ = true;
     answered_now = true;
   }
-  // Watchdog: targets stopped coming. The goal stays the last valid solution.
+  // Watchdog: targets stopped coming. Every joint brakes to rest within its
+  // acceleration limit and holds there until a new valid solution.
   const bool stale = any_target_ && now_ns - last_arrival_ns_ > options_.watchdog_ns;
-  if (stale && !holding_.load(std::memory_order_relaxed)) stats_.counters.bump(Counter::kWatchdogTrips);
+  if (stale && !holding_.load(std::memory_order_relaxed)) {
+    stats_.counters.bump(Counter::kWatchdogTrips);
+    interpolator_.brake();
+    rest_reported_ = false;
+  }
   holding_.store(stale, std::memory_order_relaxed);
 
   interpolator_.step(dt);
+  if (interpolator_.braking() && interpolator_.atRest() && !rest_reported_) {
+    rest_after_stop_.writeSlot() = interpolator_.position();
+    rest_after_stop_.publish();
+    rest_reported_ = true;
+  }
 
   CommandFrame c;
   c.tick = tick;

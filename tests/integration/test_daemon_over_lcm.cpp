@@ -240,12 +240,17 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
   Pose<double> poses[kMaxArms];
   demo.targetsAt(0.0, poses);
   lcm::LCM& lcm = listener.lcm();
-  std::int64_t seq = 100;
-  auto good = targets(seq, poses);
-  lcm.publish("HRIK_TCP_TARGETS", &good);
-  usleep(1500000);
+  // Streamed for 1.5 s (one target, then silence, would be a stopped
+  // sender: the watchdog would brake the command short of it).
+  std::int64_t seq = 99;
+  for (int i = 0; i < 30; ++i) {
+    auto good = targets(++seq, poses);
+    lcm.publish("HRIK_TCP_TARGETS", &good);
+    usleep(50000);
+  }
+  usleep(200000);
   const hrik_lcm::joint_command_t settled = listener.commands().back();
-  ASSERT_EQ(settled.target_seq, 100);
+  ASSERT_EQ(settled.target_seq, seq);
   ASSERT_EQ(settled.status, hrik_lcm::joint_command_t::STATUS_SOLVED);
   expectReaches(settled, poses);
 

@@ -1,6 +1,10 @@
-// The 1 kHz command: whatever the goals, never a position or velocity limit
-// broken (passive joint and variable q2 limits included), never NaN, the
-// passive coupling exact, and a valid goal is reached.
+// The 1 kHz command as property tests over long random runs on every shipped
+// model: whatever the goals (valid ones, ones at and beyond the limits, wild
+// ones), changed at random ticks, and random brakes, at every tick every
+// joint is within its position limits (variable and passive included), its
+// velocity limit and its acceleration limit, never NaN, the passive coupling
+// exact; a brake comes to rest within the acceleration limit and then holds;
+// a valid goal is reached exactly and the command then stays still.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,67 +16,199 @@
 namespace hrik::rt {
 namespace {
 
-void expectSafe(const Model& m, const JointInterpolator& ip, const JointVector<double>& before, double dt) {
-  const JointVector<double>& q = ip.position();
-  ASSERT_LE(limitViolation(m, q.data()), 0.0);
-  JointVector<double> coupled = q;
-  applyPassiveCouplings(m, coupled.data());
-  for (int j = 0; j < m.num_joints; ++j) {
-    ASSERT_TRUE(std::isfinite(q[j]) && std::isfinite(ip.velocity()[j]));
-    ASSERT_EQ(q[j], coupled[j]) << "coupling, joint " << j;
-    ASSERT_LE(std::abs(q[j] - before[j]), ip.velocityLimit(j) * dt * (1 + 1e-9)) << "joint " << j;
-    ASSERT_LE(std::abs(ip.velocity()[j]), ip.velocityLimit(j) * (1 + 1e-9)) << "joint " << j;
+constexpr double kDt = 1e-3;
+// Rounding of (q_k - q_{k-1}) / dt: a few ulps of q over 1 ms.
+constexpr double kVelocityEps = 1e-9;   // relative, of the velocity limit
+constexpr double kAccelerationEps = 1e-6;  // relative, of the acceleration limit
+
+// Checks one tick: `before_q`, `before_v` the state of the tick before.
+class TickChecker {
+ public:
+  TickChecker(const Model& m, const JointInterpolator& ip, const InterpolatorOptions& o) : m_(m), ip_(ip), o_(o) {
+    q_ = ip.position();
+    v_ = ip.velocity();
   }
+  // After each step.
+  void check(long tick) {
+    const JointVector<double>& q = ip_.position();
+    const JointVector<double>& v = ip_.velocity();
+    ASSERT_LE(limitViolation(m_, q.data()), 0.0) << "tick " << tick;
+    JointVector<double> coupled = q;
+    applyPassiveCouplings(m_, coupled.data());
+    for (int j = 0; j < m_.num_joints; ++j) {
+      ASSERT_TRUE(std::isfinite(q[j]) && std::isfinite(v[j])) << "tick " << tick << " joint " << j;
+      ASSERT_EQ(q[j], coupled[j]) << "coupling, tick " << tick << " joint " << j;
+      ASSERT_NEAR(v[j], (q[j] - q_[j]) / kDt, 1e-6) << "tick " << tick << " joint " << j;
+      ASSERT_LE(std::abs(v[j]), ip_.velocityLimit(j) * (1 + kVelocityEps)) << "tick " << tick << " joint " << j;
+      // Every joint, passive ones too, within the configured acceleration.
+      const double acc = std::abs(v[j] - v_[j]) / kDt;
+      ASSERT_LE(acc, o_.acceleration * (1 + kAccelerationEps)) << "tick " << tick << " joint " << j << " v "
+                                                               << v_[j] << " -> " << v[j];
+      if (!m_.joints[j].passive) {
+        ASSERT_LE(acc, ip_.accelerationLimit(j) * (1 + kAccelerationEps)) << "tick " << tick << " joint " << j;
+      }
+      max_acc_ = std::max(max_acc_, acc);
+    }
+    q_ = q;
+    v_ = v;
+  }
+  double maxAcceleration() const { return max_acc_; }
+
+ private:
+  const Model& m_;
+  const JointInterpolator& ip_;
+  InterpolatorOptions o_;
+  JointVector<double> q_{}, v_{};
+  double max_acc_ = 0;
+};
+
+// The longest a brake can take: the slowest joint from its velocity limit.
+int brakeTicks(const Model& m, const JointInterpolator& ip) {
+  double t = 0;
+  for (int j = 0; j < m.num_joints; ++j)
+    if (!m.joints[j].passive) t = std::max(t, ip.velocityLimit(j) / ip.accelerationLimit(j));
+  return static_cast<int>(std::ceil(t / kDt)) + 2;
+}
+
+// A valid configuration near q (a straight joint-space path between valid
+// points stays valid on the shipped models' couplings and tables).
+JointVector<double> nearbyValid(const Model& m, const JointVector<double>& q, double radius, std::mt19937_64& rng) {
+  for (;;) {
+    JointVector<double> g = q;
+    for (int j = 0; j < m.num_joints; ++j) g[j] += std::uniform_real_distribution<double>(-radius, radius)(rng);
+    applyPassiveCouplings(m, g.data());
+    if (limitViolation(m, g.data()) <= 0) return g;
+  }
+}
+
+// Goals on a limit: some joints pushed exactly onto (or beyond) a bound.
+JointVector<double> goalAtLimits(const Model& m, std::mt19937_64& rng, bool beyond) {
+  JointVector<double> g = test::validConfiguration(m, rng);
+  for (int j = 0; j < m.num_joints; ++j) {
+    if (m.joints[j].passive || std::uniform_int_distribution<int>(0, 2)(rng) != 0) continue;
+    const JointRange r = jointLimits(m, j, g.data());
+    const bool up = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
+    const double bound = up ? r.upper : r.lower;
+    if (!std::isfinite(bound)) continue;
+    g[j] = bound + (beyond ? (up ? 0.5 : -0.5) : 0.0);
+  }
+  applyPassiveCouplings(m, g.data());
+  return g;
 }
 
 class Interpolator : public ::testing::TestWithParam<const char*> {};
 
 using test::validConfiguration;
 
-TEST_P(Interpolator, RandomGoalsNeverBreakALimit) {
+// 200,000 ticks of goals of every kind, switched at random ticks (often
+// mid-motion, so the command must turn around), and random brakes.
+TEST_P(Interpolator, LongRandomRunsKeepEveryLimitAtEveryTick) {
   const auto m = test::loadShipped(GetParam());
-  JointInterpolator ip(*m, InterpolatorOptions{});
+  const InterpolatorOptions o;
+  JointInterpolator ip(*m, o);
   std::mt19937_64 rng(17);
   ASSERT_TRUE(ip.reset(validConfiguration(*m, rng).data()));
-  const double dt = 1e-3;
-  for (int goal = 0; goal < 200; ++goal) {
-    // Valid goals, goals beyond the limits and wild ones: the command stays safe.
-    JointVector<double> g = test::randomConfiguration(*m, rng);
-    if (goal % 3 == 1)
-      for (int j = 0; j < m->num_joints; ++j) g[j] *= 1.5;
-    if (goal % 7 == 3) g[0] = 1e6;
+  TickChecker check(*m, ip, o);
+  long tick = 0;
+  int brakes = 0;
+  for (int goal = 0; tick < 200000; ++goal) {
+    JointVector<double> g;
+    switch (goal % 6) {
+      case 0: g = validConfiguration(*m, rng); break;
+      case 1: g = nearbyValid(*m, ip.position(), 0.2, rng); break;
+      case 2: g = goalAtLimits(*m, rng, false); break;
+      case 3: g = goalAtLimits(*m, rng, true); break;
+      case 4:
+        g = test::randomConfiguration(*m, rng);
+        for (int j = 0; j < m->num_joints; ++j) g[j] *= 1.5;
+        break;
+      default:
+        g = validConfiguration(*m, rng);
+        g[std::uniform_int_distribution<int>(0, m->num_joints - 1)(rng)] = 1e6;
+    }
     ASSERT_TRUE(ip.setGoal(g.data()));
-    for (int k = 0; k < 50; ++k) {
-      const JointVector<double> before = ip.position();
-      ip.step(dt);
-      expectSafe(*m, ip, before, dt);
+    const int ticks = std::uniform_int_distribution<int>(1, 800)(rng);
+    const int brake_at = std::uniform_int_distribution<int>(0, 3)(rng) == 0 ? ticks / 2 : -1;
+    for (int k = 0; k < ticks; ++k, ++tick) {
+      if (k == brake_at) ip.brake(), ++brakes;
+      ip.step(kDt);
+      check.check(tick);
+      if (HasFatalFailure()) return;
+    }
+  }
+  EXPECT_GT(brakes, 50);
+  // The runs did accelerate hard (the check is not vacuous).
+  EXPECT_GT(check.maxAcceleration(), 0.9 * o.acceleration / 2);
+}
+
+// A valid goal far away is reached exactly; after that the command is still:
+// not one more radian, bit for bit, over the next two seconds.
+TEST_P(Interpolator, ReachesAValidGoalExactlyAndThenStaysStill) {
+  const auto m = test::loadShipped(GetParam());
+  const InterpolatorOptions o;
+  JointInterpolator ip(*m, o);
+  std::mt19937_64 rng(23);
+  for (int trial = 0; trial < 30; ++trial) {
+    const JointVector<double> start = validConfiguration(*m, rng);
+    const JointVector<double> goal = trial % 2 ? validConfiguration(*m, rng) : nearbyValid(*m, start, 0.3, rng);
+    ASSERT_TRUE(ip.reset(start.data()));
+    ASSERT_TRUE(ip.setGoal(goal.data()));
+    TickChecker check(*m, ip, o);
+    int k = 0;
+    for (; k < 20000; ++k) {
+      ip.step(kDt);
+      check.check(k);
+      if (HasFatalFailure()) return;
+      bool there = ip.atRest();
+      for (int j = 0; j < m->num_joints && there; ++j) there = std::abs(ip.position()[j] - goal[j]) <= 1e-12;
+      if (there) break;
+    }
+    ASSERT_LT(k, 20000) << "trial " << trial << ": goal not reached in 20 s";
+    const JointVector<double> reached = ip.position();
+    for (int s = 0; s < 2000; ++s) {
+      ip.step(kDt);
+      for (int j = 0; j < m->num_joints; ++j) {
+        ASSERT_EQ(ip.position()[j], reached[j]) << "trial " << trial << " creeps: joint " << j;
+        ASSERT_EQ(ip.velocity()[j], 0.0);
+      }
     }
   }
 }
 
-TEST_P(Interpolator, ReachesAValidGoalAndStopsThere) {
+// A brake at full speed: every joint at rest within its own stopping time
+// at its acceleration limit, and then held exactly (the goal it was going to
+// is forgotten) until the next goal.
+TEST_P(Interpolator, BrakeComesToRestWithinTheAccelerationLimitAndHolds) {
   const auto m = test::loadShipped(GetParam());
-  JointInterpolator ip(*m, InterpolatorOptions{});
-  std::mt19937_64 rng(23);
-  JointVector<double> start, goal;
-  do start = test::randomConfiguration(*m, rng);
-  while (limitViolation(*m, start.data()) > 0);
-  // A nearby valid goal (a straight joint-space path between valid points).
-  do {
-    goal = start;
-    for (int j = 0; j < m->num_joints; ++j) goal[j] += std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
-    applyPassiveCouplings(*m, goal.data());
-  } while (limitViolation(*m, goal.data()) > 0);
-  ASSERT_TRUE(ip.reset(start.data()));
-  ASSERT_TRUE(ip.setGoal(goal.data()));
-  for (int k = 0; k < 5000; ++k) {
-    const JointVector<double> before = ip.position();
-    ip.step(1e-3);
-    expectSafe(*m, ip, before, 1e-3);
-  }
-  for (int j = 0; j < m->num_joints; ++j) {
-    EXPECT_NEAR(ip.position()[j], goal[j], 1e-9) << j;
-    EXPECT_NEAR(ip.velocity()[j], 0.0, 1e-6) << j;
+  const InterpolatorOptions o;
+  JointInterpolator ip(*m, o);
+  std::mt19937_64 rng(31);
+  const int bound = brakeTicks(*m, ip);
+  for (int trial = 0; trial < 40; ++trial) {
+    ASSERT_TRUE(ip.reset(validConfiguration(*m, rng).data()));
+    const JointVector<double> goal = validConfiguration(*m, rng);
+    ASSERT_TRUE(ip.setGoal(goal.data()));
+    TickChecker check(*m, ip, o);
+    const int run = std::uniform_int_distribution<int>(50, 600)(rng);
+    for (int k = 0; k < run; ++k) ip.step(kDt), check.check(k);
+    ip.brake();
+    int k = 0;
+    for (; k <= bound && !ip.atRest(); ++k) {
+      ip.step(kDt);
+      check.check(run + k);
+      if (HasFatalFailure()) return;
+    }
+    ASSERT_TRUE(ip.atRest()) << "trial " << trial << ": still moving " << bound << " ticks after the brake";
+    const JointVector<double> rest = ip.position();
+    EXPECT_EQ(ip.goal(), rest);
+    for (int s = 0; s < 500; ++s) {
+      ip.step(kDt);
+      ASSERT_EQ(ip.position(), rest) << "trial " << trial << ": moved after coming to rest";
+    }
+    // The next goal ends the hold.
+    ASSERT_TRUE(ip.setGoal(goal.data()));
+    ip.step(kDt);
+    EXPECT_FALSE(ip.braking());
   }
 }
 
@@ -88,7 +224,7 @@ TEST_P(Interpolator, NonFiniteGoalIsRefusedAndTheCommandHolds) {
   bad[1] = INFINITY;
   EXPECT_FALSE(ip.setGoal(bad.data()));
   EXPECT_EQ(ip.goal(), goal);
-  ip.step(1e-3);
+  ip.step(kDt);
   for (int j = 0; j < m->num_joints; ++j) EXPECT_TRUE(std::isfinite(ip.position()[j]));
 }
 
@@ -116,24 +252,72 @@ TEST(InterpolatorJustin, PassiveJointVelocityLimitHoldsWhenTorsoJointsAdd) {
   // torso_4 = -(torso_2 + torso_3): both moving at their limit in the same
   // direction would drive torso_4 at twice its own.
   const auto m = test::loadShipped("justin");
-  JointInterpolator ip(*m, InterpolatorOptions{});
+  const InterpolatorOptions o;
+  JointInterpolator ip(*m, o);
   JointVector<double> q{};
+  q[m->findJoint("torso_2")] = -0.4;
+  q[m->findJoint("torso_3")] = -1.0;
   applyPassiveCouplings(*m, q.data());
-  ip.reset(q.data());
+  ASSERT_TRUE(ip.reset(q.data()));
   JointVector<double> goal = ip.position();
-  goal[m->findJoint("torso_2")] += 0.8;
-  goal[m->findJoint("torso_3")] += 0.8;
+  goal[m->findJoint("torso_2")] += 1.0;
+  goal[m->findJoint("torso_3")] += 1.0;
   applyPassiveCouplings(*m, goal.data());
   ip.setGoal(goal.data());
   const int p = m->findJoint("torso_4");
+  TickChecker check(*m, ip, o);
   double fastest = 0;
   for (int k = 0; k < 3000; ++k) {
-    const JointVector<double> before = ip.position();
-    ip.step(1e-3);
-    expectSafe(*m, ip, before, 1e-3);
+    ip.step(kDt);
+    check.check(k);
     fastest = std::max(fastest, std::abs(ip.velocity()[p]));
   }
-  EXPECT_GT(fastest, 0.5 * ip.velocityLimit(p));  // it did move, at the passive joint's limit
+  EXPECT_GT(fastest, 0.9 * ip.velocityLimit(p));  // it did move, at the passive joint's limit
+  EXPECT_EQ(ip.position(), goal);
+}
+
+// The case that once broke the acceleration limit by 400x: one arm driven
+// into a limit while the other arm moves fast. Each joint is limited on its
+// own; the other arm keeps its speed.
+TEST(InterpolatorJustin, ALimitNearOneJointDoesNotJerkAnother) {
+  const auto m = test::loadShipped("justin");
+  const InterpolatorOptions o;
+  JointInterpolator ip(*m, o);
+  JointVector<double> q{};
+  applyPassiveCouplings(*m, q.data());
+  ASSERT_TRUE(ip.reset(q.data()));
+  JointVector<double> goal = q;
+  const int r6 = m->findJoint("right_arm_joint_6"), l5 = m->findJoint("left_arm_joint_5");
+  goal[r6] = m->joints[r6].upper + 1.0;  // beyond its limit: it stops at it
+  goal[l5] = m->joints[l5].lower;
+  ASSERT_TRUE(ip.setGoal(goal.data()));
+  TickChecker check(*m, ip, o);
+  for (int k = 0; k < 3000; ++k) ip.step(kDt), check.check(k);
+  EXPECT_EQ(ip.position()[r6], m->joints[r6].upper);
+  EXPECT_EQ(ip.position()[l5], m->joints[l5].lower);
+}
+
+// A joint whose limits move with another (torso_2's over torso_1): driving
+// torso_1 toward where torso_2's range shrinks while torso_2 sits at its
+// bound keeps torso_2 inside at every tick.
+TEST(InterpolatorJustin, VariableLimitIsKeptWhileItsSourceMoves) {
+  const auto m = test::loadShipped("justin");
+  const InterpolatorOptions o;
+  JointInterpolator ip(*m, o);
+  const int t1 = m->findJoint("torso_1"), t2 = m->findJoint("torso_2");
+  JointVector<double> q{};
+  q[t2] = 1.39;  // near its upper bound 1.4 at torso_1 = 0
+  applyPassiveCouplings(*m, q.data());
+  ASSERT_TRUE(ip.reset(q.data()));
+  for (double target : {2.9, -2.9, 0.0}) {
+    JointVector<double> goal = ip.position();
+    goal[t1] = target;
+    goal[t2] = 1.39;  // invalid away from torso_1 = 0: the command stays on the bound
+    applyPassiveCouplings(*m, goal.data());
+    ASSERT_TRUE(ip.setGoal(goal.data()));
+    TickChecker check(*m, ip, o);
+    for (int k = 0; k < 8000; ++k) ip.step(kDt), check.check(k);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, Interpolator, ::testing::Values("justin", "lwr", "iiwa14"));

@@ -173,5 +173,55 @@ TEST_F(RuntimeTest, WatchdogHoldsAndReportsWhenTargetsStop) {
   EXPECT_EQ(commands.back().target_seq, 6);
 }
 
+// A sender that stops in the middle of a large motion: once the watchdog
+// trips, every joint brakes within the acceleration limit to rest, within
+// the time its velocity allows, and the command then holds exactly; it
+// never goes on to the goal it was heading for. A new target moves it again.
+TEST_F(RuntimeTest, WatchdogStopsALargeMotionUnderControlAndHolds) {
+  runtime->start(nullptr);
+  Pose<double> poses[kMaxArms];
+  demo->targetsAt(0.0, poses);
+  send(1, poses);
+  drain(1500);  // settled at the first target
+  // A target far away at every arm joint: a motion of about a second.
+  JointVector<double> far = commands.back().q;
+  for (int a = 0; a < model->num_arms; ++a)
+    for (int k = 0; k < kArmJoints; ++k) far[model->arms[a].joint[k]] += k % 2 ? 0.9 : -0.9;
+  const test::Targets t = test::tcpTargets(*model, far);
+  send(2, t.pose.data());
+  drain(150);  // 100 ms watchdog: it trips during the motion
+  drain(1000);
+  runtime->stop();
+  const InterpolatorOptions o;
+  const JointInterpolator limits(*model, o);
+  std::size_t trip = 0;
+  for (std::size_t i = 1; i < commands.size(); ++i) {
+    const CommandFrame &c = commands[i], &p = commands[i - 1];
+    for (int j = 0; j < model->num_joints; ++j)
+      ASSERT_LE(std::abs(c.v[j] - p.v[j]) / 1e-3, o.acceleration * (1 + 1e-6)) << "tick " << c.tick << " joint " << j;
+    if (c.holding && trip == 0 && c.target_seq == 2) trip = i;  // (it held before target 2 too)
+  }
+  ASSERT_GT(trip, 0u) << "the watchdog never tripped";
+  EXPECT_EQ(commands[trip].target_seq, 2);
+  const CommandFrame& before = commands[trip - 1];
+  double speed = 0;
+  for (int j = 0; j < model->num_joints; ++j) speed = std::max(speed, std::abs(before.v[j]));
+  ASSERT_GT(speed, 0.2) << "it tripped after the motion ended: the test needs a longer motion";
+  // At rest within the slowest joint's stopping time (1 rad/s at 4 rad/s^2 on
+  // the torso, 3.56 rad/s at 8 on the arms: under 0.5 s), then held.
+  std::size_t rest = trip;
+  while (rest < commands.size() && commands[rest].v != JointVector<double>{}) ++rest;
+  ASSERT_LT(rest, commands.size());
+  EXPECT_LE(commands[rest].tick - commands[trip].tick, 500);
+  for (std::size_t i = rest; i < commands.size(); ++i) ASSERT_EQ(commands[i].q, commands[rest].q) << i;
+  // Each active joint went no further than braking from its speed at the
+  // trip takes it: it did not go on to the goal.
+  for (int j = 0; j < model->num_joints; ++j) {
+    if (model->joints[j].passive) continue;
+    const double v = std::abs(before.v[j]), a = limits.accelerationLimit(j);
+    EXPECT_LE(std::abs(commands[rest].q[j] - before.q[j]), v * v / (2 * a) + v * 1e-3 + 1e-12) << "joint " << j;
+  }
+}
+
 }  // namespace
 }  // namespace hrik::rt

@@ -7,6 +7,10 @@
 
 namespace hrik::rt {
 
+// A new solution within this of the last one at every joint (radians) is
+// rounding, not motion: the last one is kept.
+constexpr double kStillTolerance = 1e-12;
+
 class IkTask {
  public:
   // q_start: the configuration before the first target (e.g. the robot's home).
@@ -23,6 +27,10 @@ class IkTask {
   // solves are deterministic whatever came before. False if nothing was
   // solved yet.
   bool warmUp();
+
+  // Forgets the last solution and targets: the next solve starts from q
+  // (where the command came to rest after a watchdog stop).
+  void restartFrom(const double* q);
 
   const JointVector<double>& lastSolution() const { return last_; }
 

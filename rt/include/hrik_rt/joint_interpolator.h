@@ -1,11 +1,32 @@
 #pragma once
-// Turns the 100 Hz IK solutions into smooth 1 kHz joint commands: each active
-// joint moves toward its goal with bounded velocity and acceleration
-// (braking in time to stop at the goal), passive joints follow their
-// coupling g(q). A step that would put any joint, passive included, beyond a
-// position limit (variable limits too) or a velocity limit is shortened; if
-// no shorter step is safe, the command holds. Never NaN: non-finite goals are
-// refused by setGoal.
+// Turns the 100 Hz IK solutions into smooth 1 kHz joint commands. Every tick,
+// every joint: within its position limits (variable limits and passive joints
+// included), within its velocity limit, within its acceleration limit, never
+// NaN. Non-finite goals are refused by setGoal.
+//
+// How (one tick of dt, v the commanded velocity, q_next = q + v dt):
+// - Each active joint aims at its goal with the fastest velocity from which
+//   it can still stop there, braking at its acceleration limit, and the same
+//   toward each of its static position limits; the change of v per tick is at
+//   most a dt. A joint on its own (no passive coupling, no variable limit
+//   involves it) is safe by that alone, per joint, with no effect on others.
+// - The "coupled" joints (passive joints, joints with variable limits, and
+//   the active joints those depend on: Justin's torso) move together along
+//   the straight joint-space line to their goals (one path parameter; the
+//   valid set of the shipped couplings and tables is convex, so the line
+//   stays valid). Their step is accepted only if the whole braking sequence
+//   after it (every coupled joint decelerating at its limit to rest) stays
+//   within every limit, passive velocities included, simulated tick by tick
+//   in the same arithmetic as the real steps. Otherwise the step is blended
+//   toward that braking step, which is always safe: it is the verified
+//   sequence of the tick before. So limits never need a step to be cut, and
+//   acceleration never jumps.
+// - The acceleration limit of a joint that drives passive joints is divided by
+//   the sum of |coefficients| of its coupling, so the passive joint's own
+//   acceleration is within the limit too.
+// - brake(): every joint decelerates at its limit to rest, then holds there
+//   (the goal becomes the rest position) until the next setGoal.
+// Allocation-free, bounded work per tick.
 #include "hrik/kinematics.h"
 
 namespace hrik::rt {
@@ -13,7 +34,7 @@ namespace hrik::rt {
 struct InterpolatorOptions {
   double velocity_scale = 1.0;   // fraction of each joint's velocity limit used
   double default_velocity = 1.0; // rad/s where the model gives none
-  double acceleration = 8.0;     // rad/s^2, every active joint
+  double acceleration = 8.0;     // rad/s^2, every joint (see the passive rule above)
 };
 
 class JointInterpolator {
@@ -24,23 +45,43 @@ class JointInterpolator {
   // False when that start still breaks a limit (a passive joint's, through
   // its coupling): the caller must not command it.
   bool reset(const double* q);
-  // False (goal unchanged) when q has a non-finite value.
+  // False (goal unchanged) when q has a non-finite value. Ends a brake().
   bool setGoal(const double* q);
-  // One cycle of dt seconds.
+  // Decelerate every joint to rest within its acceleration limit, then hold.
+  void brake();
+  // One cycle of dt seconds (the same dt every call).
   void step(double dt);
 
   const JointVector<double>& position() const { return q_; }
-  const JointVector<double>& velocity() const { return v_; }
+  // (q_k - q_{k-1}) / dt of the last step, every joint.
+  const JointVector<double>& velocity() const { return v_out_; }
   const JointVector<double>& goal() const { return goal_; }
   double velocityLimit(int j) const { return vmax_[j]; }
+  double accelerationLimit(int j) const { return amax_[j]; }
+  bool braking() const { return braking_; }
+  // Every joint at rest (the last step moved nothing).
+  bool atRest() const;
 
  private:
-  // Whether q_next is within every limit and reachable from q_ within dt.
-  bool safe(const JointVector<double>& q_next, double dt) const;
+  // The braking velocity of each active joint after v: one tick of its
+  // maximum deceleration toward 0.
+  void brakeVelocities(const JointVector<double>& v, double dt, JointVector<double>* out) const;
+  // q + v dt for the active joints in `which` (others copied), then couplings.
+  void advance(const JointVector<double>& q, const JointVector<double>& v, double dt, bool coupled_only,
+               JointVector<double>* out) const;
+  // Whether stepping the coupled joints with v, then braking them to rest,
+  // keeps every coupled joint within its limits at every tick.
+  bool coupledSequenceSafe(const JointVector<double>& v, double dt) const;
+  void commit(const JointVector<double>& q_next, const JointVector<double>& v, double dt);
 
   const Model& model_;
   InterpolatorOptions options_;
-  JointVector<double> q_{}, v_{}, goal_{}, vmax_{};
+  JointVector<double> q_{}, v_{}, v_out_{}, goal_{}, vmax_{}, amax_{};
+  std::array<bool, kMaxJoints> coupled_{};
+  bool any_coupled_ = false;
+  bool braking_ = false;
+  int max_brake_ticks_ = 0;  // bound of the braking simulation, set on the first step
+  double dt_ = 0;
 };
 
 }  // namespace hrik::rt

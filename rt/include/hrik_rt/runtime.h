@@ -28,7 +28,7 @@ struct RuntimeOptions {
   int ik_divider = 10;                      // IK every ik_divider-th loop cycle (100 Hz)
   std::int64_t ik_lead_ns = 500000;         // IK starts this long before its loop cycle
   std::int64_t ik_warmup_ns = 300000;       // and wakes this much earlier for a warm-up solve (0: none)
-  std::int64_t watchdog_ns = 200000000;     // no target for this long: hold and report
+  std::int64_t watchdog_ns = 200000000;     // no target for this long: brake to rest, hold, report
   std::int64_t joint_state_max_age_ns = 50000000;  // older measured joints are not used
   ThreadSetup loop_thread{80, -1, 200000};
   ThreadSetup ik_thread{70, -1, 200000};
@@ -83,12 +83,14 @@ class Runtime {
   LatestValue<TargetFrame> targets_;
   LatestValue<JointStateFrame> joint_states_;
   LatestValue<IkOutput> ik_output_;
+  LatestValue<JointVector<double>> rest_after_stop_;  // loop -> IK task
   CommandRing commands_;
 
   // Loop state (loop thread only).
   IkOutput answered_{};               // the IK output the commands answer
   std::int64_t last_arrival_ns_ = 0;  // of the newest target the IK task handled
   bool any_target_ = false;
+  bool rest_reported_ = false;        // the rest after the last watchdog stop went to the IK task
 
   std::atomic<bool> running_{false}, holding_{false}, fifo_loop_{false}, fifo_ik_{false};
   std::atomic<bool> loop_ready_{false}, ik_ready_{false};  // their report lines are written
