@@ -33,11 +33,14 @@ void LcmBridge::onJointState(const lcm::ReceiveBuffer* rbuf, const std::string&,
   Counters& c = b->runtime_.stats().counters;
   c.bump(Counter::kJointStatesReceived);
   JointStateFrame& slot = b->runtime_.jointStateInput().writeSlot();
-  if (!admitJointState(b->runtime_.model(), rbuf->data, static_cast<int>(rbuf->data_size), monotonicNs(), &slot)) {
-    c.bump(Counter::kJointStatesRejected);
-    return;
+  switch (admitJointState(b->runtime_.model(), rbuf->data, static_cast<int>(rbuf->data_size), monotonicNs(), &slot)) {
+    case JointStateVerdict::kAccepted:
+      c.bump(Counter::kJointStatesAccepted);
+      b->runtime_.jointStateInput().publish();
+      return;
+    case JointStateVerdict::kRejected: c.bump(Counter::kJointStatesRejected); return;
+    case JointStateVerdict::kOutOfLimits: c.bump(Counter::kJointStatesOutOfLimits); return;
   }
-  b->runtime_.jointStateInput().publish();
 }
 
 void LcmBridge::publishCommands() {

@@ -1,5 +1,6 @@
 #include "hrik_rt/message_checks.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hrik_rt/wire_messages.h"
@@ -82,23 +83,36 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
   return true;
 }
 
-bool admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns, JointStateFrame* out) {
+JointStateVerdict admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns,
+                                  JointStateFrame* out, double limit_tolerance) {
   JointStateWire m;
-  if (decodeJointState(data, size, &m) != WireResult::kOk || m.num_joints > model.num_joints) return false;
+  if (decodeJointState(data, size, &m) != WireResult::kOk || m.num_joints > model.num_joints)
+    return JointStateVerdict::kRejected;
   JointStateFrame f;
   std::array<bool, kMaxJoints> seen{};
   for (int i = 0; i < m.num_joints; ++i) {
     const int j = model.findJoint(m.joint_name[i]);
-    if (j < 0 || seen[j] || !std::isfinite(m.position[i])) return false;
+    if (j < 0 || seen[j] || !std::isfinite(m.position[i])) return JointStateVerdict::kRejected;
     seen[j] = true;
     f.q[j] = m.position[i];
   }
   for (int j = 0; j < model.num_joints; ++j)
-    if (!model.joints[j].passive && !seen[j]) return false;
+    if (!model.joints[j].passive && !seen[j]) return JointStateVerdict::kRejected;
   applyPassiveCouplings(model, f.q.data());
+  if (!(limitViolation(model, f.q.data()) <= limit_tolerance)) return JointStateVerdict::kOutOfLimits;
+  // Within the tolerance: into the limits (twice: variable limits follow
+  // the joints they depend on), the solve starts from a valid point.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int j = 0; j < model.num_joints; ++j) {
+      if (model.joints[j].passive) continue;
+      const JointRange r = jointLimits(model, j, f.q.data());
+      f.q[j] = std::min(std::max(f.q[j], r.lower), r.upper);
+    }
+    applyPassiveCouplings(model, f.q.data());
+  }
   f.arrival_ns = arrival_ns;
   *out = f;
-  return true;
+  return JointStateVerdict::kAccepted;
 }
 
 }  // namespace hrik::rt

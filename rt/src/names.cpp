@@ -34,7 +34,9 @@ const char* counterName(Counter c) {
     case Counter::kMalformed: return "malformed";
     case Counter::kForeign: return "foreign";
     case Counter::kJointStatesReceived: return "joint_states_received";
+    case Counter::kJointStatesAccepted: return "joint_states_accepted";
     case Counter::kJointStatesRejected: return "joint_states_rejected";
+    case Counter::kJointStatesOutOfLimits: return "joint_states_out_of_limits";
     case Counter::kWatchdogTrips: return "watchdog_trips";
     case Counter::kCommandsPublished: return "commands_published";
     case Counter::kCommandsDropped: return "commands_dropped";

@@ -345,6 +345,20 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
     lcm.publish("HRIK_JOINT_STATE", b.data(), static_cast<unsigned>(b.size()));
     EXPECT_EQ(listener.counterAfterNextStats("joint_states_rejected"), before + 1);
   }
+  // A joint state far beyond the limits: not used, counted on its own.
+  {
+    hrik_lcm::joint_state_t state{};
+    for (int j = 0; j < model->num_joints; ++j) {
+      if (model->joints[j].passive) continue;
+      state.joint_name.push_back(std::string(model->joints[j].name.view()));
+      state.joint_position.push_back(j == 0 ? 1e300 : 0.0);
+      state.joint_velocity.push_back(0.0);
+    }
+    state.num_joints = static_cast<int16_t>(state.joint_name.size());
+    const std::int64_t before = listener.counterAfterNextStats("joint_states_out_of_limits");
+    lcm.publish("HRIK_JOINT_STATE", &state);
+    EXPECT_EQ(listener.counterAfterNextStats("joint_states_out_of_limits"), before + 1);
+  }
   usleep(1500000);
   const hrik_lcm::joint_command_t held = listener.commands().back();
   listener.clearCommands();

@@ -152,22 +152,72 @@ TEST_F(Gate, JointStateNeedsEveryActiveJointAndFiniteValues) {
   }
   s.num_joints = static_cast<int16_t>(s.joint_name.size());
   JointStateFrame f;
-  ASSERT_TRUE(admitJointState(*model, encode(s).data(), s.getEncodedSize(), 7, &f));
+  ASSERT_EQ(admitJointState(*model, encode(s).data(), s.getEncodedSize(), 7, &f), JointStateVerdict::kAccepted);
   JointVector<double> coupled = f.q;
   applyPassiveCouplings(*model, coupled.data());
   EXPECT_EQ(coupled, f.q);
   EXPECT_EQ(f.q[model->findJoint("torso_2")], 0.01 * model->findJoint("torso_2"));
   auto bad = s;
   bad.joint_position[2] = NAN;
-  EXPECT_FALSE(admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
   bad = s;
   bad.joint_name[0] = "nope";
-  EXPECT_FALSE(admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
   bad = s;
   bad.num_joints -= 1;
   bad.joint_name.pop_back(), bad.joint_position.pop_back(), bad.joint_velocity.pop_back();
-  EXPECT_FALSE(admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
-  EXPECT_FALSE(admitJointState(*model, encode(goodTargets(*model, 1)).data(), 40, 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(goodTargets(*model, 1)).data(), 40, 7, &f));
+}
+
+// Joint states beyond the limits: within 0.02 rad accepted and clamped into
+// them; further out (3 rad beyond, 1e300, a passive joint through its
+// coupling, a variable limit) out of limits, and *out untouched.
+TEST_F(Gate, JointStateBeyondTheLimitsIsRejectedPastTheTolerance) {
+  const auto state = [&](const JointVector<double>& q) {
+    hrik_lcm::joint_state_t s{};
+    for (int j = 0; j < model->num_joints; ++j) {
+      if (model->joints[j].passive) continue;
+      s.joint_name.push_back(std::string(model->joints[j].name.view()));
+      s.joint_position.push_back(q[j]);
+      s.joint_velocity.push_back(0.0);
+    }
+    s.num_joints = static_cast<int16_t>(s.joint_name.size());
+    return s;
+  };
+  const auto verdict = [&](const JointVector<double>& q, JointStateFrame* f) {
+    const auto s = state(q);
+    return admitJointState(*model, encode(s).data(), s.getEncodedSize(), 7, f);
+  };
+  JointVector<double> valid{};
+  applyPassiveCouplings(*model, valid.data());
+  ASSERT_LE(limitViolation(*model, valid.data()), 0.0);
+  const int r1 = model->findJoint("right_arm_joint_1");
+  const double upper = model->joints[r1].upper;
+  JointStateFrame f;
+  JointVector<double> q = valid;
+  q[r1] = upper + 0.015;  // within the tolerance: accepted, clamped
+  ASSERT_EQ(verdict(q, &f), JointStateVerdict::kAccepted);
+  EXPECT_EQ(f.q[r1], upper);
+  EXPECT_LE(limitViolation(*model, f.q.data()), 0.0);
+  f.q[0] = 123.0;  // a marker: rejected states leave *out alone
+  for (const double beyond : {upper + 0.025, upper + 3.0, 1e300, -1e300}) {
+    q = valid;
+    q[r1] = beyond;
+    EXPECT_EQ(verdict(q, &f), JointStateVerdict::kOutOfLimits) << beyond;
+  }
+  // Every joint 3 rad beyond its limit (the case).
+  for (int j = 0; j < model->num_joints; ++j) q[j] = model->joints[j].upper + 3.0;
+  EXPECT_EQ(verdict(q, &f), JointStateVerdict::kOutOfLimits);
+  // The passive torso_4 = -(torso_2 + torso_3) beyond its limit, both sources within theirs.
+  q = valid;
+  q[model->findJoint("torso_2")] = -0.5, q[model->findJoint("torso_3")] = -2.3;  // torso_4 = 2.8 > 2.5
+  EXPECT_EQ(verdict(q, &f), JointStateVerdict::kOutOfLimits);
+  // torso_2 within its static limits but beyond its variable one (0.6 at torso_1 = 3).
+  q = valid;
+  q[model->findJoint("torso_1")] = 3.0, q[model->findJoint("torso_2")] = 1.0;
+  EXPECT_EQ(verdict(q, &f), JointStateVerdict::kOutOfLimits);
+  EXPECT_EQ(f.q[0], 123.0);
 }
 
 }  // namespace

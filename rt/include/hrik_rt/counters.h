@@ -20,7 +20,9 @@ enum class Counter : int {
   kMalformed,            // truncated or undecodable packet
   kForeign,              // another message type on our channel
   kJointStatesReceived,
-  kJointStatesRejected,  // malformed, foreign, unknown joint names or non-finite
+  kJointStatesAccepted,     // passed every check, handed to the IK task
+  kJointStatesRejected,     // malformed, foreign, unknown joint names or non-finite
+  kJointStatesOutOfLimits,  // a joint beyond its limits by more than the tolerance
   kWatchdogTrips,        // targets went stale: the last command is held
   kCommandsPublished,
   kCommandsDropped,      // the LCM thread fell behind the loop

@@ -37,8 +37,21 @@ class TargetGate {
   std::int64_t last_seq_ = 0, last_utime_us_ = 0;
 };
 
-// Measured joints: every active joint must be named, all values finite.
-// Passive joints are recomputed from their coupling.
-bool admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns, JointStateFrame* out);
+enum class JointStateVerdict : std::int8_t {
+  kAccepted,
+  kRejected,     // malformed, foreign, unknown or repeated joint names, an active joint missing, non-finite
+  kOutOfLimits,  // a joint (passive ones through their coupling) beyond its limits by more than the tolerance
+};
+
+// Measured joints within this of their limits (variable limits and passive
+// joints included) are encoder noise and overshoot: accepted, clamped into
+// the limits. Further out is a broken sensor or a wrong robot: rejected.
+constexpr double kJointStateLimitTolerance = 0.02;  // rad
+
+// Measured joints: every active joint must be named, all values finite, and
+// within the limits to the tolerance. Passive joints are recomputed from
+// their coupling. *out is written only when accepted.
+JointStateVerdict admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns,
+                                  JointStateFrame* out, double limit_tolerance = kJointStateLimitTolerance);
 
 }  // namespace hrik::rt
