@@ -25,6 +25,7 @@ add_library(hrik_loader
   loader/urdf_reader.cpp
   loader/sidecar_reader.cpp
   loader/solver_config.cpp
+  loader/text_file.cpp
 )
 target_include_directories(hrik_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/loader)
 target_link_libraries(hrik_loader PUBLIC hrik_core PRIVATE PkgConfig::URDFDOM yaml-cpp)

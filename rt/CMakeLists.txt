@@ -19,5 +19,5 @@ target_include_directories(hrik_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hrik_rt PUBLIC hrik_core hrik_lcmtypes Threads::Threads)
 
 add_executable(hrikd daemon/hrikd_main.cpp)
-target_link_libraries(hrikd PRIVATE hrik_rt hrik_loader)
+target_link_libraries(hrikd PRIVATE hrik_rt hrik_loader hrik_tools_common)
 target_compile_definitions(hrikd PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")

@@ -6,6 +6,7 @@ include(GoogleTest)
 add_executable(hrik_tests
   test_model_loading.cpp
   test_loader_errors.cpp
+  test_loader_files.cpp
   test_forward_kinematics.cpp
   test_closed_form.cpp
   test_closed_form_edges.cpp
@@ -91,6 +92,19 @@ add_test(NAME batch_tool_iiwa14
 add_test(NAME batch_tool_malformed_lines
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml -DMODE=malformed
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_malformed -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
+
+# Every tool's file options on broken files: exit 2, the file named, no
+# exception out of any main.
+set(startup_tools hrikd=$<TARGET_FILE:hrikd> hrik_target_sender=$<TARGET_FILE:hrik_target_sender>
+    hrik_batch=$<TARGET_FILE:hrik_batch> hrik_selfmotion=$<TARGET_FILE:hrik_selfmotion>)
+if(HRIK_BUILD_BENCHMARKS)
+  list(APPEND startup_tools hrik_bench_kinematics=$<TARGET_FILE:hrik_bench_kinematics>
+       hrik_bench_arm_ik=$<TARGET_FILE:hrik_bench_arm_ik> hrik_bench_whole_body=$<TARGET_FILE:hrik_bench_whole_body>
+       hrik_experiment=$<TARGET_FILE:hrik_experiment>)
+endif()
+add_test(NAME tools_startup_errors
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_startup_errors.sh ${CMAKE_CURRENT_BINARY_DIR}/startup_errors
+                 ${HRIK_MODEL_DIR} ${startup_tools})
 
 # The daemon and a sender as separate processes over LCM, inside a private
 # network namespace (nothing leaves loopback).

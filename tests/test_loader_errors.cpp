@@ -187,7 +187,10 @@ TEST_F(LoaderErrors, TopLevelNotAMapping) {
   expectError(srsArmUrdf(), "- urdf\n- robot.urdf\n", "robot.yaml", "document", "expected a mapping");
 }
 
-TEST_F(LoaderErrors, EmptyConfig) { expectError(srsArmUrdf(), "", "robot.yaml", "document", "expected a mapping"); }
+TEST_F(LoaderErrors, EmptyConfig) { expectError(srsArmUrdf(), "", "robot.yaml", "file", "is empty"); }
+TEST_F(LoaderErrors, CommentOnlyConfig) {
+  expectError(srsArmUrdf(), "# nothing\n", "robot.yaml", "document", "expected a mapping");
+}
 
 TEST_F(LoaderErrors, UnknownTopLevelKey) {
   expectError(srsArmUrdf(), config() + "tolerance: 1\n", "robot.yaml", "config.tolerance (line 6)", "unknown key");

@@ -1,6 +1,8 @@
 # Command-line tools and benchmarks.
 find_package(orocos_kdl REQUIRED)
 
+add_subdirectory(common)
+
 # Builds Orocos KDL chains and trees from our Model: the independent
 # implementation that tests and benchmarks compare against.
 add_library(hrik_kdl_bridge kdl_bridge/kdl_from_model.cpp)
@@ -8,33 +10,37 @@ target_include_directories(hrik_kdl_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kd
 target_link_libraries(hrik_kdl_bridge PUBLIC hrik_core ${orocos_kdl_LIBRARIES})
 
 add_executable(hrik_selfmotion selfmotion/selfmotion_main.cpp)
-target_link_libraries(hrik_selfmotion PRIVATE hrik_loader)
+target_link_libraries(hrik_selfmotion PRIVATE hrik_loader hrik_tools_common)
 
 # Solves a file of targets with the configured solver; also writes reachable targets.
-add_executable(hrik_batch batch/batch_main.cpp batch/target_line.cpp batch/configurations.cpp)
-target_link_libraries(hrik_batch PRIVATE hrik_loader)
+# The target-line parser is its own library: the fuzzer links it too.
+add_library(hrik_batch_lines batch/target_line.cpp)
+target_include_directories(hrik_batch_lines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/batch)
+target_link_libraries(hrik_batch_lines PUBLIC hrik_tools_common)
+add_executable(hrik_batch batch/batch_main.cpp batch/configurations.cpp)
+target_link_libraries(hrik_batch PRIVATE hrik_batch_lines hrik_loader)
 
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_bench_kinematics bench/bench_kinematics.cpp)
-  target_link_libraries(hrik_bench_kinematics PRIVATE hrik_loader hrik_kdl_bridge)
+  target_link_libraries(hrik_bench_kinematics PRIVATE hrik_loader hrik_kdl_bridge hrik_tools_common)
   target_compile_definitions(hrik_bench_kinematics PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_bench_arm_ik bench/bench_arm_ik.cpp)
-  target_link_libraries(hrik_bench_arm_ik PRIVATE hrik_loader hrik_kdl_bridge)
+  target_link_libraries(hrik_bench_arm_ik PRIVATE hrik_loader hrik_kdl_bridge hrik_tools_common)
   target_compile_definitions(hrik_bench_arm_ik PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_bench_whole_body bench/bench_whole_body.cpp)
-  target_link_libraries(hrik_bench_whole_body PRIVATE hrik_loader hrik_kdl_bridge)
+  target_link_libraries(hrik_bench_whole_body PRIVATE hrik_loader hrik_kdl_bridge hrik_tools_common)
   target_compile_definitions(hrik_bench_whole_body PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 # Sends TCP targets to the daemon over LCM (tray demo, random, replay).
 add_executable(hrik_target_sender sender/target_sender_main.cpp)
-target_link_libraries(hrik_target_sender PRIVATE hrik_rt hrik_loader)
+target_link_libraries(hrik_target_sender PRIVATE hrik_rt hrik_loader hrik_tools_common)
 target_compile_definitions(hrik_target_sender PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 
 # The source's experiment (docs/experiments.md): error rate and solve time of
@@ -44,7 +50,7 @@ if(HRIK_BUILD_BENCHMARKS)
                  experiments/experiment_workload.cpp experiments/experiment_cases.cpp
                  experiments/experiment_report.cpp experiments/progress.cpp
                  experiments/parametrisation_search.cpp)
-  target_link_libraries(hrik_experiment PRIVATE hrik_loader hrik_kdl_bridge)
+  target_link_libraries(hrik_experiment PRIVATE hrik_loader hrik_kdl_bridge hrik_tools_common)
   target_compile_definitions(hrik_experiment PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}"
                              HRIK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()

@@ -8,6 +8,7 @@
 #include "hrik/kinematics.h"
 #include "hrik/srs_geometry.h"
 #include "sidecar_reader.h"
+#include "text_file.h"
 #include "urdf_reader.h"
 
 namespace hrik {
@@ -185,7 +186,9 @@ bool addArm(const std::string& file, const loader::ArmSpec& spec, double tol, co
 
 }  // namespace
 
-std::unique_ptr<Model> loadModel(const std::string& config_path, LoadError* error) {
+namespace {
+
+std::unique_ptr<Model> loadModelOrThrow(const std::string& config_path, LoadError* error) {
   ErrorSink sink;
   auto fail = [&]() -> std::unique_ptr<Model> {
     if (error) *error = sink.error;
@@ -225,6 +228,17 @@ std::unique_ptr<Model> loadModel(const std::string& config_path, LoadError* erro
   for (const auto& a : sidecar.arms)
     if (!addArm(config_path, a, sidecar.srs_tolerance, frames, *m, sink)) return fail();
   return m;
+}
+
+}  // namespace
+
+std::unique_ptr<Model> loadModel(const std::string& config_path, LoadError* error) {
+  try {
+    return loadModelOrThrow(config_path, error);
+  } catch (const std::exception& e) {  // out of memory, or a library's exception nobody foresaw
+    if (error) *error = {loader::printablePath(config_path), "file", std::string("cannot load: ") + e.what()};
+    return nullptr;
+  }
 }
 
 }  // namespace hrik

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "model_loader.h"
+#include "text_file.h"
 
 namespace hrik::loader {
 
@@ -153,11 +154,11 @@ bool readArms(Reader& r, const YAML::Node& list, Sidecar& out) {
 }  // namespace
 
 bool readSidecarDocument(const std::string& path, Sidecar& out, ErrorSink& sink) {
+  std::string text;
+  if (!readTextFile(path, "config file", &text, sink)) return false;
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return sink.fail(path, "file", "cannot open the config file");
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     return sink.fail(path, "line " + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
   }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "load_error_sink.h"
+#include "text_file.h"
 
 namespace hrik {
 
@@ -281,11 +282,11 @@ bool readVariant(ConfigReader& r, const YAML::Node& root, SolverConfig& out) {
 }
 
 bool readDocument(const std::string& path, SolverConfig& out, ErrorSink& sink) {
+  std::string text;
+  if (!readTextFile(path, "solver config file", &text, sink)) return false;
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return sink.fail(path, "file", "cannot open the solver config file");
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     return sink.fail(path, "line " + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
   }
@@ -317,6 +318,8 @@ bool loadSolverConfig(const std::string& path, SolverConfig* out, LoadError* err
     ok = readDocument(path, c, sink);
   } catch (const YAML::Exception& e) {  // anything the checks above did not foresee
     ok = sink.fail(path, e.mark.line >= 0 ? "line " + std::to_string(e.mark.line + 1) : "document", e.msg);
+  } catch (const std::exception& e) {  // out of memory, or a library's exception nobody foresaw
+    ok = sink.fail(loader::printablePath(path), "file", std::string("cannot load: ") + e.what());
   }
   if (!ok) {
     if (error) *error = sink.error;

@@ -4,8 +4,9 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <exception>
+
+#include "text_file.h"
 
 namespace hrik::loader {
 
@@ -38,14 +39,18 @@ const char* typeName(int type) {
 }  // namespace
 
 bool readUrdfTree(const std::string& path, Model& m, std::vector<MimicSpec>& mimics, ErrorSink& sink) {
-  std::ifstream in(path);
-  if (!in) return sink.fail(path, "file", "cannot open the URDF file");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string text;
+  if (!readTextFile(path, "URDF file", &text, sink)) return false;
 
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(text.str());
+  urdf::ModelInterfaceSharedPtr urdf;
+  try {
+    urdf = urdf::parseURDF(text);
+  } catch (const std::exception& e) {  // urdfdom reports most errors by returning null, not all
+    if (!handler.messages.empty()) handler.messages += "; ";
+    handler.messages += e.what();
+  }
   console_bridge::restorePreviousOutputHandler();
   if (!urdf) {
     return sink.fail(path, "robot",

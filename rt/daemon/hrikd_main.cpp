@@ -17,7 +17,9 @@
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/latency_table.h"
 #include "hrik_rt/lcm_bridge.h"
+#include "main_guard.h"
 #include "model_loader.h"
+#include "options.h"
 #include "solver_config.h"
 
 namespace {
@@ -42,89 +44,82 @@ struct Options {
   ThreadSetup lcm_thread{0, -1, 0};  // the LCM I/O thread: normal scheduling by default
 };
 
-void usage(FILE* f) {
-  std::fprintf(f,
-               "usage: hrikd [options]\n"
-               "  --model FILE          robot sidecar YAML (default: the shipped justin)\n"
-               "  --lcm-url URL         LCM provider (default %s: this machine only)\n"
-               "  --demo                publish the built-in tray demo target stream\n"
-               "  --demo-rate HZ        demo target rate (default 100)\n"
-               "  --duration S          stop after S seconds (default: run until SIGINT/SIGTERM)\n"
-               "  --print-period S      status line every S seconds (default 1, 0: none)\n"
-               "  --loop-hz N           loop rate (default 1000)\n"
-               "  --ik-divider N        IK every N loop cycles (default 10: 100 Hz)\n"
-               "  --ik-lead-us US       IK starts this long before its loop cycle (default 500)\n"
-               "  --ik-warmup-us US     and wakes this much earlier for a warm-up solve, 0 = none (default 300)\n"
-               "  --watchdog-ms MS      hold the command after MS without targets (default 200)\n"
-               "  --stale-ms MS         reject targets older than MS (sender utime, default 100)\n"
-               "  --loop-priority P     SCHED_FIFO priority of the loop (default 80, 0: normal)\n"
-               "  --ik-priority P       SCHED_FIFO priority of the IK task (default 70, 0: normal)\n"
-               "  --loop-cpu N, --ik-cpu N   pin the threads (default: not pinned)\n"
-               "  --loop-spin-us US, --ik-spin-us US   poll the clock this long before each deadline\n"
-               "                        (default 200: late timer wake-ups on virtual machines; 0: sleep only)\n"
-               "  --lcm-priority P, --lcm-cpu N   the LCM I/O thread (default: normal scheduling, not pinned)\n"
-               "  --no-mlock            do not lock memory\n"
-               "  --config FILE         solver configuration (docs/solver_config.md; default: built-in defaults)\n"
-               "  --targets-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n",
-               kDefaultLcmUrl);
+std::string usage() {
+  return std::string(
+             "usage: hrikd [options]\n"
+             "  --model FILE          robot sidecar YAML (default: the shipped justin)\n"
+             "  --lcm-url URL         LCM provider (default ") +
+         kDefaultLcmUrl +
+         ": this machine only)\n"
+         "  --demo                publish the built-in tray demo target stream\n"
+         "  --demo-rate HZ        demo target rate (default 100)\n"
+         "  --duration S          stop after S seconds (default: run until SIGINT/SIGTERM)\n"
+         "  --print-period S      status line every S seconds (default 1, 0: none)\n"
+         "  --loop-hz N           loop rate (default 1000)\n"
+         "  --ik-divider N        IK every N loop cycles (default 10: 100 Hz)\n"
+         "  --ik-lead-us US       IK starts this long before its loop cycle (default 500)\n"
+         "  --ik-warmup-us US     and wakes this much earlier for a warm-up solve, 0 = none (default 300)\n"
+         "  --watchdog-ms MS      brake to rest and hold after MS without targets (default 200)\n"
+         "  --stale-ms MS         reject targets older than MS (sender utime, default 100)\n"
+         "  --loop-priority P     SCHED_FIFO priority of the loop (default 80, 0: normal)\n"
+         "  --ik-priority P       SCHED_FIFO priority of the IK task (default 70, 0: normal)\n"
+         "  --loop-cpu N, --ik-cpu N   pin the threads (default: not pinned)\n"
+         "  --loop-spin-us US, --ik-spin-us US   poll the clock this long before each deadline\n"
+         "                        (default 200: late timer wake-ups on virtual machines; 0: sleep only)\n"
+         "  --lcm-priority P, --lcm-cpu N   the LCM I/O thread (default: normal scheduling, not pinned)\n"
+         "  --no-mlock            do not lock memory\n"
+         "  --config FILE         solver configuration (docs/solver_config.md; default: built-in defaults)\n"
+         "  --targets-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n";
 }
 
-bool parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "hrikd: %s needs a value\n", name);
-        std::exit(2);
+void parse(int argc, char** argv, Options& o) {
+  tools::Options p("hrikd", usage());
+  // Durations given in ms or us, kept in ns.
+  const auto duration = [&p](const char* name, std::int64_t* out, double unit_ns, double lo, double hi) {
+    p.custom(name, [=](const std::string& v, std::string* error) {
+      double d;
+      if (!tools::parseNumber(v, &d) || !(d >= lo && d <= hi)) {
+        *error = "a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+        return false;
       }
-      return argv[++i];
-    };
-    // A number in [lo, hi]; anything else is a start-up error naming the option.
-    auto number = [&](const char* name, double lo = 0.0, double hi = 1e9) {
-      const char* v = value(name);
-      char* end = nullptr;
-      const double d = std::strtod(v, &end);
-      if (end == v || *end != '\0' || !(d >= lo && d <= hi)) {
-        std::fprintf(stderr, "hrikd: %s: '%s' is not a number in [%g, %g]\n", name, v, lo, hi);
-        std::exit(2);
-      }
-      return d;
-    };
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      std::exit(0);
-    } else if (a == "--model") o.model = value("--model");
-    else if (a == "--lcm-url") o.url = value("--lcm-url");
-    else if (a == "--demo") o.demo = true;
-    else if (a == "--demo-rate") o.demo_rate_hz = number("--demo-rate", 0.1, 10000);
-    else if (a == "--duration") o.duration_s = number("--duration", 0, 1e7);
-    else if (a == "--print-period") o.print_period_s = number("--print-period", 0, 1e6);
-    else if (a == "--loop-hz") o.runtime.loop_hz = static_cast<int>(number("--loop-hz", 1, 20000));
-    else if (a == "--ik-divider") o.runtime.ik_divider = static_cast<int>(number("--ik-divider", 1, 1000));
-    else if (a == "--ik-lead-us") o.runtime.ik_lead_ns = static_cast<std::int64_t>(number("--ik-lead-us", 0, 1e6) * 1e3);
-    else if (a == "--ik-warmup-us") o.runtime.ik_warmup_ns = static_cast<std::int64_t>(number("--ik-warmup-us", 0, 5e3) * 1e3);
-    else if (a == "--watchdog-ms") o.runtime.watchdog_ns = static_cast<std::int64_t>(number("--watchdog-ms", 1, 1e6) * 1e6);
-    else if (a == "--stale-ms") o.checks.max_age_us = static_cast<std::int64_t>(number("--stale-ms", 1, 1e6) * 1e3);
-    else if (a == "--loop-priority") o.runtime.loop_thread.priority = static_cast<int>(number("--loop-priority", 0, 99));
-    else if (a == "--ik-priority") o.runtime.ik_thread.priority = static_cast<int>(number("--ik-priority", 0, 99));
-    else if (a == "--loop-cpu") o.runtime.loop_thread.cpu = static_cast<int>(number("--loop-cpu", 0, 1023));
-    else if (a == "--ik-cpu") o.runtime.ik_thread.cpu = static_cast<int>(number("--ik-cpu", 0, 1023));
-    else if (a == "--loop-spin-us") o.runtime.loop_thread.spin_ns = static_cast<std::int64_t>(number("--loop-spin-us", 0, 1000) * 1e3);
-    else if (a == "--ik-spin-us") o.runtime.ik_thread.spin_ns = static_cast<std::int64_t>(number("--ik-spin-us", 0, 10000) * 1e3);
-    else if (a == "--lcm-priority") o.lcm_thread.priority = static_cast<int>(number("--lcm-priority", 0, 99));
-    else if (a == "--lcm-cpu") o.lcm_thread.cpu = static_cast<int>(number("--lcm-cpu", 0, 1023));
-    else if (a == "--no-mlock") o.runtime.lock_memory = false;
-    else if (a == "--config") o.config = value("--config");
-    else if (a == "--targets-channel") o.channels.targets = value("--targets-channel");
-    else if (a == "--joint-state-channel") o.channels.joint_state = value("--joint-state-channel");
-    else if (a == "--command-channel") o.channels.command = value("--command-channel");
-    else if (a == "--stats-channel") o.channels.stats = value("--stats-channel");
-    else {
-      std::fprintf(stderr, "hrikd: unknown option '%s' (--help lists them)\n", a.c_str());
-      return false;
-    }
-  }
-  return true;
+      *out = static_cast<std::int64_t>(d * unit_ns);
+      return true;
+    });
+  };
+  p.text("--model", &o.model);
+  p.text("--lcm-url", &o.url);
+  p.flag("--demo", &o.demo);
+  p.number("--demo-rate", &o.demo_rate_hz, 0.1, 10000);
+  p.number("--duration", &o.duration_s, 0, 1e7);
+  p.number("--print-period", &o.print_period_s, 0, 1e6);
+  p.integer("--loop-hz", &o.runtime.loop_hz, 1, 20000);
+  p.integer("--ik-divider", &o.runtime.ik_divider, 1, 1000);
+  duration("--ik-lead-us", &o.runtime.ik_lead_ns, 1e3, 0, 1e6);
+  duration("--ik-warmup-us", &o.runtime.ik_warmup_ns, 1e3, 0, 5e3);
+  duration("--watchdog-ms", &o.runtime.watchdog_ns, 1e6, 1, 1e6);
+  p.custom("--stale-ms", [&o](const std::string& v, std::string* error) {
+    double d;
+    if (!tools::parseNumber(v, &d) || !(d >= 1 && d <= 1e6)) return *error = "a number in [1, 1000000]", false;
+    o.checks.max_age_us = static_cast<std::int64_t>(d * 1e3);
+    return true;
+  });
+  p.integer("--loop-priority", &o.runtime.loop_thread.priority, 0, 99);
+  p.integer("--ik-priority", &o.runtime.ik_thread.priority, 0, 99);
+  p.integer("--loop-cpu", &o.runtime.loop_thread.cpu, 0, 1023);
+  p.integer("--ik-cpu", &o.runtime.ik_thread.cpu, 0, 1023);
+  duration("--loop-spin-us", &o.runtime.loop_thread.spin_ns, 1e3, 0, 1000);
+  duration("--ik-spin-us", &o.runtime.ik_thread.spin_ns, 1e3, 0, 10000);
+  p.integer("--lcm-priority", &o.lcm_thread.priority, 0, 99);
+  p.integer("--lcm-cpu", &o.lcm_thread.cpu, 0, 1023);
+  bool no_mlock = false;
+  p.flag("--no-mlock", &no_mlock);
+  p.text("--config", &o.config);
+  p.text("--targets-channel", &o.channels.targets);
+  p.text("--joint-state-channel", &o.channels.joint_state);
+  p.text("--command-channel", &o.channels.command);
+  p.text("--stats-channel", &o.channels.stats);
+  p.parse(argc, argv);
+  if (no_mlock) o.runtime.lock_memory = false;
 }
 
 // The built-in demo sender: a thread with its own LCM instance, so the
@@ -163,9 +158,9 @@ void runDemo(const Model& model, const Options& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   Options o;
-  if (!parse(argc, argv, o)) return 2;
+  parse(argc, argv, o);
   LoadError error;
   const std::unique_ptr<Model> model = loadModel(o.model, &error);
   if (!model) {
@@ -251,3 +246,5 @@ int main(int argc, char** argv) {
   std::printf("\n%s", latencyTable(s).c_str());
   return 0;
 }
+
+int main(int argc, char** argv) { return hrik::tools::guardedMain("hrikd", argc, argv, run); }

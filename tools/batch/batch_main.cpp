@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -16,9 +17,12 @@
 
 #include "configurations.h"
 #include "hrik/solver.h"
+#include "main_guard.h"
 #include "model_loader.h"
+#include "options.h"
 #include "solver_config.h"
 #include "target_line.h"
+#include "text_file.h"
 
 namespace {
 
@@ -51,7 +55,7 @@ const char* kUsage =
 
 struct Options {
   std::string model, config, in = "-", out = "-";
-  long make_targets = -1;  // -1: solve
+  std::int64_t make_targets = -1;  // -1: solve
   std::uint64_t seed = 1;
   double init_noise = -1;  // radians; < 0: no 'init' written
 };
@@ -60,56 +64,25 @@ struct Options {
   std::cerr << "hrik_batch: " << message << "\n";
   std::exit(2);
 }
-[[noreturn]] void usageError(const std::string& message) {
-  startupError(message + "\n(hrik_batch --help lists the options)");
-}
 
-bool parseUnsigned(const std::string& s, unsigned long long* out) {
-  if (s.empty() || s[0] == '-' || s[0] == '+') return false;
-  char* end = nullptr;
-  errno = 0;
-  *out = std::strtoull(s.c_str(), &end, 10);
-  return *end == '\0' && errno != ERANGE;
-}
+// Targets files may be far larger than a robot description.
+constexpr std::int64_t kMaxTargetsFileBytes = std::int64_t{1} << 40;
 
 Options parseOptions(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      std::exit(0);
-    }
-    if (a != "--model" && a != "--config" && a != "--in" && a != "--out" && a != "--make-targets" && a != "--seed" &&
-        a != "--init-noise")
-      usageError("unknown option '" + a + "'");
-    if (i + 1 >= argc) usageError("option " + a + " needs a value");
-    const std::string v = argv[++i];
-    unsigned long long n = 0;
-    if (a == "--model") o.model = v;
-    if (a == "--config") o.config = v;
-    if (a == "--in") o.in = v;
-    if (a == "--out") o.out = v;
-    if (a == "--make-targets") {
-      if (!parseUnsigned(v, &n) || n > 100000000ull)
-        usageError("--make-targets must be an integer in [0, 100000000], got '" + v + "'");
-      o.make_targets = static_cast<long>(n);
-    }
-    if (a == "--seed") {
-      if (!parseUnsigned(v, &n)) usageError("--seed must be a non-negative 64-bit integer, got '" + v + "'");
-      o.seed = n;
-    }
-    if (a == "--init-noise") {
-      char* end = nullptr;
-      o.init_noise = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(o.init_noise >= 0.0 && o.init_noise <= 10.0))
-        usageError("--init-noise must be a number of radians in [0, 10], got '" + v + "'");
-    }
-  }
-  if (o.model.empty()) usageError("--model is required");
-  if (o.make_targets >= 0 && !o.config.empty()) usageError("--config does not apply to --make-targets");
-  if (o.make_targets >= 0 && o.in != "-") usageError("--in does not apply to --make-targets");
-  if (o.make_targets < 0 && o.init_noise >= 0) usageError("--init-noise needs --make-targets");
+  tools::Options p("hrik_batch", kUsage);
+  p.text("--model", &o.model);
+  p.text("--config", &o.config);
+  p.text("--in", &o.in);
+  p.text("--out", &o.out);
+  p.integer("--make-targets", &o.make_targets, 0, 100000000);
+  p.unsignedInteger("--seed", &o.seed);
+  p.number("--init-noise", &o.init_noise, 0.0, 10.0);
+  p.parse(argc, argv);
+  if (o.model.empty()) p.fail("--model is required");
+  if (o.make_targets >= 0 && !o.config.empty()) p.fail("--config does not apply to --make-targets");
+  if (o.make_targets >= 0 && o.in != "-") p.fail("--in does not apply to --make-targets");
+  if (o.make_targets < 0 && o.init_noise >= 0) p.fail("--init-noise needs --make-targets");
   return o;
 }
 
@@ -117,7 +90,7 @@ Options parseOptions(int argc, char** argv) {
 FILE* openOutput(const std::string& path) {
   if (path == "-") return stdout;
   FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) startupError(path + ": cannot create the output file");
+  if (f == nullptr) startupError(path + ": cannot create the output file: " + std::strerror(errno));
   return f;
 }
 
@@ -130,13 +103,13 @@ void printPose(FILE* out, const Pose<double>& p) {
 int makeTargets(const Model& m, const Options& o) {
   FILE* out = openOutput(o.out);
   std::mt19937_64 rng(o.seed);
-  std::fprintf(out, "# hrik_batch --make-targets %ld --seed %" PRIu64 " for model %s\n# per arm:", o.make_targets,
-               o.seed, m.name.c_str());
+  std::fprintf(out, "# hrik_batch --make-targets %lld --seed %" PRIu64 " for model %s\n# per arm:",
+               static_cast<long long>(o.make_targets), o.seed, m.name.c_str());
   for (int a = 0; a < m.num_arms; ++a) std::fprintf(out, " %s: x y z qw qx qy qz", m.arms[a].name.c_str());
   if (o.init_noise >= 0) std::fprintf(out, " init (%d joints, +-%g rad from the target's own)", m.num_joints, o.init_noise);
   std::fprintf(out, "\n");
   LinkFrames<double> frames;
-  for (long n = 0; n < o.make_targets; ++n) {
+  for (std::int64_t n = 0; n < o.make_targets; ++n) {
     JointVector<double> q{};
     if (!batch::randomValidConfiguration(m, rng, &q))
       startupError("model '" + std::string(m.name.view()) + "': no configuration within the limits found");
@@ -183,6 +156,8 @@ int solveAll(const Model& m, const Options& o) {
   if (!solver.valid()) startupError("model '" + std::string(m.name.view()) + "': no solver covers this model");
   std::ifstream file;
   if (o.in != "-") {
+    loader::ErrorSink sink;
+    if (!loader::checkInputFile(o.in, "targets file", kMaxTargetsFileBytes, sink)) startupError(sink.error.what());
     file.open(o.in);
     if (!file) startupError(o.in + ": cannot open the targets file");
   }
@@ -226,10 +201,12 @@ int solveAll(const Model& m, const Options& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const Options o = parseOptions(argc, argv);
   LoadError err;
   const std::unique_ptr<Model> model = loadModel(o.model, &err);
   if (!model) startupError(err.what());
   return o.make_targets >= 0 ? makeTargets(*model, o) : solveAll(*model, o);
 }
+
+int main(int argc, char** argv) { return hrik::tools::guardedMain("hrik_batch", argc, argv, run); }

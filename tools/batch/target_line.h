@@ -1,11 +1,12 @@
 #pragma once
-// One line of hrik_batch input (docs/batch.md): per arm in the model's arm
-// order `x y z qw qx qy qz` or `-`, then optionally `init` and one value per
+// One line of hrik_batch input (docs/batch.md): the arms' poses (the tools'
+// pose-line parser, pose_line.h), then optionally `init` and one value per
 // joint.
 #include <array>
 #include <string>
 
 #include "hrik/kinematics.h"
+#include "pose_line.h"
 
 namespace hrik::batch {
 
@@ -16,11 +17,8 @@ struct TargetLine {
   JointVector<double> q_init{};  // all joints, when has_init
 };
 
-// Quaternions further than this from unit norm are rejected, not normalised.
-constexpr double kQuaternionTolerance = 1e-6;
-
-// True for a line with nothing but blanks or a '#' comment.
-bool isBlankOrComment(const std::string& line);
+using tools::isBlankOrComment;
+using tools::kQuaternionTolerance;
 
 // Parses a non-blank line. On failure returns false with a message saying
 // what is wrong (without file or line: the caller knows those).

@@ -24,6 +24,7 @@
 #include "hrik/arm_ik.h"
 #include "kdl_from_model.h"
 #include "bench_common.h"
+#include "main_guard.h"
 #include "latency_stats.h"
 
 namespace {
@@ -40,7 +41,7 @@ struct Outcome {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const bench::Args args = bench::parseArgs(argc, argv, "lwr.yaml", "targets", 20000, 300);
   const int targets = args.count;
   const std::string& markdown = args.markdown;
@@ -177,3 +178,5 @@ int main(int argc, char** argv) {
   if (!markdown.empty()) std::ofstream(markdown) << table;
   return 0;
 }
+
+int main(int argc, char** argv) { return hrik::tools::guardedMain("hrik_bench_arm_ik", argc, argv, run); }

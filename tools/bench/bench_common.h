@@ -9,6 +9,7 @@
 
 #include "hrik/kinematics.h"
 #include "model_loader.h"
+#include "options.h"
 
 namespace hrik::bench {
 
@@ -22,28 +23,27 @@ struct Args {
 inline Args parseArgs(int argc, char** argv, const std::string& default_model, const std::string& count_flag,
                       int default_count, int quick_count) {
   Args a{std::string(HRIK_MODEL_DIR) + "/" + default_model, "", default_count};
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    if (s == "--model" && i + 1 < argc) a.model_path = argv[++i];
-    else if (s == "--" + count_flag && i + 1 < argc) a.count = std::max(10, std::atoi(argv[++i]));
-    else if (s == "--quick") a.count = quick_count;
-    else if (s == "--markdown" && i + 1 < argc) a.markdown = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: %s [--model FILE.yaml] [--%s N] [--quick] [--markdown FILE]\n", argv[0],
-                   count_flag.c_str());
-      std::exit(2);
-    }
-  }
+  const std::string count_option = "--" + count_flag;
+  const std::string usage = std::string("usage: ") + argv[0] + " [--model FILE.yaml] [" + count_option +
+                            " N] [--quick] [--markdown FILE]\n";
+  tools::Options p(argv[0], usage);
+  bool quick = false;
+  p.text("--model", &a.model_path);
+  p.integer(count_option.c_str(), &a.count, 10, 100000000);
+  p.flag("--quick", &quick);
+  p.text("--markdown", &a.markdown);
+  p.parse(argc, argv);
+  if (quick) a.count = quick_count;
   return a;
 }
 
-// The model, or a message naming file and element and exit code 1.
+// The model, or a message naming file and element and exit code 2.
 inline std::unique_ptr<Model> loadOrExit(const std::string& path) {
   LoadError err;
   auto m = loadModel(path, &err);
   if (!m) {
     std::fprintf(stderr, "error: %s\n", err.what().c_str());
-    std::exit(1);
+    std::exit(2);
   }
   return m;
 }

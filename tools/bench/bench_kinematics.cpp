@@ -20,6 +20,7 @@
 #include "hrik/srs_analysis.h"
 #include "kdl_from_model.h"
 #include "bench_common.h"
+#include "main_guard.h"
 #include "latency_stats.h"
 
 namespace {
@@ -54,7 +55,7 @@ volatile double g_sink = 0;  // keeps results alive
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const bench::Args args = bench::parseArgs(argc, argv, "justin.yaml", "samples", 20000, 500);
   const int samples = args.count;
   const std::string& markdown = args.markdown;
@@ -157,3 +158,5 @@ int main(int argc, char** argv) {
   if (!markdown.empty()) std::ofstream(markdown) << table;
   return 0;
 }
+
+int main(int argc, char** argv) { return hrik::tools::guardedMain("hrik_bench_kinematics", argc, argv, run); }

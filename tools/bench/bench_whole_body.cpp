@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "main_guard.h"
 #include "hrik/nonlinear_solver.h"
 #include "hrik/solver.h"
 #include "hrik/whole_body_solver.h"
@@ -74,7 +75,7 @@ Targets tcpTargets(const Model& m, const JointVector<double>& q) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const bench::Args args = bench::parseArgs(argc, argv, "justin.yaml", "targets", 20000, 300);
   const auto model = bench::loadOrExit(args.model_path);
   const Model& m = *model;
@@ -336,3 +337,5 @@ int main(int argc, char** argv) {
   if (!args.markdown.empty()) std::ofstream(args.markdown) << table;
   return 0;
 }
+
+int main(int argc, char** argv) { return hrik::tools::guardedMain("hrik_bench_whole_body", argc, argv, run); }

@@ -24,6 +24,7 @@
 #include "experiment_report.h"
 #include "experiment_workload.h"
 #include "hrik/validity.h"
+#include "main_guard.h"
 #include "progress.h"
 
 namespace {
@@ -53,7 +54,7 @@ int runPlots(const Options& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const Options o = parseOptions(argc, argv);
   const auto model = bench::loadOrExit(o.model_path);
   const Model& m = *model;
@@ -119,3 +120,5 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "wrote %s and %s\n", csv_path.c_str(), summary_path.c_str());
   return o.plots ? runPlots(o) : 0;
 }
+
+int main(int argc, char** argv) { return hrik::tools::guardedMain("hrik_experiment", argc, argv, run); }

@@ -4,37 +4,44 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <type_traits>
+
+#include "options.h"
 
 namespace hrik::experiment {
 
 namespace {
 
-[[noreturn]] void usage(const char* argv0) {
-  std::fprintf(stderr,
-               "usage: %s [--model NAME|FILE.yaml] [--targets N] [--seed S] [--eps LIST] [--n LIST]\n"
-               "          [--iterative-n LIST] [--iterative-restarts LIST] [--kdl-targets M] [--search-levels LIST] [--out DIR] [--plots] [--quick]\n"
-               "  LIST: comma-separated; --eps in degrees, 'none' = uniformly random guess\n",
-               argv0);
-  std::exit(2);
-}
+const char* kUsage =
+    "usage: hrik_experiment [--model NAME|FILE.yaml] [--targets N] [--seed S] [--eps LIST] [--n LIST]\n"
+    "          [--iterative-n LIST] [--iterative-restarts LIST] [--kdl-targets M] [--search-levels LIST] [--out DIR]\n"
+    "          [--plots] [--quick]\n"
+    "  LIST: comma-separated; --eps in degrees, 'none' = uniformly random guess\n";
 
+// A comma-separated list of non-negative numbers (whole ones for budgets),
+// 'none' too where allowed.
 template <class T>
-std::vector<T> parseList(const std::string& s, const char* argv0, bool allow_none = false) {
-  std::vector<T> out;
+bool parseList(const std::string& s, std::vector<T>* out, std::string* error, bool allow_none = false) {
+  std::vector<T> v;
   std::stringstream in(s);
   std::string item;
   while (std::getline(in, item, ',')) {
     if (allow_none && item == "none") {
-      out.push_back(static_cast<T>(kNoGuess));
+      v.push_back(static_cast<T>(kNoGuess));
       continue;
     }
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || v < 0) usage(argv0);
-    out.push_back(static_cast<T>(v));
+    double d;
+    const bool whole = std::is_integral_v<T>;
+    if (!tools::parseNumber(item, &d) || d < 0 || d > 1e9 || (whole && d != static_cast<double>(static_cast<long long>(d)))) {
+      *error = std::string("a comma-separated list of non-negative ") + (whole ? "whole numbers" : "numbers") +
+               (allow_none ? " or 'none'" : "");
+      return false;
+    }
+    v.push_back(static_cast<T>(d));
   }
-  if (out.empty()) usage(argv0);
-  return out;
+  if (v.empty()) return *error = "a non-empty list", false;
+  *out = v;
+  return true;
 }
 
 // A bare name (justin, lwr, iiwa14) means the shipped model of that name.
@@ -48,32 +55,37 @@ std::string modelPath(const std::string& s) {
 Options parseOptions(int argc, char** argv) {
   Options o;
   o.model_path = modelPath("justin");
-  bool targets_set = false, eps_set = false, n_set = false, kdl_set = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--model" && has_value) o.model_path = modelPath(argv[++i]);
-    else if (a == "--targets" && has_value) o.targets = std::max(1, std::atoi(argv[++i])), targets_set = true;
-    else if (a == "--seed" && has_value) o.seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (a == "--eps" && has_value) o.eps_deg = parseList<double>(argv[++i], argv[0], true), eps_set = true;
-    else if (a == "--n" && has_value) o.n = parseList<int>(argv[++i], argv[0]), n_set = true;
-    else if (a == "--iterative-n" && has_value) o.iterative_n = parseList<int>(argv[++i], argv[0]);
-    else if (a == "--iterative-restarts" && has_value) o.iterative_restarts = parseList<int>(argv[++i], argv[0]);
-    else if (a == "--kdl-targets" && has_value) o.kdl_targets = std::atoi(argv[++i]), kdl_set = true;
-    else if (a == "--search-levels" && has_value) o.search_levels = parseList<int>(argv[++i], argv[0]);
-    else if (a == "--out" && has_value) o.out_dir = argv[++i];
-    else if (a == "--plots") o.plots = true;
-    else if (a == "--quick") o.quick = true;
-    else usage(argv[0]);
-  }
+  tools::Options p("hrik_experiment", kUsage);
+  p.custom("--model", [&o](const std::string& v, std::string*) {
+    o.model_path = modelPath(v);
+    return true;
+  });
+  p.integer("--targets", &o.targets, 1, 100000000);
+  p.custom("--seed", [&o](const std::string& v, std::string* error) {
+    std::int64_t n;
+    if (!tools::parseInteger(v, &n) || n < 0) return *error = "a non-negative whole number", false;
+    o.seed = static_cast<unsigned long long>(n);
+    return true;
+  });
+  p.custom("--eps", [&o](const std::string& v, std::string* e) { return parseList(v, &o.eps_deg, e, true); });
+  p.custom("--n", [&o](const std::string& v, std::string* e) { return parseList(v, &o.n, e); });
+  p.custom("--iterative-n", [&o](const std::string& v, std::string* e) { return parseList(v, &o.iterative_n, e); });
+  p.custom("--iterative-restarts",
+           [&o](const std::string& v, std::string* e) { return parseList(v, &o.iterative_restarts, e); });
+  p.integer("--kdl-targets", &o.kdl_targets, -1, 100000000);
+  p.custom("--search-levels", [&o](const std::string& v, std::string* e) { return parseList(v, &o.search_levels, e); });
+  p.text("--out", &o.out_dir);
+  p.flag("--plots", &o.plots);
+  p.flag("--quick", &o.quick);
+  p.parse(argc, argv);
   for (int n : o.n)
-    if (n < 1) usage(argv[0]);
+    if (n < 1) p.fail("--n: every budget must be at least 1");
   // Quick: a smoke run of every code path (the test suite's), explicit options win.
   if (o.quick) {
-    if (!targets_set) o.targets = 200;
-    if (!eps_set) o.eps_deg = {0, 10, 90, kNoGuess};
-    if (!n_set) o.n = {5, 20};
-    if (!kdl_set) o.kdl_targets = 10;
+    if (!p.given("--targets")) o.targets = 200;
+    if (!p.given("--eps")) o.eps_deg = {0, 10, 90, kNoGuess};
+    if (!p.given("--n")) o.n = {5, 20};
+    if (!p.given("--kdl-targets")) o.kdl_targets = 10;
   }
   return o;
 }

@@ -21,7 +21,9 @@
 
 #include "hrik/kinematics.h"
 #include "hrik/srs_analysis.h"
+#include "main_guard.h"
 #include "model_loader.h"
+#include "options.h"
 
 namespace {
 
@@ -67,30 +69,14 @@ const char* kUsage =
 
 Options parseOptions(int argc, char** argv) {
   Options o;
-  bool have_model = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      std::exit(0);
-    }
-    if (a != "--model" && a != "--arm" && a != "--config" && a != "--samples" && a != "--out")
-      badInput("unknown option '" + a + "'");
-    if (i + 1 >= argc) badInput("option " + a + " needs a value");
-    const std::string v = argv[++i];
-    if (a == "--model") o.model = v, have_model = true;
-    if (a == "--arm") o.arm = v;
-    if (a == "--config") o.config = v;
-    if (a == "--out") o.out = v;
-    if (a == "--samples") {
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (end == v.c_str() || *end != '\0' || n < 3 || n > 10000000)
-        badInput("--samples must be an integer in [3, 10000000], got '" + v + "'");
-      o.samples = static_cast<int>(n);
-    }
-  }
-  if (!have_model) badInput("--model is required");
+  tools::Options p("hrik_selfmotion", kUsage);
+  p.text("--model", &o.model);
+  p.text("--arm", &o.arm);
+  p.text("--config", &o.config);
+  p.text("--out", &o.out);
+  p.integer("--samples", &o.samples, 3, 10000000);
+  p.parse(argc, argv);
+  if (!p.given("--model")) p.fail("--model is required");
   return o;
 }
 
@@ -99,10 +85,8 @@ std::vector<double> parseNumbers(const std::string& text) {
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (end == item.c_str() || *end != '\0' || !std::isfinite(v))
-      badInput("--config: '" + item + "' is not a number");
+    double v;
+    if (!tools::parseNumber(item, &v)) badInput("--config: '" + item + "' is not a number");
     x.push_back(v);
   }
   return x;
@@ -196,7 +180,7 @@ std::ofstream openCsv(const std::filesystem::path& path) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const Options opt = parseOptions(argc, argv);
   LoadError err;
   const std::unique_ptr<Model> model = loadModel(opt.model, &err);
@@ -352,3 +336,5 @@ int main(int argc, char** argv) {
   if (failures) fail(1, std::to_string(failures) + " consistency check(s) failed");
   return 0;
 }
+
+int main(int argc, char** argv) { return hrik::tools::guardedMain("hrik_selfmotion", argc, argv, run); }

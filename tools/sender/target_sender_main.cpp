@@ -14,12 +14,13 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <random>
 #include <sstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,11 @@
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/lcm_bridge.h"
+#include "main_guard.h"
 #include "model_loader.h"
+#include "options.h"
+#include "pose_line.h"
+#include "text_file.h"
 
 namespace {
 
@@ -41,8 +46,8 @@ struct Options {
   std::string mode = "tray", file, model = std::string(HRIK_MODEL_DIR) + "/justin.yaml";
   std::string url = kDefaultLcmUrl, channel = "HRIK_TCP_TARGETS";
   double rate = 100, duration = 0, step = 0.02;
-  long count = 0;
-  unsigned seed = 1;
+  std::int64_t count = 0, first_seq = 1;
+  std::uint64_t seed = 1;
 };
 
 struct Timed {
@@ -52,72 +57,81 @@ struct Timed {
 };
 
 bool readReplay(const std::string& path, const Model& m, std::vector<Timed>* out) {
-  std::ifstream in(path);
-  if (!in) {
-    std::fprintf(stderr, "hrik_target_sender: %s: cannot open\n", path.c_str());
+  loader::ErrorSink sink;
+  std::string text;
+  if (!loader::readTextFile(path, "replay file", &text, sink)) {
+    std::fprintf(stderr, "hrik_target_sender: %s\n", sink.error.what().c_str());
     return false;
   }
+  std::istringstream in(text);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
-    std::istringstream s(line);
+    if (tools::isBlankOrComment(line)) continue;
+    const std::vector<std::string> tokens = tools::lineTokens(line);
     Timed t;
-    bool ok = static_cast<bool>(s >> t.t);
-    for (int a = 0; a < m.num_arms && ok; ++a) {
-      std::string first;
-      ok = static_cast<bool>(s >> first);
-      if (!ok || first == "-") continue;
-      double v[7];
-      v[0] = std::strtod(first.c_str(), nullptr);
-      for (int k = 1; k < 7 && ok; ++k) ok = static_cast<bool>(s >> v[k]);
-      if (!ok) break;
-      t.active[a] = true;
-      t.pose[a].p = Eigen::Vector3d(v[0], v[1], v[2]);
-      // Sent as written (unnormalised): the daemon judges the quaternion.
-      const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-      t.pose[a].R = q.norm() > 0 ? q.normalized().toRotationMatrix() : Eigen::Matrix3d::Identity();
+    std::string error;
+    std::size_t i = 1;
+    tools::ArmPoses arms;
+    if (!tools::parseNumberToken(tokens[0], &t.t, &error) || !(t.t >= 0)) {
+      if (error.empty()) error = "the time must not be negative";
+      error = "time: " + error;
+    } else if (tools::parseArmPoses(m, tokens, &i, &arms, &error) && i < tokens.size()) {
+      error = "unexpected '" + tokens[i] + "' after the " + std::to_string(m.num_arms) + " arm target(s)";
     }
-    if (!ok) {
-      std::fprintf(stderr, "hrik_target_sender: %s:%d: expected 't' then %d arms of 'x y z qw qx qy qz' or '-'\n",
-                   path.c_str(), n, m.num_arms);
+    if (!error.empty()) {
+      std::fprintf(stderr, "hrik_target_sender: %s line %d: %s (expected 't' then per arm 'x y z qw qx qy qz' or '-')\n",
+                   path.c_str(), n, error.c_str());
       return false;
     }
+    t.active = arms.active;
+    t.pose = arms.pose;
     out->push_back(t);
   }
   return true;
 }
 
+const char* kUsage =
+    "usage: hrik_target_sender [--mode tray|random|replay] [--file F] [--model M] [--rate HZ]\n"
+    "       [--count N] [--duration S] [--step RAD] [--seed S] [--lcm-url URL] [--channel NAME]\n"
+    "  --mode      tray (default), random or replay (needs --file)\n"
+    "  --file      replay file: per line 't' (seconds from the start) then per arm 'x y z qw qx qy qz' or '-'\n"
+    "  --model     robot sidecar YAML (default: the shipped justin)\n"
+    "  --rate      targets per second (default 100; replay: the file's times)\n"
+    "  --count     stop after N targets (default: no limit)\n"
+    "  --duration  stop after S seconds (default: no limit)\n"
+    "  --step      random mode: radians per joint per target (default 0.02)\n"
+    "  --seed      random mode's seed (default 1)\n"
+    "  --first-seq first target's seq (default 1: a new stream)\n"
+    "  --lcm-url   LCM provider (default: this machine only)\n"
+    "  --channel   targets channel (default HRIK_TCP_TARGETS)\n";
+
+void parseOptions(int argc, char** argv, Options& o) {
+  tools::Options p("hrik_target_sender", kUsage);
+  p.custom("--mode", [&o](const std::string& v, std::string* error) {
+    if (v != "tray" && v != "random" && v != "replay") return *error = "one of tray, random, replay", false;
+    o.mode = v;
+    return true;
+  });
+  p.text("--file", &o.file);
+  p.text("--model", &o.model);
+  p.number("--rate", &o.rate, 0.001, 1e6);
+  p.integer("--count", &o.count, 0, INT64_MAX);
+  p.number("--duration", &o.duration, 0, 1e9);
+  p.number("--step", &o.step, 0, 10);
+  p.unsignedInteger("--seed", &o.seed);
+  p.integer("--first-seq", &o.first_seq, INT64_MIN + 1, INT64_MAX - 1);
+  p.text("--lcm-url", &o.url);
+  p.text("--channel", &o.channel);
+  p.parse(argc, argv);
+  if (o.mode == "replay" && o.file.empty()) p.fail("--mode replay needs --file");
+  if (o.mode != "replay" && !o.file.empty()) p.fail("--file applies to --mode replay only");
+}
+
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has = i + 1 < argc;
-    if (a == "--help" || a == "-h") {
-      std::printf("usage: hrik_target_sender [--mode tray|random|replay] [--file F] [--model M] [--rate HZ]\n"
-                  "       [--count N] [--duration S] [--step RAD] [--seed S] [--lcm-url URL] [--channel NAME]\n");
-      return 0;
-    } else if (a == "--mode" && has) o.mode = argv[++i];
-    else if (a == "--file" && has) o.file = argv[++i];
-    else if (a == "--model" && has) o.model = argv[++i];
-    else if (a == "--rate" && has) o.rate = std::atof(argv[++i]);
-    else if (a == "--count" && has) o.count = std::atol(argv[++i]);
-    else if (a == "--duration" && has) o.duration = std::atof(argv[++i]);
-    else if (a == "--step" && has) o.step = std::atof(argv[++i]);
-    else if (a == "--seed" && has) o.seed = static_cast<unsigned>(std::atol(argv[++i]));
-    else if (a == "--lcm-url" && has) o.url = argv[++i];
-    else if (a == "--channel" && has) o.channel = argv[++i];
-    else {
-      std::fprintf(stderr, "hrik_target_sender: bad option '%s' (--help lists them)\n", a.c_str());
-      return 2;
-    }
-  }
-  if (!(o.rate > 0) || (o.mode != "tray" && o.mode != "random" && o.mode != "replay") ||
-      (o.mode == "replay" && o.file.empty())) {
-    std::fprintf(stderr, "hrik_target_sender: need --rate > 0 and --mode tray, random or replay (with --file)\n");
-    return 2;
-  }
+  parseOptions(argc, argv, o);
   LoadError error;
   const auto model = loadModel(o.model, &error);
   if (!model) {
@@ -147,7 +161,7 @@ int main(int argc, char** argv) {
 
   const std::int64_t period = static_cast<std::int64_t>(1e9 / o.rate);
   const std::int64_t t0 = monotonicNs();
-  long sent = 0;
+  std::int64_t sent = 0;
   for (std::int64_t k = 0; !g_stop; ++k) {
     const std::int64_t due = t0 + k * period;
     const double t = (due - t0) * 1e-9;
@@ -186,10 +200,12 @@ int main(int argc, char** argv) {
       for (int c = 0; c < 3; ++c) msg.position[a][c] = target.pose[a].p[c];
       msg.orientation[a] = {q.w(), q.x(), q.y(), q.z()};
     }
-    msg.seq = ++sent;
+    msg.seq = o.first_seq + sent++;
     msg.utime = realtimeUs();
     lcm.publish(o.channel, &msg);
   }
-  std::fprintf(stderr, "hrik_target_sender: sent %ld targets on %s\n", sent, o.channel.c_str());
+  std::fprintf(stderr, "hrik_target_sender: sent %lld targets on %s\n", static_cast<long long>(sent), o.channel.c_str());
   return 0;
 }
+
+int main(int argc, char** argv) { return hrik::tools::guardedMain("hrik_target_sender", argc, argv, run); }
