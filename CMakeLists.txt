@@ -14,6 +14,7 @@ endif()
 option(HRIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HRIK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HRIK_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(HRIK_FUZZ "Build only the libFuzzer targets, with clang (tools/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # sqrt inlines to one instruction without the errno path; no other math changes.
@@ -33,6 +34,10 @@ set(HRIK_MODEL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 
 add_subdirectory(core)
 add_subdirectory(lcmtypes)
+if(HRIK_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(rt)
 add_subdirectory(tools)
 

@@ -71,6 +71,15 @@ target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader GTest::gtest_mai
 target_compile_definitions(hrik_rt_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_rt_tests DISCOVERY_TIMEOUT 60)
 
+# The fuzz targets (tests/fuzz/) on their seed corpus and on every input that
+# once broke one: the regressions of the fuzzing, without libFuzzer.
+add_executable(hrik_fuzz_replay_tests fuzz/test_fuzz_replay.cpp fuzz/fuzz_targets.cpp)
+target_link_libraries(hrik_fuzz_replay_tests PRIVATE hrik_rt hrik_batch_lines hrik_loader GTest::gtest_main)
+target_compile_definitions(hrik_fuzz_replay_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}"
+                           HRIK_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+gtest_discover_tests(hrik_fuzz_replay_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+                     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/lsan_suppressions.txt")
+
 # Allocation counting on the real-time threads: its own operator new.
 add_executable(hrik_rt_alloc_tests rt/test_rt_no_allocation.cpp)
 target_link_libraries(hrik_rt_alloc_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)

@@ -1,0 +1,57 @@
+# Solver configuration: the defaults, written out (docs/solver_config.md).
+# Every key is optional; a missing key keeps the value shown here.
+
+# Whole-body algorithm: subchains (real time, no restarts),
+# subchains-iterative (restarts from random torso poses while nothing valid
+# was found: planning and reachability checks), or nonlinear (the source's
+# baseline, LM over every joint: for comparison only).
+variant: subchains
+
+# Models with a torso or several arms (justin).
+whole_body:
+  max_iterations: 4         # LM iterations per run (at least 1)
+  max_recovery_rounds: 5    # more runs from the best point while nothing valid was found
+  cost_change_tolerance: 1.0e-4   # stop when a step lowers the cost by less than this
+  step_tolerance: 1.0e-6    # ... or moves the variables by less than this times their norm
+  restarts: 1000            # subchains-iterative only: restarts at most (at least 1 there)
+  seed: 1                   # random torso poses of the restarts, reseeded every solve
+  restart_search_levels: 5  # 2^levels arm-angle samples per arm and restart, 0..16
+  restart_draws: 16         # random torso poses tried per restart for one that keeps every wrist
+                            # in reach and elbow within its limits (cheap test: torso chain only)
+  derivatives: implicit     # implicit (the closed forms' joint rates) or finite-differences
+  difference_step: 1.0e-7   # radians: differences where the rates do not apply (or everywhere)
+  limit_margin_deg: 15      # c2 acts within this of a joint limit
+  singular_margin: 0.26     # c5 acts below this singularity distance (a sine: ~ 15 deg)
+  reach_margin: 1.0e-4      # metres: aim this far inside an arm's reach
+  still_scale: 0.01         # c4: TCP motion (m + rad) at which the extra motion weight halves
+  weights:                  # all >= 0
+    reach: 1.0e4            # per metre beyond the reach margin
+    beyond_limit: 100       # c2, per radian beyond a limit
+    c1_elbow: 0             # elbow preference; > 0 needs an elbow point for every arm
+    c2_limits: 1            # joint limits
+    c3_motion: 0.05         # joint motion from the previous command, per radian
+    c4_motion_still: 0.5    # extra motion weight while the targets stand still
+    c5_singular: 0.1        # singularity avoidance
+  # c1 targets per arm name, root frame, metres, e.g.
+  #   right: [0.3, -0.5, 0.8]
+  elbow_points: {}
+
+# Models that are a single S-R-S arm (lwr, iiwa14).
+arm:
+  max_iterations: 3                # LM iterations per solve (at least 1)
+  derivatives: finite-differences  # or automatic (Jets through the closed form)
+  difference_step: 1.0e-7          # radians
+  search_levels: 8                 # complete search: up to 2^levels arm angles, 0..16
+  limit_margin_deg: 15             # c2 acts within this of a joint limit
+  singular_margin: 0.26            # c5 acts below this singularity distance
+  weights:                         # all >= 0
+    c2_limits: 1
+    c3_motion: 0.05
+    c5_singular: 0.1
+
+# When a result counts as solved (both solvers).
+tolerances:
+  position: 1.0e-6   # metres, TCP
+  rotation: 1.0e-6   # radians, TCP
+  limits: 1.0e-12    # radians a joint may sit beyond a limit (rounding)
+  coupling: 1.0e-12  # radians a passive joint may differ from its coupling
