@@ -12,6 +12,7 @@ add_library(hrik_rt
   src/wire_messages.cpp
   src/message_checks.cpp
   src/lcm_bridge.cpp
+  src/socket_stats.cpp
   src/latency_table.cpp
   src/demo_targets.cpp
 )

@@ -42,6 +42,7 @@ struct Options {
   double print_period_s = 1.0;   // status line; 0: none
   double demo_rate_hz = 100;
   ThreadSetup lcm_thread{0, -1, 0};  // the LCM I/O thread: normal scheduling by default
+  int receive_buffer_bytes = kDefaultReceiveBufferBytes;
 };
 
 std::string usage() {
@@ -67,6 +68,8 @@ std::string usage() {
          "  --loop-spin-us US, --ik-spin-us US   poll the clock this long before each deadline\n"
          "                        (default 200: late timer wake-ups on virtual machines; 0: sleep only)\n"
          "  --lcm-priority P, --lcm-cpu N   the LCM I/O thread (default: normal scheduling, not pinned)\n"
+         "  --receive-buffer-kb KB  kernel receive buffer of the LCM socket (default 16384: a burst of\n"
+         "                        10,000 targets; 0: the system's default)\n"
          "  --no-mlock            do not lock memory\n"
          "  --config FILE         solver configuration (docs/solver_config.md; default: built-in defaults)\n"
          "  --targets-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n";
@@ -111,6 +114,12 @@ void parse(int argc, char** argv, Options& o) {
   duration("--ik-spin-us", &o.runtime.ik_thread.spin_ns, 1e3, 0, 10000);
   p.integer("--lcm-priority", &o.lcm_thread.priority, 0, 99);
   p.integer("--lcm-cpu", &o.lcm_thread.cpu, 0, 1023);
+  p.custom("--receive-buffer-kb", [&o](const std::string& v, std::string* error) {
+    std::int64_t kb;
+    if (!tools::parseInteger(v, &kb) || kb < 0 || kb > 1024 * 1024) return *error = "a whole number in [0, 1048576]", false;
+    o.receive_buffer_bytes = static_cast<int>(kb * 1024);
+    return true;
+  });
   bool no_mlock = false;
   p.flag("--no-mlock", &no_mlock);
   p.text("--config", &o.config);
@@ -186,7 +195,7 @@ int run(int argc, char** argv) {
                  o.model.c_str());
     return 2;
   }
-  LcmBridge bridge(runtime, o.url, o.channels, o.checks);
+  LcmBridge bridge(runtime, o.url, o.channels, o.checks, o.receive_buffer_bytes);
   if (!bridge.good()) {
     std::fprintf(stderr, "hrikd: LCM: cannot open '%s' (is there a multicast route? see docs/runtime.md)\n",
                  o.url.c_str());
@@ -204,6 +213,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> report;
   runtime.start(&report);
   for (const std::string& line : report) std::printf("hrikd: %s\n", line.c_str());
+  std::printf("hrikd: %s\n", bridge.socketReport().c_str());
   std::fflush(stdout);
 
   std::thread demo_thread;

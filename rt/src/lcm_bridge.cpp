@@ -3,14 +3,49 @@
 #include "hrik_lcm/joint_command_t.hpp"
 #include "hrik_lcm/rt_stats_t.hpp"
 #include "hrik_rt/clock.h"
+#include "hrik_rt/socket_stats.h"
 
 namespace hrik::rt {
 
-LcmBridge::LcmBridge(Runtime& runtime, const std::string& url, const Channels& channels, const TargetChecks& checks)
-    : runtime_(runtime), lcm_(url), channels_(channels), gate_(runtime.model(), checks), start_ns_(monotonicNs()) {
+LcmBridge::LcmBridge(Runtime& runtime, const std::string& url, const Channels& channels, const TargetChecks& checks,
+                     int receive_buffer_bytes)
+    : runtime_(runtime),
+      sockets_before_(udpSocketsOnPort(lcmUrlPort(url))),
+      lcm_(url),
+      channels_(channels),
+      gate_(runtime.model(), checks),
+      start_ns_(monotonicNs()) {
   if (!lcm_.good()) return;
-  lcm_.subscribeFunction(channels_.targets, &LcmBridge::onTargets, this);
-  lcm_.subscribeFunction(channels_.joint_state, &LcmBridge::onJointState, this);
+  // LCM drops a message silently when its subscription's queue is full (30
+  // by default): room for a whole burst, so that only the kernel drops, and
+  // is counted.
+  lcm_.subscribeFunction(channels_.targets, &LcmBridge::onTargets, this)->setQueueCapacity(kTargetBurst);
+  lcm_.subscribeFunction(channels_.joint_state, &LcmBridge::onJointState, this)->setQueueCapacity(kTargetBurst);
+  // The receive socket exists once something is subscribed; ours are the
+  // process's UDP sockets on the URL's port that were not there before.
+  lcm_.getFileno();
+  for (int fd : udpSocketsOnPort(lcmUrlPort(url))) {
+    bool known = false;
+    for (int b : sockets_before_) known = known || b == fd;
+    if (!known) sockets_.push_back(fd);
+  }
+  if (sockets_.size() != 1) {
+    socket_report_ = "LCM receive socket: not found (" + std::to_string(sockets_.size()) +
+                     " candidates): socket_drops stays 0";
+    sockets_.clear();
+    return;
+  }
+  socket_report_ = "LCM receive socket: " + (receive_buffer_bytes > 0 ? setReceiveBuffer(sockets_[0], receive_buffer_bytes)
+                                                                       : std::string("buffer left as it is"));
+}
+
+void LcmBridge::readSocketDrops() {
+  std::int64_t drops = 0;
+  for (int fd : sockets_) {
+    SocketStats s;
+    if (readSocketStats(fd, &s)) drops += s.drops;
+  }
+  if (!sockets_.empty()) runtime_.stats().counters.set(Counter::kSocketDrops, drops);
 }
 
 void LcmBridge::onTargets(const lcm::ReceiveBuffer* rbuf, const std::string&, LcmBridge* b) {
@@ -26,6 +61,7 @@ void LcmBridge::onTargets(const lcm::ReceiveBuffer* rbuf, const std::string&, Lc
   }
   b->runtime_.stats().transport.record((now_us - slot.utime_us) * 1000);
   c.bump(Counter::kTargetsAccepted);
+  if (b->gate_.lastSeqGap() > 0) c.add(Counter::kTargetSeqGaps, b->gate_.lastSeqGap());
   b->runtime_.targetInput().publish();
 }
 
@@ -117,6 +153,7 @@ void fillStats(const Runtime& runtime, std::int64_t uptime_ns, hrik_lcm::rt_stat
 }
 
 void LcmBridge::publishStats() {
+  readSocketDrops();
   hrik_lcm::rt_stats_t msg;
   fillStats(runtime_, monotonicNs() - start_ns_, msg);
   lcm_.publish(channels_.stats, &msg);

@@ -68,12 +68,26 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
   // Compared without subtracting a sender's value (no overflow on hostile stamps).
   if (m.utime < now_realtime_us - checks_.max_age_us || m.utime > now_realtime_us + checks_.max_age_us)
     return reject(TargetStatus::kStale);
-  const bool restarted = m.utime > last_utime_us_ + checks_.stream_restart_us;  // both near now: no overflow
+  // A new stream (a restarted sender): a stamp well after the last accepted
+  // one's, or a long enough quiet spell on the daemon's monotonic clock. The
+  // second holds when CLOCK_REALTIME stepped back: a sender restarted after
+  // that stamps lower than the last target and would otherwise be out of
+  // order until its seq passed the old one.
+  const bool restarted = m.utime > last_utime_us_ + checks_.stream_restart_us ||  // both near now: no overflow
+                         arrival_ns - last_arrival_ns_ > checks_.stream_restart_us * 1000;
   if (any_ && m.seq <= last_seq_ && !restarted) return reject(TargetStatus::kOutOfOrder);
 
+  // Seq numbers skipped since the last accepted target of the stream: lost
+  // on the way or rejected here. A jump too large to be loss is a new stream.
+  last_seq_gap_ = 0;
+  if (any_ && !restarted && m.seq > last_seq_ + 1) {
+    const std::uint64_t skipped = static_cast<std::uint64_t>(m.seq) - static_cast<std::uint64_t>(last_seq_) - 1;
+    if (skipped <= static_cast<std::uint64_t>(kMaxSeqGap)) last_seq_gap_ = static_cast<std::int64_t>(skipped);
+  }
   any_ = true;
   last_seq_ = m.seq;
   last_utime_us_ = m.utime;
+  last_arrival_ns_ = arrival_ns;
   f.seq = m.seq;
   f.utime_us = m.utime;
   f.arrival_ns = arrival_ns;

@@ -31,6 +31,8 @@ const char* counterName(Counter c) {
     case Counter::kUnknownArm: return "unknown_arm";
     case Counter::kStale: return "stale";
     case Counter::kOutOfOrder: return "out_of_order";
+    case Counter::kTargetSeqGaps: return "target_seq_gaps";
+    case Counter::kSocketDrops: return "socket_drops";
     case Counter::kMalformed: return "malformed";
     case Counter::kForeign: return "foreign";
     case Counter::kJointStatesReceived: return "joint_states_received";

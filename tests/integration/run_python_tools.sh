@@ -23,6 +23,8 @@ wait $logger || true
 wait $daemon
 "$python" "$src/tools/plot/plot_lcm_log.py" "$out/run.lcmlog" --out "$out"
 grep -q "ik_compute" "$out/monitor.txt"
+grep -q "loss: socket drops 0" "$out/monitor.txt"
+grep -q "target seq gaps" "$out/monitor.txt"
 grep -q "latency over" "$out/hrikd.txt"
 test -s "$out/latency_histograms.png"
 test -s "$out/joint_trajectories.png"

@@ -151,6 +151,17 @@ class DaemonOverLcm : public ::testing::Test {
     // Up when it publishes statistics.
     listener.nextStats();
   }
+  // Replaces the daemon with one started with `extra` options.
+  void restartDaemon(const std::vector<std::string>& extra) {
+    kill(daemon, SIGKILL);
+    waitpid(daemon, nullptr, 0);
+    std::vector<std::string> args = {HRIKD, "--model", test::modelPath("justin"), "--lcm-url", kUrl, "--print-period",
+                                      "0", "--loop-priority", "0", "--ik-priority", "0", "--no-mlock", "--watchdog-ms",
+                                      "300", "--stale-ms", "500"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    daemon = spawn(args, out_file);
+    listener.nextStats();
+  }
   void TearDown() override {
     if (daemon > 0) {
       kill(daemon, SIGKILL);
@@ -199,6 +210,8 @@ class DaemonOverLcm : public ::testing::Test {
       EXPECT_LT(test::rotationError(f[model->arms[a].tcp_link], poses[a]), 1e-9) << "arm " << a;
     }
   }
+
+  void burst(bool small_buffer);
 
   std::unique_ptr<Model> model;
   Listener listener;
@@ -376,6 +389,53 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
   EXPECT_EQ(cs.back().target_seq, far.seq);
   EXPECT_EQ(cs.back().status, hrik_lcm::joint_command_t::STATUS_UNREACHABLE);
   EXPECT_EQ(waitpid(daemon, nullptr, WNOHANG), 0) << "the daemon died";
+}
+
+// A burst of 10,000 targets published as fast as one thread can: every one
+// that is missing is visible, in the kernel's drop count of the socket and
+// as a sequence gap, and the counters add up. With the default receive
+// buffer (sized for this burst, docs/runtime.md) none is lost here.
+TEST_F(DaemonOverLcm, LossInABurstIsCountedAndTheCountersAddUp) {
+  for (const bool small_buffer : {false, true}) {
+    SCOPED_TRACE(small_buffer ? "a 32 KiB receive buffer" : "the default receive buffer");
+    if (small_buffer) restartDaemon({"--receive-buffer-kb", "32"});
+    burst(small_buffer);
+  }
+}
+
+void DaemonOverLcm::burst(bool small_buffer) {
+  const rt::TrayDemo demo(*model);
+  Pose<double> poses[kMaxArms];
+  demo.targetsAt(0.0, poses);
+  lcm::LCM& lcm = listener.lcm();
+  constexpr int kBurst = 10000;
+  auto first = targets(1, poses);
+  lcm.publish("HRIK_TCP_TARGETS", &first);
+  usleep(100000);
+  for (int seq = 2; seq < kBurst; ++seq) {
+    auto t = targets(seq, poses);  // fresh stamps: none is stale when it leaves
+    lcm.publish("HRIK_TCP_TARGETS", &t);
+  }
+  usleep(500000);
+  auto last = targets(kBurst, poses);
+  lcm.publish("HRIK_TCP_TARGETS", &last);
+  usleep(300000);
+  const hrik_lcm::rt_stats_t s = listener.nextStats();
+  std::map<std::string, std::int64_t> c;
+  for (int i = 0; i < s.num_counters; ++i) c[s.counter_name[i]] = s.counter_value[i];
+  const std::int64_t rejected = c["invalid_number"] + c["invalid_quaternion"] + c["unknown_arm"] + c["stale"] +
+                                c["out_of_order"] + c["malformed"] + c["foreign"];
+  EXPECT_EQ(c["targets_received"], c["targets_accepted"] + rejected);
+  EXPECT_GE(c["targets_received"] + c["socket_drops"], kBurst) << "a target lost without a trace";
+  EXPECT_EQ(c["target_seq_gaps"], kBurst - c["targets_accepted"]);  // first and last accepted
+  if (!small_buffer) {
+    EXPECT_EQ(c["socket_drops"], 0) << "the default receive buffer did not hold the burst";
+    EXPECT_EQ(c["targets_received"], kBurst);
+  }
+  std::printf("burst of %d: received %lld, accepted %lld, stale %lld, socket drops %lld, seq gaps %lld\n", kBurst,
+              static_cast<long long>(c["targets_received"]), static_cast<long long>(c["targets_accepted"]),
+              static_cast<long long>(c["stale"]), static_cast<long long>(c["socket_drops"]),
+              static_cast<long long>(c["target_seq_gaps"]));
 }
 
 TEST_F(DaemonOverLcm, WatchdogHoldsWhenTheSenderIsKilledAndShutdownIsClean) {

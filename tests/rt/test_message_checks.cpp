@@ -50,6 +50,13 @@ class Gate : public ::testing::Test {
     if (admitted) last = f;
     return admitted ? TargetStatus::kSolved : s;
   }
+  // At a given realtime clock (us) and arrival (monotonic ns).
+  TargetStatus checkAt(TargetGate& g, const hrik_lcm::tcp_targets_t& t, std::int64_t now_us, std::int64_t arrival_ns) {
+    const auto b = encode(t);
+    TargetFrame f;
+    TargetStatus s = TargetStatus::kNoTarget;
+    return g.admit(b.data(), static_cast<int>(b.size()), now_us, arrival_ns, &f, &s) ? TargetStatus::kSolved : s;
+  }
   std::unique_ptr<Model> model;
   TargetFrame last;
 };
@@ -139,6 +146,75 @@ TEST_F(Gate, RestartedSenderIsAcceptedAgain) {
   ASSERT_EQ(check(g2, encode(t)), TargetStatus::kSolved);
   auto restarted = goodTargets(*model, 1);  // seq from 1 again, 3 s later
   EXPECT_EQ(check(g2, encode(restarted)), TargetStatus::kSolved);
+}
+
+// Skipped seq numbers between accepted targets are counted; a jump too large
+// to be loss, a restarted stream and rejected packets are not.
+TEST_F(Gate, SequenceGapsAreCounted) {
+  TargetGate g(*model, TargetChecks{});
+  std::int64_t gaps = 0;
+  const auto send = [&](std::int64_t seq, std::int64_t arrival_ms) {
+    auto t = goodTargets(*model, seq);
+    const TargetStatus s = checkAt(g, t, kNow, arrival_ms * 1000000);
+    if (s == TargetStatus::kSolved) gaps += g.lastSeqGap();
+    return s;
+  };
+  EXPECT_EQ(send(1, 0), TargetStatus::kSolved);
+  EXPECT_EQ(send(2, 10), TargetStatus::kSolved);
+  EXPECT_EQ(send(5, 20), TargetStatus::kSolved);  // 3 and 4 lost
+  EXPECT_EQ(gaps, 2);
+  EXPECT_EQ(send(4, 30), TargetStatus::kOutOfOrder);  // late: rejected, no gap
+  EXPECT_EQ(send(6, 40), TargetStatus::kSolved);
+  EXPECT_EQ(gaps, 2);
+  EXPECT_EQ(send(6 + kMaxSeqGap + 2, 50), TargetStatus::kSolved);  // a new numbering, not a million lost
+  EXPECT_EQ(gaps, 2);
+  EXPECT_EQ(send(3, 2000), TargetStatus::kSolved);  // a restarted sender (2 s quiet): no gap
+  EXPECT_EQ(send(9, 2010), TargetStatus::kSolved);
+  EXPECT_EQ(gaps, 2 + 5);
+}
+
+// CLOCK_REALTIME stepped (NTP) on the machine of both sender and daemon:
+// the stream goes on; stamps from before a step are stale after it; a sender
+// restarted after a backward step is accepted once the stream was quiet for
+// stream_restart (1 s), not only when its seq passes the old one.
+TEST_F(Gate, ClockStepsNeitherRejectEverythingNorAcceptStaleTargets) {
+  const TargetChecks checks;
+  const std::int64_t hour = 3600000000;
+  for (const std::int64_t step : {-hour, hour, std::int64_t{-2000000}, std::int64_t{2000000}}) {
+    TargetGate g(*model, checks);
+    std::int64_t now = kNow, arrival = 0;
+    auto t = goodTargets(*model, 1000);
+    t.utime = now;
+    ASSERT_EQ(checkAt(g, t, now, arrival), TargetStatus::kSolved);
+    const auto before = t;  // stamped before the step
+    now += step, arrival += 10000000;
+    t.seq = 1001, t.utime = now;  // the same sender, after the step
+    EXPECT_EQ(checkAt(g, t, now, arrival), TargetStatus::kSolved) << step;
+    auto replay = before;
+    replay.seq = 1002;
+    EXPECT_EQ(checkAt(g, replay, now, arrival + 10000000), TargetStatus::kStale) << step;
+    // The sender restarts (seq from 1) 0.5 s later: out of order if its stamps
+    // are not newer, until 1 s of quiet has passed.
+    auto restarted = goodTargets(*model, 1);
+    restarted.utime = now + 500000;
+    EXPECT_EQ(checkAt(g, restarted, now + 500000, arrival + 500000000), TargetStatus::kOutOfOrder) << step;
+    restarted.seq = 2, restarted.utime = now + 1100000;
+    EXPECT_EQ(checkAt(g, restarted, now + 1100000, arrival + 1100000000), TargetStatus::kSolved) << step;
+  }
+  // The sender killed as the clock steps back an hour, restarted at once:
+  // its stamps are an hour below the last accepted one's. Accepted after
+  // 1 s of quiet (it used to be out of order for the hour).
+  TargetGate g(*model, checks);
+  auto t = goodTargets(*model, 5000);
+  t.utime = kNow;
+  ASSERT_EQ(checkAt(g, t, kNow, 0), TargetStatus::kSolved);
+  std::int64_t accepted_at_ms = -1;
+  for (std::int64_t ms = 100, seq = 1; ms <= 3000 && accepted_at_ms < 0; ms += 100, ++seq) {
+    auto r = goodTargets(*model, seq);
+    r.utime = kNow - hour + ms * 1000;
+    if (checkAt(g, r, r.utime, ms * 1000000) == TargetStatus::kSolved) accepted_at_ms = ms;
+  }
+  EXPECT_EQ(accepted_at_ms, 1100);
 }
 
 TEST_F(Gate, JointStateNeedsEveryActiveJointAndFiniteValues) {

@@ -13,6 +13,8 @@ import lcm
 from hrik_lcm import joint_command_t, rt_stats_t
 
 STATUS = {v: k[len("STATUS_"):] for k, v in vars(joint_command_t).items() if k.startswith("STATUS_")}
+# The counters of the targets rejected at the input (docs/lcm_messages.md).
+REJECTIONS = ("invalid_number", "invalid_quaternion", "unknown_arm", "stale", "out_of_order", "malformed", "foreign")
 
 
 def main():
@@ -55,6 +57,17 @@ def main():
             out.append("%-13s %9d %9.1f %9.1f %9.1f %9.1f %9s %7d"
                        % (h.name, h.count, h.p50_us, h.p99_us, h.p999_us, h.max_us,
                           "%.0f" % h.budget_us if h.budget_us > 0 else "-", h.deadline_misses))
+        counters = dict(zip(s.counter_name, s.counter_value))
+        # Loss first, zero or not: lost packets must never be invisible.
+        out.append("loss: socket drops %d (kernel, LCM receive socket), target seq gaps %d, commands dropped %d"
+                   % (counters.get("socket_drops", 0), counters.get("target_seq_gaps", 0),
+                      counters.get("commands_dropped", 0)))
+        rejected = sum(counters.get(n, 0) for n in REJECTIONS)
+        out.append("targets: received %d = accepted %d + rejected %d; joint states: received %d, accepted %d, "
+                   "rejected %d, out of limits %d"
+                   % (counters.get("targets_received", 0), counters.get("targets_accepted", 0), rejected,
+                      counters.get("joint_states_received", 0), counters.get("joint_states_accepted", 0),
+                      counters.get("joint_states_rejected", 0), counters.get("joint_states_out_of_limits", 0)))
         nonzero = ["%s=%d" % (n, v) for n, v in zip(s.counter_name, s.counter_value) if v]
         out.append("counters: " + " ".join(nonzero))
         sys.stdout.write(("" if a.once else "\x1b[2J\x1b[H") + "\n".join(out) + "\n")

@@ -17,6 +17,8 @@ enum class Counter : int {
   kUnknownArm,           // arm name not in the model, listed twice, or too many arms
   kStale,                // older than the staleness limit
   kOutOfOrder,           // seq not above the last accepted one
+  kTargetSeqGaps,        // seq numbers skipped between accepted targets of one stream (lost or rejected)
+  kSocketDrops,          // packets the kernel dropped on the LCM receive socket (buffer full), any channel
   kMalformed,            // truncated or undecodable packet
   kForeign,              // another message type on our channel
   kJointStatesReceived,
@@ -34,7 +36,10 @@ const char* counterName(Counter c);
 
 class Counters {
  public:
-  void bump(Counter c) { v_[static_cast<int>(c)].fetch_add(1, std::memory_order_relaxed); }
+  void bump(Counter c) { add(c, 1); }
+  void add(Counter c, std::int64_t n) { v_[static_cast<int>(c)].fetch_add(n, std::memory_order_relaxed); }
+  // For counts kept elsewhere (the kernel's), copied in.
+  void set(Counter c, std::int64_t n) { v_[static_cast<int>(c)].store(n, std::memory_order_relaxed); }
   std::int64_t get(Counter c) const { return v_[static_cast<int>(c)].load(std::memory_order_relaxed); }
 
  private:

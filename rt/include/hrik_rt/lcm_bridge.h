@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <string>
+#include <vector>
 
 #include "hrik_rt/message_checks.h"
 #include "hrik_rt/runtime.h"
@@ -28,10 +29,20 @@ struct Channels {
 // The default URL keeps every packet on this machine (ttl=0).
 constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
+// The receive side is sized for a burst of this many targets arriving at
+// once (docs/runtime.md: how much socket buffer that takes).
+constexpr int kTargetBurst = 10000;
+// The kernel receive buffer asked for (SO_RCVBUFFORCE when root).
+constexpr int kDefaultReceiveBufferBytes = 16 * 1024 * 1024;
+
 class LcmBridge {
  public:
-  LcmBridge(Runtime& runtime, const std::string& url, const Channels& channels, const TargetChecks& checks);
+  // receive_buffer_bytes: the LCM socket's kernel receive buffer (0: leave it).
+  LcmBridge(Runtime& runtime, const std::string& url, const Channels& channels, const TargetChecks& checks,
+            int receive_buffer_bytes = kDefaultReceiveBufferBytes);
   bool good() const { return lcm_.good(); }
+  // What the kernel gave the receive socket, for the start-up report.
+  const std::string& socketReport() const { return socket_report_; }
 
   // Until `stop` is set: handle incoming packets, publish commands, publish
   // statistics every stats_period_ns.
@@ -42,12 +53,16 @@ class LcmBridge {
   static void onJointState(const lcm::ReceiveBuffer* rbuf, const std::string& channel, LcmBridge* self);
   void publishCommands();
   void publishStats();
+  void readSocketDrops();
 
   Runtime& runtime_;
+  std::vector<int> sockets_before_;  // UDP sockets on the LCM port before ours was opened
   lcm::LCM lcm_;
   Channels channels_;
   TargetGate gate_;
   std::int64_t start_ns_;
+  std::vector<int> sockets_;  // LCM's receive socket(s), found after subscribing
+  std::string socket_report_;
 };
 
 // The statistics message for the runtime's current state.

@@ -15,8 +15,13 @@ namespace hrik::rt {
 struct TargetChecks {
   double quaternion_tolerance = 1e-3;     // | |q| - 1 | beyond this is invalid (below: normalised)
   std::int64_t max_age_us = 100000;       // older targets (sender's utime) are stale
-  std::int64_t stream_restart_us = 1000000;  // a lower seq this much newer than the last one: a restarted sender
+  // A lower seq this much newer than the last accepted target (its utime), or
+  // arriving this long after it (the daemon's monotonic clock): a restarted sender.
+  std::int64_t stream_restart_us = 1000000;
 };
+
+// A seq jump larger than this is not counted as lost targets (a new stream).
+constexpr std::int64_t kMaxSeqGap = 1000000;
 
 // The counter that goes with a rejection status.
 Counter counterFor(TargetStatus s);
@@ -29,12 +34,14 @@ class TargetGate {
   // *reason says why not.
   bool admit(const void* data, int size, std::int64_t now_realtime_us, std::int64_t arrival_ns, TargetFrame* out,
              TargetStatus* reason);
+  // Seq numbers skipped before the last admitted target (0: none, or a new stream).
+  std::int64_t lastSeqGap() const { return last_seq_gap_; }
 
  private:
   const Model& model_;
   TargetChecks checks_;
   bool any_ = false;
-  std::int64_t last_seq_ = 0, last_utime_us_ = 0;
+  std::int64_t last_seq_ = 0, last_utime_us_ = 0, last_arrival_ns_ = 0, last_seq_gap_ = 0;
 };
 
 enum class JointStateVerdict : std::int8_t {
