@@ -43,6 +43,7 @@ struct Options {
   double demo_rate_hz = 100;
   ThreadSetup lcm_thread{0, -1, 0};  // the LCM I/O thread: normal scheduling by default
   int receive_buffer_bytes = kDefaultReceiveBufferBytes;
+  std::string clock_offset_file;  // tests only: CLOCK_REALTIME steps, read every 20 ms
 };
 
 std::string usage() {
@@ -72,7 +73,8 @@ std::string usage() {
          "                        10,000 targets; 0: the system's default)\n"
          "  --no-mlock            do not lock memory\n"
          "  --config FILE         solver configuration (docs/solver_config.md; default: built-in defaults)\n"
-         "  --targets-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n";
+         "  --targets-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n"
+         "  --clock-offset-file F for tests: microseconds added to CLOCK_REALTIME, read from F every 20 ms\n";
 }
 
 void parse(int argc, char** argv, Options& o) {
@@ -123,6 +125,7 @@ void parse(int argc, char** argv, Options& o) {
   bool no_mlock = false;
   p.flag("--no-mlock", &no_mlock);
   p.text("--config", &o.config);
+  p.text("--clock-offset-file", &o.clock_offset_file);
   p.text("--targets-channel", &o.channels.targets);
   p.text("--joint-state-channel", &o.channels.joint_state);
   p.text("--command-channel", &o.channels.command);
@@ -170,6 +173,7 @@ void runDemo(const Model& model, const Options& o) {
 int run(int argc, char** argv) {
   Options o;
   parse(argc, argv, o);
+  if (!o.clock_offset_file.empty()) readRealtimeOffsetFile(o.clock_offset_file.c_str());
   LoadError error;
   const std::unique_ptr<Model> model = loadModel(o.model, &error);
   if (!model) {
@@ -237,6 +241,7 @@ int run(int argc, char** argv) {
   std::int64_t next_print = start + static_cast<std::int64_t>(o.print_period_s * 1e9);
   while (!g_stop.load()) {
     sleepUntil(monotonicNs() + 20000000);
+    if (!o.clock_offset_file.empty()) readRealtimeOffsetFile(o.clock_offset_file.c_str());
     const std::int64_t now = monotonicNs();
     if (o.duration_s > 0 && now - start >= static_cast<std::int64_t>(o.duration_s * 1e9)) g_stop.store(true);
     if (o.print_period_s > 0 && now >= next_print) {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "../test_support.h"
+#include "process_support.h"
 #include "hrik_lcm/joint_command_t.hpp"
 #include "hrik_lcm/joint_state_t.hpp"
 #include "hrik_lcm/rt_stats_t.hpp"
@@ -36,35 +37,8 @@ using rt::monotonicNs;
 using rt::realtimeUs;
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
 
-pid_t spawn(const std::vector<std::string>& args, const std::string& out_file) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    // Dies with the test: a failing test never leaves a daemon holding CTest's pipes.
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (!out_file.empty()) {
-      FILE* f = std::fopen(out_file.c_str(), "w");
-      if (f) dup2(fileno(f), 1);
-    }
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int waitExit(pid_t pid, double timeout_s) {
-  const std::int64_t end = monotonicNs() + static_cast<std::int64_t>(timeout_s * 1e9);
-  int status = 0;
-  while (monotonicNs() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    usleep(10000);
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return -1;
-}
+using test::spawn;
+using test::waitExit;
 
 // Everything the daemon publishes, collected by a listener thread.
 class Listener {

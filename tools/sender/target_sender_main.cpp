@@ -45,6 +45,7 @@ extern "C" void onSignal(int) { g_stop = 1; }
 struct Options {
   std::string mode = "tray", file, model = std::string(HRIK_MODEL_DIR) + "/justin.yaml";
   std::string url = kDefaultLcmUrl, channel = "HRIK_TCP_TARGETS";
+  std::string clock_offset_file;  // tests only: CLOCK_REALTIME steps, read before every target
   double rate = 100, duration = 0, step = 0.02;
   std::int64_t count = 0, first_seq = 1;
   std::uint64_t seed = 1;
@@ -103,7 +104,8 @@ const char* kUsage =
     "  --seed      random mode's seed (default 1)\n"
     "  --first-seq first target's seq (default 1: a new stream)\n"
     "  --lcm-url   LCM provider (default: this machine only)\n"
-    "  --channel   targets channel (default HRIK_TCP_TARGETS)\n";
+    "  --channel   targets channel (default HRIK_TCP_TARGETS)\n"
+    "  --clock-offset-file F  for tests: microseconds added to CLOCK_REALTIME, read from F before each target\n";
 
 void parseOptions(int argc, char** argv, Options& o) {
   tools::Options p("hrik_target_sender", kUsage);
@@ -122,6 +124,7 @@ void parseOptions(int argc, char** argv, Options& o) {
   p.integer("--first-seq", &o.first_seq, INT64_MIN + 1, INT64_MAX - 1);
   p.text("--lcm-url", &o.url);
   p.text("--channel", &o.channel);
+  p.text("--clock-offset-file", &o.clock_offset_file);
   p.parse(argc, argv);
   if (o.mode == "replay" && o.file.empty()) p.fail("--mode replay needs --file");
   if (o.mode != "replay" && !o.file.empty()) p.fail("--file applies to --mode replay only");
@@ -201,6 +204,7 @@ int run(int argc, char** argv) {
       msg.orientation[a] = {q.w(), q.x(), q.y(), q.z()};
     }
     msg.seq = o.first_seq + sent++;
+    if (!o.clock_offset_file.empty()) readRealtimeOffsetFile(o.clock_offset_file.c_str());
     msg.utime = realtimeUs();
     lcm.publish(o.channel, &msg);
   }

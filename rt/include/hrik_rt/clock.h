@@ -2,7 +2,9 @@
 // The two clocks of the runtime: CLOCK_MONOTONIC for deadlines and
 // latencies inside the daemon, CLOCK_REALTIME for message utime fields
 // (comparable between processes on one machine).
+#include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstdint>
 #include <ctime>
 
@@ -14,10 +16,26 @@ inline std::int64_t monotonicNs() {
   return std::int64_t{t.tv_sec} * 1000000000 + t.tv_nsec;
 }
 
+// Added to CLOCK_REALTIME by realtimeUs(): 0, except in tests that step the
+// clock as NTP would (--clock-offset-file: the machine's clock cannot be
+// stepped safely under a test). Lock-free; set by a non-real-time thread.
+inline std::atomic<std::int64_t> g_realtime_offset_us{0};
+
 inline std::int64_t realtimeUs() {
   timespec t;
   clock_gettime(CLOCK_REALTIME, &t);
-  return std::int64_t{t.tv_sec} * 1000000 + t.tv_nsec / 1000;
+  return std::int64_t{t.tv_sec} * 1000000 + t.tv_nsec / 1000 + g_realtime_offset_us.load(std::memory_order_relaxed);
+}
+
+// Reads a clock offset (microseconds, one integer) from a file into
+// g_realtime_offset_us; keeps the last one when the file is missing or bad.
+// Start-up and non-real-time threads only (it opens a file).
+inline void readRealtimeOffsetFile(const char* path) {
+  FILE* f = std::fopen(path, "r");
+  if (f == nullptr) return;
+  long long us = 0;
+  if (std::fscanf(f, "%lld", &us) == 1) g_realtime_offset_us.store(us, std::memory_order_relaxed);
+  std::fclose(f);
 }
 
 inline timespec toTimespec(std::int64_t ns) {
