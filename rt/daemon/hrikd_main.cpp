@@ -28,7 +28,26 @@ using namespace hrik;
 using namespace hrik::rt;
 
 std::atomic<bool> g_stop{false};
+std::atomic<bool> g_thread_failed{false};
 extern "C" void onSignal(int) { g_stop.store(true); }
+
+// A helper thread's body: what it throws is reported and shuts the daemon
+// down as SIGTERM would (latency table printed), with exit code 2, instead
+// of std::terminate.
+template <class Body>
+void guardedThread(const char* name, Body body) {
+  try {
+    body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hrikd: %s: error: %s; stopping\n", name, e.what());
+    g_thread_failed = true;
+    g_stop = true;
+  } catch (...) {
+    std::fprintf(stderr, "hrikd: %s: an unknown exception; stopping\n", name);
+    g_thread_failed = true;
+    g_stop = true;
+  }
+}
 
 struct Options {
   std::string model = std::string(HRIK_MODEL_DIR) + "/justin.yaml";
@@ -221,7 +240,7 @@ int run(int argc, char** argv) {
   std::fflush(stdout);
 
   std::thread demo_thread;
-  if (o.demo) demo_thread = std::thread([&] { runDemo(*model, o); });
+  if (o.demo) demo_thread = std::thread([&] { guardedThread("demo", [&] { runDemo(*model, o); }); });
   std::atomic<bool> bridge_stop{false};
   // The LCM thread may run at a (lower) SCHED_FIFO priority too: it only
   // shortens transport latency; it stays out of the real-time guarantees.
@@ -231,7 +250,7 @@ int run(int argc, char** argv) {
     bool fifo = false;
     lcm_report = applyThreadSetup("hrik-lcm", o.lcm_thread, &fifo);
     lcm_ready = true;
-    bridge.run(bridge_stop, 1000000000);
+    guardedThread("LCM thread", [&] { bridge.run(bridge_stop, 1000000000); });
   });
   while (!lcm_ready) sleepUntil(monotonicNs() + 1000000);
   std::printf("hrikd: %s\n", lcm_report.c_str());
@@ -259,7 +278,7 @@ int run(int argc, char** argv) {
   hrik_lcm::rt_stats_t s;
   fillStats(runtime, monotonicNs() - start, s);
   std::printf("\n%s", latencyTable(s).c_str());
-  return 0;
+  return g_thread_failed.load() ? 2 : 0;
 }
 
 int main(int argc, char** argv) { return hrik::tools::guardedMain("hrikd", argc, argv, run); }

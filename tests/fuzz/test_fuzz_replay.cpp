@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <ostream>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -14,6 +15,13 @@ namespace hrik::fuzz {
 namespace {
 
 namespace fs = std::filesystem;
+
+}  // namespace
+
+// Test names and messages show the target's name.
+void PrintTo(const Target& t, std::ostream* os) { *os << t.name; }
+
+namespace {
 
 class FuzzReplay : public ::testing::TestWithParam<Target> {};
 

@@ -42,6 +42,7 @@
 #include "hrik_rt/joint_interpolator.h"
 #include "hrik_rt/wire_messages.h"
 #include "model_loader.h"
+#include "main_guard.h"
 #include "options.h"
 #include "process_support.h"
 
@@ -511,4 +512,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace hrik
 
-int main(int argc, char** argv) { return hrik::run(argc, argv); }
+int main(int argc, char** argv) { return hrik::tools::guardedMain("hrik_soak", argc, argv, hrik::run); }
