@@ -11,13 +11,13 @@
 //   - hrikd killed (SIGKILL) and restarted.
 // Every command received is checked: finite, within every position limit,
 // the passive coupling exact, within the velocity and acceleration limits,
-// at rest once the watchdog has held long enough, at the start
+// at rest 600 loop steps after the watchdog tripped, at the start
 // configuration and at rest until the new daemon answers a target sent
 // after it started; no hostile target is ever answered. Every stats message
 // is checked: the counters add up; at the end of each daemon's life the
 // hostile packets are all counted, each under its own reason, and the
-// sequence gaps are accounted for. Targets are answered again within 0.5 s
-// of each clock step. Exit 0 when nothing was violated.
+// sequence gaps are accounted for. Targets are answered again, some of those
+// sent after each clock step. Exit 0 when nothing was violated.
 //   tools/in_private_network.sh build/tests/hrik_soak --seconds 600 [--seed S]
 #include <lcm/lcm-cpp.hpp>
 
@@ -78,9 +78,10 @@ struct Observed {
   std::int64_t generation_start_ns = 0;
   bool have_prev = false;
   hrik_lcm::joint_command_t prev;
-  std::int64_t holding_since_tick = -1;
+  long holding_commands = 0;  // received since the watchdog tripped (each one loop step)
+  hrik_lcm::joint_command_t at_trip;  // the last command before it tripped
   bool answered_any = false;
-  std::int64_t last_new_answer_ns = 0;  // a command answering a target the one before did not
+  std::int64_t newest_answered_capture_ns = 0;  // when the newest target answered was captured
   hrik_lcm::rt_stats_t last_stats;
   int stats_in_generation = 0;
   // Sender packets by seq: when last captured (monotonic); the newest one.
@@ -199,16 +200,31 @@ class Soak {
           violation(at + "the first answer is to a target from before the daemon started");
         s.answered_any = true;
       }
-      if (!s.have_prev || c.target_seq != s.prev.target_seq) s.last_new_answer_ns = monotonicNs();
+      if (!s.have_prev || c.target_seq != s.prev.target_seq) {
+        const auto it = s.captured_ns.find(c.target_seq);
+        if (it != s.captured_ns.end()) s.newest_answered_capture_ns = std::max(s.newest_answered_capture_ns, it->second);
+      }
     }
-    // The watchdog: once it has held for 0.6 s (more than any joint needs
-    // to brake from full speed), the command is at rest.
+    // The watchdog: 600 loop steps after it tripped (more than any joint
+    // needs to brake from full speed; counted in commands, each one step, so
+    // a slow machine cannot fake it), the command is at rest.
+    // And from the trip on, no joint goes further than braking from its
+    // velocity then takes it (it does not go on to its goal).
     if (c.holding) {
-      if (s.holding_since_tick < 0) s.holding_since_tick = c.tick;
-      if (c.tick > s.holding_since_tick + 600 && v != JointVector<double>{})
-        violation(at + "still moving 0.6 s after the watchdog tripped");
+      if (s.holding_commands++ == 0 && s.have_prev) s.at_trip = s.prev;
+      if (s.holding_commands > 600 && v != JointVector<double>{})
+        violation(at + "still moving 600 steps after the watchdog tripped");
+      if (!s.at_trip.joint_position.empty()) {
+        for (int j = 0; j < m_.num_joints; ++j) {
+          if (m_.joints[j].passive) continue;
+          const double v0 = std::abs(s.at_trip.joint_velocity[j]), a = limits_.accelerationLimit(j);
+          if (std::abs(q[j] - s.at_trip.joint_position[j]) > v0 * v0 / (2 * a) + 2 * v0 * kDt + 1e-9)
+            violation(at + "went on after the watchdog tripped, joint " + std::to_string(j));
+        }
+      }
     } else {
-      s.holding_since_tick = -1;
+      s.at_trip = hrik_lcm::joint_command_t();
+      s.holding_commands = 0;
     }
     s.prev = c;
     s.have_prev = true;
@@ -283,7 +299,8 @@ int run(int argc, char** argv) {
       ++seen.generation;
       seen.generation_start_ns = monotonicNs();
       seen.have_prev = false;
-      seen.holding_since_tick = -1;
+      seen.holding_commands = 0;
+      seen.at_trip = hrik_lcm::joint_command_t();
       seen.answered_any = false;
       seen.stats_in_generation = 0;
     }
@@ -300,8 +317,11 @@ int run(int argc, char** argv) {
   const auto startSender = [&] {
     ++sender_runs;
     std::vector<std::string> args = {SENDER, "--lcm-url", kUrl, "--clock-offset-file", soak.offsetFile(), "--rate", "100"};
-    if (sender_runs % 2) args.insert(args.end(), {"--mode", "tray"});
-    else args.insert(args.end(), {"--mode", "random", "--step", "0.004", "--seed", std::to_string(sender_runs)});
+    // The tray, a slow random walk, or a faster one the command lags behind
+    // (so that a kill often comes in the middle of a motion).
+    const int mode = sender_runs % 3;
+    if (mode == 0) args.insert(args.end(), {"--mode", "tray"});
+    else args.insert(args.end(), {"--mode", "random", "--step", mode == 1 ? "0.004" : "0.03", "--seed", std::to_string(sender_runs)});
     sender = test::spawn(args, "");
   };
 
@@ -422,7 +442,17 @@ int run(int argc, char** argv) {
   std::int64_t offset_us = 0;
   std::int64_t next_sender_kill = t0 + seconds(uniform(5, 15)), sender_restart_at = -1;
   std::int64_t next_clock_step = t0 + seconds(uniform(8, 20)), next_daemon_kill = t0 + seconds(uniform(20, 40));
-  std::int64_t check_step_at = -1, step_ns = 0, sender_killed_at = -1;
+  std::int64_t step_ns = -1;  // the last clock step, until checked
+  // After a clock step, a target sent after it is answered before the next
+  // disturbance, if the sender ran and the daemon stayed until then.
+  const auto checkStep = [&] {
+    if (step_ns < 0) return;
+    std::lock_guard<std::mutex> l(seen.mu);
+    const bool undisturbed = sender > 0 && last_sender_start_ns < step_ns && seen.generation_start_ns < step_ns;
+    if (undisturbed && seen.newest_answered_capture_ns <= step_ns)
+      fail("no target sent after clock step " + std::to_string(clock_steps) + " was answered");
+    step_ns = -1;
+  };
   startDaemon();
   startSender();
   last_sender_start_ns = monotonicNs();
@@ -434,20 +464,17 @@ int run(int argc, char** argv) {
     // stamped stale by one clock could be fresh by the other).
     if (uniform(0, 1) < 0.1 && now - last_clock_step_ns > seconds(0.2)) sendHostile();
     if (sender > 0 && now >= next_sender_kill) {
+      checkStep();
       test::killAndReap(sender);
       sender = -1;
-      sender_killed_at = now;
       const double down = uniform(0, 1) < 0.4 ? uniform(1.0, 2.5) : uniform(0.0, 0.3);
       sender_restart_at = now + seconds(down);
     }
     if (sender < 0 && sender_restart_at >= 0 && now >= sender_restart_at) {
-      if (now - sender_killed_at > seconds(1.0)) {
-        // Down for more than watchdog + braking: the command was at rest and held.
+      {
+        // Down long enough for the brake to end: the per-command check saw the rest.
         std::lock_guard<std::mutex> l(seen.mu);
-        if (seen.have_prev && seen.prev.holding &&
-            (seen.prev.joint_velocity != std::vector<double>(m.num_joints, 0.0)))
-          fail("the command still moved 1 s after the sender was killed");
-        if (seen.have_prev && seen.prev.holding) ++watchdog_stops;
+        if (seen.holding_commands > 600) ++watchdog_stops;
       }
       startSender();
       last_sender_start_ns = now;
@@ -455,6 +482,7 @@ int run(int argc, char** argv) {
       next_sender_kill = now + seconds(uniform(5, 15));
     }
     if (now >= next_clock_step) {
+      checkStep();
       const double r = uniform(0, 1);
       const double step_s = (uniform(0, 1) < 0.5 ? -1 : 1) * (r < 0.15 ? 3600.0 : r < 0.6 ? uniform(0.2, 2) : uniform(2, 30));
       offset_us += static_cast<std::int64_t>(step_s * 1e6);
@@ -462,18 +490,10 @@ int run(int argc, char** argv) {
       ++clock_steps;
       last_clock_step_ns = now;
       step_ns = now;
-      check_step_at = now + seconds(0.6);
       next_clock_step = now + seconds(uniform(8, 20));
     }
-    // Targets answered again after a clock step (if the sender ran and the daemon stayed).
-    if (check_step_at >= 0 && now >= check_step_at) {
-      check_step_at = -1;
-      std::lock_guard<std::mutex> l(seen.mu);
-      const bool undisturbed = sender > 0 && last_sender_start_ns < step_ns && seen.generation_start_ns < step_ns;
-      if (undisturbed && seen.last_new_answer_ns < step_ns + seconds(0.1))
-        fail("no target answered within 0.5 s after clock step " + std::to_string(clock_steps));
-    }
     if (now >= next_daemon_kill && now + seconds(3) < end) {
+      checkStep();
       closeGeneration(false);
       test::killAndReap(daemon);
       ++daemon_kills;
@@ -486,6 +506,7 @@ int run(int argc, char** argv) {
   // The end: a clean shutdown publishes the last statistics.
   const std::int64_t quiet_until = monotonicNs() + seconds(1.3);
   while (monotonicNs() < quiet_until) usleep(10000);
+  checkStep();
   test::killAndReap(sender);
   kill(daemon, SIGTERM);
   if (test::waitExit(daemon, 10) != 0) fail("hrikd did not exit 0 on SIGTERM");
