@@ -355,6 +355,7 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
   auto far = targets(++seq, poses);
   lcm.publish("HRIK_TCP_TARGETS", &far);
   EXPECT_EQ(listener.counterAfterNextStats("unreachable"), 1);
+  listener.nextStats();  // a whole stats period more: at least a second of commands, however slow the build
   const auto cs = listener.commands();
   ASSERT_GT(cs.size(), 200u);  // the daemon kept running throughout
   expectSafe(cs);
