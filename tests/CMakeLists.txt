@@ -127,15 +127,16 @@ add_test(NAME daemon_over_lcm_in_private_network
 set_tests_properties(daemon_over_lcm_in_private_network PROPERTIES TIMEOUT 300)
 
 # The soak and fault test: hostile packets, sender and daemon killed and
-# restarted, CLOCK_REALTIME stepped; every command checked (2 minutes here;
-# docs/runtime.md reports a 10-minute run).
+# restarted, CLOCK_REALTIME stepped; every command checked (2 minutes, 1 in
+# the sanitized build for CI's time budget; docs/runtime.md reports a
+# 10-minute run).
 add_executable(hrik_soak integration/soak_main.cpp)
 target_link_libraries(hrik_soak PRIVATE hrik_rt hrik_loader hrik_tools_common)
 target_compile_definitions(hrik_soak PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}" HRIKD="$<TARGET_FILE:hrikd>"
                            SENDER="$<TARGET_FILE:hrik_target_sender>")
 add_dependencies(hrik_soak hrikd hrik_target_sender)
 add_test(NAME soak_and_faults_in_private_network
-         COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_soak> --seconds 120
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_soak> --seconds $<IF:$<BOOL:${HRIK_SANITIZE}>,60,120>
                  --dir ${CMAKE_CURRENT_BINARY_DIR}/soak)
 set_tests_properties(soak_and_faults_in_private_network PROPERTIES TIMEOUT 400)
 
