@@ -6,6 +6,7 @@ include(GoogleTest)
 add_executable(hrik_tests
   test_model_loading.cpp
   test_loader_errors.cpp
+  test_loader_files.cpp
   test_forward_kinematics.cpp
   test_closed_form.cpp
   test_closed_form_edges.cpp
@@ -70,6 +71,15 @@ target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader GTest::gtest_mai
 target_compile_definitions(hrik_rt_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_rt_tests DISCOVERY_TIMEOUT 60)
 
+# The fuzz targets (tests/fuzz/) on their seed corpus and on every input that
+# once broke one: the regressions of the fuzzing, without libFuzzer.
+add_executable(hrik_fuzz_replay_tests fuzz/test_fuzz_replay.cpp fuzz/fuzz_targets.cpp)
+target_link_libraries(hrik_fuzz_replay_tests PRIVATE hrik_rt hrik_batch_lines hrik_loader GTest::gtest_main)
+target_compile_definitions(hrik_fuzz_replay_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}"
+                           HRIK_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+gtest_discover_tests(hrik_fuzz_replay_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+                     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/lsan_suppressions.txt")
+
 # Allocation counting on the real-time threads: its own operator new.
 add_executable(hrik_rt_alloc_tests rt/test_rt_no_allocation.cpp)
 target_link_libraries(hrik_rt_alloc_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
@@ -92,6 +102,19 @@ add_test(NAME batch_tool_malformed_lines
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml -DMODE=malformed
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_malformed -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
 
+# Every tool's file options on broken files: exit 2, the file named, no
+# exception out of any main.
+set(startup_tools hrikd=$<TARGET_FILE:hrikd> hrik_target_sender=$<TARGET_FILE:hrik_target_sender>
+    hrik_batch=$<TARGET_FILE:hrik_batch> hrik_selfmotion=$<TARGET_FILE:hrik_selfmotion>)
+if(HRIK_BUILD_BENCHMARKS)
+  list(APPEND startup_tools hrik_bench_kinematics=$<TARGET_FILE:hrik_bench_kinematics>
+       hrik_bench_arm_ik=$<TARGET_FILE:hrik_bench_arm_ik> hrik_bench_whole_body=$<TARGET_FILE:hrik_bench_whole_body>
+       hrik_experiment=$<TARGET_FILE:hrik_experiment>)
+endif()
+add_test(NAME tools_startup_errors
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_startup_errors.sh ${CMAKE_CURRENT_BINARY_DIR}/startup_errors
+                 ${HRIK_MODEL_DIR} ${startup_tools})
+
 # The daemon and a sender as separate processes over LCM, inside a private
 # network namespace (nothing leaves loopback).
 add_executable(hrik_integration_tests integration/test_daemon_over_lcm.cpp)
@@ -102,6 +125,20 @@ add_dependencies(hrik_integration_tests hrikd hrik_target_sender)
 add_test(NAME daemon_over_lcm_in_private_network
          COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_integration_tests>)
 set_tests_properties(daemon_over_lcm_in_private_network PROPERTIES TIMEOUT 300)
+
+# The soak and fault test: hostile packets, sender and daemon killed and
+# restarted, CLOCK_REALTIME stepped; every command checked (2 minutes, 1 in
+# the sanitized build for CI's time budget; docs/runtime.md reports a
+# 10-minute run).
+add_executable(hrik_soak integration/soak_main.cpp)
+target_link_libraries(hrik_soak PRIVATE hrik_rt hrik_loader hrik_tools_common)
+target_compile_definitions(hrik_soak PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}" HRIKD="$<TARGET_FILE:hrikd>"
+                           SENDER="$<TARGET_FILE:hrik_target_sender>")
+add_dependencies(hrik_soak hrikd hrik_target_sender)
+add_test(NAME soak_and_faults_in_private_network
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_soak> --seconds $<IF:$<BOOL:${HRIK_SANITIZE}>,60,120>
+                 --dir ${CMAKE_CURRENT_BINARY_DIR}/soak)
+set_tests_properties(soak_and_faults_in_private_network PROPERTIES TIMEOUT 400)
 
 # The Python tools (monitor, log plotter) against a running daemon, with
 # lcm-logger in between; same private network namespace.

@@ -1,5 +1,6 @@
 #include "hrik_rt/message_checks.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hrik_rt/wire_messages.h"
@@ -67,12 +68,26 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
   // Compared without subtracting a sender's value (no overflow on hostile stamps).
   if (m.utime < now_realtime_us - checks_.max_age_us || m.utime > now_realtime_us + checks_.max_age_us)
     return reject(TargetStatus::kStale);
-  const bool restarted = m.utime > last_utime_us_ + checks_.stream_restart_us;  // both near now: no overflow
+  // A new stream (a restarted sender): a stamp well after the last accepted
+  // one's, or a long enough quiet spell on the daemon's monotonic clock. The
+  // second holds when CLOCK_REALTIME stepped back: a sender restarted after
+  // that stamps lower than the last target and would otherwise be out of
+  // order until its seq passed the old one.
+  const bool restarted = m.utime > last_utime_us_ + checks_.stream_restart_us ||  // both near now: no overflow
+                         arrival_ns - last_arrival_ns_ > checks_.stream_restart_us * 1000;
   if (any_ && m.seq <= last_seq_ && !restarted) return reject(TargetStatus::kOutOfOrder);
 
+  // Seq numbers skipped since the last accepted target of the stream: lost
+  // on the way or rejected here. A jump too large to be loss is a new stream.
+  last_seq_gap_ = 0;
+  if (any_ && !restarted && m.seq > last_seq_ + 1) {
+    const std::uint64_t skipped = static_cast<std::uint64_t>(m.seq) - static_cast<std::uint64_t>(last_seq_) - 1;
+    if (skipped <= static_cast<std::uint64_t>(kMaxSeqGap)) last_seq_gap_ = static_cast<std::int64_t>(skipped);
+  }
   any_ = true;
   last_seq_ = m.seq;
   last_utime_us_ = m.utime;
+  last_arrival_ns_ = arrival_ns;
   f.seq = m.seq;
   f.utime_us = m.utime;
   f.arrival_ns = arrival_ns;
@@ -82,23 +97,36 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
   return true;
 }
 
-bool admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns, JointStateFrame* out) {
+JointStateVerdict admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns,
+                                  JointStateFrame* out, double limit_tolerance) {
   JointStateWire m;
-  if (decodeJointState(data, size, &m) != WireResult::kOk || m.num_joints > model.num_joints) return false;
+  if (decodeJointState(data, size, &m) != WireResult::kOk || m.num_joints > model.num_joints)
+    return JointStateVerdict::kRejected;
   JointStateFrame f;
   std::array<bool, kMaxJoints> seen{};
   for (int i = 0; i < m.num_joints; ++i) {
     const int j = model.findJoint(m.joint_name[i]);
-    if (j < 0 || seen[j] || !std::isfinite(m.position[i])) return false;
+    if (j < 0 || seen[j] || !std::isfinite(m.position[i])) return JointStateVerdict::kRejected;
     seen[j] = true;
     f.q[j] = m.position[i];
   }
   for (int j = 0; j < model.num_joints; ++j)
-    if (!model.joints[j].passive && !seen[j]) return false;
+    if (!model.joints[j].passive && !seen[j]) return JointStateVerdict::kRejected;
   applyPassiveCouplings(model, f.q.data());
+  if (!(limitViolation(model, f.q.data()) <= limit_tolerance)) return JointStateVerdict::kOutOfLimits;
+  // Within the tolerance: into the limits (twice: variable limits follow
+  // the joints they depend on), the solve starts from a valid point.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int j = 0; j < model.num_joints; ++j) {
+      if (model.joints[j].passive) continue;
+      const JointRange r = jointLimits(model, j, f.q.data());
+      f.q[j] = std::min(std::max(f.q[j], r.lower), r.upper);
+    }
+    applyPassiveCouplings(model, f.q.data());
+  }
   f.arrival_ns = arrival_ns;
   *out = f;
-  return true;
+  return JointStateVerdict::kAccepted;
 }
 
 }  // namespace hrik::rt

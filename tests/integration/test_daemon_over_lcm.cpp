@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "../test_support.h"
+#include "process_support.h"
 #include "hrik_lcm/joint_command_t.hpp"
 #include "hrik_lcm/joint_state_t.hpp"
 #include "hrik_lcm/rt_stats_t.hpp"
@@ -36,35 +37,8 @@ using rt::monotonicNs;
 using rt::realtimeUs;
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
 
-pid_t spawn(const std::vector<std::string>& args, const std::string& out_file) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    // Dies with the test: a failing test never leaves a daemon holding CTest's pipes.
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (!out_file.empty()) {
-      FILE* f = std::fopen(out_file.c_str(), "w");
-      if (f) dup2(fileno(f), 1);
-    }
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int waitExit(pid_t pid, double timeout_s) {
-  const std::int64_t end = monotonicNs() + static_cast<std::int64_t>(timeout_s * 1e9);
-  int status = 0;
-  while (monotonicNs() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    usleep(10000);
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return -1;
-}
+using test::spawn;
+using test::waitExit;
 
 // Everything the daemon publishes, collected by a listener thread.
 class Listener {
@@ -151,6 +125,17 @@ class DaemonOverLcm : public ::testing::Test {
     // Up when it publishes statistics.
     listener.nextStats();
   }
+  // Replaces the daemon with one started with `extra` options.
+  void restartDaemon(const std::vector<std::string>& extra) {
+    kill(daemon, SIGKILL);
+    waitpid(daemon, nullptr, 0);
+    std::vector<std::string> args = {HRIKD, "--model", test::modelPath("justin"), "--lcm-url", kUrl, "--print-period",
+                                      "0", "--loop-priority", "0", "--ik-priority", "0", "--no-mlock", "--watchdog-ms",
+                                      "300", "--stale-ms", "500"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    daemon = spawn(args, out_file);
+    listener.nextStats();
+  }
   void TearDown() override {
     if (daemon > 0) {
       kill(daemon, SIGKILL);
@@ -200,6 +185,8 @@ class DaemonOverLcm : public ::testing::Test {
     }
   }
 
+  void burst(bool small_buffer);
+
   std::unique_ptr<Model> model;
   Listener listener;
   std::string out_file;
@@ -240,12 +227,17 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
   Pose<double> poses[kMaxArms];
   demo.targetsAt(0.0, poses);
   lcm::LCM& lcm = listener.lcm();
-  std::int64_t seq = 100;
-  auto good = targets(seq, poses);
-  lcm.publish("HRIK_TCP_TARGETS", &good);
-  usleep(1500000);
+  // Streamed for 1.5 s (one target, then silence, would be a stopped
+  // sender: the watchdog would brake the command short of it).
+  std::int64_t seq = 99;
+  for (int i = 0; i < 30; ++i) {
+    auto good = targets(++seq, poses);
+    lcm.publish("HRIK_TCP_TARGETS", &good);
+    usleep(50000);
+  }
+  usleep(200000);
   const hrik_lcm::joint_command_t settled = listener.commands().back();
-  ASSERT_EQ(settled.target_seq, 100);
+  ASSERT_EQ(settled.target_seq, seq);
   ASSERT_EQ(settled.status, hrik_lcm::joint_command_t::STATUS_SOLVED);
   expectReaches(settled, poses);
 
@@ -340,6 +332,20 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
     lcm.publish("HRIK_JOINT_STATE", b.data(), static_cast<unsigned>(b.size()));
     EXPECT_EQ(listener.counterAfterNextStats("joint_states_rejected"), before + 1);
   }
+  // A joint state far beyond the limits: not used, counted on its own.
+  {
+    hrik_lcm::joint_state_t state{};
+    for (int j = 0; j < model->num_joints; ++j) {
+      if (model->joints[j].passive) continue;
+      state.joint_name.push_back(std::string(model->joints[j].name.view()));
+      state.joint_position.push_back(j == 0 ? 1e300 : 0.0);
+      state.joint_velocity.push_back(0.0);
+    }
+    state.num_joints = static_cast<int16_t>(state.joint_name.size());
+    const std::int64_t before = listener.counterAfterNextStats("joint_states_out_of_limits");
+    lcm.publish("HRIK_JOINT_STATE", &state);
+    EXPECT_EQ(listener.counterAfterNextStats("joint_states_out_of_limits"), before + 1);
+  }
   usleep(1500000);
   const hrik_lcm::joint_command_t held = listener.commands().back();
   listener.clearCommands();
@@ -349,6 +355,7 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
   auto far = targets(++seq, poses);
   lcm.publish("HRIK_TCP_TARGETS", &far);
   EXPECT_EQ(listener.counterAfterNextStats("unreachable"), 1);
+  listener.nextStats();  // a whole stats period more: at least a second of commands, however slow the build
   const auto cs = listener.commands();
   ASSERT_GT(cs.size(), 200u);  // the daemon kept running throughout
   expectSafe(cs);
@@ -357,6 +364,53 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
   EXPECT_EQ(cs.back().target_seq, far.seq);
   EXPECT_EQ(cs.back().status, hrik_lcm::joint_command_t::STATUS_UNREACHABLE);
   EXPECT_EQ(waitpid(daemon, nullptr, WNOHANG), 0) << "the daemon died";
+}
+
+// A burst of 10,000 targets published as fast as one thread can: every one
+// that is missing is visible, in the kernel's drop count of the socket and
+// as a sequence gap, and the counters add up. With the default receive
+// buffer (sized for this burst, docs/runtime.md) none is lost here.
+TEST_F(DaemonOverLcm, LossInABurstIsCountedAndTheCountersAddUp) {
+  for (const bool small_buffer : {false, true}) {
+    SCOPED_TRACE(small_buffer ? "a 32 KiB receive buffer" : "the default receive buffer");
+    if (small_buffer) restartDaemon({"--receive-buffer-kb", "32"});
+    burst(small_buffer);
+  }
+}
+
+void DaemonOverLcm::burst(bool small_buffer) {
+  const rt::TrayDemo demo(*model);
+  Pose<double> poses[kMaxArms];
+  demo.targetsAt(0.0, poses);
+  lcm::LCM& lcm = listener.lcm();
+  constexpr int kBurst = 10000;
+  auto first = targets(1, poses);
+  lcm.publish("HRIK_TCP_TARGETS", &first);
+  usleep(100000);
+  for (int seq = 2; seq < kBurst; ++seq) {
+    auto t = targets(seq, poses);  // fresh stamps: none is stale when it leaves
+    lcm.publish("HRIK_TCP_TARGETS", &t);
+  }
+  usleep(500000);
+  auto last = targets(kBurst, poses);
+  lcm.publish("HRIK_TCP_TARGETS", &last);
+  usleep(300000);
+  const hrik_lcm::rt_stats_t s = listener.nextStats();
+  std::map<std::string, std::int64_t> c;
+  for (int i = 0; i < s.num_counters; ++i) c[s.counter_name[i]] = s.counter_value[i];
+  const std::int64_t rejected = c["invalid_number"] + c["invalid_quaternion"] + c["unknown_arm"] + c["stale"] +
+                                c["out_of_order"] + c["malformed"] + c["foreign"];
+  EXPECT_EQ(c["targets_received"], c["targets_accepted"] + rejected);
+  EXPECT_GE(c["targets_received"] + c["socket_drops"], kBurst) << "a target lost without a trace";
+  EXPECT_EQ(c["target_seq_gaps"], kBurst - c["targets_accepted"]);  // first and last accepted
+  if (!small_buffer) {
+    EXPECT_EQ(c["socket_drops"], 0) << "the default receive buffer did not hold the burst";
+    EXPECT_EQ(c["targets_received"], kBurst);
+  }
+  std::printf("burst of %d: received %lld, accepted %lld, stale %lld, socket drops %lld, seq gaps %lld\n", kBurst,
+              static_cast<long long>(c["targets_received"]), static_cast<long long>(c["targets_accepted"]),
+              static_cast<long long>(c["stale"]), static_cast<long long>(c["socket_drops"]),
+              static_cast<long long>(c["target_seq_gaps"]));
 }
 
 TEST_F(DaemonOverLcm, WatchdogHoldsWhenTheSenderIsKilledAndShutdownIsClean) {

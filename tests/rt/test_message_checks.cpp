@@ -50,6 +50,13 @@ class Gate : public ::testing::Test {
     if (admitted) last = f;
     return admitted ? TargetStatus::kSolved : s;
   }
+  // At a given realtime clock (us) and arrival (monotonic ns).
+  TargetStatus checkAt(TargetGate& g, const hrik_lcm::tcp_targets_t& t, std::int64_t now_us, std::int64_t arrival_ns) {
+    const auto b = encode(t);
+    TargetFrame f;
+    TargetStatus s = TargetStatus::kNoTarget;
+    return g.admit(b.data(), static_cast<int>(b.size()), now_us, arrival_ns, &f, &s) ? TargetStatus::kSolved : s;
+  }
   std::unique_ptr<Model> model;
   TargetFrame last;
 };
@@ -141,6 +148,75 @@ TEST_F(Gate, RestartedSenderIsAcceptedAgain) {
   EXPECT_EQ(check(g2, encode(restarted)), TargetStatus::kSolved);
 }
 
+// Skipped seq numbers between accepted targets are counted; a jump too large
+// to be loss, a restarted stream and rejected packets are not.
+TEST_F(Gate, SequenceGapsAreCounted) {
+  TargetGate g(*model, TargetChecks{});
+  std::int64_t gaps = 0;
+  const auto send = [&](std::int64_t seq, std::int64_t arrival_ms) {
+    auto t = goodTargets(*model, seq);
+    const TargetStatus s = checkAt(g, t, kNow, arrival_ms * 1000000);
+    if (s == TargetStatus::kSolved) gaps += g.lastSeqGap();
+    return s;
+  };
+  EXPECT_EQ(send(1, 0), TargetStatus::kSolved);
+  EXPECT_EQ(send(2, 10), TargetStatus::kSolved);
+  EXPECT_EQ(send(5, 20), TargetStatus::kSolved);  // 3 and 4 lost
+  EXPECT_EQ(gaps, 2);
+  EXPECT_EQ(send(4, 30), TargetStatus::kOutOfOrder);  // late: rejected, no gap
+  EXPECT_EQ(send(6, 40), TargetStatus::kSolved);
+  EXPECT_EQ(gaps, 2);
+  EXPECT_EQ(send(6 + kMaxSeqGap + 2, 50), TargetStatus::kSolved);  // a new numbering, not a million lost
+  EXPECT_EQ(gaps, 2);
+  EXPECT_EQ(send(3, 2000), TargetStatus::kSolved);  // a restarted sender (2 s quiet): no gap
+  EXPECT_EQ(send(9, 2010), TargetStatus::kSolved);
+  EXPECT_EQ(gaps, 2 + 5);
+}
+
+// CLOCK_REALTIME stepped (NTP) on the machine of both sender and daemon:
+// the stream goes on; stamps from before a step are stale after it; a sender
+// restarted after a backward step is accepted once the stream was quiet for
+// stream_restart (1 s), not only when its seq passes the old one.
+TEST_F(Gate, ClockStepsNeitherRejectEverythingNorAcceptStaleTargets) {
+  const TargetChecks checks;
+  const std::int64_t hour = 3600000000;
+  for (const std::int64_t step : {-hour, hour, std::int64_t{-2000000}, std::int64_t{2000000}}) {
+    TargetGate g(*model, checks);
+    std::int64_t now = kNow, arrival = 0;
+    auto t = goodTargets(*model, 1000);
+    t.utime = now;
+    ASSERT_EQ(checkAt(g, t, now, arrival), TargetStatus::kSolved);
+    const auto before = t;  // stamped before the step
+    now += step, arrival += 10000000;
+    t.seq = 1001, t.utime = now;  // the same sender, after the step
+    EXPECT_EQ(checkAt(g, t, now, arrival), TargetStatus::kSolved) << step;
+    auto replay = before;
+    replay.seq = 1002;
+    EXPECT_EQ(checkAt(g, replay, now, arrival + 10000000), TargetStatus::kStale) << step;
+    // The sender restarts (seq from 1) 0.5 s later: out of order if its stamps
+    // are not newer, until 1 s of quiet has passed.
+    auto restarted = goodTargets(*model, 1);
+    restarted.utime = now + 500000;
+    EXPECT_EQ(checkAt(g, restarted, now + 500000, arrival + 500000000), TargetStatus::kOutOfOrder) << step;
+    restarted.seq = 2, restarted.utime = now + 1100000;
+    EXPECT_EQ(checkAt(g, restarted, now + 1100000, arrival + 1100000000), TargetStatus::kSolved) << step;
+  }
+  // The sender killed as the clock steps back an hour, restarted at once:
+  // its stamps are an hour below the last accepted one's. Accepted after
+  // 1 s of quiet (it used to be out of order for the hour).
+  TargetGate g(*model, checks);
+  auto t = goodTargets(*model, 5000);
+  t.utime = kNow;
+  ASSERT_EQ(checkAt(g, t, kNow, 0), TargetStatus::kSolved);
+  std::int64_t accepted_at_ms = -1;
+  for (std::int64_t ms = 100, seq = 1; ms <= 3000 && accepted_at_ms < 0; ms += 100, ++seq) {
+    auto r = goodTargets(*model, seq);
+    r.utime = kNow - hour + ms * 1000;
+    if (checkAt(g, r, r.utime, ms * 1000000) == TargetStatus::kSolved) accepted_at_ms = ms;
+  }
+  EXPECT_EQ(accepted_at_ms, 1100);
+}
+
 TEST_F(Gate, JointStateNeedsEveryActiveJointAndFiniteValues) {
   hrik_lcm::joint_state_t s{};
   s.utime = kNow;
@@ -152,22 +228,72 @@ TEST_F(Gate, JointStateNeedsEveryActiveJointAndFiniteValues) {
   }
   s.num_joints = static_cast<int16_t>(s.joint_name.size());
   JointStateFrame f;
-  ASSERT_TRUE(admitJointState(*model, encode(s).data(), s.getEncodedSize(), 7, &f));
+  ASSERT_EQ(admitJointState(*model, encode(s).data(), s.getEncodedSize(), 7, &f), JointStateVerdict::kAccepted);
   JointVector<double> coupled = f.q;
   applyPassiveCouplings(*model, coupled.data());
   EXPECT_EQ(coupled, f.q);
   EXPECT_EQ(f.q[model->findJoint("torso_2")], 0.01 * model->findJoint("torso_2"));
   auto bad = s;
   bad.joint_position[2] = NAN;
-  EXPECT_FALSE(admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
   bad = s;
   bad.joint_name[0] = "nope";
-  EXPECT_FALSE(admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
   bad = s;
   bad.num_joints -= 1;
   bad.joint_name.pop_back(), bad.joint_position.pop_back(), bad.joint_velocity.pop_back();
-  EXPECT_FALSE(admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
-  EXPECT_FALSE(admitJointState(*model, encode(goodTargets(*model, 1)).data(), 40, 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(goodTargets(*model, 1)).data(), 40, 7, &f));
+}
+
+// Joint states beyond the limits: within 0.02 rad accepted and clamped into
+// them; further out (3 rad beyond, 1e300, a passive joint through its
+// coupling, a variable limit) out of limits, and *out untouched.
+TEST_F(Gate, JointStateBeyondTheLimitsIsRejectedPastTheTolerance) {
+  const auto state = [&](const JointVector<double>& q) {
+    hrik_lcm::joint_state_t s{};
+    for (int j = 0; j < model->num_joints; ++j) {
+      if (model->joints[j].passive) continue;
+      s.joint_name.push_back(std::string(model->joints[j].name.view()));
+      s.joint_position.push_back(q[j]);
+      s.joint_velocity.push_back(0.0);
+    }
+    s.num_joints = static_cast<int16_t>(s.joint_name.size());
+    return s;
+  };
+  const auto verdict = [&](const JointVector<double>& q, JointStateFrame* f) {
+    const auto s = state(q);
+    return admitJointState(*model, encode(s).data(), s.getEncodedSize(), 7, f);
+  };
+  JointVector<double> valid{};
+  applyPassiveCouplings(*model, valid.data());
+  ASSERT_LE(limitViolation(*model, valid.data()), 0.0);
+  const int r1 = model->findJoint("right_arm_joint_1");
+  const double upper = model->joints[r1].upper;
+  JointStateFrame f;
+  JointVector<double> q = valid;
+  q[r1] = upper + 0.015;  // within the tolerance: accepted, clamped
+  ASSERT_EQ(verdict(q, &f), JointStateVerdict::kAccepted);
+  EXPECT_EQ(f.q[r1], upper);
+  EXPECT_LE(limitViolation(*model, f.q.data()), 0.0);
+  f.q[0] = 123.0;  // a marker: rejected states leave *out alone
+  for (const double beyond : {upper + 0.025, upper + 3.0, 1e300, -1e300}) {
+    q = valid;
+    q[r1] = beyond;
+    EXPECT_EQ(verdict(q, &f), JointStateVerdict::kOutOfLimits) << beyond;
+  }
+  // Every joint 3 rad beyond its limit (the case).
+  for (int j = 0; j < model->num_joints; ++j) q[j] = model->joints[j].upper + 3.0;
+  EXPECT_EQ(verdict(q, &f), JointStateVerdict::kOutOfLimits);
+  // The passive torso_4 = -(torso_2 + torso_3) beyond its limit, both sources within theirs.
+  q = valid;
+  q[model->findJoint("torso_2")] = -0.5, q[model->findJoint("torso_3")] = -2.3;  // torso_4 = 2.8 > 2.5
+  EXPECT_EQ(verdict(q, &f), JointStateVerdict::kOutOfLimits);
+  // torso_2 within its static limits but beyond its variable one (0.6 at torso_1 = 3).
+  q = valid;
+  q[model->findJoint("torso_1")] = 3.0, q[model->findJoint("torso_2")] = 1.0;
+  EXPECT_EQ(verdict(q, &f), JointStateVerdict::kOutOfLimits);
+  EXPECT_EQ(f.q[0], 123.0);
 }
 
 }  // namespace
