@@ -28,6 +28,8 @@
 #include "hrik_rt/demo_targets.h"
 #include "kdl_from_model.h"
 #include "latency_stats.h"
+#include "main_guard.h"
+#include "options.h"
 #include "model_loader.h"
 #include "solver_config.h"
 #include "tracking_metrics.h"
@@ -51,39 +53,38 @@ struct Options {
   bool kdl = true;
 };
 
-[[noreturn]] void usage(const char* argv0) {
-  std::fprintf(stderr,
-               "usage: %s [--model FILE.yaml]... [--kinds tame,full-range,singular] [--paths N] [--duration S]\n"
-               "          [--seed S] [--config FILE] [--no-kdl] [--quick] [--markdown FILE]\n",
-               argv0);
-  std::exit(2);
-}
+constexpr const char* kUsage =
+    "usage: hrik_bench_tracking [--model FILE.yaml]... [--kinds tame,full-range,singular] [--paths N]\n"
+    "          [--duration S] [--seed S] [--config FILE] [--no-kdl] [--quick] [--markdown FILE]\n";
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(argv[0]);
-      return argv[++i];
-    };
-    if (a == "--model") o.models.push_back(value());
-    else if (a == "--kinds") {
-      o.kinds.clear();
-      std::stringstream s(value());
-      for (std::string k; std::getline(s, k, ',');) {
-        PathKind kind;
-        if (!pathKindFromName(k, &kind)) usage(argv[0]);
-        o.kinds.push_back(kind);
-      }
-    } else if (a == "--paths") o.paths = std::max(1, std::atoi(value().c_str()));
-    else if (a == "--duration") o.duration = std::max(1.0, std::atof(value().c_str()));
-    else if (a == "--seed") o.seed = std::strtoull(value().c_str(), nullptr, 10);
-    else if (a == "--config") o.config = value();
-    else if (a == "--markdown") o.markdown = value();
-    else if (a == "--no-kdl") o.kdl = false;
-    else if (a == "--quick") o.paths = 1, o.duration = 5;
-    else usage(argv[0]);
+  tools::Options cli("hrik_bench_tracking", kUsage);
+  bool quick = false, no_kdl = false;
+  std::string kinds;
+  cli.custom("--model", [&](const std::string& v, std::string*) {
+    o.models.push_back(v);
+    return true;
+  });
+  cli.text("--kinds", &kinds);
+  cli.integer("--paths", &o.paths, 1, 100000);
+  cli.number("--duration", &o.duration, 1.0, 1e6);
+  cli.unsignedInteger("--seed", &o.seed);
+  cli.text("--config", &o.config);
+  cli.text("--markdown", &o.markdown);
+  cli.flag("--no-kdl", &no_kdl);
+  cli.flag("--quick", &quick);
+  cli.parse(argc, argv);
+  o.kdl = !no_kdl;
+  if (quick) o.paths = 1, o.duration = 5;
+  if (cli.given("--kinds")) {
+    o.kinds.clear();
+    std::stringstream s(kinds);
+    for (std::string k; std::getline(s, k, ',');) {
+      PathKind kind;
+      if (!pathKindFromName(k, &kind)) cli.fail("--kinds: '" + k + "' is not tame, full-range or singular");
+      o.kinds.push_back(kind);
+    }
   }
   if (o.models.empty())
     for (const char* m : {"justin", "lwr", "iiwa14"}) o.models.push_back(std::string(HRIK_MODEL_DIR) + "/" + m + ".yaml");
@@ -161,9 +162,7 @@ std::string table(const Model& m, const std::vector<Row>& rows, const Options& o
   return out + "\n";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) try {
+int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
   SolverConfig config;
   LoadError err;
@@ -297,7 +296,8 @@ int main(int argc, char** argv) try {
   }
   if (!o.markdown.empty()) std::ofstream(o.markdown) << report;
   return 0;
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "error: %s\n", e.what());
-  return 1;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return tools::guardedMain("hrik_bench_tracking", argc, argv, run); }

@@ -28,6 +28,8 @@
 #include "hrik_rt/clock.h"
 #include "hrik_rt/lcm_bridge.h"
 #include "latency_stats.h"
+#include "main_guard.h"
+#include "options.h"
 #include "model_loader.h"
 #include "tracking_paths.h"
 
@@ -44,32 +46,26 @@ struct Options {
   std::string url = rt::kDefaultLcmUrl, markdown, label;
 };
 
-[[noreturn]] void usage() {
-  std::fprintf(stderr,
-               "usage: hrik_tracking_client [--model FILE] [--kind tame|full-range|singular] [--seed S]\n"
-               "         [--duration S] [--lcm-url URL] [--settle S] [--markdown FILE] [--label TEXT]\n");
-  std::exit(2);
-}
+constexpr const char* kUsage =
+    "usage: hrik_tracking_client [--model FILE] [--kind tame|full-range|singular] [--seed S]\n"
+    "         [--duration S] [--lcm-url URL] [--settle S] [--markdown FILE] [--label TEXT]\n";
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage();
-      return argv[++i];
-    };
-    if (a == "--model") o.model = value();
-    else if (a == "--kind") {
-      if (!pathKindFromName(value(), &o.kind)) usage();
-    } else if (a == "--seed") o.seed = std::strtoull(value().c_str(), nullptr, 10);
-    else if (a == "--duration") o.duration = std::max(1.0, std::atof(value().c_str()));
-    else if (a == "--settle") o.settle = std::max(0.0, std::atof(value().c_str()));
-    else if (a == "--lcm-url") o.url = value();
-    else if (a == "--markdown") o.markdown = value();
-    else if (a == "--label") o.label = value();
-    else usage();
-  }
+  tools::Options cli("hrik_tracking_client", kUsage);
+  cli.text("--model", &o.model);
+  cli.custom("--kind", [&](const std::string& v, std::string* error) {
+    if (pathKindFromName(v, &o.kind)) return true;
+    *error = "tame, full-range or singular";
+    return false;
+  });
+  cli.unsignedInteger("--seed", &o.seed);
+  cli.number("--duration", &o.duration, 1.0, 1e6);
+  cli.number("--settle", &o.settle, 0.0, 60.0);
+  cli.text("--lcm-url", &o.url);
+  cli.text("--markdown", &o.markdown);
+  cli.text("--label", &o.label);
+  cli.parse(argc, argv);
   return o;
 }
 
@@ -112,9 +108,7 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) try {
+int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
   LoadError err;
   const auto model = loadModel(o.model, &err);
@@ -258,7 +252,8 @@ int main(int argc, char** argv) try {
   }
   std::fprintf(stderr, "hrik_tracking_client: %zu commands, %d targets answered\n", commands.size(), answered);
   return 0;
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "hrik_tracking_client: %s\n", e.what());
-  return 1;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return tools::guardedMain("hrik_tracking_client", argc, argv, run); }
