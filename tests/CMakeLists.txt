@@ -67,7 +67,7 @@ add_executable(hrik_rt_tests
   rt/test_message_checks.cpp
   rt/test_runtime.cpp
 )
-target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
+target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader hrik_tracking_workloads GTest::gtest_main)
 target_compile_definitions(hrik_rt_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_rt_tests DISCOVERY_TIMEOUT 60)
 

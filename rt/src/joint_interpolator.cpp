@@ -79,10 +79,48 @@ bool JointInterpolator::setGoal(const double* q) {
     if (!std::isfinite(q[j])) return false;
   std::copy(q, q + model_.num_joints, goal_.begin());
   braking_ = false;
+  following_ = false;
   return true;
 }
 
-void JointInterpolator::brake() { braking_ = true; }
+bool JointInterpolator::followGoal(const double* q, double period) {
+  const Model& m = model_;
+  for (int j = 0; j < m.num_joints; ++j)
+    if (!std::isfinite(q[j])) return false;
+  Segment& s = segment_;
+  // From the setpoint where it is (a segment still playing), else from the command.
+  s.p0 = following_ ? sp_ : q_;
+  s.v0 = following_ ? sv_ : v_;
+  std::copy(q, q + m.num_joints, s.p1.begin());
+  s.duration = period;
+  for (int j = 0; j < m.num_joints; ++j)
+    if (!m.joints[j].passive) s.duration = std::max(s.duration, std::abs(s.p1[j] - s.p0[j]) / vmax_[j]);
+  for (int j = 0; j < m.num_joints; ++j) s.v1[j] = (s.p1[j] - s.p0[j]) / s.duration;
+  s.t = 0;
+  sp_ = s.p0;
+  sv_ = s.v0;
+  goal_ = s.p1;
+  braking_ = false;
+  following_ = s.duration > 0;
+  return true;
+}
+
+void JointInterpolator::setpointAt(double t, JointVector<double>* p, JointVector<double>* v) const {
+  const Segment& s = segment_;
+  const double T = s.duration, u = std::clamp(t / T, 0.0, 1.0), u2 = u * u, u3 = u2 * u;
+  // Cubic Hermite basis and its derivative (per unit of u).
+  const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+  const double d00 = 6 * u2 - 6 * u, d10 = 3 * u2 - 4 * u + 1, d01 = -6 * u2 + 6 * u, d11 = 3 * u2 - 2 * u;
+  for (int j = 0; j < model_.num_joints; ++j) {
+    (*p)[j] = h00 * s.p0[j] + h10 * T * s.v0[j] + h01 * s.p1[j] + h11 * T * s.v1[j];
+    (*v)[j] = (d00 * s.p0[j] + d01 * s.p1[j]) / T + d10 * s.v0[j] + d11 * s.v1[j];
+  }
+}
+
+void JointInterpolator::brake() {
+  braking_ = true;
+  following_ = false;
+}
 
 bool JointInterpolator::atRest() const {
   for (int j = 0; j < model_.num_joints; ++j)
@@ -131,6 +169,22 @@ void JointInterpolator::commit(const JointVector<double>& q_next, const JointVec
   v_ = v;
 }
 
+void JointInterpolator::blendCoupled(const JointVector<double>& brake_v, double dt, JointVector<double>* v_next) const {
+  bool safe = false;
+  JointVector<double> blended = *v_next;
+  for (double w : kBlends) {
+    for (int j = 0; j < model_.num_joints; ++j)
+      if (coupled_[j]) blended[j] = brake_v[j] + w * ((*v_next)[j] - brake_v[j]);
+    if (coupledSequenceSafe(blended, dt)) {
+      safe = true;
+      break;
+    }
+  }
+  // The braking step continues the sequence the last tick verified.
+  for (int j = 0; j < model_.num_joints; ++j)
+    if (coupled_[j]) (*v_next)[j] = safe ? blended[j] : brake_v[j];
+}
+
 void JointInterpolator::step(double dt) {
   const Model& m = model_;
   if (dt != dt_) {
@@ -143,8 +197,24 @@ void JointInterpolator::step(double dt) {
   JointVector<double> brake_v{}, v_next{}, q_next{};
   brakeVelocities(v_, dt, &brake_v);
 
+  if (following_) {
+    segment_.t += dt;
+    if (segment_.t >= segment_.duration) following_ = false;  // arrived: approach the goal as setGoal does
+  }
   if (braking_) {
     v_next = brake_v;
+  } else if (following_) {
+    setpointAt(segment_.t, &sp_, &sv_);
+    for (int j = 0; j < m.num_joints; ++j) {
+      if (m.joints[j].passive) continue;
+      const Joint& jt = m.joints[j];
+      double wanted = std::clamp((sp_[j] - q_[j]) / dt, -vmax_[j], vmax_[j]);
+      wanted = std::min(wanted, approachSpeed(jt.upper - q_[j], amax_[j], dt));
+      wanted = std::max(wanted, -approachSpeed(q_[j] - jt.lower, amax_[j], dt));
+      const double dv = amax_[j] * dt;
+      v_next[j] = std::clamp(std::clamp(wanted, v_[j] - dv, v_[j] + dv), -vmax_[j], vmax_[j]);
+    }
+    if (any_coupled_) blendCoupled(brake_v, dt, &v_next);
   } else {
     // The coupled joints' path parameter: the largest rates of the straight
     // line to their goals that no coupled joint's limits exceed.
@@ -172,21 +242,7 @@ void JointInterpolator::step(double dt) {
       const double dv = amax_[j] * dt;
       v_next[j] = std::clamp(std::clamp(wanted, v_[j] - dv, v_[j] + dv), -vmax_[j], vmax_[j]);
     }
-    if (any_coupled_) {
-      bool safe = false;
-      JointVector<double> blended = v_next;
-      for (double w : kBlends) {
-        for (int j = 0; j < m.num_joints; ++j)
-          if (coupled_[j]) blended[j] = brake_v[j] + w * (v_next[j] - brake_v[j]);
-        if (coupledSequenceSafe(blended, dt)) {
-          safe = true;
-          break;
-        }
-      }
-      // The braking step continues the sequence the last tick verified.
-      for (int j = 0; j < m.num_joints; ++j)
-        if (coupled_[j]) v_next[j] = safe ? blended[j] : brake_v[j];
-    }
+    if (any_coupled_) blendCoupled(brake_v, dt, &v_next);
   }
   advance(q_, v_next, dt, false, &q_next);
   // A joint on its own stops at its static limits by its approach speed;

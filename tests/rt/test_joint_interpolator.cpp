@@ -7,11 +7,14 @@
 // a valid goal is reached exactly and the command then stays still.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "../test_support.h"
 #include "hrik_rt/joint_interpolator.h"
+#include "tracking_paths.h"
 
 namespace hrik::rt {
 namespace {
@@ -113,6 +116,19 @@ TEST_P(Interpolator, LongRandomRunsKeepEveryLimitAtEveryTick) {
   int brakes = 0;
   for (int goal = 0; tick < 200000; ++goal) {
     JointVector<double> g;
+    if (goal % 7 == 6) {  // a stream of followGoal steps near the command
+      const int n = std::uniform_int_distribution<int>(1, 60)(rng);
+      for (int k = 0; k < n && tick < 200000; ++k) {
+        const JointVector<double> next = nearbyValid(*m, k == 0 ? ip.position() : ip.goal(), 0.03, rng);
+        ASSERT_TRUE(ip.followGoal(next.data(), 0.01));
+        for (int i = 0; i < 10; ++i, ++tick) {
+          ip.step(kDt);
+          check.check(tick);
+          if (HasFatalFailure()) return;
+        }
+      }
+      continue;
+    }
     switch (goal % 6) {
       case 0: g = validConfiguration(*m, rng); break;
       case 1: g = nearbyValid(*m, ip.position(), 0.2, rng); break;
@@ -317,6 +333,47 @@ TEST(InterpolatorJustin, VariableLimitIsKeptWhileItsSourceMoves) {
     ASSERT_TRUE(ip.setGoal(goal.data()));
     TickChecker check(*m, ip, o);
     for (int k = 0; k < 8000; ++k) ip.step(kDt), check.check(k);
+  }
+}
+
+// Tracking: goals 10 ms apart along smooth paths (every kind, joints at up
+// to 0.5 rad/s, dwelling at limits), each given by followGoal a period
+// before the path gets there. Every tick keeps every limit, and the command
+// stays on the path at every tick, every joint at the same time, so the
+// TCPs follow the path and not a per-joint lag: at p99 within 1e-4 rad
+// (setGoal's per-joint moves lag by 4-10e-3 on the same paths), and at
+// most 2e-3 where the path's own velocity jumps (torso_2's limits over
+// torso_1 are piecewise linear) beyond what the acceleration limit follows.
+TEST_P(Interpolator, FollowsAPathOfGoalsInStepAndWithinEveryLimit) {
+  const auto m = test::loadShipped(GetParam());
+  const InterpolatorOptions o;
+  const double period = 0.01;
+  for (workloads::PathKind kind : workloads::kPathKinds) {
+    workloads::PathOptions po;
+    po.kind = kind;
+    po.duration_s = 20;
+    po.seed = 3;
+    const workloads::JointPath path(*m, po);
+    JointInterpolator ip(*m, o);
+    ASSERT_TRUE(ip.reset(path.sample(0).data()));
+    TickChecker check(*m, ip, o);
+    std::vector<double> deviation;
+    long tick = 0;
+    for (int k = 1; k < path.numSamples(); ++k) {
+      ASSERT_TRUE(ip.followGoal(path.sample(k).data(), period));
+      for (int i = 0; i < 10; ++i, ++tick) {
+        ip.step(kDt);
+        check.check(tick);
+        if (HasFatalFailure()) return;
+        const JointVector<double> there = path.at((tick + 1) * kDt);
+        double worst = 0;
+        for (int j = 0; j < m->num_joints; ++j) worst = std::max(worst, std::abs(ip.position()[j] - there[j]));
+        if (tick >= 500) deviation.push_back(worst);  // after the start from rest
+      }
+    }
+    std::sort(deviation.begin(), deviation.end());
+    EXPECT_LT(deviation[deviation.size() * 99 / 100], 1e-4) << toString(kind);
+    EXPECT_LT(deviation.back(), 2e-3) << toString(kind);
   }
 }
 

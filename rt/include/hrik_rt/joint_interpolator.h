@@ -26,6 +26,15 @@
 //   acceleration is within the limit too.
 // - brake(): every joint decelerates at its limit to rest, then holds there
 //   (the goal becomes the rest position) until the next setGoal.
+// - followGoal(): tracking. The goal continues the ones before it (an IK
+//   solution within the step bound of the last), so the command follows the
+//   joint-space path through them with every joint in step: a setpoint moves
+//   from where it is, at its velocity, to the goal at the segment's mean
+//   velocity (a cubic), over the IK period, or longer where a joint's
+//   velocity limit needs it (every joint slowed together, so the path is
+//   kept). Each active joint aims at the setpoint's next position; the limits
+//   above still apply. Once the setpoint has arrived and no new goal came,
+//   the goal is approached as by setGoal and reached exactly.
 // Allocation-free, bounded work per tick.
 #include "hrik/kinematics.h"
 
@@ -45,8 +54,12 @@ class JointInterpolator {
   // False when that start still breaks a limit (a passive joint's, through
   // its coupling): the caller must not command it.
   bool reset(const double* q);
-  // False (goal unchanged) when q has a non-finite value. Ends a brake().
+  // False (goal unchanged) when q has a non-finite value. Ends a brake()
+  // and a followGoal() segment: the command moves to q point to point.
   bool setGoal(const double* q);
+  // As setGoal, but q continues the path of goals (see above), reached
+  // `period` seconds from now or later.
+  bool followGoal(const double* q, double period);
   // Decelerate every joint to rest within its acceleration limit, then hold.
   void brake();
   // One cycle of dt seconds (the same dt every call).
@@ -59,6 +72,8 @@ class JointInterpolator {
   double velocityLimit(int j) const { return vmax_[j]; }
   double accelerationLimit(int j) const { return amax_[j]; }
   bool braking() const { return braking_; }
+  // A followGoal() segment is being played.
+  bool following() const { return following_; }
   // Every joint at rest (the last step moved nothing).
   bool atRest() const;
 
@@ -73,6 +88,9 @@ class JointInterpolator {
   // keeps every coupled joint within its limits at every tick.
   bool coupledSequenceSafe(const JointVector<double>& v, double dt) const;
   void commit(const JointVector<double>& q_next, const JointVector<double>& v, double dt);
+  // The coupled joints' velocities v_next, blended toward their braking
+  // velocities until the braking sequence after them is safe.
+  void blendCoupled(const JointVector<double>& brake_v, double dt, JointVector<double>* v_next) const;
 
   const Model& model_;
   InterpolatorOptions options_;
@@ -80,6 +98,16 @@ class JointInterpolator {
   std::array<bool, kMaxJoints> coupled_{};
   bool any_coupled_ = false;
   bool braking_ = false;
+  // The followGoal() segment: a cubic from (p0, v0) to (p1, v1) over
+  // duration, at time t into it; the setpoint (sp_, sv_) there.
+  struct Segment {
+    JointVector<double> p0{}, v0{}, p1{}, v1{};
+    double duration = 0, t = 0;
+  };
+  void setpointAt(double t, JointVector<double>* p, JointVector<double>* v) const;
+  Segment segment_;
+  bool following_ = false;
+  JointVector<double> sp_{}, sv_{};
   int max_brake_ticks_ = 0;  // bound of the braking simulation, set on the first step
   double dt_ = 0;
 };
