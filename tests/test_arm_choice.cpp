@@ -3,7 +3,7 @@
 // own singularities and feasibility boundary.
 #include <gtest/gtest.h>
 
-#include "hrik/srs_analysis.h"
+#include "hrik/srs/analysis.h"
 #include "test_support.h"
 
 namespace hrik {

@@ -5,7 +5,7 @@
 
 #include <type_traits>
 
-#include "hrik/arm_ik.h"
+#include "hrik/solve/arm_ik.h"
 #include "test_support.h"
 
 namespace hrik {

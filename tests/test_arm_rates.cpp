@@ -4,8 +4,8 @@
 // base (what a torso joint does to the arm), on every shipped arm.
 #include <gtest/gtest.h>
 
-#include "hrik/arm_rates.h"
-#include "hrik/srs_analysis.h"
+#include "hrik/srs/arm_rates.h"
+#include "hrik/srs/analysis.h"
 #include "test_support.h"
 
 namespace hrik {

@@ -4,8 +4,8 @@
 
 #include <Eigen/SVD>
 
-#include "hrik/jacobian.h"
-#include "hrik/srs_analysis.h"
+#include "hrik/model/jacobian.h"
+#include "hrik/srs/analysis.h"
 #include "test_support.h"
 
 namespace hrik {

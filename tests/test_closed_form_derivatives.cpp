@@ -4,7 +4,7 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
-#include "hrik/srs_analysis.h"
+#include "hrik/srs/analysis.h"
 #include "test_support.h"
 
 namespace hrik {

@@ -2,7 +2,7 @@
 // values, the closed-form feasible set against a sampled k, never NaN.
 #include <gtest/gtest.h>
 
-#include "hrik/srs_analysis.h"
+#include "hrik/srs/analysis.h"
 #include "test_support.h"
 
 namespace hrik {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "hrik/fast_atan2.h"
+#include "hrik/math/fast_atan2.h"
 
 namespace hrik {
 namespace {

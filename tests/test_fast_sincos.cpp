@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-#include "hrik/fast_sincos.h"
+#include "hrik/math/fast_sincos.h"
 
 namespace hrik {
 namespace {

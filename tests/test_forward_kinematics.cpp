@@ -11,8 +11,8 @@
 #include <kdl/jntarray.hpp>
 #include <kdl/treefksolverpos_recursive.hpp>
 
-#include "hrik/jacobian.h"
-#include "hrik/kinematics.h"
+#include "hrik/model/jacobian.h"
+#include "hrik/model/kinematics.h"
 #include "kdl_from_model.h"
 #include "test_support.h"
 

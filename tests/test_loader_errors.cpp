@@ -13,9 +13,9 @@
 #include <random>
 #include <sstream>
 
-#include "hrik/kinematics.h"
-#include "hrik/srs_analysis.h"
-#include "model_loader.h"
+#include "hrik/model/kinematics.h"
+#include "hrik/srs/analysis.h"
+#include "hrik/loader/model_loader.h"
 
 namespace hrik {
 namespace {

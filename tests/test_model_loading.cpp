@@ -3,8 +3,8 @@
 // the sidecars), written out here by hand.
 #include <gtest/gtest.h>
 
-#include "hrik/kinematics.h"
-#include "model_loader.h"
+#include "hrik/model/kinematics.h"
+#include "hrik/loader/model_loader.h"
 #include "test_support.h"
 
 namespace hrik {

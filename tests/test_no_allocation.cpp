@@ -11,13 +11,13 @@
 #include <cstdlib>
 #include <new>
 
-#include "hrik/arm_ik.h"
-#include "hrik/jacobian.h"
-#include "hrik/nonlinear_solver.h"
-#include "hrik/whole_body_solver.h"
-#include "hrik/kinematics.h"
-#include "hrik/solver.h"
-#include "hrik/srs_analysis.h"
+#include "hrik/solve/arm_ik.h"
+#include "hrik/model/jacobian.h"
+#include "hrik/solve/nonlinear_solver.h"
+#include "hrik/solve/whole_body_solver.h"
+#include "hrik/model/kinematics.h"
+#include "hrik/solve/solver.h"
+#include "hrik/srs/analysis.h"
 #include "test_support.h"
 
 // These replacements pair operator new with malloc and delete with free on

@@ -7,8 +7,8 @@
 #include <limits>
 #include <memory>
 
-#include "hrik/nonlinear_solver.h"
-#include "hrik/rotation_error.h"
+#include "hrik/solve/nonlinear_solver.h"
+#include "hrik/math/rotation_error.h"
 #include "test_support.h"
 
 namespace hrik {

@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "hrik/solver.h"
+#include "hrik/solve/solver.h"
 #include "test_support.h"
 
 namespace hrik {

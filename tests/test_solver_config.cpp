@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "solver_config.h"
+#include "hrik/loader/solver_config.h"
 #include "test_support.h"
 
 namespace hrik {

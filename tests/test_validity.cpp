@@ -1,7 +1,7 @@
 // The one validity check: TCPs, passive couplings, static and variable limits.
 #include <gtest/gtest.h>
 
-#include "hrik/validity.h"
+#include "hrik/model/validity.h"
 #include "test_support.h"
 
 namespace hrik {

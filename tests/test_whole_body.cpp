@@ -5,7 +5,7 @@
 
 #include <cstring>
 
-#include "hrik/whole_body_solver.h"
+#include "hrik/solve/whole_body_solver.h"
 #include "test_support.h"
 
 namespace hrik {

@@ -7,7 +7,7 @@
 // out of reach (its columns by forward differences).
 #include <gtest/gtest.h>
 
-#include "hrik/whole_body_solver.h"
+#include "hrik/solve/whole_body_solver.h"
 #include "test_support.h"
 
 namespace hrik {

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "hrik/whole_body_solver.h"
-#include "model_loader.h"
+#include "hrik/solve/whole_body_solver.h"
+#include "hrik/loader/model_loader.h"
 #include "test_support.h"
 
 namespace hrik {

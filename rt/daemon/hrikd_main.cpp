@@ -10,15 +10,15 @@
 #include <thread>
 #include <vector>
 
-#include "hrik/model.h"
+#include "hrik/model/model.h"
 #include "hrik_lcm/rt_stats_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/latency_table.h"
 #include "hrik_rt/lcm_bridge.h"
-#include "model_loader.h"
-#include "solver_config.h"
+#include "hrik/loader/model_loader.h"
+#include "hrik/loader/solver_config.h"
 
 namespace {
 

@@ -15,9 +15,9 @@
 #include <string>
 
 #include "configurations.h"
-#include "hrik/solver.h"
-#include "model_loader.h"
-#include "solver_config.h"
+#include "hrik/solve/solver.h"
+#include "hrik/loader/model_loader.h"
+#include "hrik/loader/solver_config.h"
 #include "target_line.h"
 
 namespace {

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <random>
 
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::batch {
 

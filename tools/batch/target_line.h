@@ -5,7 +5,7 @@
 #include <array>
 #include <string>
 
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::batch {
 

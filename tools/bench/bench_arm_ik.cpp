@@ -21,7 +21,7 @@
 #include <utility>
 #include <vector>
 
-#include "hrik/arm_ik.h"
+#include "hrik/solve/arm_ik.h"
 #include "kdl_from_model.h"
 #include "bench_common.h"
 #include "latency_stats.h"

@@ -7,8 +7,8 @@
 #include <random>
 #include <string>
 
-#include "hrik/kinematics.h"
-#include "model_loader.h"
+#include "hrik/model/kinematics.h"
+#include "hrik/loader/model_loader.h"
 
 namespace hrik::bench {
 

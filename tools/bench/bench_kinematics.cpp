@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "hrik/kinematics.h"
-#include "hrik/srs_analysis.h"
+#include "hrik/model/kinematics.h"
+#include "hrik/srs/analysis.h"
 #include "kdl_from_model.h"
 #include "bench_common.h"
 #include "latency_stats.h"

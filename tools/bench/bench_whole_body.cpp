@@ -35,9 +35,9 @@
 #include <vector>
 
 #include "bench_common.h"
-#include "hrik/nonlinear_solver.h"
-#include "hrik/solver.h"
-#include "hrik/whole_body_solver.h"
+#include "hrik/solve/nonlinear_solver.h"
+#include "hrik/solve/solver.h"
+#include "hrik/solve/whole_body_solver.h"
 #include "kdl_from_model.h"
 #include "latency_stats.h"
 

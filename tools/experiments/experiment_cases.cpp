@@ -7,7 +7,7 @@
 
 #include <chrono>
 
-#include "hrik/solver.h"
+#include "hrik/solve/solver.h"
 #include "kdl_from_model.h"
 #include "parametrisation_search.h"
 

@@ -23,7 +23,7 @@
 #include "experiment_options.h"
 #include "experiment_report.h"
 #include "experiment_workload.h"
-#include "hrik/validity.h"
+#include "hrik/model/validity.h"
 #include "progress.h"
 
 namespace {

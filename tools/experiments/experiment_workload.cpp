@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "experiment_options.h"
-#include "hrik/validity.h"
+#include "hrik/model/validity.h"
 
 namespace hrik::experiment {
 

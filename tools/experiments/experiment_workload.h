@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::experiment {
 

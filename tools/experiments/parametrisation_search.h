@@ -9,7 +9,7 @@
 // is searched and its limits are only known after each solve. The same
 // pruning as searchArmAngle (elbow limits, then shoulder limits, then wrist)
 // keeps the comparison about the parametrisation alone.
-#include "hrik/arm_ik.h"
+#include "hrik/solve/arm_ik.h"
 
 namespace hrik::experiment {
 

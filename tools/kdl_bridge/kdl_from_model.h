@@ -5,7 +5,7 @@
 #include <kdl/tree.hpp>
 #include <vector>
 
-#include "hrik/model.h"
+#include "hrik/model/model.h"
 
 namespace hrik {
 

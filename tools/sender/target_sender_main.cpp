@@ -27,7 +27,7 @@
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/lcm_bridge.h"
-#include "model_loader.h"
+#include "hrik/loader/model_loader.h"
 
 namespace {
 

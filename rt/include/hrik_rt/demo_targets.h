@@ -4,7 +4,7 @@
 // root frame both TCP targets move. For one-arm models the hand holds its
 // pose in the world the same way. Used by the daemon's built-in demo and by
 // the target sender.
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::rt {
 

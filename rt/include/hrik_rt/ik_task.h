@@ -2,7 +2,7 @@
 // The 100 Hz IK task: one solve on the newest target, warm-started from the
 // measured joints when they are fresh, else from the last solution. Holds
 // the last valid solution when a target cannot be reached. Allocation-free.
-#include "hrik/solver.h"
+#include "hrik/solve/solver.h"
 #include "hrik_rt/messages.h"
 
 namespace hrik::rt {

@@ -6,7 +6,7 @@
 // position limit (variable limits too) or a velocity limit is shortened; if
 // no shorter step is safe, the command holds. Never NaN: non-finite goals are
 // refused by setGoal.
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::rt {
 

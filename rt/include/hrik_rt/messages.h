@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::rt {
 

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "hrik/capacity.h"
+#include "hrik/model/capacity.h"
 
 namespace hrik::rt {
 

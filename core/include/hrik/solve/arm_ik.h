@@ -1,0 +1,224 @@
+#pragma once
+// Inverse kinematics of one S-R-S arm (the source's single-arm case): the
+// closed form reaches the TCP exactly for every arm angle, and a 1-variable
+// Levenberg-Marquardt (ceres::TinySolver, forward-mode Jets through the
+// closed form) moves the arm angle to trade the criteria (joint limits c2,
+// joint motion c3, singularities c5) against each other. If the warm start
+// does not give a valid solution, a complete search over the arm angle and
+// all 8 branches, coarse to fine with early exit, finds one whenever the
+// target is reachable within the joint limits (up to the sampling density).
+// Fixed memory: construct once, then solve() allocates nothing.
+#include <ceres/tiny_solver.h>
+#include <ceres/tiny_solver_autodiff_function.h>
+
+#include <cmath>
+#include <cstdint>
+
+#include "hrik/criteria/criteria.h"
+#include "hrik/srs/analysis.h"
+#include "hrik/model/validity.h"
+
+namespace hrik {
+
+// How the LM gets the slope of the criteria over the arm angle.
+enum class Derivatives : std::uint8_t {
+  kFiniteDifferences,   // one extra closed-form solve per slope (the source used numerical derivatives)
+  kAutomatic,           // forward-mode ceres::Jet through the closed form
+  kImplicit,            // the closed form's joint rates from the implicit function theorem
+                        // (arm_rates.h); whole-body solver only
+};
+
+inline const char* toString(Derivatives d) {
+  switch (d) {
+    case Derivatives::kFiniteDifferences: return "finite-differences";
+    case Derivatives::kAutomatic: return "automatic";
+    case Derivatives::kImplicit: return "implicit";
+  }
+  return "?";
+}
+
+struct ArmIkOptions {
+  // LM iterations per solve (TinySolver counts the first evaluation as one).
+  // Tracking continues the optimisation over successive cycles.
+  int max_iterations = 3;
+  Derivatives derivatives = Derivatives::kFiniteDifferences;  // faster here (docs/benchmarks.md)
+  double difference_step = 1e-7;    // radians, for finite differences
+  int search_levels = 8;            // complete search: up to 2^levels arm-angle samples
+  double limit_margin = 15.0 * kPi / 180.0;  // c2 acts within this of a limit
+  double singular_margin = 0.26;    // c5 acts below this singularity distance (sin 15 deg)
+  double weight_limits = 1.0;       // c2
+  double weight_motion = 0.05;      // c3: per radian of motion from the reference
+  double weight_singular = 0.1;     // c5
+  ValidityTolerances tolerances;
+};
+
+enum class IkStatus : std::uint8_t {
+  kSolved,          // valid: TCP within tolerance, all joints within limits
+  kOutOfReach,      // no arm angle can reach the target
+  kNoValidSolution, // reachable, but no solution within the limits was found (q: the best attempt)
+  kInvalidInput,    // non-finite values or a non-orthonormal rotation
+};
+
+inline const char* toString(IkStatus s) {
+  switch (s) {
+    case IkStatus::kSolved: return "solved";
+    case IkStatus::kOutOfReach: return "out-of-reach";
+    case IkStatus::kNoValidSolution: return "no-valid-solution";
+    case IkStatus::kInvalidInput: return "invalid-input";
+  }
+  return "?";
+}
+
+struct ArmIkResult {
+  JointVector<double> q{};  // all joints; the other arms' and torso joints held
+  IkStatus status = IkStatus::kInvalidInput;
+  ArmBranch branch;
+  double arm_angle = 0;
+  int iterations = 0;       // LM iterations, all refinements together
+  int evaluations = 0;      // closed-form evaluations of the search (per arm angle, all branches)
+  bool searched = false;    // the warm start failed and the complete search ran
+  CriteriaValues criteria;  // c2, c3, c5 at q
+  ValidityReport report;
+};
+
+// The joint limits of one arm, as the solvers and searches use them.
+struct ArmLimits {
+  std::array<double, kArmJoints> lower{}, upper{};
+};
+
+// True if s reaches its target with every joint within the limits, after
+// moving each joint by a whole turn where that brings it inside.
+bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits);
+
+// Complete search of one arm's redundancy: the arm angle sampled coarse to
+// fine (bit-reversed, 2^levels samples) from psi0, the preferred branch
+// first. The target and elbow stages do not depend on the arm angle and are
+// computed once; an elbow outside its limits rules out four branches, a
+// shoulder outside its limits two, before any wrist is solved. Stops at the
+// first solution within the limits.
+struct ArmSearchResult {
+  bool found = false;
+  double psi = 0;
+  ArmBranch branch;
+  ArmSolution<double> solution;
+  int samples = 0;  // arm angles tried
+};
+ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels);
+
+// The criteria as residuals of the arm angle, for TinySolver.
+struct ArmAngleCriteria {
+  const SrsGeometry* geometry = nullptr;
+  Pose<double> base, target;
+  ArmBranch branch;
+  ArmLimits limits;
+  std::array<double, kArmJoints> reference{};
+  double limit_margin = 0, singular_margin = 0;
+  double weight_limits = 0, weight_motion = 0, weight_singular = 0;
+
+  static constexpr int kResiduals = 2 * kArmJoints + 1;
+
+  template <class T>
+  bool operator()(const T* psi, T* r) const {
+    const ArmSolution<T> s = solveArm<T>(*geometry, base.cast<T>(), target.cast<T>(), ArmAlgorithm::kArmAngle,
+                                         psi[0], branch);
+    residualsOf(s, r);
+    return true;
+  }
+
+  // The residuals of one closed-form solution (kResiduals values).
+  template <class T>
+  void residualsOf(const ArmSolution<T>& s, T* r) const {
+    for (int k = 0; k < kArmJoints; ++k) {
+      // Chord 2 sin(d/2) of the motion d: the angle for small d, smooth and
+      // periodic everywhere (a wrapped angle jumps at +-pi and stalls LM).
+      T sin_half, cos_half;
+      sinCos(T(0.5 * (s.q[k] - reference[k])), sin_half, cos_half);
+      r[k] = (2.0 * weight_motion) * sin_half;
+      const T lo = s.q[k] - limits.lower[k], hi = limits.upper[k] - s.q[k];
+      const T gap = lo < hi ? lo : hi;
+      r[kArmJoints + k] = gap < limit_margin ? T(weight_limits * (limit_margin - gap) / limit_margin) : T(0.0);
+    }
+    const T& sd = s.singularity_distance;
+    r[2 * kArmJoints] = sd < singular_margin ? T(weight_singular * (singular_margin - sd) / singular_margin) : T(0.0);
+  }
+  CriteriaValues valuesOf(const ArmSolution<double>& s) const;
+};
+
+// The same criteria with finite differences, in TinySolver's interface. One
+// closed form per slope (forward difference; the criteria are soft, so its
+// 1e-8 relative error is harmless), and the value at an accepted trial point
+// is reused: TinySolver evaluates it once without and once with the Jacobian.
+// The cache is keyed on psi alone: call forget() whenever the criteria change
+// (ArmIkSolver does, before every LM run). One instance per thread.
+struct ArmAngleCriteriaNumeric {
+  using Scalar = double;
+  enum { NUM_RESIDUALS = ArmAngleCriteria::kResiduals, NUM_PARAMETERS = 1 };
+  const ArmAngleCriteria* criteria = nullptr;
+  double step = 1e-7;
+  mutable double cached_psi = 0.0;
+  mutable bool cached = false;
+  mutable double cached_r[NUM_RESIDUALS] = {};
+
+  void forget() const { cached = false; }
+
+  bool operator()(const double* psi, double* r, double* jacobian) const {
+    if (cached && psi[0] == cached_psi) {
+      for (int i = 0; i < NUM_RESIDUALS; ++i) r[i] = cached_r[i];
+    } else {
+      (*criteria)(psi, r);
+      for (int i = 0; i < NUM_RESIDUALS; ++i) cached_r[i] = r[i];
+      cached_psi = psi[0];
+      cached = true;
+    }
+    if (jacobian != nullptr) {
+      double plus[NUM_RESIDUALS];
+      const double up = psi[0] + step;
+      (*criteria)(&up, plus);
+      for (int i = 0; i < NUM_RESIDUALS; ++i) jacobian[i] = (plus[i] - r[i]) / step;
+    }
+    return true;
+  }
+};
+
+class ArmIkSolver {
+ public:
+  // arm: an index into model.arms; an invalid one makes every solve return
+  // kInvalidInput. search_levels is clamped to [0, 16].
+  ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options = ArmIkOptions());
+  // Not copyable or movable: the LM functions point into this object.
+  ArmIkSolver(const ArmIkSolver&) = delete;
+  ArmIkSolver& operator=(const ArmIkSolver&) = delete;
+
+  // target: the TCP frame in the root frame. q_init: the full joint vector
+  // (the arm's joints are the initial guess; all others are held, passive
+  // ones recoupled). Variable limits are evaluated at q_init for the search
+  // and at the result for the final check: a table that depends on one of
+  // this arm's own joints is only enforced by the final check.
+  const ArmIkResult& solve(const Pose<double>& target, const double* q_init);
+
+  const ArmIkOptions& options() const { return options_; }
+
+ private:
+  using AutoDiff = ceres::TinySolverAutoDiffFunction<ArmAngleCriteria, ArmAngleCriteria::kResiduals, 1>;
+  using Numeric = ArmAngleCriteriaNumeric;
+
+  // LM on the arm angle from psi on the criteria's branch; returns the arm joints.
+  ArmSolution<double> refine(double& psi);
+  // Reaches the target with every joint within its limits, after moving
+  // each joint by a whole turn where that brings it inside.
+  bool withinLimits(ArmSolution<double>& s) const;
+
+  const Model& model_;
+  const bool arm_valid_;
+  const Arm& arm_;
+  ArmIkOptions options_;
+  ArmAngleCriteria criteria_;
+  AutoDiff autodiff_;
+  Numeric numeric_;
+  ceres::TinySolver<AutoDiff> lm_autodiff_;
+  ceres::TinySolver<Numeric> lm_numeric_;
+  ArmIkResult result_;
+};
+
+}  // namespace hrik

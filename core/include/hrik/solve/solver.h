@@ -1,0 +1,118 @@
+#pragma once
+// One entry point for every model: picks the single-arm solver (ArmIkSolver)
+// for a model that is one S-R-S arm and nothing else (lwr, iiwa14) and the
+// whole-body solver for everything else (Justin), with the variant chosen by
+// SolverSettings. No I/O: the loader's SolverConfig (solver_config.h) reads
+// these settings from YAML. Construct once; solve() allocates nothing and is
+// deterministic (the same inputs give bit-identical outputs, whatever came
+// before).
+#include <chrono>
+#include <cstdint>
+#include <string_view>
+
+#include "hrik/solve/arm_ik.h"
+#include "hrik/solve/nonlinear_solver.h"
+#include "hrik/solve/whole_body_solver.h"
+
+namespace hrik {
+
+// The whole-body algorithm. A new variant is one enumerator, one row of
+// kSolverVariants and one case in Solver.
+enum class SolverVariant : std::uint8_t {
+  kSubchains,           // closed-form sub-chains under LM, no restarts (real time)
+  kSubchainsIterative,  // the same plus restarts from random torso poses (planning, reachability)
+  kNonlinear,           // the source's baseline: LM over every joint, TCPs as residuals (comparison only)
+};
+
+struct SolverVariantName {
+  SolverVariant variant;
+  const char* name;  // as written in configuration files
+};
+inline constexpr SolverVariantName kSolverVariants[] = {
+    {SolverVariant::kSubchains, "subchains"},
+    {SolverVariant::kSubchainsIterative, "subchains-iterative"},
+    {SolverVariant::kNonlinear, "nonlinear"},
+};
+
+const char* toString(SolverVariant v);
+// False if name is not one of kSolverVariants.
+bool solverVariantFromName(std::string_view name, SolverVariant* out);
+
+// Restarts of subchains-iterative unless configured (the source used up to 100;
+// ours cost 4 us each when the cheap reach test rejects the torso pose, and
+// 1000 take random guesses from 99.90 % valid at 400 to 99.96 %: docs/benchmarks.md).
+constexpr int kDefaultIterativeRestarts = 1000;
+
+WholeBodyOptions defaultWholeBodySettings();  // WholeBodyOptions with restarts = kDefaultIterativeRestarts
+
+struct SolverSettings {
+  SolverVariant variant = SolverVariant::kSubchains;
+  // whole_body.restarts is used by subchains-iterative only; subchains runs
+  // with 0 whatever it holds.
+  WholeBodyOptions whole_body = defaultWholeBodySettings();
+  ArmIkOptions arm;  // single-arm mode
+  NonlinearOptions nonlinear;  // the nonlinear variant (any model)
+};
+
+enum class SolveStatus : std::uint8_t {
+  kSolved,           // every active TCP within tolerance, every joint within its limits
+  kNoValidSolution,  // not valid; q is the solver's best attempt (finite)
+  kOutOfReach,       // single-arm mode only: no arm angle reaches the target
+  kInvalidInput,     // non-finite values, a non-orthonormal rotation, or a solver that is not valid()
+};
+
+const char* toString(SolveStatus s);
+
+struct SolveResult {
+  JointVector<double> q{};  // all joints, passive included
+  SolveStatus status = SolveStatus::kInvalidInput;
+  int iterations = 0;       // LM iterations, all runs together
+  int restarts = 0;         // restarts that ran (subchains-iterative)
+  CriteriaValues criteria;  // each criterion at q (subchains and single arm; zeros from the nonlinear baseline)
+  ValidityReport report;    // TCP errors, limit and coupling violations of q
+  std::chrono::nanoseconds solve_time{0};  // steady clock, the whole of solve()
+};
+
+class Solver {
+ public:
+  // model must outlive the solver. valid() is false for a model without
+  // arms or one the whole-body solver does not cover.
+  explicit Solver(const Model& model, const SolverSettings& settings = SolverSettings());
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  bool valid() const { return valid_; }
+  bool singleArm() const { return single_arm_; }
+  const SolverSettings& settings() const { return settings_; }
+  const Model& model() const { return model_; }
+  // Per-solve budget of the whole-body solver (WholeBodySolver::setBudget);
+  // the one-arm solver searches completely and takes none.
+  void setBudget(int max_iterations, int restarts) { body_.setBudget(max_iterations, restarts); }
+
+  // targets[a]: arm a's TCP target in the root frame (a indexes model.arms),
+  // or nullptr to hold that arm's joints. q_init: the initial configuration,
+  // all joints (passive ones are recoupled). q_previous: the last command,
+  // the reference of the motion criteria (q_init if null); previous_targets:
+  // the targets that command answered (c4; none if null). In single-arm mode
+  // the arm solver uses q_init as its motion reference and ignores both.
+  const SolveResult& solve(const Pose<double>* const* targets, const double* q_init,
+                           const double* q_previous = nullptr,
+                           const Pose<double>* const* previous_targets = nullptr);
+
+ private:
+  void solveSingleArm(const Pose<double>* const* targets, const double* q_init);
+  void solveWholeBody(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+                      const Pose<double>* const* previous_targets);
+  void solveNonlinear(const Pose<double>* const* targets, const double* q_init, const double* q_previous);
+
+  const Model& model_;
+  SolverSettings settings_;
+  bool single_arm_ = false;
+  bool valid_ = false;
+  ArmIkSolver arm_;        // used in single-arm mode
+  WholeBodySolver body_;   // used otherwise
+  NonlinearSolver nonlinear_;  // the nonlinear variant, on any model
+  SolveResult result_;
+};
+
+}  // namespace hrik

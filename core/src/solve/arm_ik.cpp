@@ -1,0 +1,193 @@
+#include "hrik/solve/arm_ik.h"
+
+#include <algorithm>
+
+namespace hrik {
+
+namespace {
+
+// j-th of 2^levels samples in bit-reversed order: the first samples spread
+// over the whole circle, later ones fill the gaps (coarse to fine).
+double sampleOffset(int j, int levels) {
+  int r = 0;
+  for (int b = 0; b < levels; ++b) r |= ((j >> b) & 1) << (levels - 1 - b);
+  return 2.0 * kPi * r / (1 << levels);
+}
+
+// The criteria are soft: an arm-angle step below 1e-6 (|psi| + 1e-6) rad
+// (TinySolver's relative test) or a cost change below 1e-10 is converged;
+// the TCP is exact regardless.
+template <class Options>
+void configure(Options& o, int max_iterations) {
+  o.max_num_iterations = max_iterations;
+  o.gradient_tolerance = 1e-10;
+  o.parameter_tolerance = 1e-6;
+  o.function_tolerance = 1e-10;
+}
+
+}  // namespace
+
+ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options)
+    : model_(model),
+      arm_valid_(arm >= 0 && arm < model.num_arms),
+      arm_(model.arms[arm_valid_ ? arm : 0]),
+      options_(options),
+      autodiff_(criteria_) {
+  options_.search_levels = std::clamp(options_.search_levels, 0, 16);
+  criteria_.geometry = &arm_.geometry;
+  criteria_.limit_margin = options.limit_margin;
+  criteria_.singular_margin = options.singular_margin;
+  criteria_.weight_limits = options.weight_limits;
+  criteria_.weight_motion = options.weight_motion;
+  criteria_.weight_singular = options.weight_singular;
+  numeric_.criteria = &criteria_;
+  numeric_.step = options.difference_step;
+  configure(lm_autodiff_.options, options.max_iterations);
+  configure(lm_numeric_.options, options.max_iterations);
+}
+
+ArmSolution<double> ArmIkSolver::refine(double& psi) {
+  Eigen::Matrix<double, 1, 1> x(psi);
+  if (options_.derivatives == Derivatives::kAutomatic) {
+    result_.iterations += lm_autodiff_.Solve(autodiff_, &x).iterations;
+  } else {
+    numeric_.forget();  // the criteria changed since the last solve
+    result_.iterations += lm_numeric_.Solve(numeric_, &x).iterations;
+  }
+  psi = wrapAngle(x(0));
+  return solveArm(arm_.geometry, criteria_.base, criteria_.target, ArmAlgorithm::kArmAngle, psi, criteria_.branch);
+}
+
+CriteriaValues ArmAngleCriteria::valuesOf(const ArmSolution<double>& s) const {
+  double r[kResiduals];
+  residualsOf(s, r);
+  CriteriaValues v;
+  for (int k = 0; k < kArmJoints; ++k) v.motion += r[k] * r[k], v.limits += r[kArmJoints + k] * r[kArmJoints + k];
+  v.singular = r[2 * kArmJoints] * r[2 * kArmJoints];
+  return v;
+}
+
+bool ArmIkSolver::withinLimits(ArmSolution<double>& s) const { return fitArmToLimits(s, criteria_.limits); }
+
+bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits) {
+  if (!reachesTarget(s.status)) return false;
+  for (int k = 0; k < kArmJoints; ++k) {
+    double& q = s.q[k];
+    if (q < limits.lower[k] && q + 2.0 * kPi <= limits.upper[k]) q += 2.0 * kPi;
+    if (q > limits.upper[k] && q - 2.0 * kPi >= limits.lower[k]) q -= 2.0 * kPi;
+    if (q < limits.lower[k] || q > limits.upper[k]) return false;
+  }
+  return true;
+}
+
+ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels) {
+  ArmSearchResult out;
+  levels = std::clamp(levels, 0, 16);
+  const ArmTarget<double> t = prepareArmTarget(g, base, target);
+  if (t.reach_excess > ArmSolveOptions().reach_tolerance) return out;  // no arm angle helps
+  const int elbow_signs[2] = {preferred.elbow, -preferred.elbow};
+  ElbowStage<double> elbows[2];
+  bool elbow_ok[2];
+  for (int e = 0; e < 2; ++e) {
+    elbows[e] = solveElbow(g, t, elbow_signs[e]);
+    elbow_ok[e] = elbows[e].q4 >= limits.lower[3] && elbows[e].q4 <= limits.upper[3];
+  }
+  if (!elbow_ok[0] && !elbow_ok[1]) return out;
+  ArmSolution<double> candidate;
+  for (int j = 0; j < (1 << levels); ++j) {
+    const double value = wrapAngle(psi0 + sampleOffset(j, levels));
+    ++out.samples;
+    for (int e = 0; e < 2; ++e) {
+      if (!elbow_ok[e]) continue;
+      for (int sh_sign : {preferred.shoulder, -preferred.shoulder}) {
+        const ShoulderStage<double> sh = solveShoulder(g, t, elbows[e], ArmAlgorithm::kArmAngle, value, sh_sign);
+        bool shoulder_ok = true;
+        for (int k = 0; k < 3; ++k) shoulder_ok = shoulder_ok && sh.q[k] >= limits.lower[k] && sh.q[k] <= limits.upper[k];
+        if (!shoulder_ok) continue;
+        for (int wrist_sign : {preferred.wrist, -preferred.wrist}) {
+          assembleArmSolution(g, t, elbows[e], sh, wrist_sign, ArmSolveOptions(), candidate);
+          if (!fitArmToLimits(candidate, limits)) continue;
+          out.found = true;
+          out.psi = value;
+          out.branch = ArmBranch{sh_sign, elbow_signs[e], wrist_sign};
+          out.solution = candidate;
+          return out;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* q_init) {
+  ArmIkResult& r = result_;
+  r = ArmIkResult();
+  bool finite = true;
+  for (int j = 0; j < model_.num_joints; ++j) {
+    r.q[j] = q_init[j];
+    finite = finite && std::isfinite(q_init[j]);
+  }
+  if (!arm_valid_ || !finite || !isValidTarget(target)) {
+    r.status = IkStatus::kInvalidInput;
+    return r;
+  }
+  // Passive joints follow their couplings, whatever q_init held for them: the
+  // arm base (and the final check) must see the same torso.
+  applyPassiveCouplings(model_, r.q.data());
+  const SrsGeometry& g = arm_.geometry;
+  LinkFrames<double> frames;
+  forwardKinematics(model_, r.q.data(), frames.data());
+  criteria_.base = frames[arm_.base_link];
+  criteria_.target = target;
+  double qa[kArmJoints];
+  for (int k = 0; k < kArmJoints; ++k) {
+    qa[k] = r.q[arm_.joint[k]];
+    criteria_.reference[k] = qa[k];
+    const JointRange lim = jointLimits(model_, arm_.joint[k], r.q.data());
+    criteria_.limits.lower[k] = lim.lower;
+    criteria_.limits.upper[k] = lim.upper;
+  }
+  if (prepareArmTarget(g, criteria_.base, target).reach_excess > ArmSolveOptions().reach_tolerance) {
+    r.status = IkStatus::kOutOfReach;
+    return r;
+  }
+
+  // Warm start: the initial configuration's own branch and arm angle.
+  const ArmBranch own = branchOf(g, ArmAlgorithm::kArmAngle, qa);
+  double psi = armAngleOf(g, qa);
+  criteria_.branch = own;
+  ArmSolution<double> best = refine(psi);
+  bool found = withinLimits(best);
+
+  // Complete search, coarse to fine from the initial arm angle, the initial
+  // branch first; the first valid sample is polished by LM, kept if the
+  // polish stays within the limits.
+  if (!found) {
+    r.searched = true;
+    const ArmSearchResult sr = searchArmAngle(g, criteria_.base, target, criteria_.limits, psi, own, options_.search_levels);
+    r.evaluations = sr.samples;
+    if (sr.found) {
+      found = true;
+      criteria_.branch = sr.branch;
+      psi = sr.psi;
+      best = sr.solution;
+      double refined_psi = psi;
+      ArmSolution<double> refined = refine(refined_psi);
+      if (withinLimits(refined)) best = refined, psi = refined_psi;
+    }
+  }
+
+  r.branch = criteria_.branch;
+  r.arm_angle = psi;
+  r.criteria = criteria_.valuesOf(best);
+  for (int k = 0; k < kArmJoints; ++k) r.q[arm_.joint[k]] = best.q[k];
+  applyPassiveCouplings(model_, r.q.data());
+  std::array<const Pose<double>*, kMaxArms> targets{};
+  for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
+  r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
+  r.status = r.report.valid ? IkStatus::kSolved : IkStatus::kNoValidSolution;
+  return r;
+}
+
+}  // namespace hrik

@@ -1,0 +1,161 @@
+#include "hrik/solve/solver.h"
+
+#include <cmath>
+
+namespace hrik {
+
+namespace {
+
+// One arm and no active joint outside it: nothing for a torso search to do.
+bool isSingleArm(const Model& m) {
+  if (m.num_arms != 1) return false;
+  int in_arm = 0;
+  for (int j = 0; j < m.num_joints; ++j) {
+    if (m.joints[j].passive) continue;
+    for (int k = 0; k < kArmJoints; ++k) in_arm += m.arms[0].joint[k] == j;
+  }
+  return in_arm == m.numActiveJoints();
+}
+
+// The variant decides the restarts, so a config that sets restarts for the
+// iterative variant does not silently change the real-time one.
+WholeBodyOptions bodyOptions(const SolverSettings& s) {
+  WholeBodyOptions o = s.whole_body;
+  switch (s.variant) {
+    case SolverVariant::kSubchains: o.restarts = 0; break;
+    case SolverVariant::kSubchainsIterative:
+    case SolverVariant::kNonlinear: break;
+  }
+  return o;
+}
+
+SolveStatus fromArmStatus(IkStatus s) {
+  switch (s) {
+    case IkStatus::kSolved: return SolveStatus::kSolved;
+    case IkStatus::kOutOfReach: return SolveStatus::kOutOfReach;
+    case IkStatus::kNoValidSolution: return SolveStatus::kNoValidSolution;
+    case IkStatus::kInvalidInput: return SolveStatus::kInvalidInput;
+  }
+  return SolveStatus::kInvalidInput;
+}
+
+SolveStatus fromBodyStatus(BodyStatus s) {
+  switch (s) {
+    case BodyStatus::kSolved: return SolveStatus::kSolved;
+    case BodyStatus::kNoValidSolution: return SolveStatus::kNoValidSolution;
+    case BodyStatus::kInvalidInput: return SolveStatus::kInvalidInput;
+  }
+  return SolveStatus::kInvalidInput;
+}
+
+}  // namespace
+
+const char* toString(SolverVariant v) {
+  for (const SolverVariantName& n : kSolverVariants)
+    if (n.variant == v) return n.name;
+  return "?";
+}
+
+bool solverVariantFromName(std::string_view name, SolverVariant* out) {
+  for (const SolverVariantName& n : kSolverVariants) {
+    if (name == n.name) {
+      *out = n.variant;
+      return true;
+    }
+  }
+  return false;
+}
+
+WholeBodyOptions defaultWholeBodySettings() {
+  WholeBodyOptions o;
+  o.restarts = kDefaultIterativeRestarts;
+  return o;
+}
+
+const char* toString(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::kSolved: return "solved";
+    case SolveStatus::kNoValidSolution: return "no-valid-solution";
+    case SolveStatus::kOutOfReach: return "out-of-reach";
+    case SolveStatus::kInvalidInput: return "invalid-input";
+  }
+  return "?";
+}
+
+Solver::Solver(const Model& model, const SolverSettings& settings)
+    : model_(model),
+      settings_(settings),
+      single_arm_(isSingleArm(model)),
+      arm_(model, 0, settings.arm),
+      body_(model, bodyOptions(settings)),
+      nonlinear_(model, settings.nonlinear) {
+  valid_ = model.num_arms > 0 && (settings.variant == SolverVariant::kNonlinear ? nonlinear_.valid()
+                                                                                : single_arm_ || body_.valid());
+}
+
+const SolveResult& Solver::solve(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+                                 const Pose<double>* const* previous_targets) {
+  const auto start = std::chrono::steady_clock::now();
+  result_ = SolveResult();
+  if (!valid_ || targets == nullptr || q_init == nullptr) {
+    if (q_init != nullptr)
+      for (int j = 0; j < model_.num_joints; ++j) result_.q[j] = q_init[j];
+  } else if (settings_.variant == SolverVariant::kNonlinear) {
+    solveNonlinear(targets, q_init, q_previous);
+  } else if (single_arm_) {
+    solveSingleArm(targets, q_init);
+  } else {
+    solveWholeBody(targets, q_init, q_previous, previous_targets);
+  }
+  result_.solve_time = std::chrono::steady_clock::now() - start;
+  return result_;
+}
+
+void Solver::solveSingleArm(const Pose<double>* const* targets, const double* q_init) {
+  SolveResult& r = result_;
+  if (targets[0] != nullptr) {
+    const ArmIkResult& a = arm_.solve(*targets[0], q_init);
+    r.q = a.q;
+    r.status = fromArmStatus(a.status);
+    r.iterations = a.iterations;
+    r.criteria = a.criteria;
+    r.report = a.report;
+    return;
+  }
+  // The only arm inactive: hold everything, recouple, report the limits.
+  bool finite = true;
+  for (int j = 0; j < model_.num_joints; ++j) {
+    r.q[j] = q_init[j];
+    finite = finite && std::isfinite(q_init[j]);
+  }
+  if (!finite) {
+    r.status = SolveStatus::kInvalidInput;
+    return;
+  }
+  applyPassiveCouplings(model_, r.q.data());
+  r.report = checkValidity(model_, r.q.data(), targets, settings_.arm.tolerances);
+  r.status = r.report.valid ? SolveStatus::kSolved : SolveStatus::kNoValidSolution;
+}
+
+void Solver::solveWholeBody(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+                            const Pose<double>* const* previous_targets) {
+  const WholeBodyResult& b = body_.solve(targets, q_init, q_previous, previous_targets);
+  SolveResult& r = result_;
+  r.q = b.q;
+  r.status = fromBodyStatus(b.status);
+  r.iterations = b.iterations;
+  r.restarts = b.restarts;
+  r.criteria = b.criteria;
+  r.report = b.report;
+}
+
+void Solver::solveNonlinear(const Pose<double>* const* targets, const double* q_init, const double* q_previous) {
+  const WholeBodyResult& b = nonlinear_.solve(targets, q_init, q_previous);
+  SolveResult& r = result_;
+  r.q = b.q;
+  r.status = fromBodyStatus(b.status);
+  r.iterations = b.iterations;
+  r.report = b.report;
+}
+
+}  // namespace hrik
