@@ -25,6 +25,7 @@ add_library(hrik_loader
   loader/src/urdf_reader.cpp
   loader/src/sidecar_reader.cpp
   loader/src/solver_config.cpp
+  loader/src/yaml_reader.cpp
 )
 # Users include "hrik/loader/...": the readers under loader/src stay private.
 target_include_directories(hrik_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/loader/include)

@@ -1,76 +1,13 @@
 #include "sidecar_reader.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
-#include <set>
-
 #include "hrik/loader/model_loader.h"
+#include "yaml_reader.h"
 
 namespace hrik::loader {
 
 namespace {
 
-// Reads one YAML document with the file name and line in every message.
-class Reader {
- public:
-  Reader(const std::string& path, ErrorSink& sink) : path_(path), sink_(sink) {}
-
-  std::string at(const std::string& element, const YAML::Node& n) const {
-    const YAML::Mark mk = n.Mark();
-    return mk.line >= 0 ? element + " (line " + std::to_string(mk.line + 1) + ")" : element;
-  }
-  bool fail(const std::string& element, const YAML::Node& n, const std::string& msg) {
-    return sink_.fail(path_, at(element, n), msg);
-  }
-
-  bool onlyKeys(const YAML::Node& map, const std::string& element, const std::set<std::string>& keys) {
-    if (!map.IsMap()) return fail(element, map, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      if (!keys.count(k)) {
-        std::string known;
-        for (const auto& s : keys) known += (known.empty() ? "" : ", ") + s;
-        return fail(element + "." + k, kv.first, "unknown key (expected one of: " + known + ")");
-      }
-    }
-    return true;
-  }
-
-  bool string(const YAML::Node& map, const std::string& key, const std::string& element, std::string& out,
-              bool required = true) {
-    const YAML::Node n = map[key];
-    if (!n) return required ? fail(element + "." + key, map, "missing") : true;
-    if (!n.IsScalar() || n.Scalar().empty()) return fail(element + "." + key, n, "expected a non-empty name");
-    out = n.Scalar();
-    return true;
-  }
-
-  bool number(const YAML::Node& n, const std::string& element, double& out) {
-    if (!n.IsScalar()) return fail(element, n, "expected a number");
-    try {
-      out = n.as<double>();
-    } catch (const YAML::Exception&) {
-      return fail(element, n, "'" + n.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(out)) return fail(element, n, "must be finite");
-    return true;
-  }
-
-  bool sequence(const YAML::Node& map, const std::string& key, const std::string& element, YAML::Node& out) {
-    const YAML::Node n = map[key];
-    if (!n) return true;  // optional lists
-    if (!n.IsSequence()) return fail(element + "." + key, n, "expected a list");
-    out.reset(n);
-    return true;
-  }
-
- private:
-  std::string path_;
-  ErrorSink& sink_;
-};
-
-bool readPassive(Reader& r, const YAML::Node& list, Sidecar& out) {
+bool readPassive(YamlReader& r, const YAML::Node& list, Sidecar& out) {
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = list[i];
     PassiveSpec p;
@@ -94,12 +31,12 @@ bool readPassive(Reader& r, const YAML::Node& list, Sidecar& out) {
   return true;
 }
 
-bool readLimits(Reader& r, const YAML::Node& list, Sidecar& out) {
+bool readLimits(YamlReader& r, const YAML::Node& list, Sidecar& out) {
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = list[i];
     LimitTableSpec t;
     t.element = "variable_limits[" + std::to_string(i) + "]";
-    if (!r.onlyKeys(n, t.element, {"joint", "depends_on", "table"})) return false;
+    if (!r.onlyKeys(n, t.element, {"depends_on", "joint", "table"})) return false;
     if (!r.string(n, "joint", t.element, t.joint) || !r.string(n, "depends_on", t.element, t.depends_on))
       return false;
     const YAML::Node table = n["table"];
@@ -126,12 +63,12 @@ bool readLimits(Reader& r, const YAML::Node& list, Sidecar& out) {
   return true;
 }
 
-bool readArms(Reader& r, const YAML::Node& list, Sidecar& out) {
+bool readArms(YamlReader& r, const YAML::Node& list, Sidecar& out) {
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = list[i];
     ArmSpec a;
     a.element = "arms[" + std::to_string(i) + "]";
-    if (!r.onlyKeys(n, a.element, {"name", "joints", "tcp"})) return false;
+    if (!r.onlyKeys(n, a.element, {"joints", "name", "tcp"})) return false;
     if (!r.string(n, "name", a.element, a.name) || !r.string(n, "tcp", a.element, a.tcp)) return false;
     const YAML::Node joints = n["joints"];
     if (!joints || !joints.IsSequence() || joints.size() != kArmJoints) {
@@ -150,20 +87,12 @@ bool readArms(Reader& r, const YAML::Node& list, Sidecar& out) {
   return true;
 }
 
-}  // namespace
-
 bool readSidecarDocument(const std::string& path, Sidecar& out, ErrorSink& sink) {
   YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return sink.fail(path, "file", "cannot open the config file");
-  } catch (const YAML::ParserException& e) {
-    return sink.fail(path, "line " + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
-  }
-  Reader r(path, sink);
+  if (!loadYamlFile(path, "the config file", sink, root)) return false;
+  YamlReader r(path, sink);
   if (!root || !root.IsMap()) return sink.fail(path, "document", "expected a mapping at the top level");
-  if (!r.onlyKeys(root, "config", {"name", "urdf", "srs_tolerance", "passive_joints", "variable_limits", "arms"}))
+  if (!r.onlyKeys(root, "config", {"arms", "name", "passive_joints", "srs_tolerance", "urdf", "variable_limits"}))
     return false;
   if (!r.string(root, "name", "config", out.name, false) || !r.string(root, "urdf", "config", out.urdf))
     return false;
@@ -180,12 +109,10 @@ bool readSidecarDocument(const std::string& path, Sidecar& out, ErrorSink& sink)
          (!arms || readArms(r, arms, out));
 }
 
+}  // namespace
+
 bool readSidecar(const std::string& path, Sidecar& out, ErrorSink& sink) {
-  try {
-    return readSidecarDocument(path, out, sink);
-  } catch (const YAML::Exception& e) {  // anything the checks above did not foresee
-    return sink.fail(path, e.mark.line >= 0 ? "line " + std::to_string(e.mark.line + 1) : "document", e.msg);
-  }
+  return readGuarded(path, sink, [&] { return readSidecarDocument(path, out, sink); });
 }
 
 }  // namespace hrik::loader

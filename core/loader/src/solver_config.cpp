@@ -1,155 +1,21 @@
 #include "hrik/loader/solver_config.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <initializer_list>
 #include <limits>
-#include <sstream>
 
-#include "load_error_sink.h"
+#include "yaml_reader.h"
 
 namespace hrik {
 
 namespace {
 
 using loader::ErrorSink;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Shortest text that reads back to v, for messages.
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-// Reads one mapping of the configuration with the key and its line in every
-// message. Sections are read as `section.key`.
-class ConfigReader {
- public:
-  ConfigReader(const std::string& path, ErrorSink& sink) : path_(path), sink_(sink) {}
-
-  std::string at(const std::string& element, const YAML::Node& n) const {
-    const YAML::Mark mk = n.Mark();
-    return mk.line >= 0 ? element + " (line " + std::to_string(mk.line + 1) + ")" : element;
-  }
-  bool fail(const std::string& element, const YAML::Node& n, const std::string& msg) {
-    return sink_.fail(path_, at(element, n), msg);
-  }
-
-  // A missing section is an empty one: every key keeps its default.
-  bool section(const YAML::Node& map, const std::string& element, const std::vector<std::string>& keys) {
-    if (!map || map.IsNull()) return true;
-    if (!map.IsMap()) return fail(element, map, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      bool known = false;
-      for (const std::string& s : keys) known = known || s == k;
-      if (!known) {
-        std::string list;
-        for (const std::string& s : keys) list += (list.empty() ? "" : ", ") + s;
-        return fail(join(element, k), kv.first, "unknown key (expected one of: " + list + ")");
-      }
-    }
-    return true;
-  }
-
-  // An integer in [lo, hi].
-  bool integer(const YAML::Node& map, const std::string& element, const char* key, int& out, long lo, long hi) {
-    const YAML::Node n = map[key];
-    if (!n) return true;
-    const std::string e = join(element, key);
-    long long v = 0;
-    if (!wholeNumber(n, e, v)) return false;
-    if (v < lo || v > hi) {
-      const std::string range = hi == std::numeric_limits<int>::max()
-                                    ? "must be at least " + std::to_string(lo)
-                                    : "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-      return fail(e, n, std::to_string(v) + " is out of range: " + range);
-    }
-    out = static_cast<int>(v);
-    return true;
-  }
-
-  bool unsignedInteger(const YAML::Node& map, const std::string& element, const char* key, std::uint64_t& out) {
-    const YAML::Node n = map[key];
-    if (!n) return true;
-    const std::string e = join(element, key);
-    if (!n.IsScalar()) return fail(e, n, "expected a non-negative integer");
-    const std::string& s = n.Scalar();
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
-    if (s.empty() || s[0] == '-' || s[0] == '+' || end != s.c_str() + s.size() || errno == ERANGE)
-      return fail(e, n, "'" + s + "' is not a non-negative 64-bit integer");
-    out = v;
-    return true;
-  }
-
-  // A finite number above lo (or equal to it if lo_inclusive) and at most hi.
-  bool real(const YAML::Node& map, const std::string& element, const char* key, double& out, double lo,
-            bool lo_inclusive, double hi = kInf) {
-    const YAML::Node n = map[key];
-    if (!n) return true;
-    const std::string e = join(element, key);
-    double v = 0;
-    if (!number(n, e, v)) return false;
-    const bool above = lo_inclusive ? v >= lo : v > lo;
-    if (!above || v > hi) {
-      std::string range;
-      if (hi == kInf) {
-        range = lo == 0.0 ? (lo_inclusive ? "must not be negative" : "must be positive")
-                          : std::string("must be ") + (lo_inclusive ? ">= " : "> ") + text(lo);
-      } else {
-        range = std::string("must be in ") + (lo_inclusive ? "[" : "(") + text(lo) + ", " + text(hi) + "]";
-      }
-      return fail(e, n, text(v) + " is out of range: " + range);
-    }
-    out = v;
-    return true;
-  }
-
-  bool number(const YAML::Node& n, const std::string& element, double& out) {
-    if (!n.IsScalar()) return fail(element, n, "expected a number");
-    try {
-      out = n.as<double>();
-    } catch (const YAML::Exception&) {
-      return fail(element, n, "'" + n.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(out)) return fail(element, n, "must be finite");
-    return true;
-  }
-
-  static std::string join(const std::string& element, const std::string& key) {
-    return element.empty() ? key : element + "." + key;
-  }
-
- private:
-  bool wholeNumber(const YAML::Node& n, const std::string& element, long long& out) {
-    if (!n.IsScalar()) return fail(element, n, "expected an integer");
-    const std::string& s = n.Scalar();
-    char* end = nullptr;
-    errno = 0;
-    out = std::strtoll(s.c_str(), &end, 10);
-    if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
-      return fail(element, n, "'" + s + "' is not an integer");
-    if (out < std::numeric_limits<int>::min() || out > std::numeric_limits<int>::max())
-      return fail(element, n, "'" + s + "' is too large");
-    return true;
-  }
-
-  std::string path_;
-  ErrorSink& sink_;
-};
+using loader::YamlReader;
 
 constexpr int kIntMax = std::numeric_limits<int>::max();
 // A margin written in degrees, stored in radians: (v * pi) / 180 gives the
 // defaults' own bits for 15.
-bool degrees(ConfigReader& r, const YAML::Node& map, const std::string& element, const char* key, double& radians) {
+bool degrees(YamlReader& r, const YAML::Node& map, const std::string& element, const char* key, double& radians) {
   if (!map[key]) return true;
   double deg = 0;
   if (!r.real(map, element, key, deg, 0.0, false, 180.0)) return false;
@@ -157,7 +23,7 @@ bool degrees(ConfigReader& r, const YAML::Node& map, const std::string& element,
   return true;
 }
 
-bool readElbowPoints(ConfigReader& r, const YAML::Node& map, SolverConfig& out) {
+bool readElbowPoints(YamlReader& r, const YAML::Node& map, SolverConfig& out) {
   const std::string element = "whole_body.elbow_points";
   if (!map || map.IsNull()) return true;
   if (!map.IsMap()) return r.fail(element, map, "expected a mapping of arm name to [x, y, z]");
@@ -175,14 +41,14 @@ bool readElbowPoints(ConfigReader& r, const YAML::Node& map, SolverConfig& out) 
   return true;
 }
 
-bool noteElbowWeight(ConfigReader& r, const YAML::Node& weights, SolverConfig& out) {
+bool noteElbowWeight(YamlReader& r, const YAML::Node& weights, SolverConfig& out) {
   if (weights && weights.IsMap() && weights["c1_elbow"])
     out.elbow_weight_element = r.at("whole_body.weights.c1_elbow", weights["c1_elbow"]);
   return true;
 }
 
 // `<section>.derivatives`: one of `allowed`, by name (toString).
-bool readDerivatives(ConfigReader& r, const YAML::Node& n, const std::string& section,
+bool readDerivatives(YamlReader& r, const YAML::Node& n, const std::string& section,
                      std::initializer_list<Derivatives> allowed, Derivatives& out) {
   const YAML::Node d = n["derivatives"];
   if (!d) return true;
@@ -198,7 +64,7 @@ bool readDerivatives(ConfigReader& r, const YAML::Node& n, const std::string& se
   return r.fail(key, d, "'" + d.Scalar() + "' is not one of: " + names);
 }
 
-bool readWholeBody(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
+bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   const std::string e = "whole_body";
   WholeBodyOptions& o = out.whole_body;
   if (!r.section(n, e,
@@ -236,7 +102,7 @@ bool readWholeBody(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
          readElbowPoints(r, n["elbow_points"], out) && noteElbowWeight(r, weights, out);
 }
 
-bool readArm(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
+bool readArm(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   const std::string e = "arm";
   ArmIkOptions& o = out.arm;
   if (!r.section(n, e,
@@ -260,7 +126,7 @@ bool readArm(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
            r.real(weights, w, "c5_singular", o.weight_singular, 0.0, true)));
 }
 
-bool readTolerances(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
+bool readTolerances(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   const std::string e = "tolerances";
   ValidityTolerances& t = out.tolerances;
   return r.section(n, e, {"position", "rotation", "limits", "coupling"}) &&
@@ -269,7 +135,7 @@ bool readTolerances(ConfigReader& r, const YAML::Node& n, SolverConfig& out) {
            r.real(n, e, "limits", t.limits, 0.0, true) && r.real(n, e, "coupling", t.coupling, 0.0, true)));
 }
 
-bool readVariant(ConfigReader& r, const YAML::Node& root, SolverConfig& out) {
+bool readVariant(YamlReader& r, const YAML::Node& root, SolverConfig& out) {
   const YAML::Node v = root["variant"];
   if (!v) return true;
   std::string names;
@@ -282,14 +148,8 @@ bool readVariant(ConfigReader& r, const YAML::Node& root, SolverConfig& out) {
 
 bool readDocument(const std::string& path, SolverConfig& out, ErrorSink& sink) {
   YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return sink.fail(path, "file", "cannot open the solver config file");
-  } catch (const YAML::ParserException& e) {
-    return sink.fail(path, "line " + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
-  }
-  ConfigReader r(path, sink);
+  if (!loader::loadYamlFile(path, "the solver config file", sink, root)) return false;
+  YamlReader r(path, sink);
   if (root && !root.IsNull() && !root.IsMap())
     return sink.fail(path, "document", "expected a mapping at the top level");
   if (!root || root.IsNull()) return true;  // an empty file: all defaults
@@ -312,12 +172,7 @@ bool loadSolverConfig(const std::string& path, SolverConfig* out, LoadError* err
   ErrorSink sink;
   SolverConfig c;
   c.file = path;
-  bool ok = false;
-  try {
-    ok = readDocument(path, c, sink);
-  } catch (const YAML::Exception& e) {  // anything the checks above did not foresee
-    ok = sink.fail(path, e.mark.line >= 0 ? "line " + std::to_string(e.mark.line + 1) : "document", e.msg);
-  }
+  const bool ok = loader::readGuarded(path, sink, [&] { return readDocument(path, c, sink); });
   if (!ok) {
     if (error) *error = sink.error;
     return false;
