@@ -37,13 +37,13 @@ TEST_P(ArmIk, ValidFromAnyInitialGuess) {
     const Sample s = reachableSample(*m, m->arms[0], rng);
     const JointVector<double> guess = test::randomConfiguration(*m, rng);
     const ArmIkResult& r = solver.solve(s.tcp, guess.data());
-    ASSERT_NE(r.status, IkStatus::kInvalidInput);
-    ASSERT_NE(r.status, IkStatus::kOutOfReach);
+    ASSERT_NE(r.status, SolveStatus::kInvalidInput);
+    ASSERT_NE(r.status, SolveStatus::kOutOfReach);
     ASSERT_TRUE(r.report.finite);
     // Whatever the status, the TCP is exact: only limits can fail.
     ASSERT_LT(r.report.position_error, 1e-9);
     ASSERT_LT(r.report.rotation_error, 1e-9);
-    solved += r.status == IkStatus::kSolved;
+    solved += r.status == SolveStatus::kSolved;
     searched += r.searched;
   }
   std::printf("%s: %d of %d solved from random guesses (%d needed the search)\n", GetParam(), solved, n, searched);
@@ -67,7 +67,7 @@ TEST_P(ArmIk, MotionCriterionAloneReturnsTheNearestConfiguration) {
     JointVector<double> guess = s.q;
     for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.01, 0.01)(rng);
     const ArmIkResult& r = solver.solve(s.tcp, guess.data());
-    ASSERT_EQ(r.status, IkStatus::kSolved);
+    ASSERT_EQ(r.status, SolveStatus::kSolved);
     ASSERT_FALSE(r.searched);
     double worst = 0;
     for (int j = 0; j < m->num_joints; ++j) worst = std::max(worst, std::abs(wrapAngle(r.q[j] - s.q[j])));
@@ -88,7 +88,7 @@ TEST_P(ArmIk, NearbyGuessKeepsItsBranch) {
     JointVector<double> guess = s.q;
     for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.01, 0.01)(rng);
     const ArmIkResult& r = solver.solve(s.tcp, guess.data());
-    ASSERT_EQ(r.status, IkStatus::kSolved);
+    ASSERT_EQ(r.status, SolveStatus::kSolved);
     if (r.searched) continue;
     ++warm;
     const auto qa = test::armJoints(m->arms[0], guess);
@@ -118,16 +118,16 @@ TEST_P(ArmIk, BadAndUnreachableTargetsAreReported) {
   const JointVector<double> q0{};
   Pose<double> far;
   far.p = Eigen::Vector3d(5.0, 0.0, 0.0);
-  EXPECT_EQ(solver.solve(far, q0.data()).status, IkStatus::kOutOfReach);
+  EXPECT_EQ(solver.solve(far, q0.data()).status, SolveStatus::kOutOfReach);
   Pose<double> nan_target;
   nan_target.p.x() = std::nan("");
-  EXPECT_EQ(solver.solve(nan_target, q0.data()).status, IkStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(nan_target, q0.data()).status, SolveStatus::kInvalidInput);
   Pose<double> skewed;
   skewed.R(0, 1) = 0.1;  // not orthonormal
-  EXPECT_EQ(solver.solve(skewed, q0.data()).status, IkStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(skewed, q0.data()).status, SolveStatus::kInvalidInput);
   JointVector<double> bad_guess{};
   bad_guess[0] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(solver.solve(Pose<double>(), bad_guess.data()).status, IkStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(Pose<double>(), bad_guess.data()).status, SolveStatus::kInvalidInput);
   // The joints handed back are the initial ones, finite.
   const ArmIkResult& r = solver.solve(far, q0.data());
   for (int j = 0; j < m->num_joints; ++j) EXPECT_EQ(r.q[j], 0.0);
@@ -161,7 +161,7 @@ TEST(ArmIkOnJustin, StalePassiveJointInTheGuessIsRecoupled) {
     for (int k = 0; k < kArmJoints; ++k) guess[m->arms[right].joint[k]] = 0.1;
     const ArmIkResult& r = solver.solve(target, guess.data());
     ASSERT_LT(r.report.position_error, 1e-9) << toString(r.status);
-    solved += r.status == IkStatus::kSolved || r.report.limit_violation > 0.0;  // torso limits are the guess's own
+    solved += r.status == SolveStatus::kSolved || r.report.limit_violation > 0.0;  // torso limits are the guess's own
   }
   EXPECT_EQ(solved, 200);
 }
@@ -170,7 +170,7 @@ TEST(ArmIkOnJustin, AnArmIndexTheModelDoesNotHaveIsInvalidInput) {
   auto m = test::loadShipped("justin");
   ArmIkSolver solver(*m, 7);
   const JointVector<double> q{};
-  EXPECT_EQ(solver.solve(Pose<double>(), q.data()).status, IkStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(Pose<double>(), q.data()).status, SolveStatus::kInvalidInput);
 }
 
 }  // namespace

@@ -115,7 +115,7 @@ TEST(Nonlinear, CoversJustinNotBeyondItsSizes) {
   EXPECT_FALSE(beyond.valid());
   const Targets t = tcpTargets(*m, JointVector<double>{});
   const JointVector<double> zero{};
-  EXPECT_EQ(beyond.solve(t.ptr.data(), zero.data()).status, BodyStatus::kInvalidInput);
+  EXPECT_EQ(beyond.solve(t.ptr.data(), zero.data()).status, SolveStatus::kInvalidInput);
 }
 
 TEST(Nonlinear, NearbyGuessMostlyValid) {
@@ -130,11 +130,11 @@ TEST(Nonlinear, NearbyGuessMostlyValid) {
     const JointVector<double> q = validConfiguration(*m, rng);
     const Targets t = tcpTargets(*m, q);
     const JointVector<double> guess = perturbed(*m, q, 0.05, rng);
-    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
+    const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     ASSERT_TRUE(r.report.finite);
     // The status is the shared check of the returned (recoupled) joints.
     const ValidityReport check = checkValidity(*m, r.q.data(), t.ptr.data());
-    ASSERT_EQ(check.valid, r.status == BodyStatus::kSolved);
+    ASSERT_EQ(check.valid, r.status == SolveStatus::kSolved);
     ASSERT_EQ(check.coupling_error, 0.0);
     valid += check.valid;
     iterations += r.iterations;
@@ -158,9 +158,9 @@ TEST(Nonlinear, InactiveArmHoldsItsJoints) {
     Targets t = tcpTargets(*m, q);
     t.ptr[left] = nullptr;
     const JointVector<double> guess = perturbed(*m, q, 0.05, rng);
-    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
+    const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     for (int k = 0; k < kArmJoints; ++k) ASSERT_EQ(r.q[m->arms[left].joint[k]], guess[m->arms[left].joint[k]]);
-    valid += r.status == BodyStatus::kSolved;
+    valid += r.status == SolveStatus::kSolved;
   }
   EXPECT_GE(valid, 80);  // the right arm still reaches its target
 }
@@ -189,19 +189,19 @@ TEST(Nonlinear, RejectsBadInputWithoutSolving) {
   const JointVector<double> q = validConfiguration(*m, rng);
   Targets t = tcpTargets(*m, q);
   t.pose[0].p.x() = std::nan("");
-  const WholeBodyResult& r = solver.solve(t.ptr.data(), q.data());
-  EXPECT_EQ(r.status, BodyStatus::kInvalidInput);
+  const SolveResult& r = solver.solve(t.ptr.data(), q.data());
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
   EXPECT_EQ(r.iterations, 0);
   EXPECT_EQ(0, std::memcmp(r.q.data(), q.data(), sizeof(double) * m->num_joints));
   Targets skewed = tcpTargets(*m, q);
   skewed.pose[1].R(0, 0) += 0.1;  // not a rotation
-  EXPECT_EQ(solver.solve(skewed.ptr.data(), q.data()).status, BodyStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(skewed.ptr.data(), q.data()).status, SolveStatus::kInvalidInput);
   const Targets good = tcpTargets(*m, q);
   JointVector<double> bad = q;
   bad[3] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(solver.solve(good.ptr.data(), bad.data()).status, BodyStatus::kInvalidInput);
-  EXPECT_EQ(solver.solve(good.ptr.data(), q.data(), bad.data()).status, BodyStatus::kInvalidInput);
-  EXPECT_EQ(solver.solve(good.ptr.data(), q.data()).status, BodyStatus::kSolved);  // and the solver still works
+  EXPECT_EQ(solver.solve(good.ptr.data(), bad.data()).status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(good.ptr.data(), q.data(), bad.data()).status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(good.ptr.data(), q.data()).status, SolveStatus::kSolved);  // and the solver still works
 }
 
 TEST(Nonlinear, UnreachableTargetsGiveFiniteJoints) {
@@ -212,8 +212,8 @@ TEST(Nonlinear, UnreachableTargetsGiveFiniteJoints) {
     const JointVector<double> q = validConfiguration(*m, rng);
     Targets t = tcpTargets(*m, q);
     t.pose[i % 2].p += 5.0 * Eigen::Vector3d(1.0, -0.5, 0.3).normalized();  // 5 m away
-    const WholeBodyResult& r = solver.solve(t.ptr.data(), perturbed(*m, q, 0.05, rng).data());
-    EXPECT_EQ(r.status, BodyStatus::kNoValidSolution);
+    const SolveResult& r = solver.solve(t.ptr.data(), perturbed(*m, q, 0.05, rng).data());
+    EXPECT_EQ(r.status, SolveStatus::kNoValidSolution);
     ASSERT_TRUE(r.report.finite);
     for (int j = 0; j < m->num_joints; ++j) ASSERT_TRUE(std::isfinite(r.q[j])) << i;
     ASSERT_GT(r.report.position_error, 1.0);

@@ -162,6 +162,49 @@ TEST(Solver, AnInactiveArmHoldsItsJoints) {
   for (int j = 0; j < iiwa->num_joints; ++j) EXPECT_EQ(r.q[j], c.q_init[j]);
 }
 
+// A budget means the same for every solver: 0 keeps what is configured, a
+// positive count lowers it and never raises it, a negative restart count
+// turns restarts off (the numbers of tcp_targets_t).
+TEST(Solver, ABudgetOnlyLowersTheConfiguration) {
+  EXPECT_EQ(SolveBudget{}.iterationsWithin(4), 4);
+  EXPECT_EQ(SolveBudget{}.restartsWithin(1000), 1000);
+  EXPECT_EQ((SolveBudget{2, 5}).iterationsWithin(4), 2);
+  EXPECT_EQ((SolveBudget{2, 5}).restartsWithin(1000), 5);
+  EXPECT_EQ((SolveBudget{40, 5000}).iterationsWithin(4), 4);
+  EXPECT_EQ((SolveBudget{40, 5000}).restartsWithin(1000), 1000);
+  EXPECT_EQ((SolveBudget{-3, SolveBudget::kNoRestarts}).iterationsWithin(4), 4);
+  EXPECT_EQ((SolveBudget{-3, SolveBudget::kNoRestarts}).restartsWithin(1000), 0);
+
+  // Every solver takes it: one LM iteration per run.
+  auto lwr = test::loadShipped("lwr");
+  auto justin = test::loadShipped("justin");
+  SolverSettings nonlinear;
+  nonlinear.variant = SolverVariant::kNonlinear;
+  SolverSettings iterative;
+  iterative.variant = SolverVariant::kSubchainsIterative;
+  struct Setup {
+    const Model* model;
+    SolverSettings settings;
+    int most_iterations;  // with one iteration per LM run
+  };
+  for (const Setup& setup : {Setup{lwr.get(), SolverSettings(), 2},      // warm start and polish
+                             Setup{justin.get(), nonlinear, 1},
+                             Setup{justin.get(), SolverSettings(), 6}}) {  // first run and 5 recovery rounds
+    Solver s(*setup.model, setup.settings);
+    s.setBudget(SolveBudget{1, 0});
+    for (const Case& c : makeCases(*setup.model, 20, 0.3, 19)) {
+      const auto t = pointers(*setup.model, c);
+      EXPECT_LE(s.solve(t.data(), c.q_init.data()).iterations, setup.most_iterations);
+    }
+  }
+  Solver s(*justin, iterative);
+  s.setBudget(SolveBudget{0, SolveBudget::kNoRestarts});
+  for (const Case& c : makeCases(*justin, 20, 10.0, 20)) {
+    const auto t = pointers(*justin, c);
+    EXPECT_EQ(s.solve(t.data(), c.q_init.data()).restarts, 0);
+  }
+}
+
 // Everything but the time, bit for bit.
 void expectIdentical(const SolveResult& a, const SolveResult& b) {
   EXPECT_EQ(std::memcmp(a.q.data(), b.q.data(), sizeof(a.q)), 0);

@@ -37,8 +37,8 @@ TEST(WholeBody, ReportsEachCriterionOfTheResult) {
     JointVector<double> guess = q;
     for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
     const Targets t = tcpTargets(*m, q);
-    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
-    if (r.status != BodyStatus::kSolved) continue;
+    const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
+    if (r.status != SolveStatus::kSolved) continue;
     ++solved;
     JointVector<double> recoupled = guess;
     applyPassiveCouplings(*m, recoupled.data());
@@ -73,14 +73,14 @@ TEST(WholeBody, TracksSmoothTwoArmPathsExactly) {
     for (int step = 1; step <= 500; ++step) {
       const JointVector<double> q = smooth.at(step);
       const Targets t = tcpTargets(*m, q);
-      const WholeBodyResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
-      ASSERT_NE(r.status, BodyStatus::kInvalidInput);
+      const SolveResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
+      ASSERT_NE(r.status, SolveStatus::kInvalidInput);
       ASSERT_TRUE(r.report.finite);
       worst_p = std::max(worst_p, r.report.position_error);
       worst_r = std::max(worst_r, r.report.rotation_error);
       ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
       ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
-      valid += r.status == BodyStatus::kSolved;
+      valid += r.status == SolveStatus::kSolved;
       ++solves;
       command = r.q;
       previous = t;
@@ -101,9 +101,9 @@ TEST(WholeBody, NearbyGuessGivesAValidSolution) {
     const Targets t = tcpTargets(*m, q);
     JointVector<double> guess = q;
     for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
-    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
+    const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     ASSERT_TRUE(r.report.finite);
-    valid += r.status == BodyStatus::kSolved;
+    valid += r.status == SolveStatus::kSolved;
   }
   std::printf("%d of %d valid from guesses within 0.05 rad\n", valid, n);
   EXPECT_GE(valid, n * 95 / 100);
@@ -120,7 +120,7 @@ TEST(WholeBody, InactiveArmHoldsItsJoints) {
     t.ptr[left] = nullptr;
     JointVector<double> guess = q;
     for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
-    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
+    const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     for (int k = 0; k < kArmJoints; ++k) ASSERT_EQ(r.q[m->arms[left].joint[k]], guess[m->arms[left].joint[k]]);
     ASSERT_LT(r.report.position_error, 1e-9);  // the right arm still exact
   }
@@ -142,7 +142,7 @@ TEST(WholeBody, DeterministicAndRejectsBadInput) {
   Targets t = tcpTargets(*m, JointVector<double>{});
   t.pose[0].p.x() = std::nan("");
   const JointVector<double> zero{};
-  EXPECT_EQ(a.solve(t.ptr.data(), zero.data()).status, BodyStatus::kInvalidInput);
+  EXPECT_EQ(a.solve(t.ptr.data(), zero.data()).status, SolveStatus::kInvalidInput);
 }
 
 }  // namespace
@@ -165,16 +165,16 @@ TEST(WholeBodyIterative, RandomGuessesMostlySolvedAndDeterministic) {
     const JointVector<double> q = validConfiguration(*m, rng);
     const Targets t = tcpTargets(*m, q);
     const JointVector<double> guess = test::randomConfiguration(*m, rng);
-    const WholeBodyResult& r = iterative.solve(t.ptr.data(), guess.data());
+    const SolveResult& r = iterative.solve(t.ptr.data(), guess.data());
     ASSERT_TRUE(r.report.finite);
-    if (r.status == BodyStatus::kSolved) {
+    if (r.status == SolveStatus::kSolved) {
       ++valid_iterative;
       ASSERT_LT(r.report.position_error, 1e-9);
     }
     const JointVector<double> q1 = r.q;
     const JointVector<double> q2 = again.solve(t.ptr.data(), guess.data()).q;
     ASSERT_EQ(0, std::memcmp(q1.data(), q2.data(), sizeof(double) * m->num_joints));
-    valid_plain += plain.solve(t.ptr.data(), guess.data()).status == BodyStatus::kSolved;
+    valid_plain += plain.solve(t.ptr.data(), guess.data()).status == SolveStatus::kSolved;
   }
   std::printf("random guesses: %d of %d valid with restarts, %d without\n", valid_iterative, n, valid_plain);
   EXPECT_GE(valid_iterative, n * 995 / 1000);  // 99.96 % measured on 5,000 (docs/benchmarks.md)
@@ -190,19 +190,19 @@ TEST(WholeBodyIterative, BudgetCanOnlyBeLowered) {
   o.max_iterations = 3;
   o.max_recovery_rounds = 0;
   WholeBodySolver s(*m, o);
-  s.setBudget(30000, 30000);
+  s.setBudget(SolveBudget{30000, 30000});
   std::mt19937_64 rng(81);
   for (int i = 0; i < 50; ++i) {
     const Targets t = tcpTargets(*m, validConfiguration(*m, rng));
     const JointVector<double> guess = test::randomConfiguration(*m, rng);
-    const WholeBodyResult& r = s.solve(t.ptr.data(), guess.data());
+    const SolveResult& r = s.solve(t.ptr.data(), guess.data());
     EXPECT_EQ(r.restarts, 0);
     EXPECT_LE(r.iterations, 3);
   }
   WholeBodyOptions iterative;
   iterative.restarts = 50;
   WholeBodySolver it(*m, iterative);
-  it.setBudget(0, 2);
+  it.setBudget(SolveBudget{0, 2});
   int most = 0;
   for (int i = 0; i < 50; ++i) {
     const Targets t = tcpTargets(*m, validConfiguration(*m, rng));

@@ -98,10 +98,10 @@ TEST(WholeBodySkewed, TracksSmoothPathsExactly) {
     test::Targets previous = test::tcpTargets(*m, command);
     for (int step = 1; step <= 300; ++step) {
       const test::Targets t = test::tcpTargets(*m, smooth.at(step));
-      const WholeBodyResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
+      const SolveResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
       ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
       ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
-      valid += r.status == BodyStatus::kSolved;
+      valid += r.status == SolveStatus::kSolved;
       ++solves;
       command = r.q;
       previous = t;

@@ -21,8 +21,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkO
   }
   const double* q_init = measured ? measured->q.data() : last_.data();
 
-  // The message's budget: restarts -1 = none, 0 = configured, n = n.
-  solver_.setBudget(target.max_iterations, target.restarts < 0 ? 0 : target.restarts == 0 ? -1 : target.restarts);
+  solver_.setBudget(SolveBudget{target.max_iterations, target.restarts});  // the message's numbers mean the same
   const std::int64_t t0 = monotonicNs();
   const SolveResult& r = solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
   const std::int64_t t1 = monotonicNs();
@@ -36,9 +35,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkO
   out.position_error = r.report.position_error;
   out.rotation_error = r.report.rotation_error;
   out.valid = r.status == SolveStatus::kSolved;
-  out.status = out.valid ? TargetStatus::kSolved
-               : r.status == SolveStatus::kInvalidInput ? TargetStatus::kInvalidNumber
-                                                        : TargetStatus::kUnreachable;
+  out.status = targetStatusOf(r.status);
   if (out.valid) {
     last_ = r.q;
     for (int a = 0; a < model_.num_arms; ++a) {

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
     std::array<const Pose<double>*, kMaxArms> tp{}, pp{};
     for (int a = 0; a < m.num_arms; ++a) tp[a] = &t[a], pp[a] = previous ? &(*previous)[a] : nullptr;
     const auto t0 = Clock::now();
-    const WholeBodyResult& r =
+    const SolveResult& r =
         (solver ? *solver : ours).solve(tp.data(), init.data(), init.data(), previous ? pp.data() : nullptr);
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     record(o, t, r.q, us);
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
     std::array<const Pose<double>*, kMaxArms> tp{};
     for (int a = 0; a < m.num_arms; ++a) tp[a] = &t[a];
     const auto t0 = Clock::now();
-    const WholeBodyResult& r = baseline.solve(tp.data(), init.data(), init.data());
+    const SolveResult& r = baseline.solve(tp.data(), init.data(), init.data());
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     ValidityTolerances uncoupled;
     uncoupled.coupling = 1e300;

@@ -46,6 +46,11 @@ ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& option
   configure(lm_numeric_.options, options.max_iterations);
 }
 
+void ArmIkSolver::setBudget(const SolveBudget& budget) {
+  const int n = budget.iterationsWithin(options_.max_iterations);
+  lm_autodiff_.options.max_num_iterations = lm_numeric_.options.max_num_iterations = n;
+}
+
 ArmSolution<double> ArmIkSolver::refine(double& psi) {
   Eigen::Matrix<double, 1, 1> x(psi);
   if (options_.derivatives == Derivatives::kAutomatic) {
@@ -129,7 +134,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     finite = finite && std::isfinite(q_init[j]);
   }
   if (!arm_valid_ || !finite || !isValidTarget(target)) {
-    r.status = IkStatus::kInvalidInput;
+    r.status = SolveStatus::kInvalidInput;
     return r;
   }
   // Passive joints follow their couplings, whatever q_init held for them: the
@@ -149,7 +154,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     criteria_.limits.upper[k] = lim.upper;
   }
   if (prepareArmTarget(g, criteria_.base, target).reach_excess > ArmSolveOptions().reach_tolerance) {
-    r.status = IkStatus::kOutOfReach;
+    r.status = SolveStatus::kOutOfReach;
     return r;
   }
 
@@ -186,7 +191,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   std::array<const Pose<double>*, kMaxArms> targets{};
   for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
   r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
-  r.status = r.report.valid ? IkStatus::kSolved : IkStatus::kNoValidSolution;
+  r.status = r.report.valid ? SolveStatus::kSolved : SolveStatus::kNoValidSolution;
   return r;
 }
 

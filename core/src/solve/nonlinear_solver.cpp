@@ -17,14 +17,18 @@ NonlinearSolver::NonlinearSolver(const Model& model, const NonlinearOptions& opt
            6 * model.num_arms + model.num_passive + 2 * model.num_joints + 2 * model.num_arms <= kNonlinearResiduals;
 }
 
-const WholeBodyResult& NonlinearSolver::solve(const Pose<double>* const* targets, const double* q_init,
-                                              const double* q_previous) {
-  WholeBodyResult& r = result_;
-  r = WholeBodyResult();
+void NonlinearSolver::setBudget(const SolveBudget& budget) {
+  lm_.options.max_num_iterations = budget.iterationsWithin(options_.max_iterations);
+}
+
+const SolveResult& NonlinearSolver::solve(const Pose<double>* const* targets, const double* q_init,
+                                          const double* q_previous) {
+  SolveResult& r = result_;
+  r = SolveResult();
   const Model& m = model_;
   for (int j = 0; j < m.num_joints; ++j) r.q[j] = q_init[j];
   if (!valid_ || !isValidSolveInput(m, targets, q_init, q_previous)) {
-    r.status = BodyStatus::kInvalidInput;
+    r.status = SolveStatus::kInvalidInput;
     return r;
   }
   // Start on the coupling: the robot's passive joints are where g puts them.
@@ -44,7 +48,7 @@ const WholeBodyResult& NonlinearSolver::solve(const Pose<double>* const* targets
   r.q = iterate_;
   applyPassiveCouplings(m, r.q.data());  // what the robot's passive joints will do
   r.report = checkValidity(m, r.q.data(), targets, options_.tolerances);
-  r.status = r.report.valid ? BodyStatus::kSolved : BodyStatus::kNoValidSolution;
+  r.status = r.report.valid ? SolveStatus::kSolved : SolveStatus::kNoValidSolution;
   return r;
 }
 

@@ -29,25 +29,6 @@ WholeBodyOptions bodyOptions(const SolverSettings& s) {
   return o;
 }
 
-SolveStatus fromArmStatus(IkStatus s) {
-  switch (s) {
-    case IkStatus::kSolved: return SolveStatus::kSolved;
-    case IkStatus::kOutOfReach: return SolveStatus::kOutOfReach;
-    case IkStatus::kNoValidSolution: return SolveStatus::kNoValidSolution;
-    case IkStatus::kInvalidInput: return SolveStatus::kInvalidInput;
-  }
-  return SolveStatus::kInvalidInput;
-}
-
-SolveStatus fromBodyStatus(BodyStatus s) {
-  switch (s) {
-    case BodyStatus::kSolved: return SolveStatus::kSolved;
-    case BodyStatus::kNoValidSolution: return SolveStatus::kNoValidSolution;
-    case BodyStatus::kInvalidInput: return SolveStatus::kInvalidInput;
-  }
-  return SolveStatus::kInvalidInput;
-}
-
 }  // namespace
 
 const char* toString(SolverVariant v) {
@@ -72,25 +53,23 @@ WholeBodyOptions defaultWholeBodySettings() {
   return o;
 }
 
-const char* toString(SolveStatus s) {
-  switch (s) {
-    case SolveStatus::kSolved: return "solved";
-    case SolveStatus::kNoValidSolution: return "no-valid-solution";
-    case SolveStatus::kOutOfReach: return "out-of-reach";
-    case SolveStatus::kInvalidInput: return "invalid-input";
+Solver::Solver(const Model& model, const SolverSettings& settings)
+    : model_(model), settings_(settings), single_arm_(isSingleArm(model)) {
+  if (model.num_arms <= 0) return;
+  if (settings.variant == SolverVariant::kNonlinear) {
+    valid_ = nonlinear_.emplace(model, settings.nonlinear).valid();
+  } else if (single_arm_) {
+    arm_.emplace(model, 0, settings.arm);
+    valid_ = true;
+  } else {
+    valid_ = body_.emplace(model, bodyOptions(settings)).valid();
   }
-  return "?";
 }
 
-Solver::Solver(const Model& model, const SolverSettings& settings)
-    : model_(model),
-      settings_(settings),
-      single_arm_(isSingleArm(model)),
-      arm_(model, 0, settings.arm),
-      body_(model, bodyOptions(settings)),
-      nonlinear_(model, settings.nonlinear) {
-  valid_ = model.num_arms > 0 && (settings.variant == SolverVariant::kNonlinear ? nonlinear_.valid()
-                                                                                : single_arm_ || body_.valid());
+void Solver::setBudget(const SolveBudget& budget) {
+  if (arm_) arm_->setBudget(budget);
+  if (body_) body_->setBudget(budget);
+  if (nonlinear_) nonlinear_->setBudget(budget);
 }
 
 const SolveResult& Solver::solve(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
@@ -100,12 +79,12 @@ const SolveResult& Solver::solve(const Pose<double>* const* targets, const doubl
   if (!valid_ || targets == nullptr || q_init == nullptr) {
     if (q_init != nullptr)
       for (int j = 0; j < model_.num_joints; ++j) result_.q[j] = q_init[j];
-  } else if (settings_.variant == SolverVariant::kNonlinear) {
-    solveNonlinear(targets, q_init, q_previous);
-  } else if (single_arm_) {
+  } else if (nonlinear_) {
+    result_ = nonlinear_->solve(targets, q_init, q_previous);
+  } else if (arm_) {
     solveSingleArm(targets, q_init);
   } else {
-    solveWholeBody(targets, q_init, q_previous, previous_targets);
+    result_ = body_->solve(targets, q_init, q_previous, previous_targets);
   }
   result_.solve_time = std::chrono::steady_clock::now() - start;
   return result_;
@@ -114,12 +93,7 @@ const SolveResult& Solver::solve(const Pose<double>* const* targets, const doubl
 void Solver::solveSingleArm(const Pose<double>* const* targets, const double* q_init) {
   SolveResult& r = result_;
   if (targets[0] != nullptr) {
-    const ArmIkResult& a = arm_.solve(*targets[0], q_init);
-    r.q = a.q;
-    r.status = fromArmStatus(a.status);
-    r.iterations = a.iterations;
-    r.criteria = a.criteria;
-    r.report = a.report;
+    r = static_cast<const SolveResult&>(arm_->solve(*targets[0], q_init));
     return;
   }
   // The only arm inactive: hold everything, recouple, report the limits.
@@ -135,27 +109,6 @@ void Solver::solveSingleArm(const Pose<double>* const* targets, const double* q_
   applyPassiveCouplings(model_, r.q.data());
   r.report = checkValidity(model_, r.q.data(), targets, settings_.arm.tolerances);
   r.status = r.report.valid ? SolveStatus::kSolved : SolveStatus::kNoValidSolution;
-}
-
-void Solver::solveWholeBody(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
-                            const Pose<double>* const* previous_targets) {
-  const WholeBodyResult& b = body_.solve(targets, q_init, q_previous, previous_targets);
-  SolveResult& r = result_;
-  r.q = b.q;
-  r.status = fromBodyStatus(b.status);
-  r.iterations = b.iterations;
-  r.restarts = b.restarts;
-  r.criteria = b.criteria;
-  r.report = b.report;
-}
-
-void Solver::solveNonlinear(const Pose<double>* const* targets, const double* q_init, const double* q_previous) {
-  const WholeBodyResult& b = nonlinear_.solve(targets, q_init, q_previous);
-  SolveResult& r = result_;
-  r.q = b.q;
-  r.status = fromBodyStatus(b.status);
-  r.iterations = b.iterations;
-  r.report = b.report;
 }
 
 }  // namespace hrik

@@ -265,7 +265,7 @@ WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& opt
 }
 
 bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const Pose<double>* const* targets,
-                                  WholeBodyResult& r) {
+                                  SolveResult& r) {
   WholeBodyProblem& p = problem_;
   const Model& m = model_;
   JointVector<double> q = torso_pose;
@@ -307,7 +307,7 @@ bool WholeBodySolver::restartFrom(const JointVector<double>& torso_pose, const P
 
 template <class Function>
 void WholeBodySolver::runLmWith(ceres::TinySolver<Function>& lm, const Function& f,
-                                Eigen::Matrix<double, kMaxBodyParameters, 1>& x, WholeBodyResult& r) {
+                                Eigen::Matrix<double, kMaxBodyParameters, 1>& x, SolveResult& r) {
   constexpr int P = Function::NUM_PARAMETERS;
   Eigen::Matrix<double, P, 1> xs = x.template head<P>();
   problem_.trials = 0;
@@ -315,7 +315,7 @@ void WholeBodySolver::runLmWith(ceres::TinySolver<Function>& lm, const Function&
   x.template head<P>() = xs;
 }
 
-void WholeBodySolver::runLm(Eigen::Matrix<double, kMaxBodyParameters, 1>& x, WholeBodyResult& r) {
+void WholeBodySolver::runLm(Eigen::Matrix<double, kMaxBodyParameters, 1>& x, SolveResult& r) {
   if (use_small_) {
     runLmWith(lm_small_, small_, x, r);
   } else {
@@ -323,12 +323,9 @@ void WholeBodySolver::runLm(Eigen::Matrix<double, kMaxBodyParameters, 1>& x, Who
   }
 }
 
-void WholeBodySolver::setBudget(int max_iterations, int restarts) {
-  // Never above the configuration: a target message must not be able to
-  // stretch a real-time solve (or turn restarts on where none are configured).
-  options_.max_iterations =
-      max_iterations > 0 ? std::min(max_iterations, configured_.max_iterations) : configured_.max_iterations;
-  options_.restarts = restarts >= 0 ? std::min(restarts, configured_.restarts) : configured_.restarts;
+void WholeBodySolver::setBudget(const SolveBudget& budget) {
+  options_.max_iterations = budget.iterationsWithin(configured_.max_iterations);
+  options_.restarts = budget.restartsWithin(configured_.restarts);
   lm_small_.options.max_num_iterations = lm_large_.options.max_num_iterations = options_.max_iterations;
 }
 
@@ -361,15 +358,15 @@ bool WholeBodySolver::torsoCanReach(const JointVector<double>& torso_pose, const
   return true;
 }
 
-const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets, const double* q_init,
+const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, const double* q_init,
                                               const double* q_previous, const Pose<double>* const* previous_targets) {
-  WholeBodyResult& r = result_;
-  r = WholeBodyResult();
+  SolveResult& r = result_;
+  r = SolveResult();
   WholeBodyProblem& p = problem_;
   const Model& m = model_;
   for (int j = 0; j < m.num_joints; ++j) r.q[j] = q_init[j];
   if (!valid_ || !isValidSolveInput(m, targets, q_init, q_previous)) {
-    r.status = BodyStatus::kInvalidInput;
+    r.status = SolveStatus::kInvalidInput;
     return r;
   }
   Eigen::Matrix<double, kMaxBodyParameters, 1> x;
@@ -414,7 +411,7 @@ const WholeBodyResult& WholeBodySolver::solve(const Pose<double>* const* targets
   r.q = p.best.q;  // the best point evaluated: never one that traded a TCP away
   r.criteria = p.best.criteria;
   r.report = checkValidity(m, r.q.data(), targets, options_.tolerances);
-  r.status = r.report.valid ? BodyStatus::kSolved : BodyStatus::kNoValidSolution;
+  r.status = r.report.valid ? SolveStatus::kSolved : SolveStatus::kNoValidSolution;
   return r;
 }
 

@@ -6,10 +6,12 @@
 #include <cstdint>
 
 #include "hrik/model/kinematics.h"
+#include "hrik/solve/status.h"
 
 namespace hrik::rt {
 
-// Mirrors the STATUS_ constants of joint_command_t.lcm.
+// Mirrors the STATUS_ constants of joint_command_t.lcm (checked at compile
+// time in target_status.cpp).
 enum class TargetStatus : std::int8_t {
   kNoTarget = 0,
   kSolved = 1,
@@ -23,6 +25,9 @@ enum class TargetStatus : std::int8_t {
   kForeign = 9,
 };
 const char* toString(TargetStatus s);
+// What the robot program is told of a solve's outcome: the one place the
+// core's statuses meet the LCM constants.
+TargetStatus targetStatusOf(SolveStatus s);
 
 // A decoded, checked target (LCM thread -> IK task).
 struct TargetFrame {

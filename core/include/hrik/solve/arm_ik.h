@@ -15,8 +15,10 @@
 #include <cstdint>
 
 #include "hrik/criteria/criteria.h"
-#include "hrik/srs/analysis.h"
 #include "hrik/model/validity.h"
+#include "hrik/solve/budget.h"
+#include "hrik/solve/result.h"
+#include "hrik/srs/analysis.h"
 
 namespace hrik {
 
@@ -52,33 +54,13 @@ struct ArmIkOptions {
   ValidityTolerances tolerances;
 };
 
-enum class IkStatus : std::uint8_t {
-  kSolved,          // valid: TCP within tolerance, all joints within limits
-  kOutOfReach,      // no arm angle can reach the target
-  kNoValidSolution, // reachable, but no solution within the limits was found (q: the best attempt)
-  kInvalidInput,    // non-finite values or a non-orthonormal rotation
-};
-
-inline const char* toString(IkStatus s) {
-  switch (s) {
-    case IkStatus::kSolved: return "solved";
-    case IkStatus::kOutOfReach: return "out-of-reach";
-    case IkStatus::kNoValidSolution: return "no-valid-solution";
-    case IkStatus::kInvalidInput: return "invalid-input";
-  }
-  return "?";
-}
-
-struct ArmIkResult {
-  JointVector<double> q{};  // all joints; the other arms' and torso joints held
-  IkStatus status = IkStatus::kInvalidInput;
+// SolveResult (q: all joints, the other arms' and torso joints held; criteria:
+// c2, c3 and c5; never restarts) and the arm's own details.
+struct ArmIkResult : SolveResult {
   ArmBranch branch;
   double arm_angle = 0;
-  int iterations = 0;       // LM iterations, all refinements together
   int evaluations = 0;      // closed-form evaluations of the search (per arm angle, all branches)
   bool searched = false;    // the warm start failed and the complete search ran
-  CriteriaValues criteria;  // c2, c3, c5 at q
-  ValidityReport report;
 };
 
 // The joint limits of one arm, as the solvers and searches use them.
@@ -196,6 +178,11 @@ class ArmIkSolver {
   // and at the result for the final check: a table that depends on one of
   // this arm's own joints is only enforced by the final check.
   const ArmIkResult& solve(const Pose<double>& target, const double* q_init);
+
+  // Budget of the next solves: max_iterations lowers the LM iterations of the
+  // warm start and of the polish (the complete search always runs when the
+  // warm start fails; there are no restarts).
+  void setBudget(const SolveBudget& budget);
 
   const ArmIkOptions& options() const { return options_; }
 

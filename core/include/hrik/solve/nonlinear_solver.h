@@ -18,7 +18,8 @@
 
 #include "hrik/model/jacobian.h"
 #include "hrik/model/validity.h"
-#include "hrik/solve/whole_body_solver.h"  // WholeBodyResult, BodyStatus
+#include "hrik/solve/budget.h"
+#include "hrik/solve/result.h"
 
 namespace hrik {
 
@@ -103,8 +104,12 @@ class NonlinearSolver {
   // joints with the passive ones recoupled (q_p = g(q)): the configuration
   // the robot takes, so the validity report sees what the coupling residual
   // cost in TCP accuracy.
-  const WholeBodyResult& solve(const Pose<double>* const* targets, const double* q_init,
-                               const double* q_previous = nullptr);
+  const SolveResult& solve(const Pose<double>* const* targets, const double* q_init,
+                           const double* q_previous = nullptr);
+
+  // Budget of the next solves: max_iterations lowers the configured
+  // NonlinearOptions::max_iterations (there are no restarts).
+  void setBudget(const SolveBudget& budget);
 
   // The optimiser's own joint vector of the last solve, passive joints as LM
   // left them (before recoupling).
@@ -117,7 +122,7 @@ class NonlinearSolver {
   NonlinearProblem problem_;
   ceres::TinySolver<NonlinearProblem> lm_;
   JointVector<double> iterate_{};
-  WholeBodyResult result_;
+  SolveResult result_;
 };
 
 }  // namespace hrik

@@ -6,12 +6,15 @@
 // these settings from YAML. Construct once; solve() allocates nothing and is
 // deterministic (the same inputs give bit-identical outputs, whatever came
 // before).
-#include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 #include "hrik/solve/arm_ik.h"
 #include "hrik/solve/nonlinear_solver.h"
+#include "hrik/solve/budget.h"
+#include "hrik/solve/result.h"
+#include "hrik/solve/status.h"
 #include "hrik/solve/whole_body_solver.h"
 
 namespace hrik {
@@ -54,29 +57,11 @@ struct SolverSettings {
   NonlinearOptions nonlinear;  // the nonlinear variant (any model)
 };
 
-enum class SolveStatus : std::uint8_t {
-  kSolved,           // every active TCP within tolerance, every joint within its limits
-  kNoValidSolution,  // not valid; q is the solver's best attempt (finite)
-  kOutOfReach,       // single-arm mode only: no arm angle reaches the target
-  kInvalidInput,     // non-finite values, a non-orthonormal rotation, or a solver that is not valid()
-};
-
-const char* toString(SolveStatus s);
-
-struct SolveResult {
-  JointVector<double> q{};  // all joints, passive included
-  SolveStatus status = SolveStatus::kInvalidInput;
-  int iterations = 0;       // LM iterations, all runs together
-  int restarts = 0;         // restarts that ran (subchains-iterative)
-  CriteriaValues criteria;  // each criterion at q (subchains and single arm; zeros from the nonlinear baseline)
-  ValidityReport report;    // TCP errors, limit and coupling violations of q
-  std::chrono::nanoseconds solve_time{0};  // steady clock, the whole of solve()
-};
-
 class Solver {
  public:
-  // model must outlive the solver. valid() is false for a model without
-  // arms or one the whole-body solver does not cover.
+  // model must outlive the solver. Builds the one solver the model and the
+  // variant need. valid() is false for a model without arms or one that
+  // solver does not cover.
   explicit Solver(const Model& model, const SolverSettings& settings = SolverSettings());
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
@@ -85,9 +70,9 @@ class Solver {
   bool singleArm() const { return single_arm_; }
   const SolverSettings& settings() const { return settings_; }
   const Model& model() const { return model_; }
-  // Per-solve budget of the whole-body solver (WholeBodySolver::setBudget);
-  // the one-arm solver searches completely and takes none.
-  void setBudget(int max_iterations, int restarts) { body_.setBudget(max_iterations, restarts); }
+  // Budget of the next solves, for the solver in use (each one's setBudget:
+  // LM iterations everywhere, restarts in the whole body's restart variant).
+  void setBudget(const SolveBudget& budget);
 
   // targets[a]: arm a's TCP target in the root frame (a indexes model.arms),
   // or nullptr to hold that arm's joints. q_init: the initial configuration,
@@ -101,17 +86,16 @@ class Solver {
 
  private:
   void solveSingleArm(const Pose<double>* const* targets, const double* q_init);
-  void solveWholeBody(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
-                      const Pose<double>* const* previous_targets);
-  void solveNonlinear(const Pose<double>* const* targets, const double* q_init, const double* q_previous);
 
   const Model& model_;
   SolverSettings settings_;
   bool single_arm_ = false;
   bool valid_ = false;
-  ArmIkSolver arm_;        // used in single-arm mode
-  WholeBodySolver body_;   // used otherwise
-  NonlinearSolver nonlinear_;  // the nonlinear variant, on any model
+  // Exactly one is built: the nonlinear variant on any model, else the
+  // single-arm solver for a model that is one arm, else the whole body.
+  std::optional<ArmIkSolver> arm_;
+  std::optional<WholeBodySolver> body_;
+  std::optional<NonlinearSolver> nonlinear_;
   SolveResult result_;
 };
 

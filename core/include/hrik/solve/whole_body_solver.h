@@ -22,6 +22,8 @@
 
 #include "hrik/solve/arm_ik.h"
 #include "hrik/criteria/criteria.h"
+#include "hrik/solve/budget.h"
+#include "hrik/solve/result.h"
 #include "hrik/srs/analysis.h"
 #include "hrik/model/validity.h"
 
@@ -68,30 +70,6 @@ struct WholeBodyOptions {
   double weight_elbow = 0.0;                 // c1 (needs elbow_points)
   std::array<Eigen::Vector3d, kMaxArms> elbow_points{};  // c1 targets, root frame
   ValidityTolerances tolerances;
-};
-
-enum class BodyStatus : std::uint8_t {
-  kSolved,           // valid: every active TCP within tolerance, every joint within limits
-  kNoValidSolution,  // not valid at the end; q is the last iterate (finite)
-  kInvalidInput,     // non-finite values or a non-orthonormal rotation
-};
-
-inline const char* toString(BodyStatus s) {
-  switch (s) {
-    case BodyStatus::kSolved: return "solved";
-    case BodyStatus::kNoValidSolution: return "no-valid-solution";
-    case BodyStatus::kInvalidInput: return "invalid-input";
-  }
-  return "?";
-}
-
-struct WholeBodyResult {
-  JointVector<double> q{};
-  BodyStatus status = BodyStatus::kInvalidInput;
-  int iterations = 0;
-  int restarts = 0;  // restarts that ran
-  CriteriaValues criteria;  // at q
-  ValidityReport report;
 };
 
 // The residuals of the optimisation variables and their Jacobian, by the
@@ -214,10 +192,9 @@ class WholeBodySolver {
   WholeBodySolver& operator=(const WholeBodySolver&) = delete;
 
   bool valid() const { return valid_; }
-  // Budget of the next solves (a target message may ask for one), at most
-  // the configured one: max_iterations > 0 and restarts >= 0 lower the
-  // configured LM iterations and restarts; -1 (or 0 iterations) restores them.
-  void setBudget(int max_iterations, int restarts);
+  // Budget of the next solves (a target message may ask for one), within
+  // the configured LM iterations per run and restarts.
+  void setBudget(const SolveBudget& budget);
   int numVariables() const { return problem_.variableCount(); }
   // The fixed sizes TinySolver runs at for this model.
   int lmParameters() const { return use_small_ ? int(SmallLm::NUM_PARAMETERS) : int(LargeLm::NUM_PARAMETERS); }
@@ -227,21 +204,21 @@ class WholeBodySolver {
   // arm. q_init: the initial configuration (all joints); q_previous: the last
   // command (c3/c4; q_init if null); previous_targets: the targets the last
   // command answered (c4; none if null).
-  const WholeBodyResult& solve(const Pose<double>* const* targets, const double* q_init,
+  const SolveResult& solve(const Pose<double>* const* targets, const double* q_init,
                                const double* q_previous = nullptr,
-                               const Pose<double>* const* previous_targets = nullptr);
+                         const Pose<double>* const* previous_targets = nullptr);
 
  private:
   // Whether at torso pose q every active arm's wrist is within its reach and
   // the passive joints within their limits (the cheap test before a restart).
   bool torsoCanReach(const JointVector<double>& torso_pose, const Pose<double>* const* targets);
   // One LM run from x (counted into r.iterations).
-  void runLm(Eigen::Matrix<double, kMaxBodyParameters, 1>& x, WholeBodyResult& r);
+  void runLm(Eigen::Matrix<double, kMaxBodyParameters, 1>& x, SolveResult& r);
   template <class Function>
   void runLmWith(ceres::TinySolver<Function>& lm, const Function& f, Eigen::Matrix<double, kMaxBodyParameters, 1>& x,
-                 WholeBodyResult& r);
+                 SolveResult& r);
   // One restart from torso pose q (arms searched there); true if LM ran.
-  bool restartFrom(const JointVector<double>& torso_pose, const Pose<double>* const* targets, WholeBodyResult& r);
+  bool restartFrom(const JointVector<double>& torso_pose, const Pose<double>* const* targets, SolveResult& r);
 
   const Model& model_;
   WholeBodyOptions options_;
@@ -256,7 +233,7 @@ class WholeBodySolver {
   bool use_small_ = false;
   ceres::TinySolver<SmallLm> lm_small_;
   ceres::TinySolver<LargeLm> lm_large_;
-  WholeBodyResult result_;
+  SolveResult result_;
 };
 
 }  // namespace hrik

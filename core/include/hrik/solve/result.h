@@ -1,0 +1,21 @@
+#pragma once
+// What every solver returns (ArmIkSolver adds its arm's details).
+#include <chrono>
+
+#include "hrik/criteria/criteria.h"
+#include "hrik/model/validity.h"
+#include "hrik/solve/status.h"
+
+namespace hrik {
+
+struct SolveResult {
+  JointVector<double> q{};  // all joints, passive ones recoupled
+  SolveStatus status = SolveStatus::kInvalidInput;
+  int iterations = 0;       // LM iterations, all runs together
+  int restarts = 0;         // restarts that ran (the whole body's restart variant)
+  CriteriaValues criteria;  // each criterion at q (zeros from the nonlinear baseline)
+  ValidityReport report;    // TCP errors, limit and coupling violations of q
+  std::chrono::nanoseconds solve_time{0};  // steady clock over the whole solve; set by hrik::Solver
+};
+
+}  // namespace hrik

@@ -1,0 +1,32 @@
+#pragma once
+// How a solve ended: the one vocabulary of every solver (ArmIkSolver,
+// WholeBodySolver, NonlinearSolver, Solver). The real-time runtime maps it
+// once to the LCM status constants (hrik_rt/messages.h: targetStatusOf).
+// A new status is one enumerator here, one case in toString and one in that
+// mapping (a new LCM constant if the robot program must tell it apart).
+//
+// Not to be confused with ArmStatus (srs/types.h): how one closed-form
+// evaluation of one arm went (near-singular, fixed joint infeasible, ...),
+// which the solvers read while they search.
+#include <cstdint>
+
+namespace hrik {
+
+enum class SolveStatus : std::uint8_t {
+  kSolved,           // valid: every active TCP within tolerance, every joint within its limits
+  kNoValidSolution,  // not valid; q is the solver's best attempt (finite)
+  kOutOfReach,       // single-arm solver only: no arm angle reaches the target (proved before any iteration)
+  kInvalidInput,     // non-finite values, a non-orthonormal rotation, or a solver that is not valid()
+};
+
+inline const char* toString(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::kSolved: return "solved";
+    case SolveStatus::kNoValidSolution: return "no-valid-solution";
+    case SolveStatus::kOutOfReach: return "out-of-reach";
+    case SolveStatus::kInvalidInput: return "invalid-input";
+  }
+  return "?";
+}
+
+}  // namespace hrik
