@@ -7,6 +7,25 @@
 # baseline, LM over every joint: for comparison only).
 variant: subchains
 
+# The redundancy criteria, for whichever solver runs (the single-arm solver
+# uses c2, c3 and c5; the nonlinear baseline c2, c3 and c5 with beyond_limit).
+criteria:
+  limit_margin_deg: 15      # c2 acts within this of a joint limit
+  singular_margin: 0.26     # c5 acts below this singularity distance (a sine: ~ 15 deg)
+  reach_margin: 1.0e-4      # metres: aim this far inside an arm's reach
+  still_scale: 0.01         # c4: TCP motion (m + rad) at which the extra motion weight halves
+  weights:                  # all >= 0
+    reach: 1.0e4            # per metre beyond the reach margin
+    beyond_limit: 100       # c2, per radian beyond a limit (whole body, nonlinear)
+    c1_elbow: 0             # elbow preference; > 0 needs an elbow point for every arm
+    c2_limits: 1            # joint limits
+    c3_motion: 0.05         # joint motion from the previous command, per radian
+    c4_motion_still: 0.5    # extra motion weight while the targets stand still
+    c5_singular: 0.1        # singularity avoidance
+  # c1 targets per arm name, root frame, metres, e.g.
+  #   right: [0.3, -0.5, 0.8]
+  elbow_points: {}
+
 # Models with a torso or several arms (justin).
 whole_body:
   max_iterations: 4         # LM iterations per run (at least 1)
@@ -20,21 +39,6 @@ whole_body:
                             # in reach and elbow within its limits (cheap test: torso chain only)
   derivatives: implicit     # implicit (the closed forms' joint rates) or finite-differences
   difference_step: 1.0e-7   # radians: differences where the rates do not apply (or everywhere)
-  limit_margin_deg: 15      # c2 acts within this of a joint limit
-  singular_margin: 0.26     # c5 acts below this singularity distance (a sine: ~ 15 deg)
-  reach_margin: 1.0e-4      # metres: aim this far inside an arm's reach
-  still_scale: 0.01         # c4: TCP motion (m + rad) at which the extra motion weight halves
-  weights:                  # all >= 0
-    reach: 1.0e4            # per metre beyond the reach margin
-    beyond_limit: 100       # c2, per radian beyond a limit
-    c1_elbow: 0             # elbow preference; > 0 needs an elbow point for every arm
-    c2_limits: 1            # joint limits
-    c3_motion: 0.05         # joint motion from the previous command, per radian
-    c4_motion_still: 0.5    # extra motion weight while the targets stand still
-    c5_singular: 0.1        # singularity avoidance
-  # c1 targets per arm name, root frame, metres, e.g.
-  #   right: [0.3, -0.5, 0.8]
-  elbow_points: {}
 
 # Models that are a single S-R-S arm (lwr, iiwa14).
 arm:
@@ -42,14 +46,8 @@ arm:
   derivatives: finite-differences  # or automatic (Jets through the closed form)
   difference_step: 1.0e-7          # radians
   search_levels: 8                 # complete search: up to 2^levels arm angles, 0..16
-  limit_margin_deg: 15             # c2 acts within this of a joint limit
-  singular_margin: 0.26            # c5 acts below this singularity distance
-  weights:                         # all >= 0
-    c2_limits: 1
-    c3_motion: 0.05
-    c5_singular: 0.1
 
-# When a result counts as solved (both solvers).
+# When a result counts as solved (every solver).
 tolerances:
   position: 1.0e-6   # metres, TCP
   rotation: 1.0e-6   # radians, TCP

@@ -55,10 +55,11 @@ TEST_P(ArmIk, ValidFromAnyInitialGuess) {
 TEST_P(ArmIk, MotionCriterionAloneReturnsTheNearestConfiguration) {
   auto m = test::loadShipped(GetParam());
   ArmIkOptions o;
-  o.weight_limits = 0.0;
-  o.weight_singular = 0.0;
   o.max_iterations = 20;
-  ArmIkSolver solver(*m, 0, o);
+  Criteria c;
+  c.weight_limits = 0.0;
+  c.weight_singular = 0.0;
+  ArmIkSolver solver(*m, 0, o, c);
   std::mt19937_64 rng(62);
   int exact = 0;
   const int n = 1000;

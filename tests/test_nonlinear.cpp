@@ -51,8 +51,9 @@ TEST(NonlinearRotationError, LogMapAndItsRate) {
 // orientation errors, both arms active and one held.
 TEST(NonlinearJacobian, MatchesCentralDifferences) {
   auto m = test::loadShipped("justin");
-  NonlinearOptions o;
-  NonlinearProblem problem(*m, o);
+  const NonlinearOptions o;
+  const Criteria c;
+  NonlinearProblem problem(*m, o, c);
   using R = Eigen::Matrix<double, kNonlinearResiduals, 1>;
   using J = Eigen::Matrix<double, kNonlinearResiduals, kNonlinearParameters>;
   std::mt19937_64 rng(81);

@@ -30,17 +30,6 @@ void expectSameWholeBody(const WholeBodyOptions& a, const WholeBodyOptions& b) {
   EXPECT_EQ(a.restart_search_levels, b.restart_search_levels);
   EXPECT_EQ(a.restart_draws, b.restart_draws);
   EXPECT_EQ(a.difference_step, b.difference_step);
-  EXPECT_EQ(a.limit_margin, b.limit_margin);  // bit for bit: 15 deg read back as 15 * pi / 180
-  EXPECT_EQ(a.singular_margin, b.singular_margin);
-  EXPECT_EQ(a.weight_reach, b.weight_reach);
-  EXPECT_EQ(a.reach_margin, b.reach_margin);
-  EXPECT_EQ(a.weight_beyond_limit, b.weight_beyond_limit);
-  EXPECT_EQ(a.weight_limits, b.weight_limits);
-  EXPECT_EQ(a.weight_motion, b.weight_motion);
-  EXPECT_EQ(a.weight_motion_still, b.weight_motion_still);
-  EXPECT_EQ(a.still_scale, b.still_scale);
-  EXPECT_EQ(a.weight_singular, b.weight_singular);
-  EXPECT_EQ(a.weight_elbow, b.weight_elbow);
 }
 
 void expectSameArm(const ArmIkOptions& a, const ArmIkOptions& b) {
@@ -48,11 +37,11 @@ void expectSameArm(const ArmIkOptions& a, const ArmIkOptions& b) {
   EXPECT_EQ(a.derivatives, b.derivatives);
   EXPECT_EQ(a.difference_step, b.difference_step);
   EXPECT_EQ(a.search_levels, b.search_levels);
-  EXPECT_EQ(a.limit_margin, b.limit_margin);
-  EXPECT_EQ(a.singular_margin, b.singular_margin);
-  EXPECT_EQ(a.weight_limits, b.weight_limits);
-  EXPECT_EQ(a.weight_motion, b.weight_motion);
-  EXPECT_EQ(a.weight_singular, b.weight_singular);
+}
+
+// Every number of kCriteriaKeys, bit for bit (15 deg read back as 15 * pi / 180).
+void expectSameCriteria(const Criteria& a, const Criteria& b) {
+  for (const CriteriaKey& k : kCriteriaKeys) EXPECT_EQ(a.*(k.member), b.*(k.member)) << k.key;
 }
 
 void expectSameTolerances(const ValidityTolerances& a, const ValidityTolerances& b) {
@@ -68,6 +57,7 @@ TEST(SolverConfig, TheShippedFileIsTheDefaults) {
   ASSERT_TRUE(loadSolverConfig(std::string(HRIK_MODEL_DIR) + "/solver.yaml", &c, &err)) << err.what();
   const SolverConfig d;
   EXPECT_EQ(c.variant, d.variant);
+  expectSameCriteria(c.criteria, d.criteria);
   expectSameWholeBody(c.whole_body, d.whole_body);
   expectSameArm(c.arm, d.arm);
   expectSameTolerances(c.tolerances, d.tolerances);
@@ -75,6 +65,7 @@ TEST(SolverConfig, TheShippedFileIsTheDefaults) {
   // And the defaults are the solvers' own, but for the restarts the iterative variant needs.
   WholeBodyOptions body;
   body.restarts = kDefaultIterativeRestarts;
+  expectSameCriteria(c.criteria, Criteria());
   expectSameWholeBody(c.whole_body, body);
   expectSameArm(c.arm, ArmIkOptions());
   expectSameTolerances(c.tolerances, ValidityTolerances());
@@ -86,6 +77,7 @@ TEST(SolverConfig, AnEmptyFileKeepsEveryDefault) {
   ASSERT_TRUE(loadSolverConfig(writeConfig("empty", "# nothing\n"), &c, &err)) << err.what();
   const SolverConfig d;
   EXPECT_EQ(c.variant, d.variant);
+  expectSameCriteria(c.criteria, d.criteria);
   expectSameWholeBody(c.whole_body, d.whole_body);
   expectSameArm(c.arm, d.arm);
 }
@@ -99,15 +91,15 @@ TEST(SolverConfig, GoodValuesAreRead) {
                                        "  cost_change_tolerance: 1e-8\n"
                                        "  restarts: 7\n"
                                        "  seed: 18446744073709551615\n"
+                                       "criteria:\n"
                                        "  limit_margin_deg: 10\n"
-                                       "  weights: {c1_elbow: 0.5, c3_motion: 0.2}\n"
+                                       "  weights: {c1_elbow: 0.5, c3_motion: 0.2, c5_singular: 0}\n"
                                        "  elbow_points:\n"
                                        "    right: [0.1, -0.6, 0.9]\n"
                                        "    left: [0.1, 0.6, 0.9]\n"
                                        "arm:\n"
                                        "  derivatives: automatic\n"
                                        "  search_levels: 0\n"
-                                       "  weights: {c5_singular: 0}\n"
                                        "tolerances: {position: 1e-9, limits: 0}\n");
   SolverConfig c;
   LoadError err;
@@ -119,13 +111,13 @@ TEST(SolverConfig, GoodValuesAreRead) {
   EXPECT_EQ(c.whole_body.cost_change_tolerance, 1e-8);
   EXPECT_EQ(c.whole_body.restarts, 7);
   EXPECT_EQ(c.whole_body.seed, 18446744073709551615ull);
-  EXPECT_DOUBLE_EQ(c.whole_body.limit_margin, 10.0 * kPi / 180.0);
-  EXPECT_EQ(c.whole_body.weight_elbow, 0.5);
-  EXPECT_EQ(c.whole_body.weight_motion, 0.2);
-  EXPECT_EQ(c.whole_body.weight_limits, WholeBodyOptions().weight_limits);  // missing: default
+  EXPECT_DOUBLE_EQ(c.criteria.limit_margin, 10.0 * kPi / 180.0);
+  EXPECT_EQ(c.criteria.weight_elbow, 0.5);
+  EXPECT_EQ(c.criteria.weight_motion, 0.2);
+  EXPECT_EQ(c.criteria.weight_singular, 0.0);
+  EXPECT_EQ(c.criteria.weight_limits, Criteria().weight_limits);  // missing: default
   EXPECT_EQ(c.arm.derivatives, Derivatives::kAutomatic);
   EXPECT_EQ(c.arm.search_levels, 0);
-  EXPECT_EQ(c.arm.weight_singular, 0.0);
   EXPECT_EQ(c.arm.max_iterations, ArmIkOptions().max_iterations);
   EXPECT_EQ(c.tolerances.position, 1e-9);
   EXPECT_EQ(c.tolerances.limits, 0.0);
@@ -137,8 +129,9 @@ TEST(SolverConfig, GoodValuesAreRead) {
   SolverSettings s;
   ASSERT_TRUE(toSolverSettings(c, *m, &s, &err)) << err.what();
   EXPECT_EQ(s.variant, SolverVariant::kSubchainsIterative);
-  EXPECT_EQ(s.whole_body.elbow_points[m->findArm("right")], Eigen::Vector3d(0.1, -0.6, 0.9));
-  EXPECT_EQ(s.whole_body.elbow_points[m->findArm("left")], Eigen::Vector3d(0.1, 0.6, 0.9));
+  EXPECT_EQ(s.criteria.weight_motion, 0.2);
+  EXPECT_EQ(s.criteria.elbow_points[m->findArm("right")], Eigen::Vector3d(0.1, -0.6, 0.9));
+  EXPECT_EQ(s.criteria.elbow_points[m->findArm("left")], Eigen::Vector3d(0.1, 0.6, 0.9));
   EXPECT_EQ(s.whole_body.tolerances.position, 1e-9);
   EXPECT_EQ(s.arm.tolerances.position, 1e-9);
   EXPECT_EQ(s.whole_body.restarts, 7);
@@ -186,7 +179,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unknown_top", "variant: subchains\nsolver: x\n", "solver (line 2)", "unknown key"},
         BadCase{"unknown_nested", "whole_body:\n  max_iterations: 3\n  max_iteration: 4\n",
                 "whole_body.max_iteration (line 3)", "unknown key (expected one of: max_iterations"},
-        BadCase{"unknown_weight", "arm:\n  weights: {c4_motion_still: 1}\n", "arm.weights.c4_motion_still (line 2)",
+        BadCase{"unknown_weight", "criteria:\n  weights: {c6_speed: 1}\n", "criteria.weights.c6_speed (line 2)",
+                "unknown key"},
+        // The criteria live in one section now: a weight under a solver's section is unknown there.
+        BadCase{"weight_in_a_solver_section", "arm:\n  weights: {c2_limits: 1}\n", "arm.weights (line 2)",
                 "unknown key"},
         BadCase{"not_a_number", "arm:\n  difference_step: small\n", "arm.difference_step (line 2)",
                 "'small' is not a number"},
@@ -197,14 +193,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"section_not_map", "whole_body: 3\n", "whole_body (line 1)", "expected a mapping"},
         BadCase{"zero_iterations", "whole_body:\n  max_iterations: 0\n", "whole_body.max_iterations (line 2)",
                 "0 is out of range: must be at least 1"},
-        BadCase{"negative_weight", "whole_body:\n  weights:\n    c2_limits: -1\n",
-                "whole_body.weights.c2_limits (line 3)", "-1 is out of range: must not be negative"},
-        BadCase{"infinite_weight", "whole_body:\n  weights:\n    reach: .inf\n", "whole_body.weights.reach (line 3)",
+        BadCase{"negative_weight", "criteria:\n  weights:\n    c2_limits: -1\n",
+                "criteria.weights.c2_limits (line 3)", "-1 is out of range: must not be negative"},
+        BadCase{"infinite_weight", "criteria:\n  weights:\n    reach: .inf\n", "criteria.weights.reach (line 3)",
                 "must be finite"},
         BadCase{"levels", "arm:\n  search_levels: 17\n", "arm.search_levels (line 2)", "must be in [0, 16]"},
-        BadCase{"margin_zero", "arm:\n  limit_margin_deg: 0\n", "arm.limit_margin_deg (line 2)",
+        BadCase{"margin_zero", "criteria:\n  limit_margin_deg: 0\n", "criteria.limit_margin_deg (line 2)",
                 "must be in (0, 180]"},
-        BadCase{"singular_margin", "whole_body:\n  singular_margin: 1.5\n", "whole_body.singular_margin (line 2)",
+        BadCase{"singular_margin", "criteria:\n  singular_margin: 1.5\n", "criteria.singular_margin (line 2)",
                 "must be in (0, 1]"},
         BadCase{"tolerance_zero", "tolerances:\n  rotation: 0\n", "tolerances.rotation (line 2)", "must be positive"},
         BadCase{"negative_seed", "whole_body:\n  seed: -1\n", "whole_body.seed (line 2)",
@@ -215,8 +211,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "whole_body.restarts (line 3)", "needs at least 1 restart"},
         BadCase{"derivatives", "arm:\n  derivatives: symbolic\n", "arm.derivatives (line 2)",
                 "'symbolic' is not one of: finite-differences, automatic"},
-        BadCase{"elbow_point", "whole_body:\n  elbow_points:\n    right: [0.1, 0.2]\n",
-                "whole_body.elbow_points.right (line 3)", "expected [x, y, z]"},
+        BadCase{"elbow_point", "criteria:\n  elbow_points:\n    right: [0.1, 0.2]\n",
+                "criteria.elbow_points.right (line 3)", "expected [x, y, z]"},
         BadCase{"top_not_map", "- 1\n- 2\n", "document", "expected a mapping"},
         BadCase{"bad_yaml", "whole_body:\n  max_iterations: [1, 2\n", "line ", "not valid YAML"}),
     [](const testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
@@ -234,12 +230,12 @@ TEST(SolverConfig, ElbowPointsMustNameArmsOfTheModel) {
   auto m = test::loadShipped("justin");
   SolverConfig c;
   LoadError err;
-  ASSERT_TRUE(loadSolverConfig(writeConfig("elbow_arm", "whole_body:\n  elbow_points:\n    middle: [0, 0, 1]\n"), &c,
+  ASSERT_TRUE(loadSolverConfig(writeConfig("elbow_arm", "criteria:\n  elbow_points:\n    middle: [0, 0, 1]\n"), &c,
                                &err));
   SolverSettings s;
   ASSERT_FALSE(toSolverSettings(c, *m, &s, &err));
   EXPECT_EQ(err.file, c.file);
-  EXPECT_NE(err.element.find("whole_body.elbow_points.middle (line 3)"), std::string::npos) << err.what();
+  EXPECT_NE(err.element.find("criteria.elbow_points.middle (line 3)"), std::string::npos) << err.what();
   EXPECT_NE(err.message.find("no arm 'middle'"), std::string::npos) << err.what();
   EXPECT_NE(err.message.find("right"), std::string::npos) << err.what();
 }
@@ -249,11 +245,11 @@ TEST(SolverConfig, AnElbowWeightNeedsAPointForEveryArm) {
   SolverConfig c;
   LoadError err;
   ASSERT_TRUE(loadSolverConfig(
-      writeConfig("elbow_weight", "whole_body:\n  weights: {c1_elbow: 1}\n  elbow_points:\n    right: [0, 0, 1]\n"),
+      writeConfig("elbow_weight", "criteria:\n  weights: {c1_elbow: 1}\n  elbow_points:\n    right: [0, 0, 1]\n"),
       &c, &err));
   SolverSettings s;
   ASSERT_FALSE(toSolverSettings(c, *m, &s, &err));
-  EXPECT_NE(err.element.find("whole_body.weights.c1_elbow (line 2)"), std::string::npos) << err.what();
+  EXPECT_NE(err.element.find("criteria.weights.c1_elbow (line 2)"), std::string::npos) << err.what();
   EXPECT_NE(err.message.find("no point for arm 'left'"), std::string::npos) << err.what();
 }
 

@@ -28,8 +28,8 @@ TEST(WholeBody, CoversJustinWithFiveVariables) {
 // recomputed here from q alone for c2 (static and variable limits) and c3.
 TEST(WholeBody, ReportsEachCriterionOfTheResult) {
   auto m = test::loadShipped("justin");
-  WholeBodyOptions o;
-  WholeBodySolver solver(*m, o);
+  const Criteria o;
+  WholeBodySolver solver(*m, WholeBodyOptions(), o);
   std::mt19937_64 rng(72);
   int with_limits = 0, solved = 0;
   for (int n = 0; n < 200; ++n) {

@@ -29,13 +29,14 @@ TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
   auto m = test::loadShipped("justin");
   WholeBodyOptions o;
   o.derivatives = c.derivatives;
-  o.singular_margin = c.singular_margin;
-  o.weight_elbow = 0.3;
-  o.elbow_points[0] = Eigen::Vector3d(0.2, -0.5, 0.8);
-  o.elbow_points[1] = Eigen::Vector3d(0.2, 0.5, 0.8);
-  o.limit_margin = 0.5;  // c2 acts on more joints
+  Criteria criteria;
+  criteria.singular_margin = c.singular_margin;
+  criteria.weight_elbow = 0.3;
+  criteria.elbow_points[0] = Eigen::Vector3d(0.2, -0.5, 0.8);
+  criteria.elbow_points[1] = Eigen::Vector3d(0.2, 0.5, 0.8);
+  criteria.limit_margin = 0.5;  // c2 acts on more joints
   WholeBodyProblem p;
-  ASSERT_TRUE(p.configure(*m, &o));
+  ASSERT_TRUE(p.configure(*m, &o, &criteria));
   const int P = p.variableCount(), R = WholeBodyProblem::NUM_RESIDUALS;
   std::mt19937_64 rng(41);
   int compared = 0, skipped = 0, nonzero = 0;

@@ -48,9 +48,10 @@ TEST(WholeBodySkewed, EveryEvaluationInReachIsExact) {
   ASSERT_TRUE(m);
   ASSERT_GT(std::abs(m->arms[0].geometry.axis[0].dot(m->arms[0].geometry.axis[1])), 0.3);
   WholeBodyOptions o;
+  const Criteria c;
   WholeBodyProblem mapped, raw;
-  ASSERT_TRUE(mapped.configure(*m, &o));
-  ASSERT_TRUE(raw.configure(*m, &o));
+  ASSERT_TRUE(mapped.configure(*m, &o, &c));
+  ASSERT_TRUE(raw.configure(*m, &o, &c));
   ASSERT_TRUE(mapped.mapped[0] && mapped.mapped[1]);
   raw.mapped = {};  // the raw arm angle, for comparison
   std::mt19937_64 rng(91);

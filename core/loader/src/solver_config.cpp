@@ -13,18 +13,9 @@ using loader::ErrorSink;
 using loader::YamlReader;
 
 constexpr int kIntMax = std::numeric_limits<int>::max();
-// A margin written in degrees, stored in radians: (v * pi) / 180 gives the
-// defaults' own bits for 15.
-bool degrees(YamlReader& r, const YAML::Node& map, const std::string& element, const char* key, double& radians) {
-  if (!map[key]) return true;
-  double deg = 0;
-  if (!r.real(map, element, key, deg, 0.0, false, 180.0)) return false;
-  radians = deg * kPi / 180.0;
-  return true;
-}
 
 bool readElbowPoints(YamlReader& r, const YAML::Node& map, SolverConfig& out) {
-  const std::string element = "whole_body.elbow_points";
+  const std::string element = "criteria.elbow_points";
   if (!map || map.IsNull()) return true;
   if (!map.IsMap()) return r.fail(element, map, "expected a mapping of arm name to [x, y, z]");
   for (const auto& kv : map) {
@@ -43,8 +34,39 @@ bool readElbowPoints(YamlReader& r, const YAML::Node& map, SolverConfig& out) {
 
 bool noteElbowWeight(YamlReader& r, const YAML::Node& weights, SolverConfig& out) {
   if (weights && weights.IsMap() && weights["c1_elbow"])
-    out.elbow_weight_element = r.at("whole_body.weights.c1_elbow", weights["c1_elbow"]);
+    out.elbow_weight_element = r.at("criteria.weights.c1_elbow", weights["c1_elbow"]);
   return true;
+}
+
+// One row of kCriteriaKeys. A margin written in degrees is stored in
+// radians: (v * pi) / 180 gives the default's own bits for 15.
+bool readCriteriaKey(YamlReader& r, const YAML::Node& map, const std::string& element, const CriteriaKey& k,
+                     Criteria& out) {
+  double& v = out.*(k.member);
+  if (!k.degrees) return r.real(map, element, k.key, v, k.lower, k.lower_inclusive, k.upper);
+  if (!map[k.key]) return true;
+  double deg = 0;
+  if (!r.real(map, element, k.key, deg, k.lower, k.lower_inclusive, k.upper)) return false;
+  v = deg * kPi / 180.0;
+  return true;
+}
+
+// `criteria`: kCriteriaKeys, its `weights`, and the elbow points.
+bool readCriteria(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
+  const std::string e = "criteria", w = e + ".weights";
+  std::vector<std::string> keys, weight_keys;
+  for (const CriteriaKey& k : kCriteriaKeys) (k.weight ? weight_keys : keys).push_back(k.key);
+  keys.push_back("weights");
+  keys.push_back("elbow_points");
+  if (!r.section(n, e, keys)) return false;
+  if (!n || n.IsNull()) return true;
+  const YAML::Node weights = n["weights"];
+  if (!r.section(weights, w, weight_keys)) return false;
+  for (const CriteriaKey& k : kCriteriaKeys) {
+    if (k.weight && (!weights || weights.IsNull())) continue;
+    if (!readCriteriaKey(r, k.weight ? weights : n, k.weight ? w : e, k, out.criteria)) return false;
+  }
+  return readElbowPoints(r, n["elbow_points"], out) && noteElbowWeight(r, weights, out);
 }
 
 // `<section>.derivatives`: one of `allowed`, by name (toString).
@@ -69,12 +91,9 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   WholeBodyOptions& o = out.whole_body;
   if (!r.section(n, e,
                  {"max_iterations", "max_recovery_rounds", "cost_change_tolerance", "step_tolerance", "restarts", "seed",
-                  "restart_search_levels", "restart_draws", "derivatives", "difference_step", "limit_margin_deg", "singular_margin", "reach_margin", "still_scale", "weights",
-                  "elbow_points"}))
+                  "restart_search_levels", "restart_draws", "derivatives", "difference_step"}))
     return false;
   if (!n || n.IsNull()) return true;
-  const std::string w = e + ".weights";
-  const YAML::Node weights = n["weights"];
   return readDerivatives(r, n, e, {Derivatives::kImplicit, Derivatives::kFiniteDifferences}, o.derivatives) &&
          r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&
          r.integer(n, e, "max_recovery_rounds", o.max_recovery_rounds, 0, kIntMax) &&
@@ -83,47 +102,18 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
          r.integer(n, e, "restarts", o.restarts, 0, kIntMax) && r.unsignedInteger(n, e, "seed", o.seed) &&
          r.integer(n, e, "restart_search_levels", o.restart_search_levels, 0, 16) &&
          r.integer(n, e, "restart_draws", o.restart_draws, 1, 100000) &&
-         r.real(n, e, "difference_step", o.difference_step, 0.0, false, 0.1) &&
-         degrees(r, n, e, "limit_margin_deg", o.limit_margin) &&
-         r.real(n, e, "singular_margin", o.singular_margin, 0.0, false, 1.0) &&
-         r.real(n, e, "reach_margin", o.reach_margin, 0.0, true, 1.0) &&
-         r.real(n, e, "still_scale", o.still_scale, 0.0, false) &&
-         r.section(weights, w,
-                   {"reach", "beyond_limit", "c1_elbow", "c2_limits", "c3_motion", "c4_motion_still",
-                    "c5_singular"}) &&
-         (!weights || weights.IsNull() ||
-          (r.real(weights, w, "reach", o.weight_reach, 0.0, true) &&
-           r.real(weights, w, "beyond_limit", o.weight_beyond_limit, 0.0, true) &&
-           r.real(weights, w, "c1_elbow", o.weight_elbow, 0.0, true) &&
-           r.real(weights, w, "c2_limits", o.weight_limits, 0.0, true) &&
-           r.real(weights, w, "c3_motion", o.weight_motion, 0.0, true) &&
-           r.real(weights, w, "c4_motion_still", o.weight_motion_still, 0.0, true) &&
-           r.real(weights, w, "c5_singular", o.weight_singular, 0.0, true))) &&
-         readElbowPoints(r, n["elbow_points"], out) && noteElbowWeight(r, weights, out);
+         r.real(n, e, "difference_step", o.difference_step, 0.0, false, 0.1);
 }
 
 bool readArm(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   const std::string e = "arm";
   ArmIkOptions& o = out.arm;
-  if (!r.section(n, e,
-                 {"max_iterations", "derivatives", "difference_step", "search_levels", "limit_margin_deg",
-                  "singular_margin", "weights"}))
-    return false;
+  if (!r.section(n, e, {"max_iterations", "derivatives", "difference_step", "search_levels"})) return false;
   if (!n || n.IsNull()) return true;
-  if (!readDerivatives(r, n, e, {Derivatives::kFiniteDifferences, Derivatives::kAutomatic}, o.derivatives))
-    return false;
-  const std::string w = e + ".weights";
-  const YAML::Node weights = n["weights"];
-  return r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&
+  return readDerivatives(r, n, e, {Derivatives::kFiniteDifferences, Derivatives::kAutomatic}, o.derivatives) &&
+         r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&
          r.real(n, e, "difference_step", o.difference_step, 0.0, false, 0.1) &&
-         r.integer(n, e, "search_levels", o.search_levels, 0, 16) &&
-         degrees(r, n, e, "limit_margin_deg", o.limit_margin) &&
-         r.real(n, e, "singular_margin", o.singular_margin, 0.0, false, 1.0) &&
-         r.section(weights, w, {"c2_limits", "c3_motion", "c5_singular"}) &&
-         (!weights || weights.IsNull() ||
-          (r.real(weights, w, "c2_limits", o.weight_limits, 0.0, true) &&
-           r.real(weights, w, "c3_motion", o.weight_motion, 0.0, true) &&
-           r.real(weights, w, "c5_singular", o.weight_singular, 0.0, true)));
+         r.integer(n, e, "search_levels", o.search_levels, 0, 16);
 }
 
 bool readTolerances(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
@@ -153,9 +143,9 @@ bool readDocument(const std::string& path, SolverConfig& out, ErrorSink& sink) {
   if (root && !root.IsNull() && !root.IsMap())
     return sink.fail(path, "document", "expected a mapping at the top level");
   if (!root || root.IsNull()) return true;  // an empty file: all defaults
-  if (!r.section(root, "", {"variant", "whole_body", "arm", "tolerances"}) || !readVariant(r, root, out) ||
-      !readWholeBody(r, root["whole_body"], out) || !readArm(r, root["arm"], out) ||
-      !readTolerances(r, root["tolerances"], out))
+  if (!r.section(root, "", {"variant", "criteria", "whole_body", "arm", "tolerances"}) || !readVariant(r, root, out) ||
+      !readCriteria(r, root["criteria"], out) || !readWholeBody(r, root["whole_body"], out) ||
+      !readArm(r, root["arm"], out) || !readTolerances(r, root["tolerances"], out))
     return false;
   // Restarts are what makes the iterative variant; none would make it the plain one.
   if (out.variant == SolverVariant::kSubchainsIterative && out.whole_body.restarts < 1) {
@@ -184,6 +174,7 @@ bool loadSolverConfig(const std::string& path, SolverConfig* out, LoadError* err
 bool toSolverSettings(const SolverConfig& config, const Model& model, SolverSettings* out, LoadError* error) {
   SolverSettings s;
   s.variant = config.variant;
+  s.criteria = config.criteria;
   s.whole_body = config.whole_body;
   s.arm = config.arm;
   s.whole_body.tolerances = config.tolerances;
@@ -200,16 +191,16 @@ bool toSolverSettings(const SolverConfig& config, const Model& model, SolverSett
                                                        "' has no arm '" + p.arm + "' (its arms: " + names + ")"};
       return false;
     }
-    s.whole_body.elbow_points[a] = p.point;
+    s.criteria.elbow_points[a] = p.point;
     has_point[a] = true;
   }
   // c1 pulls every arm's elbow to its point: a missing one would pull to the origin.
-  if (s.whole_body.weight_elbow > 0.0) {
+  if (s.criteria.weight_elbow > 0.0) {
     for (int a = 0; a < model.num_arms; ++a) {
       if (has_point[a]) continue;
       if (error)
-        *error = {config.file, config.elbow_weight_element.empty() ? "whole_body.weights.c1_elbow" : config.elbow_weight_element,
-                  "is positive but whole_body.elbow_points has no point for arm '" +
+        *error = {config.file, config.elbow_weight_element.empty() ? "criteria.weights.c1_elbow" : config.elbow_weight_element,
+                  "is positive but criteria.elbow_points has no point for arm '" +
                       std::string(model.arms[a].name.view()) + "'"};
       return false;
     }

@@ -27,19 +27,16 @@ void configure(Options& o, int max_iterations) {
 
 }  // namespace
 
-ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options)
+ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options, const Criteria& criteria)
     : model_(model),
       arm_valid_(arm >= 0 && arm < model.num_arms),
       arm_(model.arms[arm_valid_ ? arm : 0]),
       options_(options),
+      weights_(criteria),
       autodiff_(criteria_) {
   options_.search_levels = std::clamp(options_.search_levels, 0, 16);
   criteria_.geometry = &arm_.geometry;
-  criteria_.limit_margin = options.limit_margin;
-  criteria_.singular_margin = options.singular_margin;
-  criteria_.weight_limits = options.weight_limits;
-  criteria_.weight_motion = options.weight_motion;
-  criteria_.weight_singular = options.weight_singular;
+  criteria_.criteria = &weights_;
   numeric_.criteria = &criteria_;
   numeric_.step = options.difference_step;
   configure(lm_autodiff_.options, options.max_iterations);

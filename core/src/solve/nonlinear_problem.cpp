@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hrik/solve/nonlinear_solver.h"
+#include "hrik/criteria/joint_limits.h"
+#include "hrik/criteria/motion.h"
+#include "hrik/criteria/singularity.h"
 #include "hrik/math/rotation_error.h"
+#include "hrik/solve/nonlinear_solver.h"
 
 namespace hrik {
 
@@ -24,51 +27,6 @@ struct Layout {
   int singular(int a) const { return 6 * arms + passive + 2 * joints + 2 * a; }
 };
 Layout layoutOf(const Model& m) { return {m.num_arms, m.num_passive, m.num_joints}; }
-
-// Limits of joint j at q with their slopes over the joint a variable-limit
-// table reads (source -1: static limit, slope 0). Values as jointLimits().
-struct SlopedRange {
-  double lower, upper;
-  int lower_source = -1, upper_source = -1;
-  double lower_slope = 0, upper_slope = 0;
-};
-SlopedRange slopedLimits(const Model& m, int j, const double* q) {
-  SlopedRange r{m.joints[j].lower, m.joints[j].upper};
-  for (int k = 0; k < m.num_variable_limits; ++k) {
-    const VariableLimit& v = m.variable_limits[k];
-    if (v.joint != j) continue;
-    const double x = q[v.depends_on];
-    const JointRange t = interpolateLimit(v, x);
-    double dl = 0, du = 0;  // constant beyond the ends of the table
-    const int n = v.num_points;
-    if (x > v.x[0] && x < v.x[n - 1]) {
-      int i = 1;  // the segment interpolateLimit uses
-      while (i < n - 1 && v.x[i] < x) ++i;
-      dl = (v.lower[i] - v.lower[i - 1]) / (v.x[i] - v.x[i - 1]);
-      du = (v.upper[i] - v.upper[i - 1]) / (v.x[i] - v.x[i - 1]);
-    }
-    if (t.lower > r.lower) r.lower = t.lower, r.lower_source = v.depends_on, r.lower_slope = dl;
-    if (t.upper < r.upper) r.upper = t.upper, r.upper_source = v.depends_on, r.upper_slope = du;
-  }
-  return r;
-}
-
-// c2 as a function of the gap to the nearer limit, and its slope.
-struct Penalty {
-  double value = 0, slope = 0;
-};
-Penalty limitPenalty(const NonlinearOptions& o, double gap) {
-  if (!(gap < o.limit_margin)) return {};
-  Penalty p{o.weight_limits * (o.limit_margin - gap) / o.limit_margin, -o.weight_limits / o.limit_margin};
-  if (gap < 0.0) p.value -= o.weight_beyond_limit * gap, p.slope -= o.weight_beyond_limit;
-  return p;
-}
-
-// c5 below the margin of a singularity sine s, and its slope over s.
-Penalty singularPenalty(const NonlinearOptions& o, double s) {
-  if (!(s < o.singular_margin)) return {};
-  return {o.weight_singular * (o.singular_margin - s) / o.singular_margin, -o.weight_singular / o.singular_margin};
-}
 
 }  // namespace
 
@@ -138,33 +96,26 @@ void NonlinearProblem::limitRows(const double* q, double* r, double* jacobian) c
   const Model& m = model_;
   const Layout L = layoutOf(m);
   for (int j = 0; j < m.num_joints; ++j) {
-    const SlopedRange lim = slopedLimits(m, j, q);
-    const double to_lower = q[j] - lim.lower, to_upper = lim.upper - q[j];
-    const bool lower_side = to_lower <= to_upper;
-    const Penalty p = limitPenalty(options_, lower_side ? to_lower : to_upper);
+    const LimitGap gap = limitGapOf(m, j, q);
+    const Penalty<double> p = limitPenalty(gap.gap, criteria_);
     r[L.limit(j)] = p.value;
     if (jacobian == nullptr || p.slope == 0.0) continue;
-    // d gap / d q_j is +1 towards the upper side of the lower limit and -1
-    // at the upper limit; a variable limit moves with its source joint.
     JacobianMap J(jacobian);
-    if (free_[j]) J(L.limit(j), j) += p.slope * (lower_side ? 1.0 : -1.0);
-    const int source = lower_side ? lim.lower_source : lim.upper_source;
-    if (source >= 0 && free_[source])
-      J(L.limit(j), source) += p.slope * (lower_side ? -lim.lower_slope : lim.upper_slope);
+    if (free_[j]) J(L.limit(j), j) += p.slope * gap.own;
+    if (gap.source >= 0 && free_[gap.source]) J(L.limit(j), gap.source) += p.slope * gap.source_slope;
   }
 }
 
 void NonlinearProblem::motionRows(const double* q, double* r, double* jacobian) const {
   const Model& m = model_;
-  const double w = options_.weight_motion;
   const Layout L = layoutOf(m);
   for (int j = 0; j < m.num_joints; ++j) {
     if (m.joints[j].passive) continue;  // nobody commands a passive joint
-    const double d = 0.5 * (q[j] - reference_[j]);
-    r[L.motion(j)] = 2.0 * w * std::sin(d);  // the chord: bounded, and 2 pi periodic
+    const Penalty<double> p = motionPenalty(q[j], reference_[j], criteria_.weight_motion);
+    r[L.motion(j)] = p.value;
     if (jacobian == nullptr || !free_[j]) continue;
     JacobianMap J(jacobian);
-    J(L.motion(j), j) = w * std::cos(d);
+    J(L.motion(j), j) = p.slope;
   }
 }
 
@@ -179,7 +130,7 @@ void NonlinearProblem::singularRows(const double* q, double* r, double* jacobian
     // sin(q4 - reach_phase) = 0 (the closed forms' elbow_sin).
     const double elbow = q[arm.joint[3]] - g.reach_phase;
     const double se = std::sin(elbow);
-    const Penalty pe = singularPenalty(options_, std::abs(se));
+    const Penalty<double> pe = singularityPenalty(std::abs(se), criteria_);
     r[row] = pe.value;
     // Wrist: axes 5 and 7 aligned. Their angle depends on q6 alone (joint 5
     // turns axis 7 about axis 5, the rest move both rigidly), so its sine is
@@ -187,7 +138,7 @@ void NonlinearProblem::singularRows(const double* q, double* r, double* jacobian
     const Eigen::Vector3d v = rotationAbout<double>(g.axis[5], q[arm.joint[5]]) * g.axis[6];
     const Eigen::Vector3d c = g.axis[4].cross(v);
     const double sw = c.norm();
-    const Penalty pw = singularPenalty(options_, sw);
+    const Penalty<double> pw = singularityPenalty(sw, criteria_);
     r[row + 1] = pw.value;
     if (jacobian == nullptr) continue;
     JacobianMap J(jacobian);

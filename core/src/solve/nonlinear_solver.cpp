@@ -4,8 +4,8 @@
 
 namespace hrik {
 
-NonlinearSolver::NonlinearSolver(const Model& model, const NonlinearOptions& options)
-    : model_(model), options_(options), problem_(model_, options_) {
+NonlinearSolver::NonlinearSolver(const Model& model, const NonlinearOptions& options, const Criteria& criteria)
+    : model_(model), options_(options), criteria_(criteria), problem_(model_, options_, criteria_) {
   lm_.options.max_num_iterations = options.max_iterations;
   lm_.options.gradient_tolerance = options.gradient_tolerance;
   lm_.options.parameter_tolerance = options.parameter_tolerance;

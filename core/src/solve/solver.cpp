@@ -57,12 +57,12 @@ Solver::Solver(const Model& model, const SolverSettings& settings)
     : model_(model), settings_(settings), single_arm_(isSingleArm(model)) {
   if (model.num_arms <= 0) return;
   if (settings.variant == SolverVariant::kNonlinear) {
-    valid_ = nonlinear_.emplace(model, settings.nonlinear).valid();
+    valid_ = nonlinear_.emplace(model, settings.nonlinear, settings.criteria).valid();
   } else if (single_arm_) {
-    arm_.emplace(model, 0, settings.arm);
+    arm_.emplace(model, 0, settings.arm, settings.criteria);
     valid_ = true;
   } else {
-    valid_ = body_.emplace(model, bodyOptions(settings)).valid();
+    valid_ = body_.emplace(model, bodyOptions(settings), settings.criteria).valid();
   }
 }
 

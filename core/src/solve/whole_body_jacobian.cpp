@@ -13,6 +13,11 @@
 // Derivatives::kFiniteDifferences.
 #include <cmath>
 
+#include "hrik/criteria/elbow.h"
+#include "hrik/criteria/joint_limits.h"
+#include "hrik/criteria/motion.h"
+#include "hrik/criteria/reach.h"
+#include "hrik/criteria/singularity.h"
 #include "hrik/srs/arm_rates.h"
 #include "whole_body_residuals.h"
 
@@ -50,6 +55,7 @@ void WholeBodyProblem::differenceJacobian(const double* x, const double* r, cons
 void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const JacobianView& J) const {
   const Model& m = *model;
   const WholeBodyOptions& o = *options;
+  const Criteria& cr = *criteria;
   const Layout L{m.num_arms, m.num_joints};
   const Evaluation& e = point;
   const int num_columns = num_torso + m.num_arms;
@@ -89,7 +95,7 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
     const Pose<double>& base = e.frames[arm.base_link];
     const Eigen::Vector3d wrist = g.shoulder + arm_rates.d;  // base frame
     const double distance = arm_rates.d.norm();
-    const bool reach_acts = o.weight_reach > 0.0 && s.reach_excess + o.reach_margin > 0.0;
+    const Penalty<double> reach = reachPenalty(s.reach_excess, cr);
     const double reach_sign = distance - g.max_reach > g.min_reach - distance ? 1.0 : -1.0;
     const Eigen::Vector3d elbow = g.shoulder + arm_rates.es;
     for (int c = 0; c < num_columns; ++c) {
@@ -112,15 +118,16 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
       double dq[kArmJoints];
       armJointRates(arm_rates, wrist_velocity, -w, own_angle ? 1.0 : 0.0, dq);
       for (int k = 0; k < kArmJoints; ++k) rates(arm.joint[k], c) = dq[k];
-      if (reach_acts) J(L.reach(a), c) = o.weight_reach * reach_sign * arm_rates.d.dot(wrist_velocity) / distance;
-      if (o.weight_elbow > 0.0) {
+      if (reach.active) J(L.reach(a), c) = reach.slope * reach_sign * arm_rates.d.dot(wrist_velocity) / distance;
+      if (elbowActs(cr)) {
         Eigen::Vector3d velocity = v + w.cross(elbow);
         for (int k = 0; k < 3; ++k) velocity += dq[k] * arm_rates.omega[k].cross(arm_rates.es);
-        const Eigen::Vector3d slope = o.weight_elbow * (base.R * velocity);
+        const Eigen::Vector3d slope = elbowSlope(cr) * (base.R * velocity);
         for (int i = 0; i < 3; ++i) J(L.elbow(a) + i, c) = slope(i);
       }
     }
-    if (s.singularity_distance < o.singular_margin && o.weight_singular > 0.0) {
+    const Penalty<double> singular = singularityPenalty(s.singularity_distance, cr);
+    if (singular.active) {
       // c5: the closed form's singularity distance as a function of the
       // joints (a few rotations, no closed form), differenced along each
       // column's joint rates.
@@ -144,7 +151,7 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
         }
         if (!moves) continue;
         const double slope = (armAngleSingularityMeasure(g, cp, sp, branch[a], nearest) - sigma) / h;
-        J(L.singular(a), c) = -o.weight_singular / o.singular_margin * slope;
+        J(L.singular(a), c) = singular.slope * slope;
       }
     }
   }
@@ -176,7 +183,7 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
         armResiduals(a, s, base, qv, rp.data());
         for (int k = 0; k < kArmJoints; ++k) rates(arm.joint[k], column) = wrapAngle(s.q[k] - e.arm[a].q[k]) / h;
         for (const int row : {L.reach(a), L.singular(a)}) J(row, column) = (rp[row] - r[row]) / h;
-        if (o.weight_elbow > 0.0)
+        if (elbowActs(cr))
           for (int i = 0; i < 3; ++i) J(L.elbow(a) + i, column) = (rp[L.elbow(a) + i] - r[L.elbow(a) + i]) / h;
       }
     }
@@ -184,24 +191,15 @@ void WholeBodyProblem::implicitJacobian(const double* x, const double* r, const 
 
   // c2 and c3/c4 of every joint from its rates (and its limits' source joint).
   for (int j = 0; j < m.num_joints; ++j) {
-    const double q = e.q[j];
-    const JointRangeSlopes lim = jointLimitSlopes(m, j, e.q.data());
-    const double below = q - lim.range.lower, above = lim.range.upper - q;
-    const double gap = std::min(below, above);
-    if (gap < o.limit_margin) {
-      const double slope = -(o.weight_limits / o.limit_margin + (gap < 0.0 ? o.weight_beyond_limit : 0.0));
-      Eigen::Matrix<double, 1, NUM_PARAMETERS> d_gap;
-      if (below <= above) {
-        d_gap = rates.row(j);
-        if (lim.lower_source >= 0) d_gap -= lim.lower_slope * rates.row(lim.lower_source);
-      } else {
-        d_gap = -rates.row(j);
-        if (lim.upper_source >= 0) d_gap += lim.upper_slope * rates.row(lim.upper_source);
-      }
-      for (int c = 0; c < num_columns; ++c) J(L.limit(j), c) = slope * d_gap(c);
+    const LimitGap gap = limitGapOf(m, j, e.q.data());
+    const Penalty<double> limit = limitPenalty(gap.gap, cr);
+    if (limit.active) {
+      Eigen::Matrix<double, 1, NUM_PARAMETERS> d_gap = gap.own * rates.row(j);
+      if (gap.source >= 0) d_gap += gap.source_slope * rates.row(gap.source);
+      for (int c = 0; c < num_columns; ++c) J(L.limit(j), c) = limit.slope * d_gap(c);
     }
     if (m.joints[j].passive) continue;
-    const double slope = motion_weight * fastSinCos(0.5 * (q - reference[j])).cos;
+    const double slope = motionPenalty(e.q[j], reference[j], motion_weight).slope;
     for (int c = 0; c < num_columns; ++c) J(L.motion(j), c) = slope * rates(j, c);
   }
 }

@@ -1,8 +1,6 @@
 #pragma once
 // The whole-body residual vector's layout and the c2 form, shared by the
 // evaluation (whole_body_solver.cpp) and its Jacobians (whole_body_jacobian.cpp).
-#include <algorithm>
-
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/whole_body_solver.h"
 
@@ -19,11 +17,5 @@ struct Layout {
   int elbow(int a) const { return 2 * arms + 2 * joints + 3 * a; }
 };
 
-// c2: linear within the margin, steep beyond the limit itself.
-inline double limitResidual(const WholeBodyOptions& o, double q, const JointRange& lim) {
-  const double gap = std::min(q - lim.lower, lim.upper - q);
-  if (gap >= o.limit_margin) return 0.0;
-  return o.weight_limits * (o.limit_margin - gap) / o.limit_margin + (gap < 0.0 ? -o.weight_beyond_limit * gap : 0.0);
-}
 
 }  // namespace hrik::whole_body

@@ -8,12 +8,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hrik/criteria/elbow.h"
+#include "hrik/criteria/joint_limits.h"
+#include "hrik/criteria/motion.h"
+#include "hrik/criteria/reach.h"
+#include "hrik/criteria/singularity.h"
 #include "whole_body_residuals.h"
 
 namespace hrik {
 
 using whole_body::Layout;
-using whole_body::limitResidual;
 
 namespace {
 
@@ -35,31 +39,29 @@ struct SplitMix64 {
 void WholeBodyProblem::armResiduals(int a, const ArmSolution<double>& s, const Pose<double>& base,
                                     JointVector<double>& qv, double* r) const {
   const Model& m = *model;
-  const WholeBodyOptions& o = *options;
+  const Criteria& c = *criteria;
   const Layout L{m.num_arms, m.num_joints};
   const Arm& arm = m.arms[a];
   for (int k = 0; k < kArmJoints; ++k) qv[arm.joint[k]] = s.q[k];
-  r[L.reach(a)] = o.weight_reach * std::max(0.0, s.reach_excess + o.reach_margin);
-  r[L.singular(a)] = s.singularity_distance < o.singular_margin
-                         ? o.weight_singular * (o.singular_margin - s.singularity_distance) / o.singular_margin
-                         : 0.0;
-  for (int k = 0; k < kArmJoints; ++k) {
-    const int j = arm.joint[k];
-    r[L.limit(j)] = limitResidual(o, qv[j], jointLimits(m, j, qv.data()));
-    r[L.motion(j)] = 2.0 * motion_weight * fastSinCos(0.5 * (qv[j] - reference[j])).sin;
-  }
-  if (o.weight_elbow > 0.0) {
+  r[L.reach(a)] = reachPenalty(s.reach_excess, c).value;
+  r[L.singular(a)] = singularityPenalty(s.singularity_distance, c).value;
+  for (int k = 0; k < kArmJoints; ++k) jointResiduals(arm.joint[k], qv, r);
+  if (elbowActs(c)) {
     const ArmPosture p = armPosture(arm.geometry, s.q.data());
     const Eigen::Vector3d elbow = base * (arm.geometry.shoulder + p.shoulder_rotation * arm.geometry.e);
-    const Eigen::Vector3d d = o.weight_elbow * (elbow - o.elbow_points[a]);
+    const Eigen::Vector3d d = elbowResidual(elbow, a, c);
     for (int i = 0; i < 3; ++i) r[L.elbow(a) + i] = d(i);
   }
 }
 
+void WholeBodyProblem::jointResiduals(int j, const JointVector<double>& qv, double* r) const {
+  const Layout L{model->num_arms, model->num_joints};
+  r[L.limit(j)] = limitPenalty(limitGapOf(*model, j, qv.data()).gap, *criteria).value;
+  if (!model->joints[j].passive) r[L.motion(j)] = motionPenalty(qv[j], reference[j], motion_weight).value;
+}
+
 bool WholeBodyProblem::evaluate(const double* x, double* r, Evaluation& e) const {
   const Model& m = *model;
-  const WholeBodyOptions& o = *options;
-  const Layout L{m.num_arms, m.num_joints};
   JointVector<double>& qv = e.q;
   std::fill(r, r + residualCount(), 0.0);  // the rest are never written: callers pass zeros
   qv = held;
@@ -77,11 +79,8 @@ bool WholeBodyProblem::evaluate(const double* x, double* r, Evaluation& e) const
     armResiduals(a, s, e.frames[arm.base_link], qv, r);
   }
   // The joints no arm solve wrote: torso, passive, held arms.
-  for (int j = 0; j < m.num_joints; ++j) {
-    if (solved_by_arm[j]) continue;
-    r[L.limit(j)] = limitResidual(o, qv[j], jointLimits(m, j, qv.data()));
-    if (!m.joints[j].passive) r[L.motion(j)] = 2.0 * motion_weight * fastSinCos(0.5 * (qv[j] - reference[j])).sin;
-  }
+  for (int j = 0; j < m.num_joints; ++j)
+    if (!solved_by_arm[j]) jointResiduals(j, qv, r);
   return reached;
 }
 
@@ -125,7 +124,7 @@ double WholeBodyProblem::armVariableFor(int a, double psi, const Pose<double>& b
 void WholeBodyProblem::consider(const double* x, const double* r, bool reached) const {
   const Layout L{model->num_arms, model->num_joints};
   bool within = true;  // a limit residual above its weight means beyond the limit
-  for (int j = 0; j < model->num_joints; ++j) within = within && r[L.limit(j)] <= options->weight_limits;
+  for (int j = 0; j < model->num_joints; ++j) within = within && r[L.limit(j)] <= criteria->weight_limits;
   double cost = 0;
   for (int i = 0; i < residualCount(); ++i) cost += r[i] * r[i];
   const bool better = !best.any || (reached && !best.reached) ||
@@ -177,10 +176,11 @@ bool WholeBodyProblem::compute(const double* x_in, int num_parameters, double* r
   return true;
 }
 
-bool WholeBodyProblem::configure(const Model& m, const WholeBodyOptions* o) {
+bool WholeBodyProblem::configure(const Model& m, const WholeBodyOptions* o, const Criteria* c) {
   *this = WholeBodyProblem();
   model = &m;
   options = o;
+  criteria = c;
   if (m.num_arms <= 0 || m.num_arms > kMaxArms) return false;
   // Torso variables: active joints outside every arm.
   for (int j = 0; j < m.num_joints; ++j) {
@@ -208,23 +208,10 @@ bool WholeBodyProblem::configure(const Model& m, const WholeBodyOptions* o) {
 void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
                                const Pose<double>* const* previous_targets, double* x) {
   const Model& m = *model;
-  const WholeBodyOptions& o = *options;
   for (int j = 0; j < m.num_joints; ++j) held[j] = q_init[j];
   applyPassiveCouplings(m, held.data());
   for (int j = 0; j < m.num_joints; ++j) reference[j] = q_previous ? q_previous[j] : held[j];
-  // c4: the less the targets moved since the last command, the more motion costs.
-  double tcp_motion = 0.0;
-  bool known = previous_targets != nullptr;
-  for (int a = 0; a < m.num_arms && known; ++a) {
-    if (targets[a] == nullptr) continue;
-    if (previous_targets[a] == nullptr) {
-      known = false;
-      break;
-    }
-    tcp_motion = std::max(tcp_motion, (targets[a]->p - previous_targets[a]->p).norm() +
-                                          rotationDistance(targets[a]->R, previous_targets[a]->R));
-  }
-  motion_weight = o.weight_motion + (known ? o.weight_motion_still / (1.0 + tcp_motion / o.still_scale) : 0.0);
+  motion_weight = motionWeight(*criteria, targets, previous_targets, m.num_arms);
   std::fill(x, x + NUM_PARAMETERS, 0.0);
   for (int i = 0; i < num_torso; ++i) x[i] = held[torso_joint[i]];
   for (int a = 0; a < m.num_arms; ++a) {
@@ -247,10 +234,10 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
   best = Best();
 }
 
-WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& options)
-    : model_(model), options_(options), configured_(options) {
+WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& options, const Criteria& criteria)
+    : model_(model), options_(options), configured_(options), criteria_(criteria) {
   WholeBodyProblem& p = problem_;
-  if (!p.configure(model_, &options_)) return;  // not covered: valid_ stays false
+  if (!p.configure(model_, &options_, &criteria_)) return;  // not covered: valid_ stays false
   valid_ = true;
   small_.problem = large_.problem = &problem_;
   use_small_ = p.variableCount() <= SmallLm::NUM_PARAMETERS && p.residualCount() <= SmallLm::NUM_RESIDUALS;

@@ -15,6 +15,9 @@
 #include <cstdint>
 
 #include "hrik/criteria/criteria.h"
+#include "hrik/criteria/joint_limits.h"
+#include "hrik/criteria/motion.h"
+#include "hrik/criteria/singularity.h"
 #include "hrik/model/validity.h"
 #include "hrik/solve/budget.h"
 #include "hrik/solve/result.h"
@@ -46,11 +49,6 @@ struct ArmIkOptions {
   Derivatives derivatives = Derivatives::kFiniteDifferences;  // faster here (docs/benchmarks.md)
   double difference_step = 1e-7;    // radians, for finite differences
   int search_levels = 8;            // complete search: up to 2^levels arm-angle samples
-  double limit_margin = 15.0 * kPi / 180.0;  // c2 acts within this of a limit
-  double singular_margin = 0.26;    // c5 acts below this singularity distance (sin 15 deg)
-  double weight_limits = 1.0;       // c2
-  double weight_motion = 0.05;      // c3: per radian of motion from the reference
-  double weight_singular = 0.1;     // c5
   ValidityTolerances tolerances;
 };
 
@@ -88,15 +86,16 @@ struct ArmSearchResult {
 ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                                const ArmLimits& limits, double psi0, ArmBranch preferred, int levels);
 
-// The criteria as residuals of the arm angle, for TinySolver.
+// The criteria as residuals of the arm angle, for TinySolver: c3 motion from
+// the reference, c2 limits (flat beyond them: the search enforces them) and
+// c5 of the closed form's singularity distance.
 struct ArmAngleCriteria {
   const SrsGeometry* geometry = nullptr;
+  const Criteria* criteria = nullptr;
   Pose<double> base, target;
   ArmBranch branch;
   ArmLimits limits;
   std::array<double, kArmJoints> reference{};
-  double limit_margin = 0, singular_margin = 0;
-  double weight_limits = 0, weight_motion = 0, weight_singular = 0;
 
   static constexpr int kResiduals = 2 * kArmJoints + 1;
 
@@ -111,18 +110,12 @@ struct ArmAngleCriteria {
   // The residuals of one closed-form solution (kResiduals values).
   template <class T>
   void residualsOf(const ArmSolution<T>& s, T* r) const {
+    const Criteria& c = *criteria;
     for (int k = 0; k < kArmJoints; ++k) {
-      // Chord 2 sin(d/2) of the motion d: the angle for small d, smooth and
-      // periodic everywhere (a wrapped angle jumps at +-pi and stalls LM).
-      T sin_half, cos_half;
-      sinCos(T(0.5 * (s.q[k] - reference[k])), sin_half, cos_half);
-      r[k] = (2.0 * weight_motion) * sin_half;
-      const T lo = s.q[k] - limits.lower[k], hi = limits.upper[k] - s.q[k];
-      const T gap = lo < hi ? lo : hi;
-      r[kArmJoints + k] = gap < limit_margin ? T(weight_limits * (limit_margin - gap) / limit_margin) : T(0.0);
+      r[k] = motionPenalty(s.q[k], reference[k], c.weight_motion).value;
+      r[kArmJoints + k] = limitPenalty(limitGap(s.q[k], limits.lower[k], limits.upper[k]), c, BeyondLimit::kFlat).value;
     }
-    const T& sd = s.singularity_distance;
-    r[2 * kArmJoints] = sd < singular_margin ? T(weight_singular * (singular_margin - sd) / singular_margin) : T(0.0);
+    r[2 * kArmJoints] = singularityPenalty(s.singularity_distance, c).value;
   }
   CriteriaValues valuesOf(const ArmSolution<double>& s) const;
 };
@@ -167,7 +160,8 @@ class ArmIkSolver {
  public:
   // arm: an index into model.arms; an invalid one makes every solve return
   // kInvalidInput. search_levels is clamped to [0, 16].
-  ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options = ArmIkOptions());
+  ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options = ArmIkOptions(),
+              const Criteria& criteria = Criteria());
   // Not copyable or movable: the LM functions point into this object.
   ArmIkSolver(const ArmIkSolver&) = delete;
   ArmIkSolver& operator=(const ArmIkSolver&) = delete;
@@ -200,6 +194,7 @@ class ArmIkSolver {
   const bool arm_valid_;
   const Arm& arm_;
   ArmIkOptions options_;
+  Criteria weights_;
   ArmAngleCriteria criteria_;
   AutoDiff autodiff_;
   Numeric numeric_;

@@ -16,6 +16,7 @@
 
 #include <array>
 
+#include "hrik/criteria/criteria.h"
 #include "hrik/model/jacobian.h"
 #include "hrik/model/validity.h"
 #include "hrik/solve/budget.h"
@@ -43,12 +44,6 @@ struct NonlinearOptions {
   double weight_position = 1e4;              // tcp, per metre
   double weight_rotation = 1e4;              // tcp, per radian
   double weight_coupling = 1e4;              // per radian of q_p - g(q)
-  double limit_margin = 15.0 * kPi / 180.0;  // c2 acts within this of a limit
-  double weight_limits = 1.0;                // c2 within the margin
-  double weight_beyond_limit = 100.0;        // c2, per radian beyond a limit (steep: LM walks back)
-  double weight_motion = 0.05;               // c3, per radian
-  double singular_margin = 0.26;             // c5 below this sine (15 deg) of elbow or wrist angle
-  double weight_singular = 0.1;              // c5
   ValidityTolerances tolerances;
 };
 
@@ -59,7 +54,8 @@ class NonlinearProblem {
   using Scalar = double;
   enum { NUM_RESIDUALS = kNonlinearResiduals, NUM_PARAMETERS = kNonlinearParameters };
 
-  NonlinearProblem(const Model& model, const NonlinearOptions& options) : model_(model), options_(options) {}
+  NonlinearProblem(const Model& model, const NonlinearOptions& options, const Criteria& criteria)
+      : model_(model), options_(options), criteria_(criteria) {}
 
   // Per solve. targets[a]: arm a's TCP target or nullptr (arm held at
   // q_held); q_reference: the previous command (c3). Pointers are kept.
@@ -78,6 +74,7 @@ class NonlinearProblem {
 
   const Model& model_;
   const NonlinearOptions& options_;
+  const Criteria& criteria_;  // c2, c3 and c5 (c1 and c4 are not the baseline's)
   std::array<const Pose<double>*, kMaxArms> target_{};
   std::array<bool, kMaxJoints> free_{};  // a parameter LM may move
   JointVector<double> held_{};           // values of the joints that are not free
@@ -92,7 +89,8 @@ class NonlinearSolver {
  public:
   // Fails (valid() false) for models without arms or beyond the fixed sizes.
   // Construct once; solve() allocates nothing.
-  NonlinearSolver(const Model& model, const NonlinearOptions& options = NonlinearOptions());
+  NonlinearSolver(const Model& model, const NonlinearOptions& options = NonlinearOptions(),
+                  const Criteria& criteria = Criteria());
   NonlinearSolver(const NonlinearSolver&) = delete;
   NonlinearSolver& operator=(const NonlinearSolver&) = delete;
 
@@ -118,6 +116,7 @@ class NonlinearSolver {
  private:
   const Model& model_;
   NonlinearOptions options_;
+  Criteria criteria_;
   bool valid_ = false;
   NonlinearProblem problem_;
   ceres::TinySolver<NonlinearProblem> lm_;

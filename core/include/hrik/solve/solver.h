@@ -50,6 +50,7 @@ WholeBodyOptions defaultWholeBodySettings();  // WholeBodyOptions with restarts 
 
 struct SolverSettings {
   SolverVariant variant = SolverVariant::kSubchains;
+  Criteria criteria;  // weights and margins of the criteria, for whichever solver runs
   // whole_body.restarts is used by subchains-iterative only; subchains runs
   // with 0 whatever it holds.
   WholeBodyOptions whole_body = defaultWholeBodySettings();

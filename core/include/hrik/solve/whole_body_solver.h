@@ -56,19 +56,6 @@ struct WholeBodyOptions {
                                              // keeps both wrists in reach (cheap: torso chain only)
   Derivatives derivatives = Derivatives::kImplicit;  // or kFiniteDifferences (comparison)
   double difference_step = 1e-7;             // radians, forward differences
-  double limit_margin = 15.0 * kPi / 180.0;  // c2 acts within this of a limit
-  double singular_margin = 0.26;             // c5 below this singularity distance
-  double weight_reach = 1e4;                 // per metre beyond reach_margin inside the reach
-  double reach_margin = 1e-4;                // metres: aim this far inside, so no criterion's pull
-                                             // can hold an iterate just outside
-  double weight_beyond_limit = 100.0;        // c2, per radian beyond a limit (steep: LM walks back)
-  double weight_limits = 1.0;                // c2
-  double weight_motion = 0.05;               // c3, per radian
-  double weight_motion_still = 0.5;          // c4: extra motion weight when the targets stand still
-  double still_scale = 0.01;                 // c4: TCP motion (m, rad) at which the extra weight halves
-  double weight_singular = 0.1;              // c5
-  double weight_elbow = 0.0;                 // c1 (needs elbow_points)
-  std::array<Eigen::Vector3d, kMaxArms> elbow_points{};  // c1 targets, root frame
   ValidityTolerances tolerances;
 };
 
@@ -88,7 +75,7 @@ class WholeBodyProblem {
 
   // Once per model: the variables, the torso chain. False for a model this
   // problem does not cover (too many variables or residuals, no arm).
-  bool configure(const Model& model, const WholeBodyOptions* options);
+  bool configure(const Model& model, const WholeBodyOptions* options, const Criteria* criteria);
   // Once per solve (arguments as WholeBodySolver::solve; q_init must be
   // valid input): the held joints, c3/c4 references, branches, and the
   // initial variables x (NUM_PARAMETERS, padded with zeros).
@@ -103,6 +90,7 @@ class WholeBodyProblem {
   // Set up by configure() and prepare().
   const Model* model = nullptr;
   const WholeBodyOptions* options = nullptr;
+  const Criteria* criteria = nullptr;
   int num_torso = 0;                                   // torso variables, then one arm angle per arm
   std::array<int, kMaxBodyParameters> torso_joint{};   // joint index of each torso variable
   std::array<const Pose<double>*, kMaxArms> target{};  // nullptr: arm inactive (holds its joints)
@@ -168,6 +156,8 @@ class WholeBodyProblem {
   void consider(const double* x, const double* r, bool reached) const;
   void armResiduals(int a, const ArmSolution<double>& s, const Pose<double>& base, JointVector<double>& qv,
                     double* r) const;
+  // c2 and c3/c4 of joint j at qv.
+  void jointResiduals(int j, const JointVector<double>& qv, double* r) const;
   int armAngleIndex(int a) const { return num_torso + a; }
 };
 
@@ -187,7 +177,8 @@ class WholeBodySolver {
  public:
   // Fails (valid() false) for models this solver does not cover: more than
   // kMaxBodyParameters variables. Construct once; solve() allocates nothing.
-  WholeBodySolver(const Model& model, const WholeBodyOptions& options = WholeBodyOptions());
+  WholeBodySolver(const Model& model, const WholeBodyOptions& options = WholeBodyOptions(),
+                  const Criteria& criteria = Criteria());
   WholeBodySolver(const WholeBodySolver&) = delete;
   WholeBodySolver& operator=(const WholeBodySolver&) = delete;
 
@@ -223,6 +214,7 @@ class WholeBodySolver {
   const Model& model_;
   WholeBodyOptions options_;
   const WholeBodyOptions configured_;
+  const Criteria criteria_;
   bool valid_ = false;
   WholeBodyProblem problem_;
   // Two arms on up to three torso joints (Justin), and anything else.

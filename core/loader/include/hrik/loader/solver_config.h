@@ -16,14 +16,15 @@ namespace hrik {
 struct ElbowPointConfig {
   std::string arm;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // root frame, metres
-  std::string element;                              // "whole_body.elbow_points.right (line 9)"
+  std::string element;                              // "criteria.elbow_points.right (line 9)"
 };
 
 struct SolverConfig {
   SolverVariant variant = SolverVariant::kSubchains;
-  WholeBodyOptions whole_body = defaultWholeBodySettings();  // elbow_points and tolerances: see below
+  Criteria criteria;                          // elbow points: see below
+  WholeBodyOptions whole_body = defaultWholeBodySettings();  // tolerances: see below
   ArmIkOptions arm;
-  ValidityTolerances tolerances;             // for both solvers
+  ValidityTolerances tolerances;             // for every solver
   std::vector<ElbowPointConfig> elbow_points;  // by arm name
   std::string elbow_weight_element;           // where c1_elbow was set, for toSolverSettings's messages
   std::string file;                          // where it was read from ("" for the defaults)
@@ -33,7 +34,7 @@ struct SolverConfig {
 // *error on failure.
 bool loadSolverConfig(const std::string& path, SolverConfig* out, LoadError* error);
 
-// The core's settings for one model: tolerances copied into both solvers'
+// The core's settings for one model: tolerances copied into every solver's
 // options, elbow points placed by arm index. Fails, naming the key, for an
 // arm name the model does not have, or for an elbow weight without a point
 // for every arm.

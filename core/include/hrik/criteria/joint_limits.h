@@ -1,0 +1,51 @@
+#pragma once
+// c2, joint limits: a joint `gap` radians from its nearer limit (negative
+// beyond it) costs weight_limits * (margin - gap) / margin within the margin
+// and, for the solvers whose LM must walk back from beyond a limit, another
+// weight_beyond_limit per radian beyond it. Variable limits are evaluated at
+// the configuration at hand, so the gap also moves with the joint a limit
+// table reads.
+#include "hrik/criteria/criteria.h"
+#include "hrik/criteria/penalty.h"
+#include "hrik/model/kinematics.h"
+
+namespace hrik {
+
+// kSteep: the whole body and the nonlinear baseline. kFlat: the single-arm
+// solver, whose complete search (not its LM) keeps results within the limits.
+enum class BeyondLimit : bool { kFlat, kSteep };
+
+template <class T>
+Penalty<T> limitPenalty(const T& gap, const Criteria& c, BeyondLimit beyond = BeyondLimit::kSteep) {
+  Penalty<T> p = belowMargin(gap, c.limit_margin, c.weight_limits);
+  if (beyond == BeyondLimit::kSteep && gap < 0.0) {
+    p.value += -c.weight_beyond_limit * gap;
+    p.slope = T(-(c.weight_limits / c.limit_margin + c.weight_beyond_limit));
+  }
+  return p;
+}
+
+// The gap of q to the nearer of fixed limits.
+template <class T>
+T limitGap(const T& q, double lower, double upper) {
+  const T below = q - lower, above = upper - q;
+  return below < above ? below : above;
+}
+
+// The gap of joint j at q (variable limits included) and its gradient: `own`
+// (+1 at the lower limit, -1 at the upper) over q_j, and `source_slope` over
+// q_source, the joint a limit table reads (-1: a static limit).
+struct LimitGap {
+  double gap;
+  double own;
+  int source;
+  double source_slope;
+};
+inline LimitGap limitGapOf(const Model& m, int j, const double* q) {
+  const JointRangeSlopes lim = jointLimitSlopes(m, j, q);
+  const double below = q[j] - lim.range.lower, above = lim.range.upper - q[j];
+  if (below <= above) return {below, 1.0, lim.lower_source, -lim.lower_slope};
+  return {above, -1.0, lim.upper_source, lim.upper_slope};
+}
+
+}  // namespace hrik

@@ -1,0 +1,44 @@
+#pragma once
+// c3/c4, joint motion: the chord 2 sin(d/2) of a joint's motion d from the
+// reference (the previous command), times the motion weight. The chord is
+// the angle for small d, smooth and periodic everywhere (a wrapped angle
+// jumps at +-pi and stalls LM). c4 raises the weight while the TCP targets
+// stand still, so the null space does not drift when nothing asks it to.
+#include <algorithm>
+
+#include "hrik/criteria/criteria.h"
+#include "hrik/criteria/penalty.h"
+#include "hrik/math/fast_sincos.h"
+#include "hrik/math/pose.h"
+
+namespace hrik {
+
+// Slope over the joint: weight * cos(d/2).
+template <class T>
+Penalty<T> motionPenalty(const T& q, double reference, double weight) {
+  T sin_half, cos_half;
+  sinCos(T(0.5 * (q - reference)), sin_half, cos_half);
+  return {(2.0 * weight) * sin_half, weight * cos_half, true};
+}
+
+// c3 + c4 for one solve: weight_motion, plus weight_motion_still scaled down
+// by how far the active targets moved since the previous ones (the largest
+// of position plus rotation over the arms). Only c3 without previous targets
+// (null, or null for an active arm).
+inline double motionWeight(const Criteria& c, const Pose<double>* const* targets,
+                           const Pose<double>* const* previous_targets, int num_arms) {
+  double tcp_motion = 0.0;
+  bool known = previous_targets != nullptr;
+  for (int a = 0; a < num_arms && known; ++a) {
+    if (targets[a] == nullptr) continue;
+    if (previous_targets[a] == nullptr) {
+      known = false;
+      break;
+    }
+    tcp_motion = std::max(tcp_motion, (targets[a]->p - previous_targets[a]->p).norm() +
+                                          rotationDistance(targets[a]->R, previous_targets[a]->R));
+  }
+  return c.weight_motion + (known ? c.weight_motion_still / (1.0 + tcp_motion / c.still_scale) : 0.0);
+}
+
+}  // namespace hrik
