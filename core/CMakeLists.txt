@@ -8,8 +8,13 @@ add_library(hrik_core
   src/srs/analysis.cpp
   src/srs/arm_rates.cpp
   src/solve/arm_ik.cpp
-  src/solve/whole_body_solver.cpp
-  src/solve/whole_body_jacobian.cpp
+  src/solve/whole_body/problem.cpp
+  src/solve/whole_body/evaluation.cpp
+  src/solve/whole_body/arm_angle_arcs.cpp
+  src/solve/whole_body/implicit_jacobian.cpp
+  src/solve/whole_body/difference_jacobian.cpp
+  src/solve/whole_body/restarts.cpp
+  src/solve/whole_body/solver.cpp
   src/solve/solver.cpp
   src/solve/nonlinear_problem.cpp
   src/solve/nonlinear_solver.cpp

@@ -22,6 +22,7 @@ add_executable(hrik_tests
   test_validity.cpp
   test_solver_config.cpp
   test_solver.cpp
+  test_tiny_solver_contract.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge Ceres::ceres GTest::gtest_main)
 target_compile_definitions(hrik_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")

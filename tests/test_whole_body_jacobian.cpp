@@ -7,7 +7,7 @@
 // out of reach (its columns by forward differences).
 #include <gtest/gtest.h>
 
-#include "hrik/solve/whole_body_solver.h"
+#include "hrik/solve/whole_body_problem.h"
 #include "test_support.h"
 
 namespace hrik {
@@ -27,8 +27,8 @@ class WholeBodyJacobian : public ::testing::TestWithParam<Case> {};
 TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
   const Case& c = GetParam();
   auto m = test::loadShipped("justin");
-  WholeBodyOptions o;
-  o.derivatives = c.derivatives;
+  WholeBodyProblem::Setup setup;
+  setup.derivatives = c.derivatives;
   Criteria criteria;
   criteria.singular_margin = c.singular_margin;
   criteria.weight_elbow = 0.3;
@@ -36,8 +36,8 @@ TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
   criteria.elbow_points[1] = Eigen::Vector3d(0.2, 0.5, 0.8);
   criteria.limit_margin = 0.5;  // c2 acts on more joints
   WholeBodyProblem p;
-  ASSERT_TRUE(p.configure(*m, &o, &criteria));
-  const int P = p.variableCount(), R = WholeBodyProblem::NUM_RESIDUALS;
+  ASSERT_TRUE(p.configure(*m, setup, criteria));
+  const int P = p.numVariables(), R = kMaxBodyResiduals;
   std::mt19937_64 rng(41);
   int compared = 0, skipped = 0, nonzero = 0;
   for (int n = 0; n < 300; ++n) {
@@ -49,24 +49,24 @@ TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
     }
     test::Targets t = test::tcpTargets(*m, other);  // targets near q: every arm reaches
     if (c.out_of_reach) t.pose[0].p += 0.4 * (t.pose[0].p - test::tcpTargets(*m, q).pose[1].p).normalized();
-    std::array<double, WholeBodyProblem::NUM_PARAMETERS> x;
+    std::array<double, kMaxBodyParameters> x;
     p.prepare(t.ptr.data(), q.data(), previous.data(), nullptr, x.data());
-    Residuals r;
-    std::array<double, kMaxBodyResiduals * kMaxBodyParameters> jac;
-    p.trials = 0;
-    ASSERT_TRUE(p.compute(x.data(), P, r.data(), R, jac.data()));
+    Residuals r{};
+    std::array<double, kMaxBodyResiduals * kMaxBodyParameters> jac{};
+    p.residuals(x.data(), r.data());
+    p.jacobian(x.data(), r.data(), jac.data(), R);
     auto residualsAt = [&](int column, double step) {
       auto xs = x;
       xs[column] += step;
-      Residuals rs;
-      p.compute(xs.data(), P, rs.data(), R, nullptr);
+      Residuals rs{};
+      p.residuals(xs.data(), rs.data());
       return rs;
     };
     const double h = 1e-5;
     for (int col = 0; col < P; ++col) {
       const Residuals plus = residualsAt(col, h), minus = residualsAt(col, -h);
       const Residuals plus2 = residualsAt(col, h / 2), minus2 = residualsAt(col, -h / 2);
-      for (int k = 0; k < p.residualCount(); ++k) {
+      for (int k = 0; k < p.numResiduals(); ++k) {
         const double forward = (plus[k] - r[k]) / h, backward = (r[k] - minus[k]) / h;
         const double scale = 1.0 + std::abs(forward) + std::abs(backward);
         // A kink within h (a margin's edge, a min switching): no derivative to compare.

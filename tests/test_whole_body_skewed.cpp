@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "hrik/solve/whole_body_problem.h"
 #include "hrik/solve/whole_body_solver.h"
 #include "hrik/loader/model_loader.h"
 #include "test_support.h"
@@ -47,38 +48,41 @@ TEST(WholeBodySkewed, EveryEvaluationInReachIsExact) {
   const auto m = skewedJustin();
   ASSERT_TRUE(m);
   ASSERT_GT(std::abs(m->arms[0].geometry.axis[0].dot(m->arms[0].geometry.axis[1])), 0.3);
-  WholeBodyOptions o;
+  WholeBodyProblem::Setup setup, raw_setup;
+  raw_setup.map_arm_angles = false;  // the raw arm angle, for comparison
   const Criteria c;
   WholeBodyProblem mapped, raw;
-  ASSERT_TRUE(mapped.configure(*m, &o, &c));
-  ASSERT_TRUE(raw.configure(*m, &o, &c));
-  ASSERT_TRUE(mapped.mapped[0] && mapped.mapped[1]);
-  raw.mapped = {};  // the raw arm angle, for comparison
+  ASSERT_TRUE(mapped.configure(*m, setup, c));
+  ASSERT_TRUE(raw.configure(*m, raw_setup, c));
+  ASSERT_TRUE(mapped.structure().mapped[0] && mapped.structure().mapped[1]);
+  ASSERT_FALSE(raw.structure().mapped[0] || raw.structure().mapped[1]);
   std::mt19937_64 rng(91);
   int in_reach = 0, raw_missed = 0;
   for (int n = 0; n < 200; ++n) {
     const JointVector<double> q = test::validConfiguration(*m, rng);
     const test::Targets t = test::tcpTargets(*m, q);
-    std::array<double, WholeBodyProblem::NUM_PARAMETERS> x0;
+    std::array<double, kMaxBodyParameters> x0;
     mapped.prepare(t.ptr.data(), q.data(), nullptr, nullptr, x0.data());
     raw.prepare(t.ptr.data(), q.data(), nullptr, nullptr, x0.data());
     for (int k = 0; k < 20; ++k) {
       // LM's trial points: torso near q, any arm-angle variable.
-      std::array<double, WholeBodyProblem::NUM_PARAMETERS> x{};
-      for (int i = 0; i < mapped.num_torso; ++i)
-        x[i] = q[mapped.torso_joint[i]] + std::uniform_real_distribution<double>(-0.1, 0.1)(rng);
-      for (int a = 0; a < m->num_arms; ++a) x[mapped.num_torso + a] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
+      const whole_body::Structure& s = mapped.structure();
+      std::array<double, kMaxBodyParameters> x{};
+      for (int i = 0; i < s.num_torso; ++i)
+        x[i] = q[s.torso_joint[i]] + std::uniform_real_distribution<double>(-0.1, 0.1)(rng);
+      for (int a = 0; a < m->num_arms; ++a) x[s.armAngleIndex(a)] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
       std::array<double, kMaxBodyResiduals> r{};
-      const bool reached = mapped.evaluate(x.data(), r.data(), mapped.point);
+      const bool reached = mapped.residuals(x.data(), r.data());
       bool wrists_in_reach = true;
-      for (int a = 0; a < m->num_arms; ++a) wrists_in_reach = wrists_in_reach && mapped.point.arm[a].reach_excess <= 0.0;
+      for (int a = 0; a < m->num_arms; ++a)
+        wrists_in_reach = wrists_in_reach && mapped.lastPoint().arm[a].reach_excess <= 0.0;
       if (!wrists_in_reach) continue;
       ++in_reach;
       ASSERT_TRUE(reached) << n << " " << k;
-      const ValidityReport report = checkValidity(*m, mapped.point.q.data(), t.ptr.data(), ValidityTolerances());
+      const ValidityReport report = checkValidity(*m, mapped.lastPoint().q.data(), t.ptr.data(), ValidityTolerances());
       ASSERT_LT(report.position_error, 1e-9);
       ASSERT_LT(report.rotation_error, 1e-9);
-      raw_missed += !raw.evaluate(x.data(), r.data(), raw.point);
+      raw_missed += !raw.residuals(x.data(), r.data());
     }
   }
   std::printf("%d evaluations in reach, %d of them missed with the raw arm angle\n", in_reach, raw_missed);

@@ -14,16 +14,9 @@ double sampleOffset(int j, int levels) {
   return 2.0 * kPi * r / (1 << levels);
 }
 
-// The criteria are soft: an arm-angle step below 1e-6 (|psi| + 1e-6) rad
-// (TinySolver's relative test) or a cost change below 1e-10 is converged;
-// the TCP is exact regardless.
-template <class Options>
-void configure(Options& o, int max_iterations) {
-  o.max_num_iterations = max_iterations;
-  o.gradient_tolerance = 1e-10;
-  o.parameter_tolerance = 1e-6;
-  o.function_tolerance = 1e-10;
-}
+// The criteria are soft: an arm-angle step below 1e-6 (|psi| + 1e-6) rad or
+// a cost change below 5e-11 is converged; the TCP is exact regardless.
+LmStopRule stopRule(int max_iterations) { return {max_iterations, 5e-11, 1e-6}; }
 
 }  // namespace
 
@@ -33,14 +26,15 @@ ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& option
       arm_(model.arms[arm_valid_ ? arm : 0]),
       options_(options),
       weights_(criteria),
-      autodiff_(criteria_) {
+      autodiff_(criteria_),
+      numeric_(differences_, LastJacobian::kCompute) {
   options_.search_levels = std::clamp(options_.search_levels, 0, 16);
   criteria_.geometry = &arm_.geometry;
   criteria_.criteria = &weights_;
-  numeric_.criteria = &criteria_;
-  numeric_.step = options.difference_step;
-  configure(lm_autodiff_.options, options.max_iterations);
-  configure(lm_numeric_.options, options.max_iterations);
+  differences_.criteria = &criteria_;
+  differences_.step = options.difference_step;
+  applyStopRule(stopRule(options.max_iterations), lm_autodiff_.options);
+  applyStopRule(stopRule(options.max_iterations), lm_numeric_.options);
 }
 
 void ArmIkSolver::setBudget(const SolveBudget& budget) {
@@ -53,8 +47,8 @@ ArmSolution<double> ArmIkSolver::refine(double& psi) {
   if (options_.derivatives == Derivatives::kAutomatic) {
     result_.iterations += lm_autodiff_.Solve(autodiff_, &x).iterations;
   } else {
-    numeric_.forget();  // the criteria changed since the last solve
-    result_.iterations += lm_numeric_.Solve(numeric_, &x).iterations;
+    numeric_.forget();  // the criteria changed since the last run
+    result_.iterations += runLm(lm_numeric_, numeric_, x);
   }
   psi = wrapAngle(x(0));
   return solveArm(arm_.geometry, criteria_.base, criteria_.target, ArmAlgorithm::kArmAngle, psi, criteria_.branch);

@@ -6,10 +6,9 @@ namespace hrik {
 
 NonlinearSolver::NonlinearSolver(const Model& model, const NonlinearOptions& options, const Criteria& criteria)
     : model_(model), options_(options), criteria_(criteria), problem_(model_, options_, criteria_) {
-  lm_.options.max_num_iterations = options.max_iterations;
-  lm_.options.gradient_tolerance = options.gradient_tolerance;
-  lm_.options.parameter_tolerance = options.parameter_tolerance;
-  lm_.options.function_tolerance = options.function_tolerance;
+  applyStopRule({options.max_iterations, options.cost_change_tolerance, options.step_tolerance,
+                 options.gradient_tolerance},
+                lm_.options);
   lm_.options.initial_trust_region_radius = options.initial_trust_region_radius;
   // The residual layout (nonlinear_problem.cpp) must fit the fixed sizes.
   valid_ = model.num_arms > 0 && model.num_arms <= kMaxArms && model.num_joints <= kNonlinearParameters &&

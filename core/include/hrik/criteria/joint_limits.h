@@ -16,7 +16,7 @@ namespace hrik {
 enum class BeyondLimit : bool { kFlat, kSteep };
 
 template <class T>
-Penalty<T> limitPenalty(const T& gap, const Criteria& c, BeyondLimit beyond = BeyondLimit::kSteep) {
+HRIK_INLINE Penalty<T> limitPenalty(const T& gap, const Criteria& c, BeyondLimit beyond = BeyondLimit::kSteep) {
   Penalty<T> p = belowMargin(gap, c.limit_margin, c.weight_limits);
   if (beyond == BeyondLimit::kSteep && gap < 0.0) {
     p.value += -c.weight_beyond_limit * gap;
@@ -27,7 +27,7 @@ Penalty<T> limitPenalty(const T& gap, const Criteria& c, BeyondLimit beyond = Be
 
 // The gap of q to the nearer of fixed limits.
 template <class T>
-T limitGap(const T& q, double lower, double upper) {
+HRIK_INLINE T limitGap(const T& q, double lower, double upper) {
   const T below = q - lower, above = upper - q;
   return below < above ? below : above;
 }
@@ -41,7 +41,7 @@ struct LimitGap {
   int source;
   double source_slope;
 };
-inline LimitGap limitGapOf(const Model& m, int j, const double* q) {
+HRIK_INLINE LimitGap limitGapOf(const Model& m, int j, const double* q) {
   const JointRangeSlopes lim = jointLimitSlopes(m, j, q);
   const double below = q[j] - lim.range.lower, above = lim.range.upper - q[j];
   if (below <= above) return {below, 1.0, lim.lower_source, -lim.lower_slope};

@@ -15,7 +15,7 @@ namespace hrik {
 
 // Slope over the joint: weight * cos(d/2).
 template <class T>
-Penalty<T> motionPenalty(const T& q, double reference, double weight) {
+HRIK_INLINE Penalty<T> motionPenalty(const T& q, double reference, double weight) {
   T sin_half, cos_half;
   sinCos(T(0.5 * (q - reference)), sin_half, cos_half);
   return {(2.0 * weight) * sin_half, weight * cos_half, true};

@@ -11,7 +11,7 @@
 
 namespace hrik {
 
-inline Penalty<double> reachPenalty(double excess, const Criteria& c) {
+HRIK_INLINE Penalty<double> reachPenalty(double excess, const Criteria& c) {
   const double x = excess + c.reach_margin;
   return {c.weight_reach * std::max(0.0, x), c.weight_reach, c.weight_reach > 0.0 && x > 0.0};
 }

@@ -9,7 +9,7 @@
 namespace hrik {
 
 template <class T>
-Penalty<T> singularityPenalty(const T& distance, const Criteria& c) {
+HRIK_INLINE Penalty<T> singularityPenalty(const T& distance, const Criteria& c) {
   Penalty<T> p = belowMargin(distance, c.singular_margin, c.weight_singular);
   p.active = p.active && c.weight_singular > 0.0;
   return p;

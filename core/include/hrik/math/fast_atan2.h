@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hrik/math/inline.h"
+
 namespace hrik {
 
-inline double fastAtan2(double y, double x) {
+HRIK_INLINE double fastAtan2(double y, double x) {
   const double ax = std::abs(x), ay = std::abs(y);
   const double num = std::min(ax, ay), den = std::max(ax, ay);
   // 0, inf, NaN, and magnitudes where den + tan * num could overflow or lose
@@ -39,7 +41,7 @@ inline double fastAtan2(double y, double x) {
 // atan2 for any scalar of the closed forms: the fast one for double; for a
 // ceres::Jet (anything with a value .a and derivatives .v) the fast value
 // with the exact derivative (x dy - y dx) / (x^2 + y^2).
-inline double angleOf(double y, double x) { return fastAtan2(y, x); }
+HRIK_INLINE double angleOf(double y, double x) { return fastAtan2(y, x); }
 template <class J>
 J angleOf(const J& y, const J& x) {
   J r;

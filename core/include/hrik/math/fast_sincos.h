@@ -14,13 +14,15 @@
 #include <cmath>
 #include <cstdint>
 
+#include "hrik/math/inline.h"
+
 namespace hrik {
 
 struct SinCos {
   double sin, cos;
 };
 
-inline SinCos fastSinCos(double x) {
+HRIK_INLINE SinCos fastSinCos(double x) {
   if (!(std::abs(x) < 1e5)) return {std::sin(x), std::cos(x)};  // also inf and NaN
   // Round to nearest by the 1.5 * 2^52 shift: exact for |x * 2/pi| < 2^51
   // and independent of the compiler's choice of rounding instructions.
@@ -52,7 +54,7 @@ inline SinCos fastSinCos(double x) {
 // For any scalar of the kinematics: the fast pair for double; for a
 // ceres::Jet (value .a, derivatives .v) the fast values with the exact
 // derivatives cos x dx and -sin x dx.
-inline void sinCos(double x, double& s, double& c) {
+HRIK_INLINE void sinCos(double x, double& s, double& c) {
   const SinCos v = fastSinCos(x);
   s = v.sin, c = v.cos;
 }

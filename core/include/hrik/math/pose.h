@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hrik/math/fast_sincos.h"
+#include "hrik/math/inline.h"
 
 namespace hrik {
 
@@ -56,11 +57,6 @@ Mat3<T> rotationAbout(const Eigen::MatrixBase<A>& w, const T& angle) {
 
 // Rotates vector v by angle (c, s) about unit axis w without forming a matrix.
 // Hot in the closed forms: written out so that it inlines to ~20 flops.
-#if defined(__GNUC__)
-#define HRIK_INLINE inline __attribute__((always_inline))
-#else
-#define HRIK_INLINE inline
-#endif
 template <class T, class A, class B>
 HRIK_INLINE Vec3<T> rotateVector(const Eigen::MatrixBase<A>& w, const T& c, const T& s,
                                  const Eigen::MatrixBase<B>& v) {

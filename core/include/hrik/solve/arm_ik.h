@@ -20,27 +20,12 @@
 #include "hrik/criteria/singularity.h"
 #include "hrik/model/validity.h"
 #include "hrik/solve/budget.h"
+#include "hrik/solve/derivatives.h"
+#include "hrik/solve/lm_function.h"
 #include "hrik/solve/result.h"
 #include "hrik/srs/analysis.h"
 
 namespace hrik {
-
-// How the LM gets the slope of the criteria over the arm angle.
-enum class Derivatives : std::uint8_t {
-  kFiniteDifferences,   // one extra closed-form solve per slope (the source used numerical derivatives)
-  kAutomatic,           // forward-mode ceres::Jet through the closed form
-  kImplicit,            // the closed form's joint rates from the implicit function theorem
-                        // (arm_rates.h); whole-body solver only
-};
-
-inline const char* toString(Derivatives d) {
-  switch (d) {
-    case Derivatives::kFiniteDifferences: return "finite-differences";
-    case Derivatives::kAutomatic: return "automatic";
-    case Derivatives::kImplicit: return "implicit";
-  }
-  return "?";
-}
 
 struct ArmIkOptions {
   // LM iterations per solve (TinySolver counts the first evaluation as one).
@@ -120,39 +105,21 @@ struct ArmAngleCriteria {
   CriteriaValues valuesOf(const ArmSolution<double>& s) const;
 };
 
-// The same criteria with finite differences, in TinySolver's interface. One
-// closed form per slope (forward difference; the criteria are soft, so its
-// 1e-8 relative error is harmless), and the value at an accepted trial point
-// is reused: TinySolver evaluates it once without and once with the Jacobian.
-// The cache is keyed on psi alone: call forget() whenever the criteria change
-// (ArmIkSolver does, before every LM run). One instance per thread.
-struct ArmAngleCriteriaNumeric {
-  using Scalar = double;
-  enum { NUM_RESIDUALS = ArmAngleCriteria::kResiduals, NUM_PARAMETERS = 1 };
+// The same criteria with the slope by a forward difference (one closed form;
+// the criteria are soft, so its 1e-8 relative error is harmless), for
+// LmFunction: it evaluates each trial point once.
+struct ArmAngleDifferences {
   const ArmAngleCriteria* criteria = nullptr;
   double step = 1e-7;
-  mutable double cached_psi = 0.0;
-  mutable bool cached = false;
-  mutable double cached_r[NUM_RESIDUALS] = {};
-
-  void forget() const { cached = false; }
-
-  bool operator()(const double* psi, double* r, double* jacobian) const {
-    if (cached && psi[0] == cached_psi) {
-      for (int i = 0; i < NUM_RESIDUALS; ++i) r[i] = cached_r[i];
-    } else {
-      (*criteria)(psi, r);
-      for (int i = 0; i < NUM_RESIDUALS; ++i) cached_r[i] = r[i];
-      cached_psi = psi[0];
-      cached = true;
-    }
-    if (jacobian != nullptr) {
-      double plus[NUM_RESIDUALS];
-      const double up = psi[0] + step;
-      (*criteria)(&up, plus);
-      for (int i = 0; i < NUM_RESIDUALS; ++i) jacobian[i] = (plus[i] - r[i]) / step;
-    }
+  bool residuals(const double* psi, double* r) const {
+    (*criteria)(psi, r);
     return true;
+  }
+  void jacobian(const double* psi, const double* r, double* J, int /*rows*/) const {
+    double plus[ArmAngleCriteria::kResiduals];
+    const double up = psi[0] + step;
+    (*criteria)(&up, plus);
+    for (int i = 0; i < ArmAngleCriteria::kResiduals; ++i) J[i] = (plus[i] - r[i]) / step;
   }
 };
 
@@ -182,7 +149,7 @@ class ArmIkSolver {
 
  private:
   using AutoDiff = ceres::TinySolverAutoDiffFunction<ArmAngleCriteria, ArmAngleCriteria::kResiduals, 1>;
-  using Numeric = ArmAngleCriteriaNumeric;
+  using Numeric = LmFunction<ArmAngleDifferences, 1, ArmAngleCriteria::kResiduals>;
 
   // LM on the arm angle from psi on the criteria's branch; returns the arm joints.
   ArmSolution<double> refine(double& psi);
@@ -196,6 +163,7 @@ class ArmIkSolver {
   ArmIkOptions options_;
   Criteria weights_;
   ArmAngleCriteria criteria_;
+  ArmAngleDifferences differences_;
   AutoDiff autodiff_;
   Numeric numeric_;
   ceres::TinySolver<AutoDiff> lm_autodiff_;

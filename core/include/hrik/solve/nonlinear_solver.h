@@ -20,6 +20,7 @@
 #include "hrik/model/jacobian.h"
 #include "hrik/model/validity.h"
 #include "hrik/solve/budget.h"
+#include "hrik/solve/lm_function.h"
 #include "hrik/solve/result.h"
 
 namespace hrik {
@@ -34,9 +35,10 @@ constexpr int kNonlinearResiduals = 6 * kMaxArms + kMaxPassiveJoints + 2 * kNonl
 
 struct NonlinearOptions {
   int max_iterations = 300;                  // TinySolver iterations per solve (bounded)
-  double gradient_tolerance = 1e-12;         // TinySolver's stopping tests, on the weighted cost
-  double parameter_tolerance = 1e-12;
-  double function_tolerance = 1e-18;
+  // Stop rules (LmStopRule), on the weighted cost |r|^2 / 2.
+  double gradient_tolerance = 1e-12;
+  double step_tolerance = 1e-12;
+  double cost_change_tolerance = 5e-19;
   // Start nearly Gauss-Newton (TinySolver's default is 1e4): the criteria's
   // null-space directions have a curvature some 1e-8 of the TCP rows', and
   // with more damping they wait dozens of iterations for it to shrink.

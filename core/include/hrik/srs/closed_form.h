@@ -46,7 +46,7 @@ struct ElbowStage {
 };
 
 template <class T>
-ElbowStage<T> solveElbow(const SrsGeometry& g, const ArmTarget<T>& t, int elbow_sign) {
+HRIK_INLINE ElbowStage<T> solveElbow(const SrsGeometry& g, const ArmTarget<T>& t, int elbow_sign) {
   ElbowStage<T> el;
   const T s = double(elbow_sign) * t.elbow_sin;
   // q4 = phase + elbow_sign * acos(elbow_cos), via the sum formulas.
@@ -91,7 +91,7 @@ ArmAngleFrame<T> armAngleFrame(const SrsGeometry& g, const Vec3<T>& d) {
 }
 
 template <class T>
-ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget<T>& t, const ElbowStage<T>& el,
+HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget<T>& t, const ElbowStage<T>& el,
                                ArmAlgorithm algorithm, const T& value, int sign) {
   const Vec3<T> w1 = g.axis[0].cast<T>(), w2 = g.axis[1].cast<T>(), w3 = g.axis[2].cast<T>();
   ShoulderStage<T> sh;
@@ -240,7 +240,7 @@ void assembleArmSolution(const SrsGeometry& g, const ArmTarget<T>& t, const Elbo
 // One branch. base: the arm base frame; target: the TCP frame; both in the
 // same (any) frame. value: the fixed joint's angle or the arm angle.
 template <class T>
-ArmSolution<T> solveArm(const SrsGeometry& g, const Pose<T>& base, const Pose<T>& target,
+HRIK_INLINE ArmSolution<T> solveArm(const SrsGeometry& g, const Pose<T>& base, const Pose<T>& target,
                         ArmAlgorithm algorithm, const T& value, ArmBranch branch,
                         const ArmSolveOptions& o = ArmSolveOptions()) {
   const ArmTarget<T> t = prepareArmTarget(g, base, target);

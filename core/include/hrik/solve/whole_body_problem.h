@@ -1,0 +1,111 @@
+#pragma once
+// The whole body's least-squares problem: residuals of the optimisation
+// variables (torso joints, one arm angle per arm) and their Jacobian. Every
+// evaluation recouples the passive joints, computes the torso chain up to
+// the arm bases and solves each active arm in closed form on its branch, so
+// every evaluated point reaches the TCPs exactly unless a wrist is out of
+// reach for that torso. The Jacobian comes from the arms' implicit joint
+// rates chained with the torso's geometric Jacobian (implicit_jacobian.cpp),
+// or from forward differences (difference_jacobian.cpp).
+//
+// WholeBodySolver runs it under TinySolver (through LmFunction); tests use
+// the same public calls. Works at full capacity; fixed memory.
+#include <array>
+
+#include "hrik/solve/whole_body_state.h"
+
+namespace hrik {
+
+class WholeBodyProblem {
+ public:
+  // What configure() needs of the solver's options.
+  struct Setup {
+    Derivatives derivatives = Derivatives::kImplicit;  // or kFiniteDifferences
+    double difference_step = 1e-7;                     // radians, forward differences
+    // Arms with gaps in their arm angle get the arc mapping; false gives
+    // them the raw arm angle (for comparison only).
+    bool map_arm_angles = true;
+  };
+
+  // Once per model. False for a model this problem does not cover (no arm,
+  // too many variables or residuals).
+  bool configure(const Model& model, const Setup& setup, const Criteria& criteria);
+
+  // Once per solve (arguments as WholeBodySolver::solve; the input must be
+  // valid): the held joints, the c3/c4 reference, the branches and the
+  // initial variables x (kMaxBodyParameters values, zeros past the model's).
+  void prepare(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+               const Pose<double>* const* previous_targets, double* x);
+
+  // The residuals at x (numResiduals() values) and whether every active arm
+  // reached its TCP. The point becomes the one jacobian() differentiates,
+  // and the best point of the solve if it is better.
+  bool residuals(const double* x, double* r);
+  // The Jacobian at the point residuals() evaluated last (x and r its
+  // arguments), column-major with `rows` per column, into zeros.
+  void jacobian(const double* x, const double* r, double* J, int rows);
+
+  int numVariables() const { return structure_.variables(); }
+  int numResiduals() const { return structure_.layout.size(); }
+  const whole_body::Structure& structure() const { return structure_; }
+  const whole_body::SolveData& solveData() const { return data_; }
+  const whole_body::Evaluation& lastPoint() const { return point_; }
+  const whole_body::BestPoint& best() const { return best_; }
+
+  // Restarts (restarts.cpp). Whether at torso pose q every active arm's
+  // wrist is within reach with an elbow angle joint 4 allows, and the
+  // passive joints within their limits: the cheap test before a restart.
+  bool torsoCanReach(const JointVector<double>& torso_pose);
+  // The variables x of a restart from torso pose q: each active arm placed
+  // by the complete arm-angle and branch search at that torso (its branch
+  // may change for the rest of the solve). False if a passive joint is
+  // beyond its limits or an arm finds nothing within its limits.
+  bool restartPoint(const JointVector<double>& torso_pose, int search_levels, double* x);
+
+ private:
+  // Evaluation (evaluation.cpp). Whether every active arm reached its TCP
+  // and every joint is within its limits.
+  struct Outcome {
+    bool reached, within;
+  };
+  Outcome evaluate(const double* x, double* r, whole_body::Evaluation& e) const;
+  // Arm a's residuals from its solution s at base; writes its joints into qv.
+  // False if one of them is beyond its limits.
+  bool armResiduals(int a, const ArmSolution<double>& s, const Pose<double>& base, JointVector<double>& qv,
+                    double* r) const;
+  // c2 and c3/c4 of joint j at qv; false if it is beyond its limits.
+  bool jointResiduals(int j, const JointVector<double>& qv, double* r) const;
+  // Arm a's closed form at base for its LM variable u.
+  ArmSolution<double> solveArmAt(int a, double u, const Pose<double>& base) const;
+
+  // Skewed shoulders (arm_angle_arcs.cpp): the arm angle of arm a for its LM
+  // variable u with the arm base at `base`, and the variable that gives arm
+  // angle psi there, choosing the arc that contains psi (the nearest if none
+  // does) for the rest of the solve. Elsewhere psi = u.
+  double armAngleAt(int a, double u, const Pose<double>& base) const {
+    return structure_.mapped[a] ? mappedArmAngle(a, u, base) : u;
+  }
+  double armVariableFor(int a, double psi, const Pose<double>& base);
+  double mappedArmAngle(int a, double u, const Pose<double>& base) const;
+
+  // Jacobians (implicit_jacobian.cpp, difference_jacobian.cpp).
+  struct JacobianView;
+  using JointRates = Eigen::Matrix<double, kMaxJoints, kMaxBodyParameters>;  // dq/dx of every joint
+  void implicitJacobian(const double* x, const double* r, const JacobianView& J);
+  void differenceJacobian(const double* x, const double* r, const JacobianView& J);
+  // The implicit Jacobian's stages, in order.
+  void torsoRates(const double* x, JointRates& rates) const;
+  bool armRateColumns(int a, JointRates& rates, const JacobianView& J) const;  // false: rates do not apply
+  void singularityColumns(int a, const JointRates& rates, const JacobianView& J) const;
+  void armDifferenceColumns(const double* x, const double* r, const std::array<bool, kMaxArms>& arms,
+                            JointRates& rates, const JacobianView& J);
+  void jointCriteriaColumns(const JointRates& rates, const JacobianView& J) const;
+
+  whole_body::Structure structure_;
+  whole_body::SolveData data_;
+  whole_body::Evaluation point_;    // the point residuals() evaluated last
+  whole_body::Evaluation scratch_;  // perturbed points of the difference columns, restart poses
+  whole_body::BestPoint best_;
+};
+
+}  // namespace hrik

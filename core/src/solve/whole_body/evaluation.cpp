@@ -1,0 +1,74 @@
+// One evaluation of the whole-body residuals: passive joints recoupled, the
+// torso chain up to the arm bases, every active arm in closed form on its
+// branch, then every criterion's residual (layout: whole_body_layout.h).
+#include <algorithm>
+
+#include "hrik/criteria/elbow.h"
+#include "hrik/criteria/joint_limits.h"
+#include "hrik/criteria/motion.h"
+#include "hrik/criteria/reach.h"
+#include "hrik/criteria/singularity.h"
+#include "hrik/solve/whole_body_problem.h"
+#include "hrik/srs/analysis.h"
+
+namespace hrik {
+
+ArmSolution<double> WholeBodyProblem::solveArmAt(int a, double u, const Pose<double>& base) const {
+  const Arm& arm = structure_.model->arms[a];
+  return solveArm(arm.geometry, base, *data_.target[a], ArmAlgorithm::kArmAngle, armAngleAt(a, u, base),
+                  data_.branch[a]);
+}
+
+inline bool WholeBodyProblem::jointResiduals(int j, const JointVector<double>& qv, double* r) const {
+  const WholeBodyLayout& L = structure_.layout;
+  const JointRange lim = jointLimits(*structure_.model, j, qv.data());
+  const double gap = limitGap(qv[j], lim.lower, lim.upper);
+  r[L.limit(j)] = limitPenalty(gap, structure_.criteria).value;
+  if (!structure_.model->joints[j].passive)
+    r[L.motion(j)] = motionPenalty(qv[j], data_.reference[j], data_.motion_weight).value;
+  return gap >= 0.0;
+}
+
+bool WholeBodyProblem::armResiduals(int a, const ArmSolution<double>& s, const Pose<double>& base,
+                                    JointVector<double>& qv, double* r) const {
+  const Criteria& c = structure_.criteria;
+  const WholeBodyLayout& L = structure_.layout;
+  const Arm& arm = structure_.model->arms[a];
+  for (int k = 0; k < kArmJoints; ++k) qv[arm.joint[k]] = s.q[k];
+  r[L.reach(a)] = reachPenalty(s.reach_excess, c).value;
+  r[L.singular(a)] = singularityPenalty(s.singularity_distance, c).value;
+  bool within = true;
+  for (int k = 0; k < kArmJoints; ++k) within = jointResiduals(arm.joint[k], qv, r) && within;
+  if (elbowActs(c)) {
+    const ArmPosture p = armPosture(arm.geometry, s.q.data());
+    const Eigen::Vector3d elbow = base * (arm.geometry.shoulder + p.shoulder_rotation * arm.geometry.e);
+    const Eigen::Vector3d d = elbowResidual(elbow, a, c);
+    for (int i = 0; i < 3; ++i) r[L.elbow(a) + i] = d(i);
+  }
+  return within;
+}
+
+WholeBodyProblem::Outcome WholeBodyProblem::evaluate(const double* x, double* r, whole_body::Evaluation& e) const {
+  const whole_body::Structure& s = structure_;
+  const Model& m = *s.model;
+  JointVector<double>& qv = e.q;
+  std::fill(r, r + numResiduals(), 0.0);  // the rest are never written: callers pass zeros
+  qv = data_.held;
+  for (int i = 0; i < s.num_torso; ++i) qv[s.torso_joint[i]] = x[i];
+  applyPassiveCouplings(m, qv.data());
+  forwardKinematicsOf(m, qv.data(), s.torso_links.data(), s.num_torso_links, e.frames.data());
+  bool reached = true, within = true;
+  for (int a = 0; a < m.num_arms; ++a) {
+    if (data_.target[a] == nullptr) continue;
+    const Pose<double>& base = e.frames[m.arms[a].base_link];
+    const ArmSolution<double>& arm = e.arm[a] = solveArmAt(a, x[s.armAngleIndex(a)], base);
+    reached = reached && reachesTarget(arm.status);
+    within = armResiduals(a, arm, base, qv, r) && within;
+  }
+  // The joints no arm solve wrote: torso, passive, held arms.
+  for (int j = 0; j < m.num_joints; ++j)
+    if (!data_.solved_by_arm[j]) within = jointResiduals(j, qv, r) && within;
+  return {reached, within};
+}
+
+}  // namespace hrik

@@ -1,0 +1,108 @@
+// The whole-body problem's set-up and its entry points: configure() once per
+// model, prepare() once per solve, residuals() and jacobian() for LM.
+#include <algorithm>
+
+#include "hrik/criteria/motion.h"
+#include "hrik/srs/analysis.h"
+#include "jacobian_view.h"
+
+namespace hrik {
+
+bool WholeBodyProblem::configure(const Model& m, const Setup& setup, const Criteria& criteria) {
+  whole_body::Structure& s = structure_;
+  s = whole_body::Structure();
+  s.model = &m;
+  s.criteria = criteria;
+  s.derivatives = setup.derivatives;
+  s.difference_step = setup.difference_step;
+  s.layout = WholeBodyLayout{m.num_arms, m.num_joints};
+  if (m.num_arms <= 0 || m.num_arms > kMaxArms) return false;
+  // Torso variables: active joints outside every arm.
+  for (int j = 0; j < m.num_joints; ++j) {
+    if (m.joints[j].passive) continue;
+    bool in_arm = false;
+    for (int a = 0; a < m.num_arms; ++a)
+      for (int k = 0; k < kArmJoints; ++k) in_arm = in_arm || m.arms[a].joint[k] == j;
+    if (in_arm) continue;
+    if (s.num_torso + m.num_arms >= kMaxBodyParameters) return false;  // not covered
+    s.torso_joint[s.num_torso++] = j;
+  }
+  // The links whose frames the arm bases need: their ancestors, in order.
+  std::array<bool, kMaxLinks> needed{};
+  for (int a = 0; a < m.num_arms; ++a)
+    for (int l = m.arms[a].base_link; l > 0; l = m.links[l].parent) needed[l] = true;
+  for (int l = 1; l < m.num_links; ++l)
+    if (needed[l]) s.torso_links[s.num_torso_links++] = l;
+  for (int a = 0; a < m.num_arms; ++a)
+    for (int l = m.arms[a].base_link; l > 0; l = m.links[l].parent)
+      if (m.links[l].kind == JointKind::kRevolute) s.base_chain[a][s.base_chain_length[a]++] = l;
+  for (int a = 0; a < m.num_arms; ++a) s.mapped[a] = setup.map_arm_angles && armAngleHasGaps(m.arms[a].geometry);
+  return s.layout.size() <= kMaxBodyResiduals;
+}
+
+void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+                               const Pose<double>* const* previous_targets, double* x) {
+  const Model& m = *structure_.model;
+  whole_body::SolveData& d = data_;
+  for (int j = 0; j < m.num_joints; ++j) d.held[j] = q_init[j];
+  applyPassiveCouplings(m, d.held.data());
+  for (int j = 0; j < m.num_joints; ++j) d.reference[j] = q_previous ? q_previous[j] : d.held[j];
+  d.motion_weight = motionWeight(structure_.criteria, targets, previous_targets, m.num_arms);
+  std::fill(x, x + kMaxBodyParameters, 0.0);
+  for (int i = 0; i < structure_.num_torso; ++i) x[i] = d.held[structure_.torso_joint[i]];
+  for (int a = 0; a < m.num_arms; ++a) {
+    d.target[a] = targets[a];
+    for (int k = 0; k < kArmJoints; ++k) d.solved_by_arm[m.arms[a].joint[k]] = targets[a] != nullptr;
+    double qa[kArmJoints];
+    for (int k = 0; k < kArmJoints; ++k) qa[k] = d.held[m.arms[a].joint[k]];
+    d.branch[a] = branchOf(m.arms[a].geometry, ArmAlgorithm::kArmAngle, qa);
+    x[structure_.armAngleIndex(a)] = armAngleOf(m.arms[a].geometry, qa);
+  }
+  bool torso_frames = false;  // the arm bases at x0, for the arcs of mapped arms
+  for (int a = 0; a < m.num_arms; ++a) {
+    if (!structure_.mapped[a] || d.target[a] == nullptr) continue;
+    if (!torso_frames)
+      forwardKinematicsOf(m, d.held.data(), structure_.torso_links.data(), structure_.num_torso_links,
+                          scratch_.frames.data());
+    torso_frames = true;
+    x[structure_.armAngleIndex(a)] =
+        armVariableFor(a, x[structure_.armAngleIndex(a)], scratch_.frames[m.arms[a].base_link]);
+  }
+  best_ = whole_body::BestPoint();
+}
+
+bool WholeBodyProblem::residuals(const double* x, double* r) {
+  const Outcome o = evaluate(x, r, point_);
+  best_.consider(x, numVariables(), r, structure_.layout, o.reached, o.within, point_.q);
+  return o.reached;
+}
+
+void WholeBodyProblem::jacobian(const double* x, const double* r, double* J, int rows) {
+  const JacobianView view{J, rows};
+  if (structure_.derivatives == Derivatives::kFiniteDifferences) {
+    differenceJacobian(x, r, view);
+  } else {
+    implicitJacobian(x, r, view);
+  }
+}
+
+namespace whole_body {
+
+void BestPoint::consider(const double* x_in, int num_variables, const double* r, const WholeBodyLayout& layout,
+                         bool reached_in, bool within_in, const JointVector<double>& q_in) {
+  double c = 0;
+  for (int i = 0; i < layout.size(); ++i) c += r[i] * r[i];
+  const bool better = !any || (reached_in && !reached) ||
+                      (reached_in == reached && ((within_in && !within) || (within_in == within && c < cost)));
+  if (!better) return;
+  any = true, reached = reached_in, within = within_in, cost = c;
+  ++updates;
+  x.fill(0.0);
+  std::copy(x_in, x_in + num_variables, x.begin());
+  q = q_in;
+  criteria = layout.criteriaOf(r);
+}
+
+}  // namespace whole_body
+
+}  // namespace hrik

@@ -1,0 +1,99 @@
+// TinySolver forms J^T J (Justin: 5 x 5 over 48 rows) with Eigen's blocked
+// GEMM, whose packing costs more than the product at this size; the
+// coefficient-based product takes a third of the instructions. Must precede
+// every Eigen include; TinySolver is instantiated in this file only.
+#define EIGEN_GEMM_TO_COEFFBASED_THRESHOLD 128
+#include "hrik/solve/whole_body_solver.h"
+
+#include <algorithm>
+
+namespace hrik {
+
+namespace {
+
+WholeBodyProblem::Setup setupOf(const WholeBodyOptions& o) {
+  WholeBodyProblem::Setup s;
+  s.derivatives = o.derivatives;
+  s.difference_step = o.difference_step;
+  return s;
+}
+
+}  // namespace
+
+WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& options, const Criteria& criteria)
+    : model_(model),
+      options_(options),
+      max_iterations_(options.max_iterations),
+      restarts_(options.restarts),
+      small_(problem_, LastJacobian::kSkip),
+      large_(problem_, LastJacobian::kSkip) {
+  if (!problem_.configure(model_, setupOf(options), criteria)) return;  // not covered: valid_ stays false
+  valid_ = true;
+  use_small_ = problem_.numVariables() <= kSmallBodyParameters && problem_.numResiduals() <= kSmallBodyResiduals;
+  const LmStopRule rule{options.max_iterations, options.cost_change_tolerance, options.step_tolerance};
+  applyStopRule(rule, lm_small_.options);
+  applyStopRule(rule, lm_large_.options);
+}
+
+void WholeBodySolver::setBudget(const SolveBudget& budget) {
+  max_iterations_ = budget.iterationsWithin(options_.max_iterations);
+  restarts_ = budget.restartsWithin(options_.restarts);
+  lm_small_.options.max_num_iterations = lm_large_.options.max_num_iterations = max_iterations_;
+}
+
+namespace {
+
+template <class Function>
+int runAtSize(ceres::TinySolver<Function>& lm, Function& f, Eigen::Matrix<double, kMaxBodyParameters, 1>& x,
+              bool forget) {
+  constexpr int P = Function::NUM_PARAMETERS;
+  Eigen::Matrix<double, P, 1> xs = x.template head<P>();
+  if (forget) f.forget();
+  const int iterations = runLm(lm, f, xs);
+  x.template head<P>() = xs;
+  return iterations;
+}
+
+}  // namespace
+
+void WholeBodySolver::runLm(Variables& x, bool forget, SolveResult& r) {
+  r.iterations += use_small_ ? runAtSize(lm_small_, small_, x, forget) : runAtSize(lm_large_, large_, x, forget);
+}
+
+void WholeBodySolver::recover(Variables& x, SolveResult& r) {
+  // Not yet valid (e.g. a wrist out of reach for the initial torso): go on
+  // from the best point, a bounded number of rounds. A round that found no
+  // better point leaves the next one starting where it started, and the
+  // solve is deterministic: it would only repeat itself, so stop.
+  const whole_body::BestPoint& best = problem_.best();
+  for (int round = 0; round < options_.max_recovery_rounds && !best.valid(); ++round) {
+    for (int i = 0; i < kMaxBodyParameters; ++i) x(i) = best.x[i];
+    const int updates = best.updates;
+    runLm(x, false, r);
+    if (best.updates == updates) break;
+  }
+}
+
+const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, const double* q_init,
+                                          const double* q_previous, const Pose<double>* const* previous_targets) {
+  SolveResult& r = result_;
+  r = SolveResult();
+  for (int j = 0; j < model_.num_joints; ++j) r.q[j] = q_init[j];
+  if (!valid_ || !isValidSolveInput(model_, targets, q_init, q_previous)) {
+    r.status = SolveStatus::kInvalidInput;
+    return r;
+  }
+  Variables x;
+  problem_.prepare(targets, q_init, q_previous, previous_targets, x.data());
+  runLm(x, true, r);                               // 1. from the initial configuration
+  recover(x, r);                                   // 2. from the best point
+  if (restarts_ > 0 && !problem_.best().valid()) restart(r);  // 3. from other torso poses
+  const whole_body::BestPoint& best = problem_.best();
+  r.q = best.q;  // the best point evaluated: never one that traded a TCP away
+  r.criteria = best.criteria;
+  r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances);
+  r.status = r.report.valid ? SolveStatus::kSolved : SolveStatus::kNoValidSolution;
+  return r;
+}
+
+}  // namespace hrik
