@@ -94,8 +94,9 @@ TEST(NonlinearJacobian, MatchesCentralDifferences) {
         ASSERT_EQ(analytic.col(c).norm(), 0.0);
       }
     }
-    // Rows by block (layout of nonlinear_problem.cpp: 2 arms, 1 passive joint).
-    const int limits = 6 * m->num_arms + m->num_passive, singular = limits + 2 * m->num_joints;
+    // Rows by block.
+    const NonlinearLayout L = nonlinearLayoutOf(*m);
+    const int limits = L.limit(0), singular = L.singular(0);
     nonzero_limit_slopes += (analytic.middleRows(limits, m->num_joints).array() != 0.0).count();
     variable_limit_slopes += analytic(limits + torso_2, torso_1) != 0.0;
     nonzero_singular_slopes += (analytic.middleRows(singular, 2 * m->num_arms).array() != 0.0).count();

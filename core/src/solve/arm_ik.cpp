@@ -58,8 +58,11 @@ CriteriaValues ArmAngleCriteria::valuesOf(const ArmSolution<double>& s) const {
   double r[kResiduals];
   residualsOf(s, r);
   CriteriaValues v;
-  for (int k = 0; k < kArmJoints; ++k) v.motion += r[k] * r[k], v.limits += r[kArmJoints + k] * r[kArmJoints + k];
-  v.singular = r[2 * kArmJoints] * r[2 * kArmJoints];
+  for (int k = 0; k < kArmJoints; ++k) {
+    v.motion += r[ArmLayout::motion(k)] * r[ArmLayout::motion(k)];
+    v.limits += r[ArmLayout::limit(k)] * r[ArmLayout::limit(k)];
+  }
+  v.singular = r[ArmLayout::singular()] * r[ArmLayout::singular()];
   return v;
 }
 

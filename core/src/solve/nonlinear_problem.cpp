@@ -1,5 +1,5 @@
 // Residuals of the nonlinear baseline and their analytic Jacobian, row block
-// by row block (layout below). Every block writes only its own rows and the
+// by row block (NonlinearLayout). Every block writes only its own rows and the
 // columns of free joints; prepare() decides which joints are free.
 #include <algorithm>
 #include <cmath>
@@ -15,18 +15,6 @@ namespace hrik {
 namespace {
 
 using JacobianMap = Eigen::Map<Eigen::Matrix<double, kNonlinearResiduals, kNonlinearParameters>>;
-
-// Residual layout: tcp (6) per arm | coupling per passive joint | limits per
-// joint | motion per joint | singularity (elbow, wrist) per arm | zeros.
-struct Layout {
-  int arms, passive, joints;
-  int tcp(int a) const { return 6 * a; }
-  int coupling(int k) const { return 6 * arms + k; }
-  int limit(int j) const { return 6 * arms + passive + j; }
-  int motion(int j) const { return 6 * arms + passive + joints + j; }
-  int singular(int a) const { return 6 * arms + passive + 2 * joints + 2 * a; }
-};
-Layout layoutOf(const Model& m) { return {m.num_arms, m.num_passive, m.num_joints}; }
 
 }  // namespace
 
@@ -47,7 +35,7 @@ void NonlinearProblem::prepare(const Pose<double>* const* targets, const double*
 void NonlinearProblem::tcpRows(double* r, double* jacobian) const {
   const Model& m = model_;
   const NonlinearOptions& o = options_;
-  const Layout L = layoutOf(m);
+  const NonlinearLayout L = nonlinearLayoutOf(m);
   for (int a = 0; a < m.num_arms; ++a) {
     if (target_[a] == nullptr) continue;
     const int row = L.tcp(a);
@@ -72,7 +60,7 @@ void NonlinearProblem::tcpRows(double* r, double* jacobian) const {
 void NonlinearProblem::couplingRows(const double* q, double* r, double* jacobian) const {
   const Model& m = model_;
   const double w = options_.weight_coupling;
-  const Layout L = layoutOf(m);
+  const NonlinearLayout L = nonlinearLayoutOf(m);
   for (int k = 0; k < m.num_passive; ++k) {
     const PassiveCoupling& c = m.passive[k];
     std::array<double, kMaxJoints> grad{};
@@ -94,7 +82,7 @@ void NonlinearProblem::couplingRows(const double* q, double* r, double* jacobian
 
 void NonlinearProblem::limitRows(const double* q, double* r, double* jacobian) const {
   const Model& m = model_;
-  const Layout L = layoutOf(m);
+  const NonlinearLayout L = nonlinearLayoutOf(m);
   for (int j = 0; j < m.num_joints; ++j) {
     const LimitGap gap = limitGapOf(m, j, q);
     const Penalty<double> p = limitPenalty(gap.gap, criteria_);
@@ -108,7 +96,7 @@ void NonlinearProblem::limitRows(const double* q, double* r, double* jacobian) c
 
 void NonlinearProblem::motionRows(const double* q, double* r, double* jacobian) const {
   const Model& m = model_;
-  const Layout L = layoutOf(m);
+  const NonlinearLayout L = nonlinearLayoutOf(m);
   for (int j = 0; j < m.num_joints; ++j) {
     if (m.joints[j].passive) continue;  // nobody commands a passive joint
     const Penalty<double> p = motionPenalty(q[j], reference_[j], criteria_.weight_motion);
@@ -121,7 +109,7 @@ void NonlinearProblem::motionRows(const double* q, double* r, double* jacobian) 
 
 void NonlinearProblem::singularRows(const double* q, double* r, double* jacobian) const {
   const Model& m = model_;
-  const Layout L = layoutOf(m);
+  const NonlinearLayout L = nonlinearLayoutOf(m);
   for (int a = 0; a < m.num_arms; ++a) {
     const Arm& arm = m.arms[a];
     const SrsGeometry& g = arm.geometry;

@@ -10,10 +10,8 @@ NonlinearSolver::NonlinearSolver(const Model& model, const NonlinearOptions& opt
                  options.gradient_tolerance},
                 lm_.options);
   lm_.options.initial_trust_region_radius = options.initial_trust_region_radius;
-  // The residual layout (nonlinear_problem.cpp) must fit the fixed sizes.
   valid_ = model.num_arms > 0 && model.num_arms <= kMaxArms && model.num_joints <= kNonlinearParameters &&
-           model.num_passive <= kMaxPassiveJoints &&
-           6 * model.num_arms + model.num_passive + 2 * model.num_joints + 2 * model.num_arms <= kNonlinearResiduals;
+           model.num_passive <= kMaxPassiveJoints && nonlinearLayoutOf(model).size() <= kNonlinearResiduals;
 }
 
 void NonlinearSolver::setBudget(const SolveBudget& budget) {

@@ -71,6 +71,15 @@ struct ArmSearchResult {
 ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                                const ArmLimits& limits, double psi0, ArmBranch preferred, int levels);
 
+// The residual vector of the arm angle, defined once:
+//   c3 motion per joint | c2 limits per joint | c5
+struct ArmLayout {
+  static constexpr int motion(int k) { return k; }
+  static constexpr int limit(int k) { return kArmJoints + k; }
+  static constexpr int singular() { return 2 * kArmJoints; }
+  static constexpr int size() { return singular() + 1; }
+};
+
 // The criteria as residuals of the arm angle, for TinySolver: c3 motion from
 // the reference, c2 limits (flat beyond them: the search enforces them) and
 // c5 of the closed form's singularity distance.
@@ -82,7 +91,7 @@ struct ArmAngleCriteria {
   ArmLimits limits;
   std::array<double, kArmJoints> reference{};
 
-  static constexpr int kResiduals = 2 * kArmJoints + 1;
+  static constexpr int kResiduals = ArmLayout::size();
 
   template <class T>
   bool operator()(const T* psi, T* r) const {
@@ -97,10 +106,11 @@ struct ArmAngleCriteria {
   void residualsOf(const ArmSolution<T>& s, T* r) const {
     const Criteria& c = *criteria;
     for (int k = 0; k < kArmJoints; ++k) {
-      r[k] = motionPenalty(s.q[k], reference[k], c.weight_motion).value;
-      r[kArmJoints + k] = limitPenalty(limitGap(s.q[k], limits.lower[k], limits.upper[k]), c, BeyondLimit::kFlat).value;
+      r[ArmLayout::motion(k)] = motionPenalty(s.q[k], reference[k], c.weight_motion).value;
+      r[ArmLayout::limit(k)] =
+          limitPenalty(limitGap(s.q[k], limits.lower[k], limits.upper[k]), c, BeyondLimit::kFlat).value;
     }
-    r[2 * kArmJoints] = singularityPenalty(s.singularity_distance, c).value;
+    r[ArmLayout::singular()] = singularityPenalty(s.singularity_distance, c).value;
   }
   CriteriaValues valuesOf(const ArmSolution<double>& s) const;
 };

@@ -31,7 +31,21 @@ namespace hrik {
 // is most of an iteration's time, and 24 instead of 32 halves it; Justin has
 // 18 joints. Models with more get valid() false.
 constexpr int kNonlinearParameters = 24;
-constexpr int kNonlinearResiduals = 6 * kMaxArms + kMaxPassiveJoints + 2 * kNonlinearParameters + 2 * kMaxArms;
+
+// The residual vector, defined once:
+//   tcp (6) per arm | coupling per passive joint | c2 per joint | c3 per joint |
+//   c5 (elbow, wrist) per arm
+struct NonlinearLayout {
+  int arms, passive, joints;
+  constexpr int tcp(int a) const { return 6 * a; }
+  constexpr int coupling(int k) const { return 6 * arms + k; }
+  constexpr int limit(int j) const { return 6 * arms + passive + j; }
+  constexpr int motion(int j) const { return 6 * arms + passive + joints + j; }
+  constexpr int singular(int a) const { return 6 * arms + passive + 2 * joints + 2 * a; }
+  constexpr int size() const { return singular(arms); }
+};
+inline NonlinearLayout nonlinearLayoutOf(const Model& m) { return {m.num_arms, m.num_passive, m.num_joints}; }
+constexpr int kNonlinearResiduals = NonlinearLayout{kMaxArms, kMaxPassiveJoints, kNonlinearParameters}.size();
 
 struct NonlinearOptions {
   int max_iterations = 300;                  // TinySolver iterations per solve (bounded)
