@@ -11,6 +11,8 @@
 #include <kdl/jntarray.hpp>
 #include <kdl/treefksolverpos_recursive.hpp>
 
+#include <ceres/jet.h>
+
 #include "hrik/model/jacobian.h"
 #include "hrik/model/kinematics.h"
 #include "kdl_from_model.h"
@@ -337,67 +339,30 @@ TEST_F(ForwardKinematicsPassive, TorsoCouplingKeepsShoulderPlateLevel) {
   }
 }
 
-// Folding gives the Jacobian over the active joints: what finite differences
-// see when only active joints move and the coupling is re-applied.
-TEST_F(ForwardKinematicsPassive, FoldedJacobianMatchesCoupledFiniteDifferences) {
-  const Model& m = *model_;
-  std::mt19937_64 rng(32);
-  for (int n = 0; n < 100; ++n) {
-    JointVector<double> q = uncoupled(rng);
-    applyPassiveCouplings(m, q.data());
-    const LinkFrames<double> f = fk(m, q);
-    for (int a = 0; a < m.num_arms; ++a) {
-      const Eigen::Vector3d point(0.02, 0.03, -0.05);
-      Jacobian J;
-      linkJacobian(m, f.data(), m.arms[a].tcp_link, point, J);
-      const Jacobian unfolded = J;
-      foldPassiveColumns(m, q.data(), J);
-      const auto move = [this](JointVector<double>& x, int j, double s) { return moveActive(x, j, s); };
-      const Jacobian Jfd = finiteDifferenceJacobian(m, q, m.arms[a].tcp_link, point, move);
-      ASSERT_LT((J - Jfd).cwiseAbs().maxCoeff(), 1e-8) << "arm " << a;
-      ASSERT_EQ(J.col(t4_).cwiseAbs().maxCoeff(), 0.0);
-      // torso_4 undoes the tilt of torso_2 and torso_3: their folded angular
-      // columns vanish, while the unfolded ones do not.
-      ASSERT_LT(J.col(t2_).tail<3>().norm(), 1e-12);
-      ASSERT_GT(unfolded.col(t2_).tail<3>().norm(), 0.5);
-    }
-  }
-}
-
 // A user coupling function (value and gradient) replaces the linear one:
-// applyPassiveCouplings and foldPassiveColumns must both use it.
-double wavyCoupling(const double* q, int n, double* grad, const void* data) {
-  const int* idx = static_cast<const int*>(data);  // torso_1, torso_2, torso_3
-  for (int i = 0; i < n; ++i) grad[i] = 0.0;
-  grad[idx[0]] = 0.3 * std::cos(q[idx[0]]);
-  grad[idx[1]] = -1.0 - 0.2 * q[idx[2]];
-  grad[idx[2]] = -1.0 - 0.2 * q[idx[1]];
-  return 0.3 * std::sin(q[idx[0]]) - q[idx[1]] - q[idx[2]] - 0.2 * q[idx[1]] * q[idx[2]];
-}
+// applyPassiveCouplings evaluates it, and carries its gradient into Jets
+// (the whole body's Jacobian takes it too: test_whole_body_jacobian.cpp).
 
 TEST_F(ForwardKinematicsPassive, UserCouplingFunction) {
   auto m = std::make_unique<Model>(*model_);
-  const int idx[3] = {t1_, t2_, t3_};
-  m->passive[0].function = wavyCoupling;
-  m->passive[0].user_data = idx;
+  const test::WavyTorsoCoupling wavy(*m);
+  wavy.install(*m);
   std::mt19937_64 rng(33);
   for (int n = 0; n < 50; ++n) {
     JointVector<double> q = uncoupled(rng);
     const double expected = 0.3 * std::sin(q[t1_]) - q[t2_] - q[t3_] - 0.2 * q[t2_] * q[t3_];
+    // Jets seeded on torso_1..3: the passive joint's derivatives are the gradient.
+    using J3 = ceres::Jet<double, 3>;
+    JointVector<J3> qj;
+    for (int j = 0; j < m->num_joints; ++j) qj[j] = J3(q[j]);
+    qj[t1_] = J3(q[t1_], 0), qj[t2_] = J3(q[t2_], 1), qj[t3_] = J3(q[t3_], 2);
     applyPassiveCouplings(*m, q.data());
+    applyPassiveCouplings(*m, qj.data());
     ASSERT_NEAR(q[t4_], expected, 1e-15);
-    const LinkFrames<double> f = fk(*m, q);
-    Jacobian J;
-    linkJacobian(*m, f.data(), m->arms[0].tcp_link, Eigen::Vector3d::Zero(), J);
-    foldPassiveColumns(*m, q.data(), J);
-    const auto move = [&m](JointVector<double>& x, int j, double s) {
-      if (m->joints[j].passive) return false;
-      x[j] += s;
-      applyPassiveCouplings(*m, x.data());
-      return true;
-    };
-    const Jacobian Jfd = finiteDifferenceJacobian(*m, q, m->arms[0].tcp_link, Eigen::Vector3d::Zero(), move);
-    ASSERT_LT((J - Jfd).cwiseAbs().maxCoeff(), 1e-8);
+    ASSERT_EQ(qj[t4_].a, q[t4_]);
+    EXPECT_NEAR(qj[t4_].v[0], 0.3 * std::cos(q[t1_]), 1e-15);
+    EXPECT_NEAR(qj[t4_].v[1], -1.0 - 0.2 * q[t3_], 1e-15);
+    EXPECT_NEAR(qj[t4_].v[2], -1.0 - 0.2 * q[t2_], 1e-15);
   }
 }
 

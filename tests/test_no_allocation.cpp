@@ -89,7 +89,6 @@ TEST(NoAllocation, KinematicsAndClosedFormsInSteadyState) {
     for (int a = 0; a < m->num_arms; ++a) {
       const Arm& arm = m->arms[a];
       linkJacobian(*m, frames.data(), arm.tcp_link, Eigen::Vector3d::Zero(), J);
-      foldPassiveColumns(*m, q.data(), J);
       const Pose<double>& base = frames[arm.base_link];
       const Pose<double>& tcp = frames[arm.tcp_link];
       double qa[kArmJoints];

@@ -88,6 +88,27 @@ inline Targets tcpTargets(const Model& m, const JointVector<double>& q) {
   return t;
 }
 
+// A user coupling function for Justin's passive torso_4 in place of the
+// linear one: torso_4 = 0.3 sin q1 - q2 - q3 - 0.2 q2 q3, with its gradient.
+struct WavyTorsoCoupling {
+  std::array<int, 3> source;  // torso_1, torso_2, torso_3
+  explicit WavyTorsoCoupling(const Model& m)
+      : source{m.findJoint("torso_1"), m.findJoint("torso_2"), m.findJoint("torso_3")} {}
+  static double evaluate(const double* q, int n, double* grad, const void* data) {
+    const int* idx = static_cast<const int*>(data);
+    for (int i = 0; i < n; ++i) grad[i] = 0.0;
+    grad[idx[0]] = 0.3 * std::cos(q[idx[0]]);
+    grad[idx[1]] = -1.0 - 0.2 * q[idx[2]];
+    grad[idx[2]] = -1.0 - 0.2 * q[idx[1]];
+    return 0.3 * std::sin(q[idx[0]]) - q[idx[1]] - q[idx[2]] - 0.2 * q[idx[1]] * q[idx[2]];
+  }
+  // Replaces m's first coupling; this object must outlive m's use.
+  void install(Model& m) const {
+    m.passive[0].function = &WavyTorsoCoupling::evaluate;
+    m.passive[0].user_data = source.data();
+  }
+};
+
 inline double positionError(const Pose<double>& a, const Pose<double>& b) { return (a.p - b.p).norm(); }
 inline double rotationError(const Pose<double>& a, const Pose<double>& b) { return rotationDistance(a.R, b.R); }
 

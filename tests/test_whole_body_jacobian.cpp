@@ -4,7 +4,8 @@
 // random points of Justin (passive coupling and variable limits included),
 // with every criterion acting: c1 elbow points, c2 near limits, c3/c4 motion,
 // c5 near singularities (always, never, and the default margin), and an arm
-// out of reach (its columns by forward differences).
+// out of reach (its columns by forward differences), and a passive joint
+// driven by a user function instead of the linear coupling.
 #include <gtest/gtest.h>
 
 #include "hrik/solve/whole_body_problem.h"
@@ -20,6 +21,7 @@ struct Case {
   double singular_margin;  // 0: c5 never acts; 1: c5 always acts
   Derivatives derivatives;
   bool out_of_reach;       // the first arm's target 0.4 m out: that arm by differences
+  bool user_coupling = false;  // torso_4 from a user function (value and gradient)
 };
 
 class WholeBodyJacobian : public ::testing::TestWithParam<Case> {};
@@ -27,6 +29,8 @@ class WholeBodyJacobian : public ::testing::TestWithParam<Case> {};
 TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
   const Case& c = GetParam();
   auto m = test::loadShipped("justin");
+  const test::WavyTorsoCoupling wavy(*m);
+  if (c.user_coupling) wavy.install(*m);
   WholeBodyProblem::Setup setup;
   setup.derivatives = c.derivatives;
   Criteria criteria;
@@ -93,6 +97,7 @@ INSTANTIATE_TEST_SUITE_P(Derivatives, WholeBodyJacobian,
                                            Case{"implicit_without_c5", 0.0, Derivatives::kImplicit, false},
                                            Case{"implicit_c5_everywhere", 1.0, Derivatives::kImplicit, false},
                                            Case{"implicit_one_arm_out_of_reach", 0.26, Derivatives::kImplicit, true},
+                                           Case{"implicit_user_coupling", 0.26, Derivatives::kImplicit, false, true},
                                            Case{"finite_differences", 0.26, Derivatives::kFiniteDifferences, false}),
                          [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 

@@ -35,14 +35,6 @@ void completeSrsGeometry(SrsGeometry& g) {
   g.normal7_in_tcp = g.tcp0.R.transpose() * g.normal7;
 }
 
-double lineDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& d1,
-                    const Eigen::Vector3d& p2, const Eigen::Vector3d& d2) {
-  const Eigen::Vector3d n = d1.cross(d2);
-  const Eigen::Vector3d dp = p2 - p1;
-  if (n.norm() < 1e-12) return (dp - d1 * d1.dot(dp)).norm();  // parallel
-  return std::abs(dp.dot(n)) / n.norm();
-}
-
 LineMeeting meetingPoint(const Eigen::Vector3d* points, const Eigen::Vector3d* dirs, int n) {
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();

@@ -24,23 +24,4 @@ inline void linkJacobian(const Model& m, const Pose<double>* frames, int link,
   }
 }
 
-// Folds passive couplings into the columns of their sources (linear couplings:
-// d q_p / d q_i = coeff_i), giving the Jacobian over the active joints; the
-// passive columns are then zero.
-inline void foldPassiveColumns(const Model& m, const double* q, Jacobian& J) {
-  for (int k = m.num_passive - 1; k >= 0; --k) {
-    const PassiveCoupling& c = m.passive[k];
-    const Eigen::Matrix<double, 6, 1> col = J.col(c.joint);
-    if (c.function == nullptr) {
-      for (int i = 0; i < c.num_terms; ++i) J.col(c.source[i]) += c.coeff[i] * col;
-    } else {
-      std::array<double, kMaxJoints> grad{};
-      c.function(q, m.num_joints, grad.data(), c.user_data);
-      for (int i = 0; i < m.num_joints; ++i)
-        if (i != c.joint) J.col(i) += grad[i] * col;
-    }
-    J.col(c.joint).setZero();
-  }
-}
-
 }  // namespace hrik

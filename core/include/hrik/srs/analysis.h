@@ -138,7 +138,10 @@ FeasibleSet feasibleSet(const SrsGeometry& g, const ArmTarget<double>& target, i
 
 // The closed form to use for an arm from an initial configuration: the
 // algorithm whose own singularities and feasibility boundary are farthest
-// from q (the notes' criteria), with the branch that q lies on.
+// from q (each fixed joint adds singularities of its own and a feasible
+// range, so the choice must keep clear of both), with the branch that q lies
+// on. The solvers use the arm angle throughout (no gaps on an orthogonal
+// shoulder); this is for one that switches parametrisation as it tracks.
 struct ArmChoice {
   ArmAlgorithm algorithm = ArmAlgorithm::kArmAngle;
   ArmBranch branch;

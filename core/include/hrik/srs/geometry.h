@@ -37,10 +37,6 @@ struct SrsGeometry {
 // shoulder, elbow, wrist and tcp0.
 void completeSrsGeometry(SrsGeometry& g);
 
-// Distance between two lines (point, unit direction); inf-safe for parallels.
-double lineDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& d1,
-                    const Eigen::Vector3d& p2, const Eigen::Vector3d& d2);
-
 // Least-squares meeting point of n lines and the largest distance of any line
 // from it: the loader's S-R-S check.
 struct LineMeeting {
