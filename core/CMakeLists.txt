@@ -7,6 +7,7 @@ add_library(hrik_core
   src/srs/geometry.cpp
   src/srs/analysis.cpp
   src/srs/arm_rates.cpp
+  src/srs/arm_search.cpp
   src/solve/arm_ik.cpp
   src/solve/whole_body/problem.cpp
   src/solve/whole_body/evaluation.cpp

@@ -51,13 +51,6 @@ Domain domainOf(const FeasibleSet& f, bool bounded, double lower, double upper) 
   return d;
 }
 
-// j-th of 2^levels fractions of the domain in bit-reversed order (coarse to fine).
-double sampleFraction(int j, int levels) {
-  int r = 0;
-  for (int b = 0; b < levels; ++b) r |= ((j >> b) & 1) << (levels - 1 - b);
-  return static_cast<double>(r) / (1 << levels);
-}
-
 }  // namespace
 
 ParametrisationSearch searchParametrisation(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
@@ -69,38 +62,28 @@ ParametrisationSearch searchParametrisation(const SrsGeometry& g, const Pose<dou
   const ArmBranch preferred = branchOf(g, algorithm, q_init);
   const double start = redundancyValueOf(g, algorithm, q_init);
   const int fixed = fixedJointIndex(algorithm);
-  const int elbow_signs[2] = {preferred.elbow, -preferred.elbow};
-  ElbowStage<double> elbows[2];
+  const ElbowChoices elbows = elbowChoices(g, t, limits, preferred.elbow);
   Domain domain[2];
   double start_s[2];
   bool usable[2];
   for (int e = 0; e < 2; ++e) {
-    elbows[e] = solveElbow(g, t, elbow_signs[e]);
-    const FeasibleSet f = feasibleSet(g, t, elbow_signs[e], algorithm);
+    const FeasibleSet f = feasibleSet(g, t, elbows.sign[e], algorithm);
     domain[e] = fixed >= 0 ? domainOf(f, true, limits.lower[fixed], limits.upper[fixed]) : domainOf(f, false, 0, 0);
     start_s[e] = domain[e].coordinate(fixed >= 0 ? start : wrapAngle(start));
-    usable[e] = domain[e].count > 0 && elbows[e].q4 >= limits.lower[3] && elbows[e].q4 <= limits.upper[3];
+    usable[e] = domain[e].count > 0 && elbows.within[e];
   }
   if (!usable[0] && !usable[1]) return out;
-  ArmSolution<double> candidate;
   for (int j = 0; j < (1 << levels); ++j) {
     ++out.samples;
+    const double fraction = static_cast<double>(bitReversed(j, levels)) / (1 << levels);
     for (int e = 0; e < 2; ++e) {
       if (!usable[e]) continue;
-      const double s = std::fmod(start_s[e] + sampleFraction(j, levels) * domain[e].length, domain[e].length);
-      const double value = domain[e].valueAt(s);
-      for (int sh_sign : {preferred.shoulder, -preferred.shoulder}) {
-        const ShoulderStage<double> sh = solveShoulder(g, t, elbows[e], algorithm, value, sh_sign);
-        bool shoulder_ok = sh.k >= -ArmSolveOptions().feasibility_tolerance;
-        for (int k = 0; k < 3; ++k) shoulder_ok = shoulder_ok && sh.q[k] >= limits.lower[k] && sh.q[k] <= limits.upper[k];
-        if (!shoulder_ok) continue;
-        for (int wrist_sign : {preferred.wrist, -preferred.wrist}) {
-          assembleArmSolution(g, t, elbows[e], sh, wrist_sign, ArmSolveOptions(), candidate);
-          if (!fitArmToLimits(candidate, limits)) continue;
-          out.found = true;
-          out.solution = candidate;
-          return out;
-        }
+      const double s = std::fmod(start_s[e] + fraction * domain[e].length, domain[e].length);
+      int shoulder_sign, wrist_sign;
+      if (firstWithinLimits(g, t, elbows.stage[e], algorithm, domain[e].valueAt(s), preferred, limits, out.solution,
+                            &shoulder_sign, &wrist_sign)) {
+        out.found = true;
+        return out;
       }
     }
   }

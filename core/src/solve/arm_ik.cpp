@@ -6,14 +6,6 @@ namespace hrik {
 
 namespace {
 
-// j-th of 2^levels samples in bit-reversed order: the first samples spread
-// over the whole circle, later ones fill the gaps (coarse to fine).
-double sampleOffset(int j, int levels) {
-  int r = 0;
-  for (int b = 0; b < levels; ++b) r |= ((j >> b) & 1) << (levels - 1 - b);
-  return 2.0 * kPi * r / (1 << levels);
-}
-
 // The criteria are soft: an arm-angle step below 1e-6 (|psi| + 1e-6) rad or
 // a cost change below 5e-11 is converged; the TCP is exact regardless.
 LmStopRule stopRule(int max_iterations) { return {max_iterations, 5e-11, 1e-6}; }
@@ -67,57 +59,6 @@ CriteriaValues ArmAngleCriteria::valuesOf(const ArmSolution<double>& s) const {
 }
 
 bool ArmIkSolver::withinLimits(ArmSolution<double>& s) const { return fitArmToLimits(s, criteria_.limits); }
-
-bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits) {
-  if (!reachesTarget(s.status)) return false;
-  for (int k = 0; k < kArmJoints; ++k) {
-    double& q = s.q[k];
-    if (q < limits.lower[k] && q + 2.0 * kPi <= limits.upper[k]) q += 2.0 * kPi;
-    if (q > limits.upper[k] && q - 2.0 * kPi >= limits.lower[k]) q -= 2.0 * kPi;
-    if (q < limits.lower[k] || q > limits.upper[k]) return false;
-  }
-  return true;
-}
-
-ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
-                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels) {
-  ArmSearchResult out;
-  levels = std::clamp(levels, 0, 16);
-  const ArmTarget<double> t = prepareArmTarget(g, base, target);
-  if (t.reach_excess > ArmSolveOptions().reach_tolerance) return out;  // no arm angle helps
-  const int elbow_signs[2] = {preferred.elbow, -preferred.elbow};
-  ElbowStage<double> elbows[2];
-  bool elbow_ok[2];
-  for (int e = 0; e < 2; ++e) {
-    elbows[e] = solveElbow(g, t, elbow_signs[e]);
-    elbow_ok[e] = elbows[e].q4 >= limits.lower[3] && elbows[e].q4 <= limits.upper[3];
-  }
-  if (!elbow_ok[0] && !elbow_ok[1]) return out;
-  ArmSolution<double> candidate;
-  for (int j = 0; j < (1 << levels); ++j) {
-    const double value = wrapAngle(psi0 + sampleOffset(j, levels));
-    ++out.samples;
-    for (int e = 0; e < 2; ++e) {
-      if (!elbow_ok[e]) continue;
-      for (int sh_sign : {preferred.shoulder, -preferred.shoulder}) {
-        const ShoulderStage<double> sh = solveShoulder(g, t, elbows[e], ArmAlgorithm::kArmAngle, value, sh_sign);
-        bool shoulder_ok = true;
-        for (int k = 0; k < 3; ++k) shoulder_ok = shoulder_ok && sh.q[k] >= limits.lower[k] && sh.q[k] <= limits.upper[k];
-        if (!shoulder_ok) continue;
-        for (int wrist_sign : {preferred.wrist, -preferred.wrist}) {
-          assembleArmSolution(g, t, elbows[e], sh, wrist_sign, ArmSolveOptions(), candidate);
-          if (!fitArmToLimits(candidate, limits)) continue;
-          out.found = true;
-          out.psi = value;
-          out.branch = ArmBranch{sh_sign, elbow_signs[e], wrist_sign};
-          out.solution = candidate;
-          return out;
-        }
-      }
-    }
-  }
-  return out;
-}
 
 const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* q_init) {
   ArmIkResult& r = result_;

@@ -24,6 +24,7 @@
 #include "hrik/solve/lm_function.h"
 #include "hrik/solve/result.h"
 #include "hrik/srs/analysis.h"
+#include "hrik/srs/arm_search.h"
 
 namespace hrik {
 
@@ -45,31 +46,6 @@ struct ArmIkResult : SolveResult {
   int evaluations = 0;      // closed-form evaluations of the search (per arm angle, all branches)
   bool searched = false;    // the warm start failed and the complete search ran
 };
-
-// The joint limits of one arm, as the solvers and searches use them.
-struct ArmLimits {
-  std::array<double, kArmJoints> lower{}, upper{};
-};
-
-// True if s reaches its target with every joint within the limits, after
-// moving each joint by a whole turn where that brings it inside.
-bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits);
-
-// Complete search of one arm's redundancy: the arm angle sampled coarse to
-// fine (bit-reversed, 2^levels samples) from psi0, the preferred branch
-// first. The target and elbow stages do not depend on the arm angle and are
-// computed once; an elbow outside its limits rules out four branches, a
-// shoulder outside its limits two, before any wrist is solved. Stops at the
-// first solution within the limits.
-struct ArmSearchResult {
-  bool found = false;
-  double psi = 0;
-  ArmBranch branch;
-  ArmSolution<double> solution;
-  int samples = 0;  // arm angles tried
-};
-ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
-                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels);
 
 // The residual vector of the arm angle, defined once:
 //   c3 motion per joint | c2 limits per joint | c5

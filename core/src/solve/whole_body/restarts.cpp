@@ -13,8 +13,9 @@
 #include <cmath>
 #include <cstdint>
 
-#include "hrik/solve/arm_ik.h"
 #include "hrik/solve/whole_body_solver.h"
+#include "hrik/srs/analysis.h"
+#include "hrik/srs/arm_search.h"
 
 namespace hrik {
 

@@ -1,0 +1,59 @@
+#pragma once
+// Complete search of one arm's redundancy within its joint limits: the
+// redundancy parameter sampled coarse to fine (bit-reversed, 2^levels
+// samples), every branch tried at each sample, the preferred signs first.
+// The target and elbow stages do not depend on the parameter and are
+// computed once; an elbow outside its limits rules out four branches, a
+// shoulder outside its limits (or without a solution) two, before any wrist
+// is solved. searchArmAngle is the solvers' (the arm angle, whole circle);
+// another parametrisation walks its own feasible set with the same steps
+// (tools/experiments/parametrisation_search.cpp).
+#include <array>
+
+#include "hrik/srs/closed_form.h"
+
+namespace hrik {
+
+// The joint limits of one arm, as the searches use them.
+struct ArmLimits {
+  std::array<double, kArmJoints> lower{}, upper{};
+};
+
+// True if s reaches its target with every joint within the limits, after
+// moving each joint by a whole turn where that brings it inside.
+bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits);
+
+// Index j of 2^levels in bit-reversed order: the first samples spread over
+// the whole range, later ones fill the gaps (coarse to fine).
+int bitReversed(int j, int levels);
+
+// The elbow stage of each elbow sign, the preferred one first, and whether
+// joint 4's limits allow it.
+struct ElbowChoices {
+  int sign[2];
+  ElbowStage<double> stage[2];
+  bool within[2];
+};
+ElbowChoices elbowChoices(const SrsGeometry& g, const ArmTarget<double>& t, const ArmLimits& limits,
+                          int preferred_elbow);
+
+// The first branch on the given elbow at one value of the redundancy
+// parameter, shoulder and wrist signs in the preferred order, whose joints
+// all fit the limits: into out (and its shoulder and wrist signs).
+bool firstWithinLimits(const SrsGeometry& g, const ArmTarget<double>& t, const ElbowStage<double>& elbow,
+                       ArmAlgorithm algorithm, double value, ArmBranch preferred, const ArmLimits& limits,
+                       ArmSolution<double>& out, int* shoulder_sign, int* wrist_sign);
+
+struct ArmSearchResult {
+  bool found = false;
+  double psi = 0;
+  ArmBranch branch;
+  ArmSolution<double> solution;
+  int samples = 0;  // arm angles tried
+};
+// The arm angle from psi0 over the whole circle; stops at the first solution
+// within the limits.
+ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels);
+
+}  // namespace hrik

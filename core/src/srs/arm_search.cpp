@@ -1,0 +1,79 @@
+#include "hrik/srs/arm_search.h"
+
+#include <algorithm>
+
+namespace hrik {
+
+bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits) {
+  if (!reachesTarget(s.status)) return false;
+  for (int k = 0; k < kArmJoints; ++k) {
+    double& q = s.q[k];
+    if (q < limits.lower[k] && q + 2.0 * kPi <= limits.upper[k]) q += 2.0 * kPi;
+    if (q > limits.upper[k] && q - 2.0 * kPi >= limits.lower[k]) q -= 2.0 * kPi;
+    if (q < limits.lower[k] || q > limits.upper[k]) return false;
+  }
+  return true;
+}
+
+int bitReversed(int j, int levels) {
+  int r = 0;
+  for (int b = 0; b < levels; ++b) r |= ((j >> b) & 1) << (levels - 1 - b);
+  return r;
+}
+
+ElbowChoices elbowChoices(const SrsGeometry& g, const ArmTarget<double>& t, const ArmLimits& limits,
+                          int preferred_elbow) {
+  ElbowChoices c{{preferred_elbow, -preferred_elbow}, {}, {}};
+  for (int e = 0; e < 2; ++e) {
+    c.stage[e] = solveElbow(g, t, c.sign[e]);
+    c.within[e] = c.stage[e].q4 >= limits.lower[3] && c.stage[e].q4 <= limits.upper[3];
+  }
+  return c;
+}
+
+bool firstWithinLimits(const SrsGeometry& g, const ArmTarget<double>& t, const ElbowStage<double>& elbow,
+                       ArmAlgorithm algorithm, double value, ArmBranch preferred, const ArmLimits& limits,
+                       ArmSolution<double>& out, int* shoulder_sign, int* wrist_sign) {
+  for (const int sh_sign : {preferred.shoulder, -preferred.shoulder}) {
+    const ShoulderStage<double> sh = solveShoulder(g, t, elbow, algorithm, value, sh_sign);
+    bool shoulder_ok = sh.k >= -ArmSolveOptions().feasibility_tolerance;
+    for (int k = 0; k < 3; ++k) shoulder_ok = shoulder_ok && sh.q[k] >= limits.lower[k] && sh.q[k] <= limits.upper[k];
+    if (!shoulder_ok) continue;
+    for (const int w_sign : {preferred.wrist, -preferred.wrist}) {
+      assembleArmSolution(g, t, elbow, sh, w_sign, ArmSolveOptions(), out);
+      if (!fitArmToLimits(out, limits)) continue;
+      *shoulder_sign = sh_sign;
+      *wrist_sign = w_sign;
+      return true;
+    }
+  }
+  return false;
+}
+
+ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels) {
+  ArmSearchResult out;
+  levels = std::clamp(levels, 0, 16);
+  const ArmTarget<double> t = prepareArmTarget(g, base, target);
+  if (t.reach_excess > ArmSolveOptions().reach_tolerance) return out;  // no arm angle helps
+  const ElbowChoices elbows = elbowChoices(g, t, limits, preferred.elbow);
+  if (!elbows.within[0] && !elbows.within[1]) return out;
+  for (int j = 0; j < (1 << levels); ++j) {
+    const double value = wrapAngle(psi0 + 2.0 * kPi * bitReversed(j, levels) / (1 << levels));
+    ++out.samples;
+    for (int e = 0; e < 2; ++e) {
+      if (!elbows.within[e]) continue;
+      int sh_sign, w_sign;
+      if (!firstWithinLimits(g, t, elbows.stage[e], ArmAlgorithm::kArmAngle, value, preferred, limits, out.solution,
+                             &sh_sign, &w_sign))
+        continue;
+      out.found = true;
+      out.psi = value;
+      out.branch = ArmBranch{sh_sign, elbows.sign[e], w_sign};
+      return out;
+    }
+  }
+  return out;
+}
+
+}  // namespace hrik
