@@ -15,6 +15,7 @@ add_library(hrik_rt
   src/latency_table.cpp
   src/demo_targets.cpp
   src/target_status.cpp
+  src/target_message.cpp
 )
 target_include_directories(hrik_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hrik_rt PUBLIC hrik_core hrik_lcmtypes Threads::Threads)

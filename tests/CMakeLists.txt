@@ -24,7 +24,7 @@ add_executable(hrik_tests
   test_solver.cpp
   test_tiny_solver_contract.cpp
 )
-target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge Ceres::ceres GTest::gtest_main)
+target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads Ceres::ceres GTest::gtest_main)
 target_compile_definitions(hrik_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_tests DISCOVERY_TIMEOUT 60)
 
@@ -35,7 +35,7 @@ add_test(NAME selfmotion_tool_runs
 
 # Allocation counting replaces the global operator new: its own executable.
 add_executable(hrik_alloc_tests test_no_allocation.cpp)
-target_link_libraries(hrik_alloc_tests PRIVATE hrik_loader Ceres::ceres GTest::gtest_main)
+target_link_libraries(hrik_alloc_tests PRIVATE hrik_loader hrik_workloads Ceres::ceres GTest::gtest_main)
 target_compile_definitions(hrik_alloc_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_alloc_tests DISCOVERY_TIMEOUT 60)
 
@@ -67,13 +67,13 @@ add_executable(hrik_rt_tests
   rt/test_message_checks.cpp
   rt/test_runtime.cpp
 )
-target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
+target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader hrik_workloads GTest::gtest_main)
 target_compile_definitions(hrik_rt_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_rt_tests DISCOVERY_TIMEOUT 60)
 
 # Allocation counting on the real-time threads: its own operator new.
 add_executable(hrik_rt_alloc_tests rt/test_rt_no_allocation.cpp)
-target_link_libraries(hrik_rt_alloc_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
+target_link_libraries(hrik_rt_alloc_tests PRIVATE hrik_rt hrik_loader hrik_workloads GTest::gtest_main)
 target_compile_definitions(hrik_rt_alloc_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_rt_alloc_tests DISCOVERY_TIMEOUT 60)
 
@@ -96,7 +96,7 @@ add_test(NAME batch_tool_malformed_lines
 # The daemon and a sender as separate processes over LCM, inside a private
 # network namespace (nothing leaves loopback).
 add_executable(hrik_integration_tests integration/test_daemon_over_lcm.cpp)
-target_link_libraries(hrik_integration_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
+target_link_libraries(hrik_integration_tests PRIVATE hrik_rt hrik_loader hrik_workloads GTest::gtest_main)
 target_compile_definitions(hrik_integration_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}"
                            HRIKD="$<TARGET_FILE:hrikd>" SENDER="$<TARGET_FILE:hrik_target_sender>")
 add_dependencies(hrik_integration_tests hrikd hrik_target_sender)

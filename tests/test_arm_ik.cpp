@@ -65,8 +65,7 @@ TEST_P(ArmIk, MotionCriterionAloneReturnsTheNearestConfiguration) {
   const int n = 1000;
   for (int i = 0; i < n; ++i) {
     const Sample s = reachableSample(*m, m->arms[0], rng);
-    JointVector<double> guess = s.q;
-    for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.01, 0.01)(rng);
+    const JointVector<double> guess = test::nearbyGuess(*m, s.q, 0.01, rng);
     const ArmIkResult& r = solver.solve(s.tcp, guess.data());
     ASSERT_EQ(r.status, SolveStatus::kSolved);
     ASSERT_FALSE(r.searched);
@@ -86,8 +85,7 @@ TEST_P(ArmIk, NearbyGuessKeepsItsBranch) {
   int kept = 0, warm = 0;
   for (int i = 0; i < 1000; ++i) {
     const Sample s = reachableSample(*m, m->arms[0], rng);
-    JointVector<double> guess = s.q;
-    for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.01, 0.01)(rng);
+    const JointVector<double> guess = test::nearbyGuess(*m, s.q, 0.01, rng);
     const ArmIkResult& r = solver.solve(s.tcp, guess.data());
     ASSERT_EQ(r.status, SolveStatus::kSolved);
     if (r.searched) continue;

@@ -18,11 +18,6 @@ using test::Targets;
 using test::tcpTargets;
 using test::validConfiguration;
 
-JointVector<double> perturbed(const Model& m, JointVector<double> q, double eps, std::mt19937_64& rng) {
-  for (int j = 0; j < m.num_joints; ++j) q[j] += std::uniform_real_distribution<double>(-eps, eps)(rng);
-  return q;
-}
-
 TEST(NonlinearRotationError, LogMapAndItsRate) {
   std::mt19937_64 rng(80);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -64,11 +59,11 @@ TEST(NonlinearJacobian, MatchesCentralDifferences) {
     const JointVector<double> q_target = validConfiguration(*m, rng);
     Targets t = tcpTargets(*m, q_target);
     if (i % 4 == 3) t.ptr[1] = nullptr;  // left arm held
-    const JointVector<double> held = perturbed(*m, q_target, 0.5, rng);
-    const JointVector<double> reference = perturbed(*m, q_target, 0.5, rng);
+    const JointVector<double> held = test::nearbyGuess(*m, q_target, 0.5, rng);
+    const JointVector<double> reference = test::nearbyGuess(*m, q_target, 0.5, rng);
     problem.prepare(t.ptr.data(), held.data(), reference.data());
     // Off the coupling and partly beyond limits: every row block is active.
-    const JointVector<double> q = perturbed(*m, q_target, 0.6, rng);
+    const JointVector<double> q = test::nearbyGuess(*m, q_target, 0.6, rng);
     Eigen::Matrix<double, kNonlinearParameters, 1> x = Eigen::Matrix<double, kNonlinearParameters, 1>::Zero();
     for (int j = 0; j < m->num_joints; ++j) x(j) = q[j];
     R r0, rp, rm;
@@ -131,7 +126,7 @@ TEST(Nonlinear, NearbyGuessMostlyValid) {
   for (int i = 0; i < n; ++i) {
     const JointVector<double> q = validConfiguration(*m, rng);
     const Targets t = tcpTargets(*m, q);
-    const JointVector<double> guess = perturbed(*m, q, 0.05, rng);
+    const JointVector<double> guess = test::nearbyGuess(*m, q, 0.05, rng);
     const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     ASSERT_TRUE(r.report.finite);
     // The status is the shared check of the returned (recoupled) joints.
@@ -159,7 +154,7 @@ TEST(Nonlinear, InactiveArmHoldsItsJoints) {
     const JointVector<double> q = validConfiguration(*m, rng);
     Targets t = tcpTargets(*m, q);
     t.ptr[left] = nullptr;
-    const JointVector<double> guess = perturbed(*m, q, 0.05, rng);
+    const JointVector<double> guess = test::nearbyGuess(*m, q, 0.05, rng);
     const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     for (int k = 0; k < kArmJoints; ++k) ASSERT_EQ(r.q[m->arms[left].joint[k]], guess[m->arms[left].joint[k]]);
     valid += r.status == SolveStatus::kSolved;
@@ -174,7 +169,7 @@ TEST(Nonlinear, DeterministicWhateverCameBefore) {
   for (int i = 0; i < 100; ++i) {
     const JointVector<double> q = validConfiguration(*m, rng);
     const Targets t = tcpTargets(*m, q);
-    const JointVector<double> guess = perturbed(*m, q, 0.3, rng);
+    const JointVector<double> guess = test::nearbyGuess(*m, q, 0.3, rng);
     const JointVector<double> qa = a.solve(t.ptr.data(), guess.data()).q;
     b.solve(t.ptr.data(), validConfiguration(*m, rng).data());  // different history
     const JointVector<double> qb = b.solve(t.ptr.data(), guess.data()).q;
@@ -214,7 +209,7 @@ TEST(Nonlinear, UnreachableTargetsGiveFiniteJoints) {
     const JointVector<double> q = validConfiguration(*m, rng);
     Targets t = tcpTargets(*m, q);
     t.pose[i % 2].p += 5.0 * Eigen::Vector3d(1.0, -0.5, 0.3).normalized();  // 5 m away
-    const SolveResult& r = solver.solve(t.ptr.data(), perturbed(*m, q, 0.05, rng).data());
+    const SolveResult& r = solver.solve(t.ptr.data(), test::nearbyGuess(*m, q, 0.05, rng).data());
     EXPECT_EQ(r.status, SolveStatus::kNoValidSolution);
     ASSERT_TRUE(r.report.finite);
     for (int j = 0; j < m->num_joints; ++j) ASSERT_TRUE(std::isfinite(r.q[j])) << i;

@@ -28,8 +28,7 @@ std::vector<Case> makeCases(const Model& m, int n, double eps, std::uint64_t see
     LinkFrames<double> f;
     forwardKinematics(m, c.q_valid.data(), f.data());
     for (int a = 0; a < m.num_arms; ++a) c.target[a] = f[m.arms[a].tcp_link];
-    c.q_init = c.q_valid;
-    for (int j = 0; j < m.num_joints; ++j) c.q_init[j] += std::uniform_real_distribution<double>(-eps, eps)(rng);
+    c.q_init = test::nearbyGuess(m, c.q_valid, eps, rng);
     cases.push_back(c);
   }
   return cases;

@@ -34,8 +34,7 @@ TEST(WholeBody, ReportsEachCriterionOfTheResult) {
   int with_limits = 0, solved = 0;
   for (int n = 0; n < 200; ++n) {
     const JointVector<double> q = validConfiguration(*m, rng);
-    JointVector<double> guess = q;
-    for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
+    const JointVector<double> guess = test::nearbyGuess(*m, q, 0.05, rng);
     const Targets t = tcpTargets(*m, q);
     const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     if (r.status != SolveStatus::kSolved) continue;
@@ -99,8 +98,7 @@ TEST(WholeBody, NearbyGuessGivesAValidSolution) {
   for (int i = 0; i < n; ++i) {
     const JointVector<double> q = validConfiguration(*m, rng);
     const Targets t = tcpTargets(*m, q);
-    JointVector<double> guess = q;
-    for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
+    const JointVector<double> guess = test::nearbyGuess(*m, q, 0.05, rng);
     const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     ASSERT_TRUE(r.report.finite);
     valid += r.status == SolveStatus::kSolved;
@@ -118,8 +116,7 @@ TEST(WholeBody, InactiveArmHoldsItsJoints) {
     const JointVector<double> q = validConfiguration(*m, rng);
     Targets t = tcpTargets(*m, q);
     t.ptr[left] = nullptr;
-    JointVector<double> guess = q;
-    for (int j = 0; j < m->num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
+    const JointVector<double> guess = test::nearbyGuess(*m, q, 0.05, rng);
     const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     for (int k = 0; k < kArmJoints; ++k) ASSERT_EQ(r.q[m->arms[left].joint[k]], guess[m->arms[left].joint[k]]);
     ASSERT_LT(r.report.position_error, 1e-9);  // the right arm still exact

@@ -17,6 +17,7 @@
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/latency_table.h"
 #include "hrik_rt/lcm_bridge.h"
+#include "hrik_rt/target_message.h"
 #include "hrik/loader/model_loader.h"
 #include "hrik/loader/solver_config.h"
 
@@ -134,14 +135,6 @@ void runDemo(const Model& model, const Options& o) {
   if (!lcm.good()) return;
   const TrayDemo demo(model);
   hrik_lcm::tcp_targets_t msg;
-  msg.num_arms = static_cast<int8_t>(model.num_arms);
-  msg.arm_name.resize(model.num_arms);
-  msg.active.assign(model.num_arms, true);
-  msg.position.assign(model.num_arms, std::vector<double>(3));
-  msg.orientation.assign(model.num_arms, std::vector<double>(4));
-  msg.max_iterations = 0;
-  msg.restarts = 0;
-  for (int a = 0; a < model.num_arms; ++a) msg.arm_name[a] = std::string(model.arms[a].name.view());
   const std::int64_t period = static_cast<std::int64_t>(1e9 / o.demo_rate_hz);
   const std::int64_t t0 = monotonicNs();
   std::int64_t deadline = t0;
@@ -149,13 +142,7 @@ void runDemo(const Model& model, const Options& o) {
     sleepUntil(deadline);
     Pose<double> targets[kMaxArms];
     demo.targetsAt((deadline - t0) * 1e-9, targets);
-    for (int a = 0; a < model.num_arms; ++a) {
-      const Eigen::Quaterniond q(targets[a].R);
-      for (int k = 0; k < 3; ++k) msg.position[a][k] = targets[a].p[k];
-      msg.orientation[a] = {q.w(), q.x(), q.y(), q.z()};
-    }
-    msg.seq = seq;
-    msg.utime = realtimeUs();
+    encodeTargets(model, targets, nullptr, seq, realtimeUs(), msg);
     lcm.publish(o.channels.targets, &msg);
     deadline += period;
   }

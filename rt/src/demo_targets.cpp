@@ -40,7 +40,10 @@ TrayDemo::TrayDemo(const Model& model, const TrayDemoOptions& options) : model_(
 }
 
 void TrayDemo::targetsAt(double t, Pose<double>* targets) const {
-  const double angle = 2.0 * kPi * t / options_.lap_seconds;
+  targetsAtAngle(2.0 * kPi * t / options_.lap_seconds, targets);
+}
+
+void TrayDemo::targetsAtAngle(double angle, Pose<double>* targets) const {
   Pose<double> base;
   base.R = Eigen::AngleAxisd(options_.yaw * std::sin(angle), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   base.p = Eigen::Vector3d(options_.radius * (std::cos(angle) - 1.0), options_.radius * std::sin(angle), 0.0);

@@ -12,12 +12,13 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <string>
 
-#include "configurations.h"
-#include "hrik/solve/solver.h"
 #include "hrik/loader/model_loader.h"
 #include "hrik/loader/solver_config.h"
+#include "hrik/solve/solver.h"
+#include "hrik/workloads/configurations.h"
 #include "target_line.h"
 
 namespace {
@@ -138,16 +139,14 @@ int makeTargets(const Model& m, const Options& o) {
   LinkFrames<double> frames;
   for (long n = 0; n < o.make_targets; ++n) {
     JointVector<double> q{};
-    if (!batch::randomValidConfiguration(m, rng, &q))
+    if (!workloads::validConfiguration(m, rng, 100000, &q))
       startupError("model '" + std::string(m.name.view()) + "': no configuration within the limits found");
     forwardKinematics(m, q.data(), frames.data());
     for (int a = 0; a < m.num_arms; ++a) printPose(out, frames[m.arms[a].tcp_link]);
     if (o.init_noise >= 0) {
       std::fprintf(out, " init");
-      for (int j = 0; j < m.num_joints; ++j) {
-        const double d = m.joints[j].passive ? 0.0 : std::uniform_real_distribution<double>(-o.init_noise, o.init_noise)(rng);
-        std::fprintf(out, " %.17g", q[j] + d);
-      }
+      const JointVector<double> init = workloads::perturbedActiveJoints(m, q, o.init_noise, rng);
+      for (int j = 0; j < m.num_joints; ++j) std::fprintf(out, " %.17g", init[j]);
     }
     std::fprintf(out, "\n");
   }
@@ -200,7 +199,7 @@ int solveAll(const Model& m, const Options& o) {
   for (int j = 0; j < m.num_joints; ++j) std::fprintf(out, " %s", m.joints[j].name.c_str());
   std::fprintf(out, " reach c1_elbow c2_limits c3_c4_motion c5_singular\n");
 
-  const JointVector<double> mid = batch::midConfiguration(m);
+  const JointVector<double> mid = workloads::midConfiguration(m);
   bool all_solved = true;
   std::string text;
   for (long line = 1; std::getline(in, text); ++line) {

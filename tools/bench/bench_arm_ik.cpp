@@ -21,9 +21,10 @@
 #include <utility>
 #include <vector>
 
-#include "hrik/solve/arm_ik.h"
-#include "kdl_from_model.h"
 #include "bench_common.h"
+#include "hrik/solve/arm_ik.h"
+#include "hrik/workloads/configurations.h"
+#include "kdl_from_model.h"
 #include "latency_stats.h"
 
 namespace {
@@ -67,11 +68,11 @@ int main(int argc, char** argv) {
   std::vector<Pose<double>> goal(targets);
   std::vector<JointVector<double>> guess(targets);
   for (int i = 0; i < targets; ++i) {
-    const JointVector<double> q = bench::randomConfiguration(m, rng);
+    const JointVector<double> q = workloads::randomConfiguration(m, rng);
     LinkFrames<double> f;
     forwardKinematics(m, q.data(), f.data());
     goal[i] = f[arm.tcp_link];
-    guess[i] = bench::randomConfiguration(m, rng);
+    guess[i] = workloads::randomConfiguration(m, rng);
   }
   std::array<const Pose<double>*, kMaxArms> active{};
 

@@ -1,10 +1,9 @@
 #pragma once
-// What the benchmark tools share: their command line, loading the model,
-// random configurations within the limits.
+// What the benchmark tools share: their command line, loading the model.
+// (Their workloads: hrik/workloads/.)
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-#include <random>
 #include <string>
 
 #include "hrik/model/kinematics.h"
@@ -46,15 +45,6 @@ inline std::unique_ptr<Model> loadOrExit(const std::string& path) {
     std::exit(1);
   }
   return m;
-}
-
-// Uniform within the limits (at most [-pi, pi]), passive joints coupled.
-inline JointVector<double> randomConfiguration(const Model& m, std::mt19937_64& rng) {
-  JointVector<double> q{};
-  for (int j = 0; j < m.num_joints; ++j)
-    q[j] = std::uniform_real_distribution<double>(std::max(-kPi, m.joints[j].lower), std::min(kPi, m.joints[j].upper))(rng);
-  applyPassiveCouplings(m, q.data());
-  return q;
 }
 
 }  // namespace hrik::bench

@@ -18,6 +18,7 @@
 
 #include "hrik/model/kinematics.h"
 #include "hrik/srs/analysis.h"
+#include "hrik/workloads/configurations.h"
 #include "kdl_from_model.h"
 #include "bench_common.h"
 #include "latency_stats.h"
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
   std::vector<double> values(kPool);
   std::vector<ArmBranch> branches(kPool);
   for (int s = 0; s < kPool; ++s) {
-    const JointVector<double>& q = configs[s] = bench::randomConfiguration(m, rng);
+    const JointVector<double>& q = configs[s] = workloads::randomConfiguration(m, rng);
     LinkFrames<double> f;
     forwardKinematics(m, q.data(), f.data());
     bases[s] = f[arm.base_link];

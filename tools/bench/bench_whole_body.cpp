@@ -9,7 +9,7 @@
 // returns its joints recoupled too; for both, "coupling ignored" checks the
 // solver's own joint vector with torso_4 free.
 // Workloads:
-//   tray: the source's demo. The base drives a 0.2 m circle (turning with
+//   tray: the daemon's demo. The base drives a 0.2 m circle (turning with
 //         it) while both hands hold a tray fixed in the world: in the base
 //         frame both TCP targets move; each solver warm-starts from its last result.
 //   paths: smooth random joint-space paths (their TCPs are the targets), tracked.
@@ -38,6 +38,10 @@
 #include "hrik/solve/nonlinear_solver.h"
 #include "hrik/solve/solver.h"
 #include "hrik/solve/whole_body_solver.h"
+#include "hrik/workloads/configurations.h"
+#include "hrik/workloads/paths.h"
+#include "hrik/workloads/targets.h"
+#include "hrik_rt/demo_targets.h"
 #include "kdl_from_model.h"
 #include "latency_stats.h"
 
@@ -57,20 +61,7 @@ struct Outcome {
   std::vector<double> criteria;    // ours: each result's criteria total (twice the LM cost)
 };
 
-JointVector<double> validConfiguration(const Model& m, std::mt19937_64& rng) {
-  for (;;) {
-    const JointVector<double> q = bench::randomConfiguration(m, rng);
-    if (limitViolation(m, q.data()) <= 0.0) return q;
-  }
-}
-
-Targets tcpTargets(const Model& m, const JointVector<double>& q) {
-  LinkFrames<double> f;
-  forwardKinematics(m, q.data(), f.data());
-  Targets t;
-  for (int a = 0; a < m.num_arms; ++a) t[a] = f[m.arms[a].tcp_link];
-  return t;
-}
+Targets tcpTargets(const Model& m, const JointVector<double>& q) { return workloads::tcpTargets(m, q).pose; }
 
 }  // namespace
 
@@ -105,7 +96,7 @@ int main(int argc, char** argv) {
   KDL::TreeIkSolverPos_NR_JL kdl_ik(tree, endpoints, lo, hi, kdl_fk, kdl_vel, 100, 1e-6);  // KDL's defaults
   {  // the joint mapping is right: KDL's FK of a configuration gives our TCPs
     std::mt19937_64 check(1);
-    const JointVector<double> q = bench::randomConfiguration(m, check);
+    const JointVector<double> q = workloads::randomConfiguration(m, check);
     LinkFrames<double> f;
     forwardKinematics(m, q.data(), f.data());
     for (unsigned k = 0; k < nj; ++k) kq(k) = q[kdl_to_ours[k]];
@@ -192,46 +183,22 @@ int main(int argc, char** argv) {
   };
   std::vector<Step> tray(n_track), paths(n_track);
   {
-    // Tray: hands forward holding it; world fixed; the base on a circle of
-    // radius 0.1 m turning with its heading, one lap per 2000 steps.
-    JointVector<double> start{};
-    const double right[kArmJoints] = {0.0, -0.6, 0.0, 1.4, 0.0, -0.8, 0.0};
-    const double left[kArmJoints] = {0.0, -0.6, 0.0, 1.4, 0.0, -0.8, 0.0};
-    for (int k = 0; k < kArmJoints; ++k) {
-      start[m.arms[m.findArm("right")].joint[k]] = right[k];
-      start[m.arms[m.findArm("left")].joint[k]] = left[k];
-    }
-    start[m.findJoint("torso_2")] = 0.3, start[m.findJoint("torso_3")] = -0.6;
-    applyPassiveCouplings(m, start.data());
-    const Targets world = tcpTargets(m, start);
-    Targets previous = world;
+    // Tray: the daemon's demo (hrik_rt/demo_targets.h), one lap per 2000 steps.
+    const rt::TrayDemo demo(m);
+    Targets previous = tcpTargets(m, demo.home());
     for (int i = 0; i < n_track; ++i) {
-      const double a = 2.0 * kPi * i / 2000.0;
-      Pose<double> base;
-      base.R = Eigen::AngleAxisd(0.3 * std::sin(a), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      base.p = Eigen::Vector3d(0.1 * (std::cos(a) - 1.0), 0.1 * std::sin(a), 0.0);
       Step& st = tray[i];
-      for (int arm = 0; arm < m.num_arms; ++arm) st.t[arm] = base.inverse() * world[arm];
+      demo.targetsAtAngle(2.0 * kPi * i / 2000.0, st.t.data());
       st.previous = previous;
       st.restart = i == 0;
-      st.start = start;
+      st.start = demo.home();
       previous = st.t;
     }
   }
   for (int done = 0; done < n_track;) {
     // Smooth random joint-space paths of 500 steps (their TCPs are the targets).
-    const JointVector<double> centre = validConfiguration(m, rng);
-    JointVector<double> amplitude{}, phase{};
-    for (int j = 0; j < m.num_joints; ++j) {
-      amplitude[j] = std::uniform_real_distribution<double>(0.0, 0.15)(rng);
-      phase[j] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
-    }
-    auto at = [&](int step) {
-      JointVector<double> q = centre;
-      for (int j = 0; j < m.num_joints; ++j) q[j] += amplitude[j] * std::sin(0.01 * step + phase[j]);
-      applyPassiveCouplings(m, q.data());
-      return q;
-    };
+    const workloads::SmoothPath path = workloads::smoothPath(m, rng);
+    auto at = [&](int step) { return path.at(step); };
     Targets previous = tcpTargets(m, at(0));
     for (int step = 1; step <= 500 && done < n_track; ++step, ++done) {
       Step& st = paths[done];
@@ -286,15 +253,14 @@ int main(int argc, char** argv) {
     track(*steps, n_compared, [&](const Step& st, const JointVector<double>& q) { return runKdl(*o_kdl, st.t, q); });
   }
   for (int i = 0; i < n; ++i) {
-    const JointVector<double> q = validConfiguration(m, rng);
+    const JointVector<double> q = workloads::validConfiguration(m, rng);
     const Targets t = tcpTargets(m, q);
-    JointVector<double> guess = q;
-    for (int j = 0; j < m.num_joints; ++j) guess[j] += std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
+    const JointVector<double> guess = workloads::nearbyGuess(m, q, 0.05, rng);
     runOurs(near_ours, t, guess, nullptr);
     runOurs(near_iter, t, guess, nullptr, &ours_iterative);
     runBaseline(near_base, t, guess);
     runKdl(near_kdl, t, guess);
-    const JointVector<double> random_guess = bench::randomConfiguration(m, rng);
+    const JointVector<double> random_guess = workloads::randomConfiguration(m, rng);
     runOurs(cold_ours, t, random_guess, nullptr);
     runOurs(cold_iter, t, random_guess, nullptr, &ours_iterative);
     runBaseline(cold_base, t, random_guess);

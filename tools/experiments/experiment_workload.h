@@ -1,7 +1,8 @@
 #pragma once
-// The source's workload: reachable TCP frames from random valid joint
+// The experiment's workload: reachable TCP frames from random valid joint
 // vectors q_valid, and initial guesses q_init = q_valid + U[-1, 1] * eps per
-// joint (or uniformly random ones for "no guess").
+// active joint (or uniformly random valid ones for "no guess"), all from
+// hrik/workloads/.
 #include <array>
 #include <random>
 #include <vector>
@@ -17,22 +18,11 @@ struct Sample {
   Targets targets{};  // every arm's TCP at q_valid, root frame
 };
 
-// Targets of every arm at q.
-Targets tcpTargets(const Model& m, const JointVector<double>& q);
-
-// count samples from one seed. q_valid is uniform within the static limits
-// (at most [-pi, pi]) and redrawn until checkValidity with its own TCPs
-// passes: passive joint coupled and within its limits, q2 within its
-// q1-dependent limits.
+// count samples from one seed: q_valid from workloads::validConfiguration.
 std::vector<Sample> drawSamples(const Model& m, int count, unsigned long long seed);
 
-// A uniformly random configuration within the limits (variable ones
-// included), passive joints coupled.
-JointVector<double> randomValidConfiguration(const Model& m, std::mt19937_64& rng);
-
-// q_valid + U[-1, 1] * eps on every active joint, passive joints recoupled;
-// not clamped to the limits (the source's definition). eps_deg = kNoGuess:
-// randomValidConfiguration instead.
+// workloads::perturbedActiveJoints of q_valid by eps_deg; eps_deg = kNoGuess:
+// workloads::validConfiguration instead.
 JointVector<double> initialGuess(const Model& m, const Sample& s, double eps_deg, std::mt19937_64& rng);
 
 }  // namespace hrik::experiment

@@ -27,6 +27,9 @@
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/lcm_bridge.h"
+#include "hrik_rt/target_message.h"
+#include "hrik/workloads/configurations.h"
+#include "hrik/workloads/targets.h"
 #include "hrik/loader/model_loader.h"
 
 namespace {
@@ -139,11 +142,6 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(o.seed);
   JointVector<double> walk = demo.home();
   hrik_lcm::tcp_targets_t msg{};
-  msg.num_arms = static_cast<int8_t>(m.num_arms);
-  for (int a = 0; a < m.num_arms; ++a) msg.arm_name.push_back(std::string(m.arms[a].name.view()));
-  msg.active.assign(m.num_arms, true);
-  msg.position.assign(m.num_arms, std::vector<double>(3));
-  msg.orientation.assign(m.num_arms, std::vector<double>(4));
 
   const std::int64_t period = static_cast<std::int64_t>(1e9 / o.rate);
   const std::int64_t t0 = monotonicNs();
@@ -163,31 +161,12 @@ int main(int argc, char** argv) {
       if (o.mode == "tray") {
         demo.targetsAt(t, target.pose.data());
       } else {
-        // One random step that stays within every limit (bounded tries).
-        for (int tries = 0; tries < 100; ++tries) {
-          JointVector<double> next = walk;
-          for (int j = 0; j < m.num_joints; ++j)
-            next[j] += std::uniform_real_distribution<double>(-o.step, o.step)(rng);
-          applyPassiveCouplings(m, next.data());
-          if (limitViolation(m, next.data()) <= 0) {
-            walk = next;
-            break;
-          }
-        }
-        LinkFrames<double> f;
-        forwardKinematics(m, walk.data(), f.data());
-        for (int a = 0; a < m.num_arms; ++a) target.pose[a] = f[m.arms[a].tcp_link];
+        workloads::randomWalkStep(m, o.step, rng, walk);
+        target.pose = workloads::tcpTargets(m, walk).pose;
       }
       target.active.fill(true);
     }
-    for (int a = 0; a < m.num_arms; ++a) {
-      msg.active[a] = target.active[a];
-      const Eigen::Quaterniond q(target.pose[a].R);
-      for (int c = 0; c < 3; ++c) msg.position[a][c] = target.pose[a].p[c];
-      msg.orientation[a] = {q.w(), q.x(), q.y(), q.z()};
-    }
-    msg.seq = ++sent;
-    msg.utime = realtimeUs();
+    encodeTargets(m, target.pose.data(), target.active.data(), ++sent, realtimeUs(), msg);
     lcm.publish(o.channel, &msg);
   }
   std::fprintf(stderr, "hrik_target_sender: sent %ld targets on %s\n", sent, o.channel.c_str());

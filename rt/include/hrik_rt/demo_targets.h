@@ -22,6 +22,8 @@ class TrayDemo {
   const JointVector<double>& home() const { return home_; }
   // TCP targets in the root frame at time t (seconds since the demo began).
   void targetsAt(double t, Pose<double>* targets) const;
+  // The same at a point of the lap: angle 2 pi t / lap_seconds.
+  void targetsAtAngle(double angle, Pose<double>* targets) const;
 
  private:
   const Model& model_;
