@@ -18,27 +18,13 @@
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/solver.h"
 #include "hrik/srs/analysis.h"
+#include "counting_new.h"
 #include "test_support.h"
 
-// These replacements pair operator new with malloc and delete with free on
-// purpose; GCC cannot see that and warns at every call site.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
 namespace {
-std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
 }  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+bool countAllocationHere() { return g_counting; }
 
 namespace hrik {
 namespace {
@@ -47,7 +33,7 @@ namespace {
 class AllocationGuard {
  public:
   AllocationGuard() {
-    g_allocations = 0;
+    g_counted_allocations = 0;
     g_counting = true;
     Eigen::internal::set_is_malloc_allowed(false);
   }
@@ -55,7 +41,7 @@ class AllocationGuard {
   long stop() {
     g_counting = false;
     Eigen::internal::set_is_malloc_allowed(true);
-    return g_allocations;
+    return g_counted_allocations;
   }
 };
 

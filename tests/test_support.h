@@ -39,6 +39,23 @@ inline std::array<double, kArmJoints> armJoints(const Arm& arm, const JointVecto
   return a;
 }
 
+// Tracks `steps` steps of a smooth path as the IK task does: the robot
+// starts at the path's start, every solve starts from the last command and
+// knows the targets that command answered. solve(targets, command, previous)
+// returns the next command; check(step, result) sees every result.
+template <class Solve, class Check>
+void trackPath(const Model& m, const SmoothPath& path, int steps, Solve&& solve, Check&& check) {
+  JointVector<double> command = path.at(0);
+  Targets previous = tcpTargets(m, command);
+  for (int step = 1; step <= steps; ++step) {
+    const Targets t = tcpTargets(m, path.at(step));
+    const auto& r = solve(t, command, previous);
+    check(step, r);
+    command = r.q;
+    previous = t;
+  }
+}
+
 // A user coupling function for Justin's passive torso_4 in place of the
 // linear one: torso_4 = 0.3 sin q1 - q2 - q3 - 0.2 q2 q3, with its gradient.
 struct WavyTorsoCoupling {

@@ -66,24 +66,21 @@ TEST(WholeBody, TracksSmoothTwoArmPathsExactly) {
   double worst_p = 0, worst_r = 0;
   for (int path = 0; path < 10; ++path) {
     // A smooth joint-space path inside the limits; its TCPs are the targets.
-    const test::SmoothPath smooth = test::smoothPath(*m, rng);
-    JointVector<double> command = smooth.at(0);  // the robot stands at the path's start
-    Targets previous = tcpTargets(*m, command);
-    for (int step = 1; step <= 500; ++step) {
-      const JointVector<double> q = smooth.at(step);
-      const Targets t = tcpTargets(*m, q);
-      const SolveResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
-      ASSERT_NE(r.status, SolveStatus::kInvalidInput);
-      ASSERT_TRUE(r.report.finite);
-      worst_p = std::max(worst_p, r.report.position_error);
-      worst_r = std::max(worst_r, r.report.rotation_error);
-      ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
-      ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
-      valid += r.status == SolveStatus::kSolved;
-      ++solves;
-      command = r.q;
-      previous = t;
-    }
+    test::trackPath(
+        *m, test::smoothPath(*m, rng), 500,
+        [&](const Targets& t, const JointVector<double>& command, const Targets& previous) -> const SolveResult& {
+          return solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
+        },
+        [&](int step, const SolveResult& r) {
+          ASSERT_NE(r.status, SolveStatus::kInvalidInput);
+          ASSERT_TRUE(r.report.finite);
+          worst_p = std::max(worst_p, r.report.position_error);
+          worst_r = std::max(worst_r, r.report.rotation_error);
+          ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
+          ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
+          valid += r.status == SolveStatus::kSolved;
+          ++solves;
+        });
   }
   std::printf("%d of %d tracking solves valid; worst TCP error %.2g m, %.2g rad\n", valid, solves, worst_p, worst_r);
   EXPECT_GE(valid, solves * 99 / 100);

@@ -98,19 +98,18 @@ TEST(WholeBodySkewed, TracksSmoothPathsExactly) {
   std::mt19937_64 rng(92);
   int solves = 0, valid = 0;
   for (int path = 0; path < 6; ++path) {
-    const test::SmoothPath smooth = test::smoothPath(*m, rng);
-    JointVector<double> command = smooth.at(0);
-    test::Targets previous = test::tcpTargets(*m, command);
-    for (int step = 1; step <= 300; ++step) {
-      const test::Targets t = test::tcpTargets(*m, smooth.at(step));
-      const SolveResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
-      ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
-      ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
-      valid += r.status == SolveStatus::kSolved;
-      ++solves;
-      command = r.q;
-      previous = t;
-    }
+    test::trackPath(
+        *m, test::smoothPath(*m, rng), 300,
+        [&](const test::Targets& t, const JointVector<double>& command,
+            const test::Targets& previous) -> const SolveResult& {
+          return solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
+        },
+        [&](int step, const SolveResult& r) {
+          ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
+          ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
+          valid += r.status == SolveStatus::kSolved;
+          ++solves;
+        });
   }
   std::printf("skewed shoulders: %d of %d tracking solves valid\n", valid, solves);
   EXPECT_GE(valid, solves * 99 / 100);  // the raw arm angle: 97 %

@@ -7,28 +7,16 @@
 #include <cstdlib>
 #include <new>
 
+#include "../counting_new.h"
 #include "../test_support.h"
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/runtime.h"
 
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
 namespace {
-std::atomic<long> g_rt_allocations{0};
-thread_local bool t_counting = false;
+thread_local bool t_counting = false;  // on the loop and IK threads
 }  // namespace
-
-void* operator new(std::size_t n) {
-  if (t_counting) ++g_rt_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+bool countAllocationHere() { return t_counting; }
 
 namespace hrik::rt {
 namespace {
@@ -64,7 +52,7 @@ TEST(RealTimeThreads, AllocateNothingOverThousandsOfCycles) {
   EXPECT_GT(commands, 2500);
   EXPECT_GT(runtime.stats().counters.get(Counter::kSolved), 250);
   EXPECT_EQ(runtime.stats().counters.get(Counter::kWatchdogTrips), 1);
-  EXPECT_EQ(g_rt_allocations.load(), 0);
+  EXPECT_EQ(g_counted_allocations.load(), 0);
 }
 
 }  // namespace
