@@ -3,7 +3,7 @@
 
 # Whole-body algorithm: subchains (real time, no restarts),
 # subchains-iterative (restarts from random torso poses while nothing valid
-# was found: planning and reachability checks), or nonlinear (the source's
+# was found: planning and reachability checks), or nonlinear (the
 # baseline, LM over every joint: for comparison only).
 variant: subchains
 

@@ -47,7 +47,7 @@ endif()
 if(HRIK_BUILD_BENCHMARKS)
   add_test(NAME bench_whole_body_quick COMMAND hrik_bench_whole_body --targets 10)
 endif()
-# The source's experiment, quick: the tree (KDL's tree solver) and one arm
+# The reachability experiment, quick: the tree (KDL's tree solver) and one arm
 # (KDL's LMA, the parametrisation searches).
 if(HRIK_BUILD_BENCHMARKS)
   foreach(model justin lwr)
@@ -78,8 +78,8 @@ target_compile_definitions(hrik_rt_alloc_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MO
 gtest_discover_tests(hrik_rt_alloc_tests DISCOVERY_TIMEOUT 60)
 
 # The batch tool end to end, on targets it generates: all solved on Justin (the
-# iterative variant from guesses within 0.05 rad, as in the source's
-# experiment) and on iiwa14 (from the default initial configuration);
+# iterative variant from guesses within 0.05 rad, as in the experiment) and
+# on iiwa14 (from the default initial configuration);
 # malformed lines reported by line while the others are still solved.
 add_test(NAME batch_tool_justin
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/justin.yaml

@@ -1,7 +1,7 @@
 // Whole body with skewed shoulders (axis 2 of both Justin arms tilted 20 deg
 // towards axis 1, still meeting axes 1 and 3): the arm angle then has gaps
 // where no shoulder solution exists. The LM variable maps into the feasible
-// arc of the arm base pose at hand (design notes, point 3), so every
+// arc of the arm base pose at hand (arm_angle_arcs.cpp), so every
 // evaluation in reach gives exact TCPs; the raw arm angle would not.
 #include <gtest/gtest.h>
 #include <unistd.h>

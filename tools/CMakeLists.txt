@@ -44,7 +44,7 @@ add_executable(hrik_target_sender sender/target_sender_main.cpp)
 target_link_libraries(hrik_target_sender PRIVATE hrik_rt hrik_loader hrik_workloads)
 target_compile_definitions(hrik_target_sender PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 
-# The source's experiment (docs/experiments.md): error rate and solve time of
+# The reachability experiment (docs/experiments.md): error rate and solve time of
 # every variant and KDL against the deviation of the initial guess.
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_experiment experiments/experiment_main.cpp experiments/experiment_options.cpp

@@ -35,7 +35,7 @@ const char* kUsage =
     "  --make-targets  write N reachable targets instead of solving (FK of random valid configurations)\n"
     "  --seed          seed of --make-targets (default 1)\n"
     "  --init-noise    with --make-targets: also write 'init', the generating configuration plus\n"
-    "                  uniform noise in [-RAD, RAD] per active joint (the source's experiment)\n"
+    "                  uniform noise in [-RAD, RAD] per active joint (as the experiment's guesses)\n"
     "\n"
     "Input line: per arm, in the model's arm order, either 'x y z qw qx qy qz' (position in metres\n"
     "in the root frame, unit quaternion to 1e-6) or '-' for an inactive arm (it holds its joints);\n"

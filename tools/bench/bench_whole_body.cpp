@@ -1,5 +1,5 @@
 // Whole-body IK benchmark on Justin: ours (closed-form arms inside LM over
-// torso and arm angles) against the source's nonlinear baseline (plain LM
+// torso and arm angles) against the nonlinear baseline (plain LM
 // over all joints, NonlinearSolver) and Orocos KDL's TreeIkSolverPos_NR_JL on
 // the same tree, targets and initial guesses, in the same process. Every result
 // goes through the same validity check (both TCPs within 1e-6 m / 1e-6 rad,
@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
   Outcome near_base(base_name, "guess within 0.05 rad"), cold_base(base_name, "random guess");
   Outcome near_iter("hrik subchains-iterative (" + std::to_string(kDefaultIterativeRestarts) + " restarts)", "guess within 0.05 rad");
   Outcome cold_iter("hrik subchains-iterative (" + std::to_string(kDefaultIterativeRestarts) + " restarts)", "random guess");
-  // Tracking: 100,000 solves per workload for ours (the count), the
+  // Tracking: 100,000 solves per workload for ours (its p99.9 rests on 100), the
   // first kCompared of the same steps for the baseline and KDL (KDL takes
   // ~60 ms a solve). Each solver runs the whole sequence on its own, so none
   // finds its caches evicted by another between two steps.

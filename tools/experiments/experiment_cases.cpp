@@ -170,7 +170,7 @@ std::vector<std::unique_ptr<Case>> makeCases(const Model& m, const std::vector<i
     s.variant = SolverVariant::kSubchains;
     s.whole_body.max_iterations = budget;
     s.whole_body.max_recovery_rounds = 0;  // else up to 6 x n iterations
-    s.whole_body.cost_change_tolerance = 1e-10;  // the source's n iterations, as measured in docs/experiments.md
+    s.whole_body.cost_change_tolerance = 1e-10;  // n iterations mean n (docs/experiments.md: "What n means")
     s.arm.max_iterations = budget;         // one arm: the warm start's LM (the search follows regardless)
     cases.push_back(std::make_unique<OurCase>(m, "subchains", budget, s));
   }

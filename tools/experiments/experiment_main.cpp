@@ -1,4 +1,4 @@
-// Reproduces the source's experiment (docs/experiments.md): N reachable TCP
+// The reachability experiment (docs/experiments.md): N reachable TCP
 // frames from random valid joint vectors q_valid; for each deviation eps the
 // initial guess q_init = q_valid + U[-1, 1] * eps per joint (or a uniformly
 // random one, "none"); every solver (experiment_cases.h) on the same targets

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Figures of the source's experiment from hrik_experiment's CSV files.
+"""Figures of the reachability experiment from hrik_experiment's CSV files.
 
     .venv/bin/python tools/experiments/plot_experiment.py --out DIR [--csv FILE ...]
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Writes the shipped URDFs (models/*.urdf) from the dimensions in the robot
-model notes, so the three files stay consistent. Run from the repository root:
+"""Writes the shipped URDFs (models/*.urdf) from the robot dimensions below
+(Justin, the LWR, the iiwa14), so the three files stay consistent. Run from
+the repository root:
     python3 tools/models/generate_models.py
 The sidecar YAML files next to them are written by hand."""
 import math

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plots the output of hrik_selfmotion in the shape of the source's figure 3.
+"""Plots the output of hrik_selfmotion: joint angles and feasible sets over the self-motion.
 
 Top: the seven joint angles over the self-motion (arm angle psi), with the
 closed-form feasible set of joint 3 shaded and the edges of those of joints
@@ -117,8 +117,8 @@ def main():
     mid = fig.add_subplot(grid[1, :])
     low = [fig.add_subplot(grid[2, 0]), fig.add_subplot(grid[2, 1])]
 
-    # Top: joints over the self-motion; the feasible set of joint 3 shaded (the
-    # source's example), those of joints 1 and 2 as dashed edges.
+    # Top: joints over the self-motion; the feasible set of joint 3 shaded,
+    # those of joints 1 and 2 as dashed edges.
     psi = np.degrees(column(motion, "psi_rad"))
     for i, (lo, hi) in enumerate(arcs(intervals, 3)):
         top.axhspan(lo, hi, color=COLOURS[2], alpha=0.15, lw=0,

@@ -33,8 +33,8 @@ constexpr double kDeg = 180.0 / kPi;
 
 // Default arm joints: elbow bent (q4), shoulder and wrist off their
 // singularities (q2, q6 != 0). q2 < 0 tilts the upper arm so that the wrist
-// centre lies near axis 1: like the source's example, joint 3 then spans only
-// a narrow interval over the self-motion (with q2 > 0 it would span the circle).
+// centre lies near axis 1: joint 3 then spans only a narrow interval over the
+// self-motion (with q2 > 0 it would span the circle).
 constexpr std::array<double, kArmJoints> kDefaultArm = {0.3, -0.8, 0.2, 1.2, 0.3, -0.6, 0.2};
 
 constexpr std::array<ArmAlgorithm, 3> kFixedAlgorithms = {
@@ -345,7 +345,7 @@ int main(int argc, char** argv) {
       else std::printf("  q%d: %s (%.2f deg wide)\n", k + 1, degrees(span[k].lo, span[k].hi).c_str(),
                        (span[k].hi - span[k].lo) * kDeg);
     }
-    std::printf("joint 3 over the self-motion: %s (source's example: [68.76, 111.24] deg)\n",
+    std::printf("joint 3 over the self-motion: %s (a published LWR example spans [68.76, 111.24] deg)\n",
                 span[2].whole_circle ? "the whole circle" : degrees(span[2].lo, span[2].hi).c_str());
   }
   std::printf("wrote %s/{selfmotion,fixed_joint_sweep,feasible_intervals}.csv\n", opt.out.c_str());

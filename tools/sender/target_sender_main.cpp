@@ -1,6 +1,6 @@
 // hrik_target_sender: publishes TCP targets over LCM, as a robot program
 // would. Modes:
-//   tray    the source's demo: the hands hold a tray fixed in the world while
+//   tray    the daemon's demo: the hands hold a tray fixed in the world while
 //           the base drives a circle (default)
 //   random  reachable targets: the TCPs of a random walk through valid joint
 //           configurations (--step radians per target; large steps make

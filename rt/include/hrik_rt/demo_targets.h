@@ -1,5 +1,5 @@
 #pragma once
-// The source's demo as a target stream: both hands hold a tray fixed in the
+// The tray demo as a target stream: both hands hold a tray fixed in the
 // world while the base drives a circle (turning with it), so in the robot's
 // root frame both TCP targets move. For one-arm models the hand holds its
 // pose in the world the same way. Used by the daemon's built-in demo and by

@@ -1,7 +1,7 @@
 #pragma once
 // atan2 for the closed forms: absolute error below 1e-15 rad (tested against
-// libm over millions of points), about twice libm's throughput here.
-// Each closed-form branch ends in six atan2 calls, which dominated its time.
+// libm over millions of points), for the six atan2 calls that end every
+// closed-form branch (docs/architecture.md: what it saves).
 // Method: fold to t = min/max in [0, 1], reduce by the nearest of
 // tan(0), tan(pi/8), tan(pi/4) to |u| <= tan(pi/16), then an odd polynomial
 // (degree 7 in u^2, Chebyshev-fitted, error 2e-17) and unfold.

@@ -1,8 +1,8 @@
 #pragma once
 // sin and cos together for the kinematics: every link frame, every closed
 // form's fixed angle and every motion residual needs one, and libm's calls
-// (about 110 instructions each here, through the PLT) were an eighth of a
-// whole-body solve. This one is inline and branch-free for |x| < 1e5 and
+// cost as much as the arithmetic around them (docs/architecture.md). This
+// one is inline and branch-free for |x| < 1e5 and
 // within 2.3e-16 of libm there (tested over millions of points); beyond that,
 // and for inf or NaN, it is libm.
 //

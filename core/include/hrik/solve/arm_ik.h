@@ -1,5 +1,5 @@
 #pragma once
-// Inverse kinematics of one S-R-S arm (the source's single-arm case): the
+// Inverse kinematics of one S-R-S arm, the rest of the robot held: the
 // closed form reaches the TCP exactly for every arm angle, and a 1-variable
 // Levenberg-Marquardt (ceres::TinySolver, forward-mode Jets through the
 // closed form) moves the arm angle to trade the criteria (joint limits c2,

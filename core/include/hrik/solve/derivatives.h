@@ -5,7 +5,7 @@
 namespace hrik {
 
 enum class Derivatives : std::uint8_t {
-  kFiniteDifferences,   // one extra closed-form solve per slope (the source used numerical derivatives)
+  kFiniteDifferences,   // one extra closed-form solve per slope
   kAutomatic,           // forward-mode ceres::Jet through the closed form
   kImplicit,            // the closed form's joint rates from the implicit function theorem
                         // (srs/arm_rates.h); whole-body solver only

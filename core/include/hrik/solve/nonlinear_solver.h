@@ -1,5 +1,5 @@
 #pragma once
-// The source's "nonlinear optimization" baseline: plain Levenberg-Marquardt
+// The nonlinear-optimisation baseline: plain Levenberg-Marquardt
 // (ceres::TinySolver, fixed sizes) over every joint of the model, the passive
 // ones included, with an analytic Jacobian. Nothing is solved in closed form,
 // so the TCP goals and the passive coupling are only weighted residuals that
@@ -28,8 +28,8 @@ namespace hrik {
 // Every joint of a model is a parameter; joints the model lacks (or an
 // inactive arm holds) keep zero Jacobian columns, so LM never moves them.
 // Tighter than kMaxJoints on purpose: forming J^T J (residuals x parameters^2)
-// is most of an iteration's time, and 24 instead of 32 halves it; Justin has
-// 18 joints. Models with more get valid() false.
+// is most of an iteration's time (docs/architecture.md); Justin has 18
+// joints. Models with more get valid() false.
 constexpr int kNonlinearParameters = 24;
 
 // The residual vector, defined once:

@@ -24,7 +24,7 @@ namespace hrik {
 enum class SolverVariant : std::uint8_t {
   kSubchains,           // closed-form sub-chains under LM, no restarts (real time)
   kSubchainsIterative,  // the same plus restarts from random torso poses (planning, reachability)
-  kNonlinear,           // the source's baseline: LM over every joint, TCPs as residuals (comparison only)
+  kNonlinear,           // the baseline: LM over every joint, TCPs as residuals (comparison only)
 };
 
 struct SolverVariantName {
@@ -41,9 +41,8 @@ const char* toString(SolverVariant v);
 // False if name is not one of kSolverVariants.
 bool solverVariantFromName(std::string_view name, SolverVariant* out);
 
-// Restarts of subchains-iterative unless configured (the source used up to 100;
-// ours cost 4 us each when the cheap reach test rejects the torso pose, and
-// 1000 take random guesses from 99.90 % valid at 400 to 99.96 %: docs/benchmarks.md).
+// Restarts of subchains-iterative unless configured (what the count buys and
+// costs: docs/benchmarks.md).
 constexpr int kDefaultIterativeRestarts = 1000;
 
 WholeBodyOptions defaultWholeBodySettings();  // WholeBodyOptions with restarts = kDefaultIterativeRestarts

@@ -9,7 +9,7 @@
 namespace hrik {
 
 // The redundancy parameter of a 7-DoF S-R-S arm: one joint held at a given
-// value (the source's s_i), or the arm angle (the angle of the
+// value, or the arm angle (the angle of the
 // shoulder-elbow-wrist plane about the shoulder-wrist line), which has no
 // existence gaps over the self-motion.
 enum class ArmAlgorithm : std::uint8_t { kFixedJoint1, kFixedJoint2, kFixedJoint3, kArmAngle };
