@@ -13,7 +13,7 @@ namespace hrik {
 
 HRIK_INLINE Penalty<double> reachPenalty(double excess, const Criteria& c) {
   const double x = excess + c.reach_margin;
-  return {c.weight_reach * std::max(0.0, x), c.weight_reach, c.weight_reach > 0.0 && x > 0.0};
+  return {c.weight_reach * std::max(0.0, x), x > 0.0 ? c.weight_reach : 0.0, c.weight_reach > 0.0 && x > 0.0};
 }
 
 }  // namespace hrik

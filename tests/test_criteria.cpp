@@ -1,0 +1,106 @@
+// The criteria module: every penalty's slope is the derivative of its value
+// (central differences away from its kinks), it acts exactly where it says,
+// and every number of Criteria has one configuration key whose range holds
+// its default. A new criterion adds its case here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+#include <string>
+
+#include "hrik/criteria/elbow.h"
+#include "hrik/criteria/joint_limits.h"
+#include "hrik/criteria/motion.h"
+#include "hrik/criteria/reach.h"
+#include "hrik/criteria/singularity.h"
+
+namespace hrik {
+namespace {
+
+// The penalty's slope against central differences of its value over [lo, hi],
+// skipping points within h of a kink.
+void expectSlopeMatches(const char* name, const std::function<Penalty<double>(double)>& f, double lo, double hi,
+                        std::initializer_list<double> kinks) {
+  const double h = 1e-6;
+  int compared = 0;
+  for (int i = 0; i <= 1000; ++i) {
+    const double x = lo + (hi - lo) * i / 1000.0;
+    bool near_kink = false;
+    for (double k : kinks) near_kink = near_kink || std::abs(x - k) < 2 * h;
+    if (near_kink) continue;
+    const double numeric = (f(x + h).value - f(x - h).value) / (2 * h);
+    ASSERT_NEAR(f(x).slope, numeric, 1e-6 * (1.0 + std::abs(numeric))) << name << " at " << x;
+    ++compared;
+  }
+  EXPECT_GT(compared, 900) << name;
+}
+
+TEST(Criteria, EverySlopeIsTheDerivativeOfItsValue) {
+  const Criteria c;
+  expectSlopeMatches(
+      "c2 limits", [&](double gap) { return limitPenalty(gap, c); }, -0.5, 1.0, {0.0, c.limit_margin});
+  expectSlopeMatches(
+      "c2 limits, flat beyond", [&](double gap) { return limitPenalty(gap, c, BeyondLimit::kFlat); }, -0.5, 1.0,
+      {c.limit_margin});
+  expectSlopeMatches(
+      "c3 motion", [&](double q) { return motionPenalty(q, 0.4, 0.3); }, -6.0, 6.0, {});
+  expectSlopeMatches(
+      "c5 singularity", [&](double s) { return singularityPenalty(s, c); }, 0.0, 1.0, {c.singular_margin});
+  expectSlopeMatches(
+      "reach", [&](double excess) { return reachPenalty(excess, c); }, -0.01, 0.01, {-c.reach_margin});
+}
+
+TEST(Criteria, EachActsWhereItSays) {
+  Criteria c;
+  EXPECT_FALSE(limitPenalty(c.limit_margin + 1e-9, c).active);
+  EXPECT_TRUE(limitPenalty(c.limit_margin - 1e-9, c).active);
+  EXPECT_EQ(limitPenalty(c.limit_margin + 1e-9, c).value, 0.0);
+  // Beyond the limit the steep term adds weight_beyond_limit per radian.
+  EXPECT_NEAR(limitPenalty(-0.1, c).value - limitPenalty(-0.1, c, BeyondLimit::kFlat).value,
+              0.1 * c.weight_beyond_limit, 1e-12);
+  EXPECT_TRUE(singularityPenalty(0.1, c).active);
+  EXPECT_FALSE(singularityPenalty(0.3, c).active);
+  EXPECT_FALSE(reachPenalty(-1e-3, c).active);
+  EXPECT_TRUE(reachPenalty(0.0, c).active);  // aimed reach_margin inside the reach
+  EXPECT_FALSE(elbowActs(c));                 // off unless weighted
+  c.weight_elbow = 2.0;
+  c.elbow_points[1] = Eigen::Vector3d(1.0, 2.0, 3.0);
+  EXPECT_TRUE(elbowActs(c));
+  EXPECT_EQ(elbowResidual(Eigen::Vector3d(1.5, 2.0, 2.0), 1, c), Eigen::Vector3d(1.0, 0.0, -2.0));
+  EXPECT_EQ(elbowSlope(c), 2.0);
+  c.weight_singular = 0.0;
+  EXPECT_FALSE(singularityPenalty(0.1, c).active);
+  EXPECT_EQ(singularityPenalty(0.1, c).value, 0.0);
+}
+
+TEST(Criteria, TheMotionWeightRisesWhileTheTargetsStandStill) {
+  const Criteria c;
+  Pose<double> a, b;
+  b.p.x() = 0.05;
+  const Pose<double>* targets[kMaxArms] = {&a};
+  const Pose<double>* still[kMaxArms] = {&a};
+  const Pose<double>* moved[kMaxArms] = {&b};
+  EXPECT_EQ(motionWeight(c, targets, nullptr, 1), c.weight_motion);  // no previous targets: c3 alone
+  EXPECT_EQ(motionWeight(c, targets, still, 1), c.weight_motion + c.weight_motion_still);
+  EXPECT_NEAR(motionWeight(c, targets, moved, 1), c.weight_motion + c.weight_motion_still / 6.0, 1e-15);
+}
+
+TEST(Criteria, EveryNumberHasOneKeyWhoseRangeHoldsItsDefault) {
+  const Criteria defaults;
+  std::set<std::string> keys;
+  std::set<const void*> members;
+  for (const CriteriaKey& k : kCriteriaKeys) {
+    EXPECT_TRUE(keys.insert(std::string(k.weight ? "weights." : "") + k.key).second) << k.key;
+    EXPECT_TRUE(members.insert(&(defaults.*(k.member))).second) << k.key;
+    const double v = k.degrees ? defaults.*(k.member) * 180.0 / kPi : defaults.*(k.member);
+    EXPECT_TRUE(k.lower_inclusive ? v >= k.lower : v > k.lower) << k.key;
+    EXPECT_LE(v, k.upper) << k.key;
+  }
+  // Every double of Criteria but the elbow points (read per arm name).
+  EXPECT_EQ(static_cast<int>(members.size() * sizeof(double)),
+            static_cast<int>(sizeof(Criteria) - sizeof(Criteria::elbow_points)));
+}
+
+}  // namespace
+}  // namespace hrik
