@@ -23,8 +23,10 @@ add_executable(hrik_tests
   test_validity.cpp
   test_solver_config.cpp
   test_solver.cpp
+  test_tiny_solver_contract.cpp
+  test_criteria.cpp
 )
-target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge Ceres::ceres GTest::gtest_main)
+target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads Ceres::ceres GTest::gtest_main)
 target_compile_definitions(hrik_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_tests DISCOVERY_TIMEOUT 60)
 
@@ -35,7 +37,7 @@ add_test(NAME selfmotion_tool_runs
 
 # Allocation counting replaces the global operator new: its own executable.
 add_executable(hrik_alloc_tests test_no_allocation.cpp)
-target_link_libraries(hrik_alloc_tests PRIVATE hrik_loader Ceres::ceres GTest::gtest_main)
+target_link_libraries(hrik_alloc_tests PRIVATE hrik_loader hrik_workloads Ceres::ceres GTest::gtest_main)
 target_compile_definitions(hrik_alloc_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_alloc_tests DISCOVERY_TIMEOUT 60)
 
@@ -47,7 +49,7 @@ endif()
 if(HRIK_BUILD_BENCHMARKS)
   add_test(NAME bench_whole_body_quick COMMAND hrik_bench_whole_body --targets 10)
 endif()
-# The source's experiment, quick: the tree (KDL's tree solver) and one arm
+# The reachability experiment, quick: the tree (KDL's tree solver) and one arm
 # (KDL's LMA, the parametrisation searches).
 if(HRIK_BUILD_BENCHMARKS)
   foreach(model justin lwr)
@@ -67,7 +69,7 @@ add_executable(hrik_rt_tests
   rt/test_message_checks.cpp
   rt/test_runtime.cpp
 )
-target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader hrik_tracking_workloads GTest::gtest_main)
+target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader hrik_workloads GTest::gtest_main)
 target_compile_definitions(hrik_rt_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_rt_tests DISCOVERY_TIMEOUT 60)
 
@@ -82,13 +84,13 @@ gtest_discover_tests(hrik_fuzz_replay_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVI
 
 # Allocation counting on the real-time threads: its own operator new.
 add_executable(hrik_rt_alloc_tests rt/test_rt_no_allocation.cpp)
-target_link_libraries(hrik_rt_alloc_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
+target_link_libraries(hrik_rt_alloc_tests PRIVATE hrik_rt hrik_loader hrik_workloads GTest::gtest_main)
 target_compile_definitions(hrik_rt_alloc_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_rt_alloc_tests DISCOVERY_TIMEOUT 60)
 
 # The batch tool end to end, on targets it generates: all solved on Justin (the
-# iterative variant from guesses within 0.05 rad, as in the source's
-# experiment) and on iiwa14 (from the default initial configuration);
+# iterative variant from guesses within 0.05 rad, as in the experiment) and
+# on iiwa14 (from the default initial configuration);
 # malformed lines reported by line while the others are still solved.
 add_test(NAME batch_tool_justin
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/justin.yaml
@@ -118,7 +120,7 @@ add_test(NAME tools_startup_errors
 # The daemon and a sender as separate processes over LCM, inside a private
 # network namespace (nothing leaves loopback).
 add_executable(hrik_integration_tests integration/test_daemon_over_lcm.cpp)
-target_link_libraries(hrik_integration_tests PRIVATE hrik_rt hrik_loader GTest::gtest_main)
+target_link_libraries(hrik_integration_tests PRIVATE hrik_rt hrik_loader hrik_workloads GTest::gtest_main)
 target_compile_definitions(hrik_integration_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}"
                            HRIKD="$<TARGET_FILE:hrikd>" SENDER="$<TARGET_FILE:hrik_target_sender>")
 add_dependencies(hrik_integration_tests hrikd hrik_target_sender)

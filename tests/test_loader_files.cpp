@@ -12,8 +12,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "model_loader.h"
-#include "solver_config.h"
+#include "hrik/loader/model_loader.h"
+#include "hrik/loader/solver_config.h"
 
 namespace hrik {
 namespace {

@@ -11,34 +11,20 @@
 #include <cstdlib>
 #include <new>
 
-#include "hrik/arm_ik.h"
-#include "hrik/jacobian.h"
-#include "hrik/nonlinear_solver.h"
-#include "hrik/whole_body_solver.h"
-#include "hrik/kinematics.h"
-#include "hrik/solver.h"
-#include "hrik/srs_analysis.h"
+#include "hrik/solve/arm_ik.h"
+#include "hrik/model/jacobian.h"
+#include "hrik/solve/nonlinear_solver.h"
+#include "hrik/solve/whole_body_solver.h"
+#include "hrik/model/kinematics.h"
+#include "hrik/solve/solver.h"
+#include "hrik/srs/analysis.h"
+#include "counting_new.h"
 #include "test_support.h"
 
-// These replacements pair operator new with malloc and delete with free on
-// purpose; GCC cannot see that and warns at every call site.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
 namespace {
-std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
 }  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+bool countAllocationHere() { return g_counting; }
 
 namespace hrik {
 namespace {
@@ -47,7 +33,7 @@ namespace {
 class AllocationGuard {
  public:
   AllocationGuard() {
-    g_allocations = 0;
+    g_counted_allocations = 0;
     g_counting = true;
     Eigen::internal::set_is_malloc_allowed(false);
   }
@@ -55,7 +41,7 @@ class AllocationGuard {
   long stop() {
     g_counting = false;
     Eigen::internal::set_is_malloc_allowed(true);
-    return g_allocations;
+    return g_counted_allocations;
   }
 };
 
@@ -89,7 +75,6 @@ TEST(NoAllocation, KinematicsAndClosedFormsInSteadyState) {
     for (int a = 0; a < m->num_arms; ++a) {
       const Arm& arm = m->arms[a];
       linkJacobian(*m, frames.data(), arm.tcp_link, Eigen::Vector3d::Zero(), J);
-      foldPassiveColumns(*m, q.data(), J);
       const Pose<double>& base = frames[arm.base_link];
       const Pose<double>& tcp = frames[arm.tcp_link];
       double qa[kArmJoints];

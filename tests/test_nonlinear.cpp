@@ -7,8 +7,8 @@
 #include <limits>
 #include <memory>
 
-#include "hrik/nonlinear_solver.h"
-#include "hrik/rotation_error.h"
+#include "hrik/solve/nonlinear_solver.h"
+#include "hrik/math/rotation_error.h"
 #include "test_support.h"
 
 namespace hrik {
@@ -17,11 +17,6 @@ namespace {
 using test::Targets;
 using test::tcpTargets;
 using test::validConfiguration;
-
-JointVector<double> perturbed(const Model& m, JointVector<double> q, double eps, std::mt19937_64& rng) {
-  for (int j = 0; j < m.num_joints; ++j) q[j] += std::uniform_real_distribution<double>(-eps, eps)(rng);
-  return q;
-}
 
 TEST(NonlinearRotationError, LogMapAndItsRate) {
   std::mt19937_64 rng(80);
@@ -51,8 +46,9 @@ TEST(NonlinearRotationError, LogMapAndItsRate) {
 // orientation errors, both arms active and one held.
 TEST(NonlinearJacobian, MatchesCentralDifferences) {
   auto m = test::loadShipped("justin");
-  NonlinearOptions o;
-  NonlinearProblem problem(*m, o);
+  const NonlinearOptions o;
+  const Criteria c;
+  NonlinearProblem problem(*m, o, c);
   using R = Eigen::Matrix<double, kNonlinearResiduals, 1>;
   using J = Eigen::Matrix<double, kNonlinearResiduals, kNonlinearParameters>;
   std::mt19937_64 rng(81);
@@ -63,11 +59,11 @@ TEST(NonlinearJacobian, MatchesCentralDifferences) {
     const JointVector<double> q_target = validConfiguration(*m, rng);
     Targets t = tcpTargets(*m, q_target);
     if (i % 4 == 3) t.ptr[1] = nullptr;  // left arm held
-    const JointVector<double> held = perturbed(*m, q_target, 0.5, rng);
-    const JointVector<double> reference = perturbed(*m, q_target, 0.5, rng);
+    const JointVector<double> held = test::nearbyGuess(*m, q_target, 0.5, rng);
+    const JointVector<double> reference = test::nearbyGuess(*m, q_target, 0.5, rng);
     problem.prepare(t.ptr.data(), held.data(), reference.data());
     // Off the coupling and partly beyond limits: every row block is active.
-    const JointVector<double> q = perturbed(*m, q_target, 0.6, rng);
+    const JointVector<double> q = test::nearbyGuess(*m, q_target, 0.6, rng);
     Eigen::Matrix<double, kNonlinearParameters, 1> x = Eigen::Matrix<double, kNonlinearParameters, 1>::Zero();
     for (int j = 0; j < m->num_joints; ++j) x(j) = q[j];
     R r0, rp, rm;
@@ -93,8 +89,9 @@ TEST(NonlinearJacobian, MatchesCentralDifferences) {
         ASSERT_EQ(analytic.col(c).norm(), 0.0);
       }
     }
-    // Rows by block (layout of nonlinear_problem.cpp: 2 arms, 1 passive joint).
-    const int limits = 6 * m->num_arms + m->num_passive, singular = limits + 2 * m->num_joints;
+    // Rows by block.
+    const NonlinearLayout L = nonlinearLayoutOf(*m);
+    const int limits = L.limit(0), singular = L.singular(0);
     nonzero_limit_slopes += (analytic.middleRows(limits, m->num_joints).array() != 0.0).count();
     variable_limit_slopes += analytic(limits + torso_2, torso_1) != 0.0;
     nonzero_singular_slopes += (analytic.middleRows(singular, 2 * m->num_arms).array() != 0.0).count();
@@ -115,7 +112,7 @@ TEST(Nonlinear, CoversJustinNotBeyondItsSizes) {
   EXPECT_FALSE(beyond.valid());
   const Targets t = tcpTargets(*m, JointVector<double>{});
   const JointVector<double> zero{};
-  EXPECT_EQ(beyond.solve(t.ptr.data(), zero.data()).status, BodyStatus::kInvalidInput);
+  EXPECT_EQ(beyond.solve(t.ptr.data(), zero.data()).status, SolveStatus::kInvalidInput);
 }
 
 TEST(Nonlinear, NearbyGuessMostlyValid) {
@@ -129,12 +126,12 @@ TEST(Nonlinear, NearbyGuessMostlyValid) {
   for (int i = 0; i < n; ++i) {
     const JointVector<double> q = validConfiguration(*m, rng);
     const Targets t = tcpTargets(*m, q);
-    const JointVector<double> guess = perturbed(*m, q, 0.05, rng);
-    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
+    const JointVector<double> guess = test::nearbyGuess(*m, q, 0.05, rng);
+    const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     ASSERT_TRUE(r.report.finite);
     // The status is the shared check of the returned (recoupled) joints.
     const ValidityReport check = checkValidity(*m, r.q.data(), t.ptr.data());
-    ASSERT_EQ(check.valid, r.status == BodyStatus::kSolved);
+    ASSERT_EQ(check.valid, r.status == SolveStatus::kSolved);
     ASSERT_EQ(check.coupling_error, 0.0);
     valid += check.valid;
     iterations += r.iterations;
@@ -157,10 +154,10 @@ TEST(Nonlinear, InactiveArmHoldsItsJoints) {
     const JointVector<double> q = validConfiguration(*m, rng);
     Targets t = tcpTargets(*m, q);
     t.ptr[left] = nullptr;
-    const JointVector<double> guess = perturbed(*m, q, 0.05, rng);
-    const WholeBodyResult& r = solver.solve(t.ptr.data(), guess.data());
+    const JointVector<double> guess = test::nearbyGuess(*m, q, 0.05, rng);
+    const SolveResult& r = solver.solve(t.ptr.data(), guess.data());
     for (int k = 0; k < kArmJoints; ++k) ASSERT_EQ(r.q[m->arms[left].joint[k]], guess[m->arms[left].joint[k]]);
-    valid += r.status == BodyStatus::kSolved;
+    valid += r.status == SolveStatus::kSolved;
   }
   EXPECT_GE(valid, 80);  // the right arm still reaches its target
 }
@@ -172,7 +169,7 @@ TEST(Nonlinear, DeterministicWhateverCameBefore) {
   for (int i = 0; i < 100; ++i) {
     const JointVector<double> q = validConfiguration(*m, rng);
     const Targets t = tcpTargets(*m, q);
-    const JointVector<double> guess = perturbed(*m, q, 0.3, rng);
+    const JointVector<double> guess = test::nearbyGuess(*m, q, 0.3, rng);
     const JointVector<double> qa = a.solve(t.ptr.data(), guess.data()).q;
     b.solve(t.ptr.data(), validConfiguration(*m, rng).data());  // different history
     const JointVector<double> qb = b.solve(t.ptr.data(), guess.data()).q;
@@ -189,19 +186,19 @@ TEST(Nonlinear, RejectsBadInputWithoutSolving) {
   const JointVector<double> q = validConfiguration(*m, rng);
   Targets t = tcpTargets(*m, q);
   t.pose[0].p.x() = std::nan("");
-  const WholeBodyResult& r = solver.solve(t.ptr.data(), q.data());
-  EXPECT_EQ(r.status, BodyStatus::kInvalidInput);
+  const SolveResult& r = solver.solve(t.ptr.data(), q.data());
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
   EXPECT_EQ(r.iterations, 0);
   EXPECT_EQ(0, std::memcmp(r.q.data(), q.data(), sizeof(double) * m->num_joints));
   Targets skewed = tcpTargets(*m, q);
   skewed.pose[1].R(0, 0) += 0.1;  // not a rotation
-  EXPECT_EQ(solver.solve(skewed.ptr.data(), q.data()).status, BodyStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(skewed.ptr.data(), q.data()).status, SolveStatus::kInvalidInput);
   const Targets good = tcpTargets(*m, q);
   JointVector<double> bad = q;
   bad[3] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(solver.solve(good.ptr.data(), bad.data()).status, BodyStatus::kInvalidInput);
-  EXPECT_EQ(solver.solve(good.ptr.data(), q.data(), bad.data()).status, BodyStatus::kInvalidInput);
-  EXPECT_EQ(solver.solve(good.ptr.data(), q.data()).status, BodyStatus::kSolved);  // and the solver still works
+  EXPECT_EQ(solver.solve(good.ptr.data(), bad.data()).status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(good.ptr.data(), q.data(), bad.data()).status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(solver.solve(good.ptr.data(), q.data()).status, SolveStatus::kSolved);  // and the solver still works
 }
 
 TEST(Nonlinear, UnreachableTargetsGiveFiniteJoints) {
@@ -212,8 +209,8 @@ TEST(Nonlinear, UnreachableTargetsGiveFiniteJoints) {
     const JointVector<double> q = validConfiguration(*m, rng);
     Targets t = tcpTargets(*m, q);
     t.pose[i % 2].p += 5.0 * Eigen::Vector3d(1.0, -0.5, 0.3).normalized();  // 5 m away
-    const WholeBodyResult& r = solver.solve(t.ptr.data(), perturbed(*m, q, 0.05, rng).data());
-    EXPECT_EQ(r.status, BodyStatus::kNoValidSolution);
+    const SolveResult& r = solver.solve(t.ptr.data(), test::nearbyGuess(*m, q, 0.05, rng).data());
+    EXPECT_EQ(r.status, SolveStatus::kNoValidSolution);
     ASSERT_TRUE(r.report.finite);
     for (int j = 0; j < m->num_joints; ++j) ASSERT_TRUE(std::isfinite(r.q[j])) << i;
     ASSERT_GT(r.report.position_error, 1.0);

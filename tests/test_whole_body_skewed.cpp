@@ -1,7 +1,7 @@
 // Whole body with skewed shoulders (axis 2 of both Justin arms tilted 20 deg
 // towards axis 1, still meeting axes 1 and 3): the arm angle then has gaps
 // where no shoulder solution exists. The LM variable maps into the feasible
-// arc of the arm base pose at hand (design notes, point 3), so every
+// arc of the arm base pose at hand (arm_angle_arcs.cpp), so every
 // evaluation in reach gives exact TCPs; the raw arm angle would not.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,8 +10,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "hrik/whole_body_solver.h"
-#include "model_loader.h"
+#include "hrik/solve/whole_body_problem.h"
+#include "hrik/solve/whole_body_solver.h"
+#include "hrik/loader/model_loader.h"
 #include "test_support.h"
 
 namespace hrik {
@@ -47,37 +48,41 @@ TEST(WholeBodySkewed, EveryEvaluationInReachIsExact) {
   const auto m = skewedJustin();
   ASSERT_TRUE(m);
   ASSERT_GT(std::abs(m->arms[0].geometry.axis[0].dot(m->arms[0].geometry.axis[1])), 0.3);
-  WholeBodyOptions o;
+  WholeBodyProblem::Setup setup, raw_setup;
+  raw_setup.map_arm_angles = false;  // the raw arm angle, for comparison
+  const Criteria c;
   WholeBodyProblem mapped, raw;
-  ASSERT_TRUE(mapped.configure(*m, &o));
-  ASSERT_TRUE(raw.configure(*m, &o));
-  ASSERT_TRUE(mapped.mapped[0] && mapped.mapped[1]);
-  raw.mapped = {};  // the raw arm angle, for comparison
+  ASSERT_TRUE(mapped.configure(*m, setup, c));
+  ASSERT_TRUE(raw.configure(*m, raw_setup, c));
+  ASSERT_TRUE(mapped.structure().mapped[0] && mapped.structure().mapped[1]);
+  ASSERT_FALSE(raw.structure().mapped[0] || raw.structure().mapped[1]);
   std::mt19937_64 rng(91);
   int in_reach = 0, raw_missed = 0;
   for (int n = 0; n < 200; ++n) {
     const JointVector<double> q = test::validConfiguration(*m, rng);
     const test::Targets t = test::tcpTargets(*m, q);
-    std::array<double, WholeBodyProblem::NUM_PARAMETERS> x0;
+    std::array<double, kMaxBodyParameters> x0;
     mapped.prepare(t.ptr.data(), q.data(), nullptr, nullptr, x0.data());
     raw.prepare(t.ptr.data(), q.data(), nullptr, nullptr, x0.data());
     for (int k = 0; k < 20; ++k) {
       // LM's trial points: torso near q, any arm-angle variable.
-      std::array<double, WholeBodyProblem::NUM_PARAMETERS> x{};
-      for (int i = 0; i < mapped.num_torso; ++i)
-        x[i] = q[mapped.torso_joint[i]] + std::uniform_real_distribution<double>(-0.1, 0.1)(rng);
-      for (int a = 0; a < m->num_arms; ++a) x[mapped.num_torso + a] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
+      const whole_body::Structure& s = mapped.structure();
+      std::array<double, kMaxBodyParameters> x{};
+      for (int i = 0; i < s.num_torso; ++i)
+        x[i] = q[s.torso_joint[i]] + std::uniform_real_distribution<double>(-0.1, 0.1)(rng);
+      for (int a = 0; a < m->num_arms; ++a) x[s.armAngleIndex(a)] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
       std::array<double, kMaxBodyResiduals> r{};
-      const bool reached = mapped.evaluate(x.data(), r.data(), mapped.point);
+      const bool reached = mapped.residuals(x.data(), r.data());
       bool wrists_in_reach = true;
-      for (int a = 0; a < m->num_arms; ++a) wrists_in_reach = wrists_in_reach && mapped.point.arm[a].reach_excess <= 0.0;
+      for (int a = 0; a < m->num_arms; ++a)
+        wrists_in_reach = wrists_in_reach && mapped.lastPoint().arm[a].reach_excess <= 0.0;
       if (!wrists_in_reach) continue;
       ++in_reach;
       ASSERT_TRUE(reached) << n << " " << k;
-      const ValidityReport report = checkValidity(*m, mapped.point.q.data(), t.ptr.data(), ValidityTolerances());
+      const ValidityReport report = checkValidity(*m, mapped.lastPoint().q.data(), t.ptr.data(), ValidityTolerances());
       ASSERT_LT(report.position_error, 1e-9);
       ASSERT_LT(report.rotation_error, 1e-9);
-      raw_missed += !raw.evaluate(x.data(), r.data(), raw.point);
+      raw_missed += !raw.residuals(x.data(), r.data());
     }
   }
   std::printf("%d evaluations in reach, %d of them missed with the raw arm angle\n", in_reach, raw_missed);
@@ -93,19 +98,18 @@ TEST(WholeBodySkewed, TracksSmoothPathsExactly) {
   std::mt19937_64 rng(92);
   int solves = 0, valid = 0;
   for (int path = 0; path < 6; ++path) {
-    const test::SmoothPath smooth = test::smoothPath(*m, rng);
-    JointVector<double> command = smooth.at(0);
-    test::Targets previous = test::tcpTargets(*m, command);
-    for (int step = 1; step <= 300; ++step) {
-      const test::Targets t = test::tcpTargets(*m, smooth.at(step));
-      const WholeBodyResult& r = solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
-      ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
-      ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
-      valid += r.status == BodyStatus::kSolved;
-      ++solves;
-      command = r.q;
-      previous = t;
-    }
+    test::trackPath(
+        *m, test::smoothPath(*m, rng), 300,
+        [&](const test::Targets& t, const JointVector<double>& command,
+            const test::Targets& previous) -> const SolveResult& {
+          return solver.solve(t.ptr.data(), command.data(), command.data(), previous.ptr.data());
+        },
+        [&](int step, const SolveResult& r) {
+          ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
+          ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
+          valid += r.status == SolveStatus::kSolved;
+          ++solves;
+        });
   }
   std::printf("skewed shoulders: %d of %d tracking solves valid\n", valid, solves);
   EXPECT_GE(valid, solves * 99 / 100);  // the raw arm angle: 97 %

@@ -3,6 +3,14 @@ find_package(orocos_kdl REQUIRED)
 
 add_subdirectory(common)
 
+# Workloads: random and valid configurations, nearby guesses, smooth paths,
+# tracking paths, target sets. Used by the tests, the benchmarks, the
+# experiment and the tools; hrik_core only.
+add_library(hrik_workloads STATIC workloads/src/configurations.cpp workloads/src/targets.cpp workloads/src/paths.cpp
+            workloads/src/tracking_paths.cpp)
+target_include_directories(hrik_workloads PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/workloads/include)
+target_link_libraries(hrik_workloads PUBLIC hrik_core)
+
 # Builds Orocos KDL chains and trees from our Model: the independent
 # implementation that tests and benchmarks compare against.
 add_library(hrik_kdl_bridge kdl_bridge/kdl_from_model.cpp)
@@ -17,60 +25,56 @@ target_link_libraries(hrik_selfmotion PRIVATE hrik_loader hrik_tools_common)
 add_library(hrik_batch_lines batch/target_line.cpp)
 target_include_directories(hrik_batch_lines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/batch)
 target_link_libraries(hrik_batch_lines PUBLIC hrik_tools_common)
-add_executable(hrik_batch batch/batch_main.cpp batch/configurations.cpp)
-target_link_libraries(hrik_batch PRIVATE hrik_batch_lines hrik_loader)
+add_executable(hrik_batch batch/batch_main.cpp)
+target_link_libraries(hrik_batch PRIVATE hrik_batch_lines hrik_loader hrik_workloads)
 
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_bench_kinematics bench/bench_kinematics.cpp)
-  target_link_libraries(hrik_bench_kinematics PRIVATE hrik_loader hrik_kdl_bridge hrik_tools_common)
+  target_link_libraries(hrik_bench_kinematics PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_tools_common)
   target_compile_definitions(hrik_bench_kinematics PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_bench_arm_ik bench/bench_arm_ik.cpp)
-  target_link_libraries(hrik_bench_arm_ik PRIVATE hrik_loader hrik_kdl_bridge hrik_tools_common)
+  target_link_libraries(hrik_bench_arm_ik PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_tools_common)
   target_compile_definitions(hrik_bench_arm_ik PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_bench_whole_body bench/bench_whole_body.cpp)
-  target_link_libraries(hrik_bench_whole_body PRIVATE hrik_loader hrik_kdl_bridge hrik_tools_common)
+  target_link_libraries(hrik_bench_whole_body PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_rt hrik_tools_common)
   target_compile_definitions(hrik_bench_whole_body PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 # Sends TCP targets to the daemon over LCM (tray demo, random, replay).
 add_executable(hrik_target_sender sender/target_sender_main.cpp)
-target_link_libraries(hrik_target_sender PRIVATE hrik_rt hrik_loader hrik_tools_common)
+target_link_libraries(hrik_target_sender PRIVATE hrik_rt hrik_loader hrik_workloads hrik_tools_common)
 target_compile_definitions(hrik_target_sender PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 
-# The source's experiment (docs/experiments.md): error rate and solve time of
+# The reachability experiment (docs/experiments.md): error rate and solve time of
 # every variant and KDL against the deviation of the initial guess.
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_experiment experiments/experiment_main.cpp experiments/experiment_options.cpp
                  experiments/experiment_workload.cpp experiments/experiment_cases.cpp
                  experiments/experiment_report.cpp experiments/progress.cpp
                  experiments/parametrisation_search.cpp)
-  target_link_libraries(hrik_experiment PRIVATE hrik_loader hrik_kdl_bridge hrik_tools_common)
+  target_link_libraries(hrik_experiment PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_tools_common)
   target_compile_definitions(hrik_experiment PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}"
                              HRIK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 
-# Tracking workloads: smooth joint-space paths mapped to TCP targets, and the
-# sequence measures a robot sees (largest step, jumps, reacquisition).
-add_library(hrik_tracking_workloads tracking/tracking_paths.cpp)
-target_include_directories(hrik_tracking_workloads PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tracking)
-target_link_libraries(hrik_tracking_workloads PUBLIC hrik_core)
-
+# Tracking: the sequence measures a robot sees (largest step, jumps,
+# reacquisition) over the tracking paths of hrik_workloads.
 if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_bench_tracking tracking/bench_tracking.cpp)
-  target_include_directories(hrik_bench_tracking PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
-  target_link_libraries(hrik_bench_tracking PRIVATE hrik_tracking_workloads hrik_loader hrik_rt hrik_kdl_bridge hrik_tools_common)
+  target_include_directories(hrik_bench_tracking PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench ${CMAKE_CURRENT_SOURCE_DIR}/tracking)
+  target_link_libraries(hrik_bench_tracking PRIVATE hrik_workloads hrik_loader hrik_rt hrik_kdl_bridge hrik_tools_common)
   target_compile_definitions(hrik_bench_tracking PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 # A user's program tracking a path through hrikd over LCM: streams targets,
 # checks every command (tools/tracking/run_tracking_over_lcm.sh runs it).
 add_executable(hrik_tracking_client tracking/tracking_client_main.cpp)
-target_include_directories(hrik_tracking_client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
-target_link_libraries(hrik_tracking_client PRIVATE hrik_tracking_workloads hrik_rt hrik_loader hrik_tools_common)
+target_include_directories(hrik_tracking_client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench ${CMAKE_CURRENT_SOURCE_DIR}/tracking)
+target_link_libraries(hrik_tracking_client PRIVATE hrik_workloads hrik_rt hrik_loader hrik_tools_common)
 target_compile_definitions(hrik_tracking_client PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")

@@ -11,13 +11,13 @@
 #include <memory>
 #include <string>
 
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 #include "hrik_lcm/joint_state_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
 #include "hrik_rt/message_checks.h"
 #include "hrik_rt/wire_messages.h"
-#include "model_loader.h"
-#include "solver_config.h"
+#include "hrik/loader/model_loader.h"
+#include "hrik/loader/solver_config.h"
 #include "target_line.h"
 
 namespace hrik::fuzz {

@@ -32,7 +32,7 @@
 #include <thread>
 #include <vector>
 
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 #include "hrik_lcm/joint_command_t.hpp"
 #include "hrik_lcm/joint_state_t.hpp"
 #include "hrik_lcm/rt_stats_t.hpp"
@@ -41,7 +41,7 @@
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/joint_interpolator.h"
 #include "hrik_rt/wire_messages.h"
-#include "model_loader.h"
+#include "hrik/loader/model_loader.h"
 #include "main_guard.h"
 #include "options.h"
 #include "process_support.h"

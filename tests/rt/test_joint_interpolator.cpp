@@ -14,7 +14,7 @@
 
 #include "../test_support.h"
 #include "hrik_rt/joint_interpolator.h"
-#include "tracking_paths.h"
+#include "hrik/workloads/tracking_paths.h"
 
 namespace hrik::rt {
 namespace {

@@ -13,16 +13,17 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <string>
 
-#include "configurations.h"
-#include "hrik/solver.h"
+#include "hrik/loader/model_loader.h"
+#include "hrik/loader/solver_config.h"
+#include "hrik/solve/solver.h"
+#include "hrik/workloads/configurations.h"
 #include "main_guard.h"
-#include "model_loader.h"
 #include "options.h"
-#include "solver_config.h"
 #include "target_line.h"
-#include "text_file.h"
+#include "hrik/loader/text_file.h"
 
 namespace {
 
@@ -38,7 +39,7 @@ const char* kUsage =
     "  --make-targets  write N reachable targets instead of solving (FK of random valid configurations)\n"
     "  --seed          seed of --make-targets (default 1)\n"
     "  --init-noise    with --make-targets: also write 'init', the generating configuration plus\n"
-    "                  uniform noise in [-RAD, RAD] per active joint (the source's experiment)\n"
+    "                  uniform noise in [-RAD, RAD] per active joint (as the experiment's guesses)\n"
     "\n"
     "Input line: per arm, in the model's arm order, either 'x y z qw qx qy qz' (position in metres\n"
     "in the root frame, unit quaternion to 1e-6) or '-' for an inactive arm (it holds its joints);\n"
@@ -111,16 +112,14 @@ int makeTargets(const Model& m, const Options& o) {
   LinkFrames<double> frames;
   for (std::int64_t n = 0; n < o.make_targets; ++n) {
     JointVector<double> q{};
-    if (!batch::randomValidConfiguration(m, rng, &q))
+    if (!workloads::validConfiguration(m, rng, 100000, &q))
       startupError("model '" + std::string(m.name.view()) + "': no configuration within the limits found");
     forwardKinematics(m, q.data(), frames.data());
     for (int a = 0; a < m.num_arms; ++a) printPose(out, frames[m.arms[a].tcp_link]);
     if (o.init_noise >= 0) {
       std::fprintf(out, " init");
-      for (int j = 0; j < m.num_joints; ++j) {
-        const double d = m.joints[j].passive ? 0.0 : std::uniform_real_distribution<double>(-o.init_noise, o.init_noise)(rng);
-        std::fprintf(out, " %.17g", q[j] + d);
-      }
+      const JointVector<double> init = workloads::perturbedActiveJoints(m, q, o.init_noise, rng);
+      for (int j = 0; j < m.num_joints; ++j) std::fprintf(out, " %.17g", init[j]);
     }
     std::fprintf(out, "\n");
   }
@@ -156,8 +155,8 @@ int solveAll(const Model& m, const Options& o) {
   if (!solver.valid()) startupError("model '" + std::string(m.name.view()) + "': no solver covers this model");
   std::ifstream file;
   if (o.in != "-") {
-    loader::ErrorSink sink;
-    if (!loader::checkInputFile(o.in, "targets file", kMaxTargetsFileBytes, sink)) startupError(sink.error.what());
+    LoadError error;
+    if (!loader::checkInputFile(o.in, "targets file", kMaxTargetsFileBytes, &error)) startupError(error.what());
     file.open(o.in);
     if (!file) startupError(o.in + ": cannot open the targets file");
   }
@@ -175,7 +174,7 @@ int solveAll(const Model& m, const Options& o) {
   for (int j = 0; j < m.num_joints; ++j) std::fprintf(out, " %s", m.joints[j].name.c_str());
   std::fprintf(out, " reach c1_elbow c2_limits c3_c4_motion c5_singular\n");
 
-  const JointVector<double> mid = batch::midConfiguration(m);
+  const JointVector<double> mid = workloads::midConfiguration(m);
   bool all_solved = true;
   std::string text;
   for (long line = 1; std::getline(in, text); ++line) {

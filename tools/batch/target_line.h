@@ -5,7 +5,6 @@
 #include <array>
 #include <string>
 
-#include "hrik/kinematics.h"
 #include "pose_line.h"
 
 namespace hrik::batch {

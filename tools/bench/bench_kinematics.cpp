@@ -16,8 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "hrik/kinematics.h"
-#include "hrik/srs_analysis.h"
+#include "hrik/model/kinematics.h"
+#include "hrik/srs/analysis.h"
+#include "hrik/workloads/configurations.h"
 #include "kdl_from_model.h"
 #include "bench_common.h"
 #include "main_guard.h"
@@ -71,7 +72,7 @@ int run(int argc, char** argv) {
   std::vector<double> values(kPool);
   std::vector<ArmBranch> branches(kPool);
   for (int s = 0; s < kPool; ++s) {
-    const JointVector<double>& q = configs[s] = bench::randomConfiguration(m, rng);
+    const JointVector<double>& q = configs[s] = workloads::randomConfiguration(m, rng);
     LinkFrames<double> f;
     forwardKinematics(m, q.data(), f.data());
     bases[s] = f[arm.base_link];

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::tools {
 

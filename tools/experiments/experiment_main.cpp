@@ -1,4 +1,4 @@
-// Reproduces the source's experiment (docs/experiments.md): N reachable TCP
+// The reachability experiment (docs/experiments.md): N reachable TCP
 // frames from random valid joint vectors q_valid; for each deviation eps the
 // initial guess q_init = q_valid + U[-1, 1] * eps per joint (or a uniformly
 // random one, "none"); every solver (experiment_cases.h) on the same targets
@@ -23,7 +23,7 @@
 #include "experiment_options.h"
 #include "experiment_report.h"
 #include "experiment_workload.h"
-#include "hrik/validity.h"
+#include "hrik/model/validity.h"
 #include "main_guard.h"
 #include "progress.h"
 

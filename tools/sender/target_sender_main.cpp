@@ -1,6 +1,6 @@
 // hrik_target_sender: publishes TCP targets over LCM, as a robot program
 // would. Modes:
-//   tray    the source's demo: the hands hold a tray fixed in the world while
+//   tray    the daemon's demo: the hands hold a tray fixed in the world while
 //           the base drives a circle (default)
 //   random  reachable targets: the TCPs of a random walk through valid joint
 //           configurations (--step radians per target; large steps make
@@ -29,10 +29,13 @@
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/lcm_bridge.h"
 #include "main_guard.h"
-#include "model_loader.h"
+#include "hrik/loader/model_loader.h"
 #include "options.h"
 #include "pose_line.h"
-#include "text_file.h"
+#include "hrik/loader/text_file.h"
+#include "hrik_rt/target_message.h"
+#include "hrik/workloads/configurations.h"
+#include "hrik/workloads/targets.h"
 
 namespace {
 
@@ -58,10 +61,10 @@ struct Timed {
 };
 
 bool readReplay(const std::string& path, const Model& m, std::vector<Timed>* out) {
-  loader::ErrorSink sink;
+  LoadError error;
   std::string text;
-  if (!loader::readTextFile(path, "replay file", &text, sink)) {
-    std::fprintf(stderr, "hrik_target_sender: %s\n", sink.error.what().c_str());
+  if (!loader::readTextFile(path, "replay file", &text, &error)) {
+    std::fprintf(stderr, "hrik_target_sender: %s\n", error.what().c_str());
     return false;
   }
   std::istringstream in(text);
@@ -156,11 +159,6 @@ int run(int argc, char** argv) {
   std::mt19937_64 rng(o.seed);
   JointVector<double> walk = demo.home();
   hrik_lcm::tcp_targets_t msg{};
-  msg.num_arms = static_cast<int8_t>(m.num_arms);
-  for (int a = 0; a < m.num_arms; ++a) msg.arm_name.push_back(std::string(m.arms[a].name.view()));
-  msg.active.assign(m.num_arms, true);
-  msg.position.assign(m.num_arms, std::vector<double>(3));
-  msg.orientation.assign(m.num_arms, std::vector<double>(4));
 
   const std::int64_t period = static_cast<std::int64_t>(1e9 / o.rate);
   const std::int64_t t0 = monotonicNs();
@@ -180,32 +178,13 @@ int run(int argc, char** argv) {
       if (o.mode == "tray") {
         demo.targetsAt(t, target.pose.data());
       } else {
-        // One random step that stays within every limit (bounded tries).
-        for (int tries = 0; tries < 100; ++tries) {
-          JointVector<double> next = walk;
-          for (int j = 0; j < m.num_joints; ++j)
-            next[j] += std::uniform_real_distribution<double>(-o.step, o.step)(rng);
-          applyPassiveCouplings(m, next.data());
-          if (limitViolation(m, next.data()) <= 0) {
-            walk = next;
-            break;
-          }
-        }
-        LinkFrames<double> f;
-        forwardKinematics(m, walk.data(), f.data());
-        for (int a = 0; a < m.num_arms; ++a) target.pose[a] = f[m.arms[a].tcp_link];
+        workloads::randomWalkStep(m, o.step, rng, walk);
+        target.pose = workloads::tcpTargets(m, walk).pose;
       }
       target.active.fill(true);
     }
-    for (int a = 0; a < m.num_arms; ++a) {
-      msg.active[a] = target.active[a];
-      const Eigen::Quaterniond q(target.pose[a].R);
-      for (int c = 0; c < 3; ++c) msg.position[a][c] = target.pose[a].p[c];
-      msg.orientation[a] = {q.w(), q.x(), q.y(), q.z()};
-    }
-    msg.seq = o.first_seq + sent++;
     if (!o.clock_offset_file.empty()) readRealtimeOffsetFile(o.clock_offset_file.c_str());
-    msg.utime = realtimeUs();
+    encodeTargets(m, target.pose.data(), target.active.data(), o.first_seq + sent++, realtimeUs(), msg);
     lcm.publish(o.channel, &msg);
   }
   std::fprintf(stderr, "hrik_target_sender: sent %lld targets on %s\n", static_cast<long long>(sent), o.channel.c_str());

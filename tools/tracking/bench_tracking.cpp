@@ -24,16 +24,16 @@
 #include <string>
 #include <vector>
 
-#include "hrik/solver.h"
+#include "hrik/solve/solver.h"
 #include "hrik_rt/demo_targets.h"
 #include "kdl_from_model.h"
 #include "latency_stats.h"
 #include "main_guard.h"
 #include "options.h"
-#include "model_loader.h"
-#include "solver_config.h"
+#include "hrik/loader/model_loader.h"
+#include "hrik/loader/solver_config.h"
 #include "tracking_metrics.h"
-#include "tracking_paths.h"
+#include "hrik/workloads/tracking_paths.h"
 
 namespace {
 

@@ -30,8 +30,8 @@
 #include "latency_stats.h"
 #include "main_guard.h"
 #include "options.h"
-#include "model_loader.h"
-#include "tracking_paths.h"
+#include "hrik/loader/model_loader.h"
+#include "hrik/workloads/tracking_paths.h"
 
 namespace {
 

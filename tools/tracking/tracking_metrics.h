@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::workloads {
 

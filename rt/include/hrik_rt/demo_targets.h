@@ -1,10 +1,10 @@
 #pragma once
-// The source's demo as a target stream: both hands hold a tray fixed in the
+// The tray demo as a target stream: both hands hold a tray fixed in the
 // world while the base drives a circle (turning with it), so in the robot's
 // root frame both TCP targets move. For one-arm models the hand holds its
 // pose in the world the same way. Used by the daemon's built-in demo and by
 // the target sender.
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::rt {
 
@@ -22,6 +22,8 @@ class TrayDemo {
   const JointVector<double>& home() const { return home_; }
   // TCP targets in the root frame at time t (seconds since the demo began).
   void targetsAt(double t, Pose<double>* targets) const;
+  // The same at a point of the lap: angle 2 pi t / lap_seconds.
+  void targetsAtAngle(double angle, Pose<double>* targets) const;
 
  private:
   const Model& model_;

@@ -36,7 +36,7 @@
 //   above still apply. Once the setpoint has arrived and no new goal came,
 //   the goal is approached as by setGoal and reached exactly.
 // Allocation-free, bounded work per tick.
-#include "hrik/kinematics.h"
+#include "hrik/model/kinematics.h"
 
 namespace hrik::rt {
 

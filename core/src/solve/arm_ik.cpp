@@ -1,0 +1,133 @@
+#include "hrik/solve/arm_ik.h"
+
+#include <algorithm>
+
+namespace hrik {
+
+namespace {
+
+// The criteria are soft: an arm-angle step below 1e-6 (|psi| + 1e-6) rad or
+// a cost change below 5e-11 is converged; the TCP is exact regardless.
+LmStopRule stopRule(int max_iterations) { return {max_iterations, 5e-11, 1e-6}; }
+
+}  // namespace
+
+ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options, const Criteria& criteria)
+    : model_(model),
+      arm_valid_(arm >= 0 && arm < model.num_arms),
+      arm_(model.arms[arm_valid_ ? arm : 0]),
+      options_(options),
+      weights_(criteria),
+      autodiff_(criteria_),
+      numeric_(differences_, LastJacobian::kCompute) {
+  options_.search_levels = std::clamp(options_.search_levels, 0, 16);
+  criteria_.geometry = &arm_.geometry;
+  criteria_.criteria = &weights_;
+  differences_.criteria = &criteria_;
+  differences_.step = options.difference_step;
+  applyStopRule(stopRule(options.max_iterations), lm_autodiff_.options);
+  applyStopRule(stopRule(options.max_iterations), lm_numeric_.options);
+}
+
+void ArmIkSolver::setBudget(const SolveBudget& budget) {
+  const int n = budget.iterationsWithin(options_.max_iterations);
+  lm_autodiff_.options.max_num_iterations = lm_numeric_.options.max_num_iterations = n;
+}
+
+ArmSolution<double> ArmIkSolver::refine(double& psi) {
+  Eigen::Matrix<double, 1, 1> x(psi);
+  if (options_.derivatives == Derivatives::kAutomatic) {
+    result_.iterations += lm_autodiff_.Solve(autodiff_, &x).iterations;
+  } else {
+    numeric_.forget();  // the criteria changed since the last run
+    result_.iterations += runLm(lm_numeric_, numeric_, x);
+  }
+  psi = wrapAngle(x(0));
+  return solveArm(arm_.geometry, criteria_.base, criteria_.target, ArmAlgorithm::kArmAngle, psi, criteria_.branch);
+}
+
+CriteriaValues ArmAngleCriteria::valuesOf(const ArmSolution<double>& s) const {
+  double r[kResiduals];
+  residualsOf(s, r);
+  CriteriaValues v;
+  for (int k = 0; k < kArmJoints; ++k) {
+    v.motion += r[ArmLayout::motion(k)] * r[ArmLayout::motion(k)];
+    v.limits += r[ArmLayout::limit(k)] * r[ArmLayout::limit(k)];
+  }
+  v.singular = r[ArmLayout::singular()] * r[ArmLayout::singular()];
+  return v;
+}
+
+bool ArmIkSolver::withinLimits(ArmSolution<double>& s) const { return fitArmToLimits(s, criteria_.limits); }
+
+const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* q_init) {
+  ArmIkResult& r = result_;
+  r = ArmIkResult();
+  bool finite = true;
+  for (int j = 0; j < model_.num_joints; ++j) {
+    r.q[j] = q_init[j];
+    finite = finite && std::isfinite(q_init[j]);
+  }
+  if (!arm_valid_ || !finite || !isValidTarget(target)) {
+    r.status = SolveStatus::kInvalidInput;
+    return r;
+  }
+  // Passive joints follow their couplings, whatever q_init held for them: the
+  // arm base (and the final check) must see the same torso.
+  applyPassiveCouplings(model_, r.q.data());
+  const SrsGeometry& g = arm_.geometry;
+  LinkFrames<double> frames;
+  forwardKinematics(model_, r.q.data(), frames.data());
+  criteria_.base = frames[arm_.base_link];
+  criteria_.target = target;
+  double qa[kArmJoints];
+  for (int k = 0; k < kArmJoints; ++k) {
+    qa[k] = r.q[arm_.joint[k]];
+    criteria_.reference[k] = qa[k];
+    const JointRange lim = jointLimits(model_, arm_.joint[k], r.q.data());
+    criteria_.limits.lower[k] = lim.lower;
+    criteria_.limits.upper[k] = lim.upper;
+  }
+  if (prepareArmTarget(g, criteria_.base, target).reach_excess > ArmSolveOptions().reach_tolerance) {
+    r.status = SolveStatus::kOutOfReach;
+    return r;
+  }
+
+  // Warm start: the initial configuration's own branch and arm angle.
+  const ArmBranch own = branchOf(g, ArmAlgorithm::kArmAngle, qa);
+  double psi = armAngleOf(g, qa);
+  criteria_.branch = own;
+  ArmSolution<double> best = refine(psi);
+  bool found = withinLimits(best);
+
+  // Complete search, coarse to fine from the initial arm angle, the initial
+  // branch first; the first valid sample is polished by LM, kept if the
+  // polish stays within the limits.
+  if (!found) {
+    r.searched = true;
+    const ArmSearchResult sr = searchArmAngle(g, criteria_.base, target, criteria_.limits, psi, own, options_.search_levels);
+    r.evaluations = sr.samples;
+    if (sr.found) {
+      found = true;
+      criteria_.branch = sr.branch;
+      psi = sr.psi;
+      best = sr.solution;
+      double refined_psi = psi;
+      ArmSolution<double> refined = refine(refined_psi);
+      if (withinLimits(refined)) best = refined, psi = refined_psi;
+    }
+  }
+
+  r.branch = criteria_.branch;
+  r.arm_angle = psi;
+  r.criteria = criteria_.valuesOf(best);
+  for (int k = 0; k < kArmJoints; ++k) r.q[arm_.joint[k]] = best.q[k];
+  applyPassiveCouplings(model_, r.q.data());
+  std::array<const Pose<double>*, kMaxArms> targets{};
+  for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
+  r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
+  r.status = r.report.valid ? SolveStatus::kSolved : SolveStatus::kNoValidSolution;
+  return r;
+}
+
+}  // namespace hrik
