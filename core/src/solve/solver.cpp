@@ -18,15 +18,11 @@ bool isSingleArm(const Model& m) {
 }
 
 // The variant decides the restarts, so a config that sets restarts for the
-// iterative variant does not silently change the real-time one.
-WholeBodyOptions bodyOptions(const SolverSettings& s) {
-  WholeBodyOptions o = s.whole_body;
-  switch (s.variant) {
-    case SolverVariant::kSubchains: o.restarts = 0; break;
-    case SolverVariant::kSubchainsIterative:
-    case SolverVariant::kNonlinear: break;
-  }
-  return o;
+// iterative variant does not silently change the real-time one: subchains
+// restarts only when a budget asks to acquire.
+SolveBudget variantBudget(SolverVariant v, SolveBudget b) {
+  if (v == SolverVariant::kSubchains && !b.acquire) b.restarts = SolveBudget::kNoRestarts;
+  return b;
 }
 
 }  // namespace
@@ -62,13 +58,14 @@ Solver::Solver(const Model& model, const SolverSettings& settings)
     arm_.emplace(model, 0, settings.arm, settings.criteria);
     valid_ = true;
   } else {
-    valid_ = body_.emplace(model, bodyOptions(settings), settings.criteria).valid();
+    valid_ = body_.emplace(model, settings.whole_body, settings.criteria).valid();
   }
+  setBudget(SolveBudget());
 }
 
 void Solver::setBudget(const SolveBudget& budget) {
   if (arm_) arm_->setBudget(budget);
-  if (body_) body_->setBudget(budget);
+  if (body_) body_->setBudget(variantBudget(settings_.variant, budget));
   if (nonlinear_) nonlinear_->setBudget(budget);
 }
 

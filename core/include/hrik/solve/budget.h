@@ -7,11 +7,32 @@
 
 namespace hrik {
 
+// An anytime budget: the solver asks between its stages (warm start, local
+// search, each restart) whether to go on, and returns the best result found
+// when told to stop. The core reads no clock: the real-time task passes one
+// that reads its own (a fixed point inside the IK period), tests may pass
+// one that counts. passed() must be cheap and allocation-free.
+class Deadline {
+ public:
+  virtual bool passed() const = 0;
+
+ protected:
+  ~Deadline() = default;
+};
+
 struct SolveBudget {
   static constexpr int kConfigured = 0;
   static constexpr int kNoRestarts = -1;
   int max_iterations = kConfigured;  // > 0: at most this many LM iterations per run; otherwise as configured
   int restarts = kConfigured;        // > 0: at most this many restarts; 0: as configured; < 0: none
+  // Optional, not owned, must outlive the solves: stop searching once passed.
+  // The first stage (the warm start) always runs.
+  const Deadline* deadline = nullptr;
+  // Acquisition (the first target, or one after a hold or an unreachable
+  // stretch): search with the configured restarts whatever the variant, so
+  // the real-time variant, which never restarts while tracking, can start
+  // from anywhere. Meant with a deadline.
+  bool acquire = false;
 
   // The iterations and restarts to use, given the configured ones.
   int iterationsWithin(int configured) const {

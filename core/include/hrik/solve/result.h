@@ -13,6 +13,10 @@ struct SolveResult {
   SolveStatus status = SolveStatus::kInvalidInput;
   int iterations = 0;       // LM iterations, all runs together
   int restarts = 0;         // restarts that ran (the whole body's restart variant)
+  // Tracking (q_previous given): the largest joint step from q_previous as a
+  // fraction of that joint's step bound (hrik/solve/continuity.h); above 1
+  // only with kReconfiguration or an invalid result. 0 without q_previous.
+  double step = 0;
   CriteriaValues criteria;  // each criterion at q (zeros from the nonlinear baseline)
   ValidityReport report;    // TCP errors, limit and coupling violations of q
   std::chrono::nanoseconds solve_time{0};  // steady clock over the whole solve; set by hrik::Solver

@@ -13,6 +13,7 @@
 #include "hrik/solve/arm_ik.h"
 #include "hrik/solve/nonlinear_solver.h"
 #include "hrik/solve/budget.h"
+#include "hrik/solve/continuity.h"
 #include "hrik/solve/result.h"
 #include "hrik/solve/status.h"
 #include "hrik/solve/whole_body_solver.h"
@@ -50,8 +51,9 @@ WholeBodyOptions defaultWholeBodySettings();  // WholeBodyOptions with restarts 
 struct SolverSettings {
   SolverVariant variant = SolverVariant::kSubchains;
   Criteria criteria;  // weights and margins of the criteria, for whichever solver runs
-  // whole_body.restarts is used by subchains-iterative only; subchains runs
-  // with 0 whatever it holds.
+  Continuity continuity;  // tracking: the step bound of every joint per solve
+  // whole_body.restarts: every solve of subchains-iterative; subchains only
+  // restarts to acquire (SolveBudget::acquire), never while tracking.
   WholeBodyOptions whole_body = defaultWholeBodySettings();
   ArmIkOptions arm;  // single-arm mode
   NonlinearOptions nonlinear;  // the nonlinear variant (any model)

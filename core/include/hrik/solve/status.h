@@ -14,6 +14,8 @@ namespace hrik {
 
 enum class SolveStatus : std::uint8_t {
   kSolved,           // valid: every active TCP within tolerance, every joint within its limits
+  kReconfiguration,  // valid as kSolved, but tracking found none within the step bound of q_previous:
+                     // some joint moves further than one IK period allows (a jump the program must see)
   kNoValidSolution,  // not valid; q is the solver's best attempt (finite)
   kOutOfReach,       // single-arm solver only: no arm angle reaches the target (proved before any iteration)
   kInvalidInput,     // non-finite values, a non-orthonormal rotation, or a solver that is not valid()
@@ -22,11 +24,15 @@ enum class SolveStatus : std::uint8_t {
 inline const char* toString(SolveStatus s) {
   switch (s) {
     case SolveStatus::kSolved: return "solved";
+    case SolveStatus::kReconfiguration: return "reconfiguration";
     case SolveStatus::kNoValidSolution: return "no-valid-solution";
     case SolveStatus::kOutOfReach: return "out-of-reach";
     case SolveStatus::kInvalidInput: return "invalid-input";
   }
   return "?";
 }
+
+// q reaches every active target within the limits (a reconfiguration too).
+inline bool isValid(SolveStatus s) { return s == SolveStatus::kSolved || s == SolveStatus::kReconfiguration; }
 
 }  // namespace hrik

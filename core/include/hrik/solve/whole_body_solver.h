@@ -89,6 +89,8 @@ class WholeBodySolver {
   const Model& model_;
   const WholeBodyOptions options_;
   int max_iterations_, restarts_;  // within options_, by the budget
+  const Deadline* deadline_ = nullptr;  // the budget's, if any: no restart starts once passed
+  bool pastDeadline() const { return deadline_ != nullptr && deadline_->passed(); }
   bool valid_ = false;
   WholeBodyProblem problem_;
   // Two arms on a small torso (Justin), and anything else.

@@ -120,7 +120,7 @@ void WholeBodySolver::restart(SolveResult& r) {
   WholeBodyProblem& p = problem_;
   SplitMix64 rng{options_.seed};
   JointVector<double> torso = p.best().q;
-  for (int k = 0; k < restarts_ && !p.best().valid(); ++k) {
+  for (int k = 0; k < restarts_ && !p.best().valid() && !pastDeadline(); ++k) {
     if (k > 0) {
       for (int draw = 0; draw < options_.restart_draws; ++draw) {
         drawTorsoPose(p.structure(), p.solveData().held, rng, torso);

@@ -38,6 +38,7 @@ WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& opt
 void WholeBodySolver::setBudget(const SolveBudget& budget) {
   max_iterations_ = budget.iterationsWithin(options_.max_iterations);
   restarts_ = budget.restartsWithin(options_.restarts);
+  deadline_ = budget.deadline;
   lm_small_.options.max_num_iterations = lm_large_.options.max_num_iterations = max_iterations_;
 }
 

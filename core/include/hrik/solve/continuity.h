@@ -1,0 +1,39 @@
+#pragma once
+// Tracking: how far a joint may move in one solve. A solve given the
+// previous command (q_previous) continues it: every joint within its step
+// bound, min(max_step, velocity limit * period), or the result is a flagged
+// reconfiguration (SolveStatus::kReconfiguration). The benchmarks' "jump" is
+// a step beyond this same bound, so what the solvers promise and what the
+// figures count are one definition.
+#include <algorithm>
+#include <cmath>
+
+#include "hrik/math/scalar.h"
+#include "hrik/model/model.h"
+
+namespace hrik {
+
+struct Continuity {
+  double period = 0.01;   // seconds between solves (the IK period)
+  double max_step = 0.1;  // radians: no joint moves further in one solve, however fast it may go
+};
+
+// Joint j's step bound (radians): max_step, or less where the velocity limit
+// over one period is less.
+inline double stepBound(const Model& m, int j, const Continuity& c) {
+  const double v = m.joints[j].velocity;
+  return std::isfinite(v) && v > 0.0 ? std::min(c.max_step, v * c.period) : c.max_step;
+}
+
+// The largest |q_j - q_previous_j| / stepBound over the active joints
+// (passive joints follow their couplings and are not counted).
+inline double largestStep(const Model& m, const double* q, const double* q_previous, const Continuity& c) {
+  double worst = 0.0;
+  for (int j = 0; j < m.num_joints; ++j) {
+    if (m.joints[j].passive) continue;
+    worst = std::max(worst, std::abs(q[j] - q_previous[j]) / stepBound(m, j, c));
+  }
+  return worst;
+}
+
+}  // namespace hrik
