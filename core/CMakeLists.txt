@@ -8,6 +8,7 @@ add_library(hrik_core
   src/srs/analysis.cpp
   src/srs/arm_rates.cpp
   src/srs/arm_search.cpp
+  src/srs/arm_continuation.cpp
   src/solve/arm_ik.cpp
   src/solve/whole_body/problem.cpp
   src/solve/whole_body/evaluation.cpp
@@ -15,6 +16,7 @@ add_library(hrik_core
   src/solve/whole_body/implicit_jacobian.cpp
   src/solve/whole_body/difference_jacobian.cpp
   src/solve/whole_body/restarts.cpp
+  src/solve/whole_body/continuation.cpp
   src/solve/whole_body/solver.cpp
   src/solve/solver.cpp
   src/solve/nonlinear_problem.cpp

@@ -24,6 +24,7 @@ add_executable(hrik_tests
   test_solver_config.cpp
   test_solver.cpp
   test_tiny_solver_contract.cpp
+  test_tracking.cpp
   test_criteria.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads Ceres::ceres GTest::gtest_main)

@@ -117,9 +117,16 @@ TEST(NoAllocation, SingleArmSolverIncludingTheSearch) {
   }
   int searched = 0;
   AllocationGuard guard;
-  for (int n = 0; n < 3000; ++n) searched += solver.solve(targets[n % 256], guesses[n % 256].data()).searched;
+  int tracked_far = 0;
+  for (int n = 0; n < 3000; ++n) {
+    searched += solver.solve(targets[n % 256], guesses[n % 256].data()).searched;
+    // Tracking from an unrelated previous command: the local search runs too.
+    const ArmIkResult& r = solver.solve(targets[n % 256], guesses[n % 256].data(), guesses[(n + 1) % 256].data());
+    tracked_far += r.status == SolveStatus::kReconfiguration;
+  }
   EXPECT_EQ(guard.stop(), 0);
   EXPECT_GT(searched, 0);
+  EXPECT_GT(tracked_far, 0);
 }
 
 TEST(NoAllocation, WholeBodySolverOnJustin) {

@@ -78,7 +78,7 @@ TEST(WholeBody, TracksSmoothTwoArmPathsExactly) {
           worst_r = std::max(worst_r, r.report.rotation_error);
           ASSERT_LT(r.report.position_error, 1e-9) << "path " << path << " step " << step;
           ASSERT_LT(r.report.rotation_error, 1e-9) << "path " << path << " step " << step;
-          valid += r.status == SolveStatus::kSolved;
+          valid += isValid(r.status);  // a reconfiguration reaches the TCPs too (its steps: test_tracking.cpp)
           ++solves;
         });
   }

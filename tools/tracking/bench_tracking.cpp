@@ -95,8 +95,12 @@ Options parse(int argc, char** argv) {
 // in, a configuration and whether it is valid out.
 struct Tracker {
   std::string name;
+  // acquire: the first target, or the first after a failure: solved cold
+  // with the acquisition budget, as the daemon does; otherwise the solve
+  // continues last.
   std::function<bool(const Pose<double>* const* targets, const Pose<double>* const* previous_targets,
-                     const JointVector<double>& last, JointVector<double>* out, bool* reconfiguration)>
+                     const JointVector<double>& last, bool acquire, JointVector<double>* out,
+                     bool* reconfiguration)>
       solve;
 };
 
@@ -187,11 +191,17 @@ int run(int argc, char** argv) {
     auto ours = [&](const std::string& name, const SolverSettings& s) {
       auto solver = std::make_shared<Solver>(m, s);
       trackers.push_back({name, [solver](const Pose<double>* const* t, const Pose<double>* const* prev,
-                                         const JointVector<double>& last, JointVector<double>* out, bool* flagged) {
-                            const SolveResult& r = solver->solve(t, last.data(), last.data(), prev);
+                                         const JointVector<double>& last, bool acquire, JointVector<double>* out,
+                                         bool* flagged) {
+                            SolveBudget budget;
+                            budget.acquire = acquire;
+                            solver->setBudget(budget);
+                            const SolveResult& r = acquire ? solver->solve(t, last.data())
+                                                           : solver->solve(t, last.data(), last.data(), prev);
                             *out = r.q;
-                            *flagged = false;
-                            return r.status == SolveStatus::kSolved;
+                            // An acquisition moves as a flagged reconfiguration too (the daemon's).
+                            *flagged = acquire || r.status == SolveStatus::kReconfiguration;
+                            return isValid(r.status);
                           }});
     };
     ours(std::string("hrik ") + toString(settings.variant), settings);
@@ -223,7 +233,7 @@ int run(int argc, char** argv) {
       k->nrjl = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(k->chain, lo, hi, *k->fk, *k->vel, 500, 1e-9);
       auto kdl = [&m, k, nj](auto* ik) {
         return [&m, k, nj, ik](const Pose<double>* const* t, const Pose<double>* const*,
-                               const JointVector<double>& last, JointVector<double>* out, bool* flagged) {
+                               const JointVector<double>& last, bool, JointVector<double>* out, bool* flagged) {
           KDL::JntArray init(nj), q(nj);
           for (unsigned i = 0; i < nj; ++i) init(i) = last[k->joints[i]];
           ik->CartToJnt(init, toKdl(*t[0]), q);
@@ -268,14 +278,16 @@ int run(int argc, char** argv) {
           SequenceStats stats(kPeriod);
           JointVector<double> last = demo.home(), q;
           std::array<const Pose<double>*, kMaxArms> now{}, before{};
-          bool have_before = false;
+          bool have_before = false, failed = true;
           for (const auto& poses : path) {
             for (int a = 0; a < m.num_arms; ++a) now[a] = &poses[a];
             bool flagged = false;
             const auto t0 = Clock::now();
-            const bool ok = tr.solve(now.data(), have_before ? before.data() : nullptr, last, &q, &flagged);
+            const bool ok =
+                tr.solve(now.data(), have_before ? before.data() : nullptr, last, failed, &q, &flagged);
+            failed = !ok;
             const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-            const Step step = stepBetween(m, last, q, kPeriod);
+            const Step step = stepBetween(m, last, q, Continuity{kPeriod});
             stats.add(ok, step, us, flagged);
             if (ok) {
               last = q;

@@ -8,28 +8,27 @@
 #include <vector>
 
 #include "hrik/model/kinematics.h"
+#include "hrik/solve/continuity.h"
 
 namespace hrik::workloads {
 
-// A jump: a joint moving more than this in one IK period (seconds): more than
-// 0.1 rad, or more than its velocity limit allows in the period.
-inline double jumpThreshold(const Model& m, int j, double period) {
-  const double v = m.joints[j].velocity;
-  return std::min(0.1, std::isfinite(v) && v > 0 ? v * period : 0.1);
-}
 
-// The largest joint step from a to b, and whether any joint jumped.
+// The largest joint step from a to b, and whether any joint jumped: moved
+// beyond its step bound (hrik/solve/continuity.h, the bound the solvers keep:
+// 0.1 rad, or less where the velocity limit over the period is less).
 struct Step {
   double largest = 0;
   int joint = -1;  // the joint of the largest step
   bool jump = false;
 };
-inline Step stepBetween(const Model& m, const JointVector<double>& a, const JointVector<double>& b, double period) {
+inline Step stepBetween(const Model& m, const JointVector<double>& a, const JointVector<double>& b,
+                        const Continuity& c) {
   Step s;
   for (int j = 0; j < m.num_joints; ++j) {
+    if (m.joints[j].passive) continue;  // follows its coupling, as largestStep counts
     const double d = std::abs(b[j] - a[j]);
     if (d > s.largest) s.largest = d, s.joint = j;
-    s.jump = s.jump || d > jumpThreshold(m, j, period) * (1.0 + 1e-9);
+    s.jump = s.jump || d > stepBound(m, j, c) * (1.0 + 1e-9);
   }
   return s;
 }

@@ -12,12 +12,14 @@ LmStopRule stopRule(int max_iterations) { return {max_iterations, 5e-11, 1e-6}; 
 
 }  // namespace
 
-ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options, const Criteria& criteria)
+ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options, const Criteria& criteria,
+                         const Continuity& continuity)
     : model_(model),
       arm_valid_(arm >= 0 && arm < model.num_arms),
       arm_(model.arms[arm_valid_ ? arm : 0]),
       options_(options),
       weights_(criteria),
+      continuity_(continuity),
       autodiff_(criteria_),
       numeric_(differences_, LastJacobian::kCompute) {
   options_.search_levels = std::clamp(options_.search_levels, 0, 16);
@@ -51,7 +53,7 @@ CriteriaValues ArmAngleCriteria::valuesOf(const ArmSolution<double>& s) const {
   residualsOf(s, r);
   CriteriaValues v;
   for (int k = 0; k < kArmJoints; ++k) {
-    v.motion += r[ArmLayout::motion(k)] * r[ArmLayout::motion(k)];
+    v.motion += r[ArmLayout::motion(k)] * r[ArmLayout::motion(k)] + r[ArmLayout::step(k)] * r[ArmLayout::step(k)];
     v.limits += r[ArmLayout::limit(k)] * r[ArmLayout::limit(k)];
   }
   v.singular = r[ArmLayout::singular()] * r[ArmLayout::singular()];
@@ -60,13 +62,38 @@ CriteriaValues ArmAngleCriteria::valuesOf(const ArmSolution<double>& s) const {
 
 bool ArmIkSolver::withinLimits(ArmSolution<double>& s) const { return fitArmToLimits(s, criteria_.limits); }
 
-const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* q_init) {
+ArmContinuation ArmIkSolver::continuation() const {
+  ArmContinuation c;
+  c.reference = criteria_.reference;
+  c.inv_step_bound = criteria_.inv_step_bound;
+  return c;
+}
+
+bool ArmIkSolver::continueLocally(double& psi, ArmSolution<double>& best) {
+  const ArmContinuation c = continuation();
+  double local_psi = psi;
+  ArmBranch local_branch = criteria_.branch;
+  ArmSolution<double> local;
+  const double step = nearestArmSolution(arm_.geometry, criteria_.base, criteria_.target, criteria_.limits, c,
+                                         options_.local_search, local_psi, local_branch, local);
+  if (!reachesTarget(local.status)) return false;
+  criteria_.branch = local_branch;
+  best = local, psi = local_psi;
+  if (step > 1.0) return true;  // nothing within the bound: the nearest (a reconfiguration)
+  // LM trades the criteria from there, kept if it stays within limits and bound.
+  double refined_psi = local_psi;
+  ArmSolution<double> refined = refine(refined_psi);
+  if (withinLimits(refined) && armStep(refined, c) <= 1.0) best = refined, psi = refined_psi;
+  return true;
+}
+
+const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* q_init, const double* q_previous) {
   ArmIkResult& r = result_;
   r = ArmIkResult();
   bool finite = true;
   for (int j = 0; j < model_.num_joints; ++j) {
     r.q[j] = q_init[j];
-    finite = finite && std::isfinite(q_init[j]);
+    finite = finite && std::isfinite(q_init[j]) && (q_previous == nullptr || std::isfinite(q_previous[j]));
   }
   if (!arm_valid_ || !finite || !isValidTarget(target)) {
     r.status = SolveStatus::kInvalidInput;
@@ -83,7 +110,8 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   double qa[kArmJoints];
   for (int k = 0; k < kArmJoints; ++k) {
     qa[k] = r.q[arm_.joint[k]];
-    criteria_.reference[k] = qa[k];
+    criteria_.reference[k] = q_previous ? q_previous[arm_.joint[k]] : qa[k];
+    criteria_.inv_step_bound[k] = 1.0 / stepBound(model_, arm_.joint[k], continuity_);
     const JointRange lim = jointLimits(model_, arm_.joint[k], r.q.data());
     criteria_.limits.lower[k] = lim.lower;
     criteria_.limits.upper[k] = lim.upper;
@@ -93,12 +121,18 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     return r;
   }
 
-  // Warm start: the initial configuration's own branch and arm angle.
-  const ArmBranch own = branchOf(g, ArmAlgorithm::kArmAngle, qa);
-  double psi = armAngleOf(g, qa);
+  // Warm start: the initial configuration's own branch and arm angle; when
+  // tracking, the previous command's, continued through a singular crossing.
+  const bool tracking = q_previous != nullptr;
+  criteria_.tracking = tracking;
+  const double* seed = tracking ? criteria_.reference.data() : qa;
+  ArmBranch own = branchOf(g, ArmAlgorithm::kArmAngle, seed);
+  double psi = armAngleOf(g, seed);
+  if (tracking) seedNearReference(g, criteria_.base, target, continuation(), psi, own);
   criteria_.branch = own;
   ArmSolution<double> best = refine(psi);
-  bool found = withinLimits(best);
+  bool found = withinLimits(best) && (!tracking || armStep(best, continuation()) <= 1.0);
+  if (!found && tracking) found = continueLocally(psi, best);
 
   // Complete search, coarse to fine from the initial arm angle, the initial
   // branch first; the first valid sample is polished by LM, kept if the
@@ -120,13 +154,16 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
 
   r.branch = criteria_.branch;
   r.arm_angle = psi;
+  if (tracking) r.step = armStep(best, continuation());
   r.criteria = criteria_.valuesOf(best);
   for (int k = 0; k < kArmJoints; ++k) r.q[arm_.joint[k]] = best.q[k];
   applyPassiveCouplings(model_, r.q.data());
   std::array<const Pose<double>*, kMaxArms> targets{};
   for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
   r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
-  r.status = r.report.valid ? SolveStatus::kSolved : SolveStatus::kNoValidSolution;
+  r.status = !r.report.valid ? SolveStatus::kNoValidSolution
+             : r.step > 1.0  ? SolveStatus::kReconfiguration
+                             : SolveStatus::kSolved;
   return r;
 }
 

@@ -55,10 +55,10 @@ Solver::Solver(const Model& model, const SolverSettings& settings)
   if (settings.variant == SolverVariant::kNonlinear) {
     valid_ = nonlinear_.emplace(model, settings.nonlinear, settings.criteria).valid();
   } else if (single_arm_) {
-    arm_.emplace(model, 0, settings.arm, settings.criteria);
+    arm_.emplace(model, 0, settings.arm, settings.criteria, settings.continuity);
     valid_ = true;
   } else {
-    valid_ = body_.emplace(model, settings.whole_body, settings.criteria).valid();
+    valid_ = body_.emplace(model, settings.whole_body, settings.criteria, settings.continuity).valid();
   }
   setBudget(SolveBudget());
 }
@@ -79,7 +79,7 @@ const SolveResult& Solver::solve(const Pose<double>* const* targets, const doubl
   } else if (nonlinear_) {
     result_ = nonlinear_->solve(targets, q_init, q_previous);
   } else if (arm_) {
-    solveSingleArm(targets, q_init);
+    solveSingleArm(targets, q_init, q_previous);
   } else {
     result_ = body_->solve(targets, q_init, q_previous, previous_targets);
   }
@@ -87,10 +87,10 @@ const SolveResult& Solver::solve(const Pose<double>* const* targets, const doubl
   return result_;
 }
 
-void Solver::solveSingleArm(const Pose<double>* const* targets, const double* q_init) {
+void Solver::solveSingleArm(const Pose<double>* const* targets, const double* q_init, const double* q_previous) {
   SolveResult& r = result_;
   if (targets[0] != nullptr) {
-    r = static_cast<const SolveResult&>(arm_->solve(*targets[0], q_init));
+    r = static_cast<const SolveResult&>(arm_->solve(*targets[0], q_init, q_previous));
     return;
   }
   // The only arm inactive: hold everything, recouple, report the limits.

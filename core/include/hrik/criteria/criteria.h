@@ -9,6 +9,8 @@
 //   c3/c4  joint motion from the previous command, costlier while the TCP
 //          targets stand still (motion.h)
 //   c5     distance to the closed forms' singularities (singularity.h)
+//   c6     tracking: each joint's step from the previous command within its
+//          bound, with c3 and c5 weighted for tracking (step.h)
 //
 // Each criterion is one header: its residual and the residual's slope over
 // the criterion's argument (a gap, a distance, an angle), so no solver writes
@@ -36,6 +38,8 @@ struct Criteria {
   double reach_margin = 1e-4;                // reach: metres; aim this far inside, so no criterion's pull
                                              // can hold an iterate just outside
   double still_scale = 0.01;                 // c4: TCP motion (m + rad) at which its extra weight halves
+  double step_margin = 0.7;                  // c6 acts beyond this fraction of a joint's step bound
+  double tilt_margin = 0.5;                  // c5 while tracking: acts below this shoulder or wrist tilt (a sine)
   // Weights (0: the criterion is off).
   double weight_reach = 1e4;                 // per metre beyond the reach margin
   double weight_beyond_limit = 100.0;        // c2, per radian beyond a limit (steep: LM walks back)
@@ -44,6 +48,9 @@ struct Criteria {
   double weight_motion = 0.05;               // c3, per radian
   double weight_motion_still = 0.5;          // c4: extra motion weight while the targets stand still
   double weight_singular = 0.1;              // c5
+  double weight_tracking_motion = 1.0;       // c3 while tracking, per step bound of motion
+  double weight_step = 30.0;                 // c6, per step bound beyond the margin
+  double weight_tilt = 30.0;                 // c5 while tracking, per tilt measure below the margin
   // c1 targets by arm, root frame, metres (Eigen leaves a default vector uninitialised).
   std::array<Eigen::Vector3d, kMaxArms> elbow_points{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                                      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
@@ -67,6 +74,8 @@ inline constexpr CriteriaKey kCriteriaKeys[] = {
     {false, "singular_margin", &Criteria::singular_margin, 0.0, false, 1.0, false},
     {false, "reach_margin", &Criteria::reach_margin, 0.0, true, 1.0, false},
     {false, "still_scale", &Criteria::still_scale, 0.0, false, kNoUpperBound, false},
+    {false, "step_margin", &Criteria::step_margin, 0.0, true, 1.0, false},
+    {false, "tilt_margin", &Criteria::tilt_margin, 0.0, false, 1.0, false},
     {true, "reach", &Criteria::weight_reach, 0.0, true, kNoUpperBound, false},
     {true, "beyond_limit", &Criteria::weight_beyond_limit, 0.0, true, kNoUpperBound, false},
     {true, "c1_elbow", &Criteria::weight_elbow, 0.0, true, kNoUpperBound, false},
@@ -74,6 +83,9 @@ inline constexpr CriteriaKey kCriteriaKeys[] = {
     {true, "c3_motion", &Criteria::weight_motion, 0.0, true, kNoUpperBound, false},
     {true, "c4_motion_still", &Criteria::weight_motion_still, 0.0, true, kNoUpperBound, false},
     {true, "c5_singular", &Criteria::weight_singular, 0.0, true, kNoUpperBound, false},
+    {true, "c3_tracking_motion", &Criteria::weight_tracking_motion, 0.0, true, kNoUpperBound, false},
+    {true, "c6_step", &Criteria::weight_step, 0.0, true, kNoUpperBound, false},
+    {true, "c5_tracking_tilt", &Criteria::weight_tilt, 0.0, true, kNoUpperBound, false},
 };
 
 // The criteria at a returned solution, each as the sum of its squared

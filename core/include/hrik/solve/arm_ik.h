@@ -7,6 +7,12 @@
 // does not give a valid solution, a complete search over the arm angle and
 // all 8 branches, coarse to fine with early exit, finds one whenever the
 // target is reachable within the joint limits (up to the sampling density).
+// Tracking (a previous command given): the warm start continues the previous
+// command's branch through singular crossings, c6 keeps every joint within
+// its step bound, and when that fails a local search near the previous arm
+// angle, on every branch, finds the valid solution nearest the previous
+// command before the complete search; a result beyond the bound is
+// kReconfiguration.
 // Fixed memory: construct once, then solve() allocates nothing.
 #include <ceres/tiny_solver.h>
 #include <ceres/tiny_solver_autodiff_function.h>
@@ -18,12 +24,15 @@
 #include "hrik/criteria/joint_limits.h"
 #include "hrik/criteria/motion.h"
 #include "hrik/criteria/singularity.h"
+#include "hrik/criteria/step.h"
 #include "hrik/model/validity.h"
 #include "hrik/solve/budget.h"
+#include "hrik/solve/continuity.h"
 #include "hrik/solve/derivatives.h"
 #include "hrik/solve/lm_function.h"
 #include "hrik/solve/result.h"
 #include "hrik/srs/analysis.h"
+#include "hrik/srs/arm_continuation.h"
 #include "hrik/srs/arm_search.h"
 
 namespace hrik {
@@ -35,6 +44,7 @@ struct ArmIkOptions {
   Derivatives derivatives = Derivatives::kFiniteDifferences;  // faster here (docs/benchmarks.md)
   double difference_step = 1e-7;    // radians, for finite differences
   int search_levels = 8;            // complete search: up to 2^levels arm-angle samples
+  ArmLocalSearch local_search;      // tracking: the search near the previous arm angle
   ValidityTolerances tolerances;
 };
 
@@ -48,17 +58,19 @@ struct ArmIkResult : SolveResult {
 };
 
 // The residual vector of the arm angle, defined once:
-//   c3 motion per joint | c2 limits per joint | c5
+//   c3 motion per joint | c2 limits per joint | c5 | c6 step per joint
 struct ArmLayout {
   static constexpr int motion(int k) { return k; }
   static constexpr int limit(int k) { return kArmJoints + k; }
   static constexpr int singular() { return 2 * kArmJoints; }
-  static constexpr int size() { return singular() + 1; }
+  static constexpr int step(int k) { return singular() + 1 + k; }
+  static constexpr int size() { return step(kArmJoints - 1) + 1; }
 };
 
 // The criteria as residuals of the arm angle, for TinySolver: c3 motion from
 // the reference, c2 limits (flat beyond them: the search enforces them) and
-// c5 of the closed form's singularity distance.
+// c5 of the closed form's singularity distance; while tracking, c3 per
+// step bound, c6, and c5 of the shoulder and wrist tilts (step.h).
 struct ArmAngleCriteria {
   const SrsGeometry* geometry = nullptr;
   const Criteria* criteria = nullptr;
@@ -66,6 +78,8 @@ struct ArmAngleCriteria {
   ArmBranch branch;
   ArmLimits limits;
   std::array<double, kArmJoints> reference{};
+  std::array<double, kArmJoints> inv_step_bound{};  // tracking: 1 / each joint's step bound
+  bool tracking = false;
 
   static constexpr int kResiduals = ArmLayout::size();
 
@@ -82,11 +96,23 @@ struct ArmAngleCriteria {
   void residualsOf(const ArmSolution<T>& s, T* r) const {
     const Criteria& c = *criteria;
     for (int k = 0; k < kArmJoints; ++k) {
-      r[ArmLayout::motion(k)] = motionPenalty(s.q[k], reference[k], c.weight_motion).value;
+      const double motion_weight = tracking ? trackingMotionWeight(c, inv_step_bound[k]) : c.weight_motion;
+      r[ArmLayout::motion(k)] = motionPenalty(s.q[k], reference[k], motion_weight).value;
       r[ArmLayout::limit(k)] =
           limitPenalty(limitGap(s.q[k], limits.lower[k], limits.upper[k]), c, BeyondLimit::kFlat).value;
+      r[ArmLayout::step(k)] = tracking ? stepPenalty(s.q[k], reference[k], inv_step_bound[k], c).value : T(0.0);
     }
-    r[ArmLayout::singular()] = singularityPenalty(s.singularity_distance, c).value;
+    if (tracking) {
+      // The two tilts the arm angle moves, each on its own, so the elbow's
+      // (fixed by the target) cannot mask them.
+      T tilt = T(0.0);
+      for (ArmSingularity which : {ArmSingularity::kShoulder, ArmSingularity::kWrist})
+        tilt += tiltPenalty(armAngleSingularityMeasure(*geometry, s.cos_q.data(), s.sin_q.data(), branch, which), c)
+                    .value;
+      r[ArmLayout::singular()] = tilt;
+    } else {
+      r[ArmLayout::singular()] = singularityPenalty(s.singularity_distance, c).value;
+    }
   }
   CriteriaValues valuesOf(const ArmSolution<double>& s) const;
 };
@@ -114,7 +140,7 @@ class ArmIkSolver {
   // arm: an index into model.arms; an invalid one makes every solve return
   // kInvalidInput. search_levels is clamped to [0, 16].
   ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options = ArmIkOptions(),
-              const Criteria& criteria = Criteria());
+              const Criteria& criteria = Criteria(), const Continuity& continuity = Continuity());
   // Not copyable or movable: the LM functions point into this object.
   ArmIkSolver(const ArmIkSolver&) = delete;
   ArmIkSolver& operator=(const ArmIkSolver&) = delete;
@@ -124,7 +150,11 @@ class ArmIkSolver {
   // ones recoupled). Variable limits are evaluated at q_init for the search
   // and at the result for the final check: a table that depends on one of
   // this arm's own joints is only enforced by the final check.
-  const ArmIkResult& solve(const Pose<double>& target, const double* q_init);
+  // q_previous (optional, all joints): the last command. Given, the solve
+  // tracks it (the motion reference, the step bound, the local search; the
+  // other joints are still taken from q_init); otherwise q_init is the
+  // motion reference and nothing bounds the step.
+  const ArmIkResult& solve(const Pose<double>& target, const double* q_init, const double* q_previous = nullptr);
 
   // Budget of the next solves: max_iterations lowers the LM iterations of the
   // warm start and of the polish (the complete search always runs when the
@@ -142,12 +172,17 @@ class ArmIkSolver {
   // Reaches the target with every joint within its limits, after moving
   // each joint by a whole turn where that brings it inside.
   bool withinLimits(ArmSolution<double>& s) const;
+  ArmContinuation continuation() const;
+  // Tracking, when the warm start left the bound: the local search, then LM
+  // from what it found. False if it found nothing within the limits.
+  bool continueLocally(double& psi, ArmSolution<double>& best);
 
   const Model& model_;
   const bool arm_valid_;
   const Arm& arm_;
   ArmIkOptions options_;
   Criteria weights_;
+  Continuity continuity_;
   ArmAngleCriteria criteria_;
   ArmAngleDifferences differences_;
   AutoDiff autodiff_;

@@ -80,14 +80,16 @@ class Solver {
   // or nullptr to hold that arm's joints. q_init: the initial configuration,
   // all joints (passive ones are recoupled). q_previous: the last command,
   // the reference of the motion criteria (q_init if null); previous_targets:
-  // the targets that command answered (c4; none if null). In single-arm mode
-  // the arm solver uses q_init as its motion reference and ignores both.
+  // the targets that command answered (c4; none if null). Given q_previous,
+  // the solve tracks it: every joint within its step bound of q_previous
+  // (settings.continuity), or kReconfiguration if no valid solution within
+  // the bound was found. Without it, a cold solve: nothing bounds the step.
   const SolveResult& solve(const Pose<double>* const* targets, const double* q_init,
                            const double* q_previous = nullptr,
                            const Pose<double>* const* previous_targets = nullptr);
 
  private:
-  void solveSingleArm(const Pose<double>* const* targets, const double* q_init);
+  void solveSingleArm(const Pose<double>* const* targets, const double* q_init, const double* q_previous);
 
   const Model& model_;
   SolverSettings settings_;

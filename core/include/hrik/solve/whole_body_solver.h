@@ -21,6 +21,8 @@
 #include "hrik/criteria/criteria.h"
 #include "hrik/model/validity.h"
 #include "hrik/solve/budget.h"
+#include "hrik/solve/continuity.h"
+#include "hrik/srs/arm_continuation.h"
 #include "hrik/solve/lm_function.h"
 #include "hrik/solve/result.h"
 #include "hrik/solve/whole_body_problem.h"
@@ -48,6 +50,7 @@ struct WholeBodyOptions {
                                              // keeps every wrist in reach (cheap: torso chain only)
   Derivatives derivatives = Derivatives::kImplicit;  // or kFiniteDifferences (comparison)
   double difference_step = 1e-7;             // radians, forward differences
+  ArmLocalSearch local_search;               // tracking: each arm's search near its previous arm angle
   ValidityTolerances tolerances;
 };
 
@@ -56,7 +59,7 @@ class WholeBodySolver {
   // Fails (valid() false) for models this solver does not cover: more than
   // kMaxBodyParameters variables. Construct once; solve() allocates nothing.
   WholeBodySolver(const Model& model, const WholeBodyOptions& options = WholeBodyOptions(),
-                  const Criteria& criteria = Criteria());
+                  const Criteria& criteria = Criteria(), const Continuity& continuity = Continuity());
   WholeBodySolver(const WholeBodySolver&) = delete;
   WholeBodySolver& operator=(const WholeBodySolver&) = delete;
 
@@ -72,7 +75,10 @@ class WholeBodySolver {
   // targets[a]: arm a's TCP target in the root frame, or nullptr to hold that
   // arm. q_init: the initial configuration (all joints); q_previous: the last
   // command (c3/c4; q_init if null); previous_targets: the targets the last
-  // command answered (c4; none if null).
+  // command answered (c4; none if null). Given q_previous, the solve tracks
+  // it: a result with a joint beyond its step bound of q_previous is
+  // followed by a local search (the torso held, each arm's nearest solution
+  // within the bound), and is kReconfiguration if that finds none.
   const SolveResult& solve(const Pose<double>* const* targets, const double* q_init,
                            const double* q_previous = nullptr,
                            const Pose<double>* const* previous_targets = nullptr);
@@ -82,12 +88,21 @@ class WholeBodySolver {
   // The stages of solve(), in order.
   void recover(Variables& x, SolveResult& r);
   void restart(SolveResult& r);  // restarts.cpp
+  // Tracking: the torso moved toward q_lm's within its step bound, or held
+  // at q_previous's, each active arm at its closed form nearest q_previous's
+  // (continuation.cpp). True, with q, if every arm has one within the bound
+  // and q is valid.
+  bool continueLocally(const Pose<double>* const* targets, const double* q_previous, const double* q_lm,
+                       JointVector<double>& q) const;
+  // q's torso given: each arm's nearest solution within the bound into q.
+  bool armsWithinBound(const Pose<double>* const* targets, const double* q_previous, JointVector<double>& q) const;
   // One LM run from x (counted into r.iterations). forget: the problem changed
   // since the last run (a new solve, other branches).
   void runLm(Variables& x, bool forget, SolveResult& r);
 
   const Model& model_;
   const WholeBodyOptions options_;
+  const Continuity continuity_;
   int max_iterations_, restarts_;  // within options_, by the budget
   const Deadline* deadline_ = nullptr;  // the budget's, if any: no restart starts once passed
   bool pastDeadline() const { return deadline_ != nullptr && deadline_->passed(); }

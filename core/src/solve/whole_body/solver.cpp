@@ -20,9 +20,11 @@ WholeBodyProblem::Setup setupOf(const WholeBodyOptions& o) {
 
 }  // namespace
 
-WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& options, const Criteria& criteria)
+WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& options, const Criteria& criteria,
+                                 const Continuity& continuity)
     : model_(model),
       options_(options),
+      continuity_(continuity),
       max_iterations_(options.max_iterations),
       restarts_(options.restarts),
       small_(problem_, LastJacobian::kSkip),
@@ -88,12 +90,25 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   problem_.prepare(targets, q_init, q_previous, previous_targets, x.data());
   runLm(x, true, r);                               // 1. from the initial configuration
   recover(x, r);                                   // 2. from the best point
-  if (restarts_ > 0 && !problem_.best().valid()) restart(r);  // 3. from other torso poses
   const whole_body::BestPoint& best = problem_.best();
   r.q = best.q;  // the best point evaluated: never one that traded a TCP away
   r.criteria = best.criteria;
+  bool continued = false;
+  if (q_previous != nullptr && (!best.valid() || largestStep(model_, r.q.data(), q_previous, continuity_) > 1.0) &&
+      !pastDeadline()) {
+    JointVector<double> local;
+    if (continueLocally(targets, q_previous, r.q.data(), local)) r.q = local, continued = true;  // 3. near the last command
+  }
+  if (!continued && restarts_ > 0 && !best.valid()) {  // 4. from other torso poses
+    restart(r);
+    r.q = best.q;
+    r.criteria = best.criteria;
+  }
   r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances);
-  r.status = r.report.valid ? SolveStatus::kSolved : SolveStatus::kNoValidSolution;
+  if (q_previous != nullptr) r.step = largestStep(model_, r.q.data(), q_previous, continuity_);
+  r.status = !r.report.valid ? SolveStatus::kNoValidSolution
+             : r.step > 1.0  ? SolveStatus::kReconfiguration
+                             : SolveStatus::kSolved;
   return r;
 }
 

@@ -1,0 +1,48 @@
+#pragma once
+// The tracking criteria: what keeps a solve that continues the previous
+// command (q_previous) within every joint's step bound (continuity.h).
+//
+//   c3 while tracking  the motion weight of joint k grows by
+//                      weight_tracking_motion per step bound, so a joint
+//                      with a small bound (a slow joint) is moved least;
+//   c6 step            linear in the step beyond step_margin of the bound:
+//                      LM pulls a step back before it leaves the bound;
+//   c5 while tracking  the arm's shoulder and wrist tilts (the two the arm
+//                      angle can change), each below tilt_margin on its own,
+//                      so a path is kept off the singularities where the
+//                      branch would have to flip (tilt.h callers).
+// The step is measured as the chord 2 sin(d/2) of the motion d, like c3, so
+// it is smooth and periodic.
+#include "hrik/criteria/criteria.h"
+#include "hrik/criteria/penalty.h"
+#include "hrik/math/fast_sincos.h"
+
+namespace hrik {
+
+// c3's weight for a joint whose step bound is 1 / inv_step_bound.
+inline double trackingMotionWeight(const Criteria& c, double inv_step_bound) {
+  return c.weight_motion + c.weight_tracking_motion * inv_step_bound;
+}
+
+// c6 of one joint: weight_step * (|chord| / bound - step_margin) beyond the
+// margin; slope over the joint.
+template <class T>
+HRIK_INLINE Penalty<T> stepPenalty(const T& q, double reference, double inv_step_bound, const Criteria& c) {
+  T sin_half, cos_half;
+  sinCos(T(0.5 * (q - reference)), sin_half, cos_half);
+  const bool negative = sin_half < 0.0;
+  const T x = T(2.0 * inv_step_bound) * (negative ? T(-sin_half) : sin_half);
+  if (!(x > c.step_margin) || c.weight_step <= 0.0) return {};
+  const T slope = T(c.weight_step * inv_step_bound) * (negative ? T(-cos_half) : cos_half);
+  return {T(c.weight_step) * (x - c.step_margin), slope, true};
+}
+
+// c5 while tracking, of one tilt measure (a sine): linear below tilt_margin.
+template <class T>
+HRIK_INLINE Penalty<T> tiltPenalty(const T& measure, const Criteria& c) {
+  Penalty<T> p = belowMargin(measure, c.tilt_margin, c.weight_tilt);
+  p.active = p.active && c.weight_tilt > 0.0;
+  return p;
+}
+
+}  // namespace hrik

@@ -1,0 +1,47 @@
+#pragma once
+// Continuing one arm's previous configuration (tracking): the closed form
+// whose joints are nearest the previous ones, measured per joint against
+// its step bound (hrik/solve/continuity.h). A branch sign can only flip
+// where the quantity it is the sign of passes through 0 (a shoulder or wrist
+// tilt, the elbow angle against its phase: a singular crossing), so the
+// seed tries the flipped signs only near such a crossing; the local search
+// scans arm angles near the previous one (and near it plus pi, where an
+// elbow flip moves the arm angle by pi) on every branch.
+#include <array>
+
+#include "hrik/srs/arm_search.h"
+
+namespace hrik {
+
+// One arm's previous joints and 1 / step bound of each.
+struct ArmContinuation {
+  std::array<double, kArmJoints> reference{}, inv_step_bound{};
+};
+
+// Largest |q_k - reference_k| / bound_k.
+double armStep(const ArmSolution<double>& s, const ArmContinuation& c);
+
+// psi and branch: the reference's own on entry. Among that branch and the
+// ones a singular crossing next to the reference may continue on, at psi
+// (and psi + pi where the elbow may flip): the one whose closed form is
+// nearest the reference. Unchanged when the reference is near no crossing.
+void seedNearReference(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                       const ArmContinuation& c, double& psi, ArmBranch& branch);
+
+struct ArmLocalSearch {
+  int samples = 24;      // arm angles per side of each centre
+  double window = 0.3;   // radians of arm angle per side
+  int fine_samples = 12;  // per side of each branch's best coarse sample, one coarse spacing wide
+};
+
+// Arm angles within window of psi and of psi + pi, every branch, then a
+// finer scan around each branch's best: the solution within the limits
+// nearest the reference, into psi, branch and out. Returns its armStep
+// (> 1: none within the bound; 1e300 and out.status kOutOfReach: none
+// within the limits at all). Bounded: at most 2 (2 samples + 1) + 8 (2
+// fine_samples + 1) closed forms of all branches.
+double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                          const ArmLimits& limits, const ArmContinuation& c, const ArmLocalSearch& search,
+                          double& psi, ArmBranch& branch, ArmSolution<double>& out);
+
+}  // namespace hrik

@@ -1,0 +1,58 @@
+// The whole body's local search while tracking: when LM's result leaves the
+// step bound (or is not valid), move the torso toward LM's torso by at most
+// its step bound (or hold it where the last command had it) and give each
+// arm the closed form nearest its last joints. Every joint then moves within
+// its bound, or the search says no.
+#include "hrik/solve/whole_body_solver.h"
+#include <algorithm>
+
+#include "hrik/srs/analysis.h"
+
+namespace hrik {
+
+bool WholeBodySolver::continueLocally(const Pose<double>* const* targets, const double* q_previous,
+                                      const double* q_lm, JointVector<double>& q) const {
+  // The torso toward LM's first (it follows the targets' motion), then held.
+  for (int held = 0; held < 2; ++held) {
+    for (int j = 0; j < model_.num_joints; ++j) {
+      const double b = stepBound(model_, j, continuity_);
+      q[j] = held ? q_previous[j] : std::clamp(q_lm[j], q_previous[j] - b, q_previous[j] + b);
+    }
+    if (armsWithinBound(targets, q_previous, q)) return true;
+  }
+  return false;
+}
+
+bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const double* q_previous,
+                                      JointVector<double>& q) const {
+  applyPassiveCouplings(model_, q.data());
+  if (limitViolation(model_, q.data()) > 0.0) return false;
+  LinkFrames<double> frames;
+  forwardKinematics(model_, q.data(), frames.data());
+  for (int a = 0; a < model_.num_arms; ++a) {
+    if (targets[a] == nullptr) continue;
+    const Arm& arm = model_.arms[a];
+    const SrsGeometry& g = arm.geometry;
+    ArmContinuation c;
+    ArmLimits limits;
+    for (int k = 0; k < kArmJoints; ++k) {
+      const int j = arm.joint[k];
+      c.reference[k] = q_previous[j];
+      c.inv_step_bound[k] = 1.0 / stepBound(model_, j, continuity_);
+      const JointRange range = jointLimits(model_, j, q.data());
+      limits.lower[k] = range.lower;
+      limits.upper[k] = range.upper;
+    }
+    double psi = armAngleOf(g, c.reference.data());
+    ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, c.reference.data());
+    ArmSolution<double> s;
+    if (nearestArmSolution(g, frames[arm.base_link], *targets[a], limits, c, options_.local_search, psi, branch, s) >
+        1.0)
+      return false;
+    for (int k = 0; k < kArmJoints; ++k) q[arm.joint[k]] = s.q[k];
+  }
+  applyPassiveCouplings(model_, q.data());
+  return checkValidity(model_, q.data(), targets, options_.tolerances).valid;
+}
+
+}  // namespace hrik
