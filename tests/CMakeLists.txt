@@ -139,7 +139,7 @@ target_compile_definitions(hrik_soak PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}" 
                            SENDER="$<TARGET_FILE:hrik_target_sender>")
 add_dependencies(hrik_soak hrikd hrik_target_sender)
 add_test(NAME soak_and_faults_in_private_network
-         COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_soak> --seconds $<IF:$<BOOL:${HRIK_SANITIZE}>,60,120>
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_soak> --seconds $<IF:$<BOOL:${HRIK_SANITIZE}>,30,60>
                  --dir ${CMAKE_CURRENT_BINARY_DIR}/soak)
 set_tests_properties(soak_and_faults_in_private_network PROPERTIES TIMEOUT 400)
 

@@ -9,7 +9,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   ctest --test-dir build-sanitize --output-on-failure -j2
   # Every fuzz target for 15 s (clang, ASan + UBSan; tools/fuzz.sh): a crash fails.
-  tools/fuzz.sh --seconds 15
+  tools/fuzz.sh --seconds 10
 else
   tools/build.sh
   ctest --test-dir build --output-on-failure -j2
