@@ -36,10 +36,10 @@ TrackingRun track(const Model& m, Solver& solver, Path&& q_of, double duration) 
     EXPECT_NEAR(r.step, step, 1e-12);
     if (r.status == SolveStatus::kSolved) {
       ++run.solved;
-      EXPECT_LE(step, 1.0 + 1e-9) << "an unflagged jump at step " << k;
+      EXPECT_TRUE(withinStepBound(step)) << step << "an unflagged jump at step " << k;
     } else if (r.status == SolveStatus::kReconfiguration) {
       ++run.reconfigurations;
-      EXPECT_GT(step, 1.0) << "a reconfiguration within the bound at step " << k;
+      EXPECT_FALSE(withinStepBound(step)) << step << "a reconfiguration within the bound at step " << k;
       EXPECT_TRUE(r.report.valid);
     } else {
       ++run.invalid;

@@ -79,11 +79,11 @@ bool ArmIkSolver::continueLocally(double& psi, ArmSolution<double>& best) {
   if (!reachesTarget(local.status)) return false;
   criteria_.branch = local_branch;
   best = local, psi = local_psi;
-  if (step > 1.0) return true;  // nothing within the bound: the nearest (a reconfiguration)
+  if (!withinStepBound(step)) return true;  // nothing within the bound: the nearest (a reconfiguration)
   // LM trades the criteria from there, kept if it stays within limits and bound.
   double refined_psi = local_psi;
   ArmSolution<double> refined = refine(refined_psi);
-  if (withinLimits(refined) && armStep(refined, c) <= 1.0) best = refined, psi = refined_psi;
+  if (withinLimits(refined) && withinStepBound(armStep(refined, c))) best = refined, psi = refined_psi;
   return true;
 }
 
@@ -131,7 +131,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   if (tracking) seedNearReference(g, criteria_.base, target, continuation(), psi, own);
   criteria_.branch = own;
   ArmSolution<double> best = refine(psi);
-  bool found = withinLimits(best) && (!tracking || armStep(best, continuation()) <= 1.0);
+  bool found = withinLimits(best) && (!tracking || withinStepBound(armStep(best, continuation())));
   if (!found && tracking) found = continueLocally(psi, best);
 
   // Complete search, coarse to fine from the initial arm angle, the initial
@@ -162,7 +162,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
   r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
   r.status = !r.report.valid ? SolveStatus::kNoValidSolution
-             : r.step > 1.0  ? SolveStatus::kReconfiguration
+             : !withinStepBound(r.step) ? SolveStatus::kReconfiguration
                              : SolveStatus::kSolved;
   return r;
 }

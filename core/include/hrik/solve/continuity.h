@@ -36,4 +36,8 @@ inline double largestStep(const Model& m, const double* q, const double* q_previ
   return worst;
 }
 
+// A step (as largestStep measures it) within the bound, up to rounding: a
+// joint moved exactly to its bound (a clamp) must not count as a jump.
+inline bool withinStepBound(double step) { return step <= 1.0 + 1e-9; }
+
 }  // namespace hrik

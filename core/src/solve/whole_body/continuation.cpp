@@ -45,9 +45,14 @@ bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const 
     }
     double psi = armAngleOf(g, c.reference.data());
     ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, c.reference.data());
-    ArmSolution<double> s;
-    if (nearestArmSolution(g, frames[arm.base_link], *targets[a], limits, c, options_.local_search, psi, branch, s) >
-        1.0)
+    // The previous arm angle and branch (continued through a crossing) first:
+    // one closed form, and enough while the targets move slowly; else the scan.
+    seedNearReference(g, frames[arm.base_link], *targets[a], c, psi, branch);
+    ArmSolution<double> s = solveArm(g, frames[arm.base_link], *targets[a], ArmAlgorithm::kArmAngle, psi, branch);
+    const bool seed_ok = reachesTarget(s.status) && fitArmToLimits(s, limits) && withinStepBound(armStep(s, c));
+    if (!seed_ok &&
+        nearestArmSolution(g, frames[arm.base_link], *targets[a], limits, c, options_.local_search, psi, branch, s) >
+            1.0 + 1e-9)
       return false;
     for (int k = 0; k < kArmJoints; ++k) q[arm.joint[k]] = s.q[k];
   }

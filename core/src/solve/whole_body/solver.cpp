@@ -94,7 +94,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   r.q = best.q;  // the best point evaluated: never one that traded a TCP away
   r.criteria = best.criteria;
   bool continued = false;
-  if (q_previous != nullptr && (!best.valid() || largestStep(model_, r.q.data(), q_previous, continuity_) > 1.0) &&
+  if (q_previous != nullptr && (!best.valid() || !withinStepBound(largestStep(model_, r.q.data(), q_previous, continuity_))) &&
       !pastDeadline()) {
     JointVector<double> local;
     if (continueLocally(targets, q_previous, r.q.data(), local)) r.q = local, continued = true;  // 3. near the last command
@@ -107,7 +107,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances);
   if (q_previous != nullptr) r.step = largestStep(model_, r.q.data(), q_previous, continuity_);
   r.status = !r.report.valid ? SolveStatus::kNoValidSolution
-             : r.step > 1.0  ? SolveStatus::kReconfiguration
+             : !withinStepBound(r.step) ? SolveStatus::kReconfiguration
                              : SolveStatus::kSolved;
   return r;
 }
