@@ -53,12 +53,13 @@ std::string statusLine(const hrik_lcm::rt_stats_t& s) {
   const auto* ik = histogram(s, "ik_compute");
   const auto* jitter = histogram(s, "loop_jitter");
   const auto* e2e = histogram(s, "end_to_end");
-  char line[256];
+  char line[320];
   std::snprintf(line, sizeof line,
-                "t=%6.1fs targets=%lld solved=%lld unreachable=%lld | ik p50 %.1f max %.1f us | jitter p99 %.1f us | "
+                "t=%6.1fs targets=%lld solved=%lld unreachable=%lld reconfigurations=%lld | ik p50 %.1f max %.1f us | jitter p99 %.1f us | "
                 "end-to-end p99 %.0f us | overruns loop %lld ik %lld%s",
                 s.uptime_s, static_cast<long long>(counter(s, "targets_accepted")),
                 static_cast<long long>(counter(s, "solved")), static_cast<long long>(counter(s, "unreachable")),
+                static_cast<long long>(counter(s, "reconfigurations")),
                 ik ? ik->p50_us : 0.0, ik ? ik->max_us : 0.0, jitter ? jitter->p99_us : 0.0, e2e ? e2e->p99_us : 0.0,
                 static_cast<long long>(counter(s, "loop_overruns")), static_cast<long long>(counter(s, "ik_overruns")),
                 s.holding ? " | HOLDING (targets stale)" : "");

@@ -96,6 +96,7 @@ void LcmBridge::publishCommands() {
     msg.target_utime = c.target_utime_us;
     msg.status = static_cast<int8_t>(c.status);
     msg.holding = c.holding;
+    msg.reconfiguring = c.reconfiguring;
     msg.iterations = static_cast<int16_t>(c.iterations);
     msg.restarts = static_cast<int16_t>(c.restarts);
     msg.solve_time_us = c.solve_time_us;

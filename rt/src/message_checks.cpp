@@ -27,6 +27,7 @@ Counter counterFor(TargetStatus s) {
     case TargetStatus::kForeign: return Counter::kForeign;
     case TargetStatus::kUnreachable: return Counter::kUnreachable;
     case TargetStatus::kSolved: return Counter::kSolved;
+    case TargetStatus::kReconfiguration: return Counter::kReconfigurations;
     case TargetStatus::kMalformed:
     case TargetStatus::kNoTarget: break;
   }

@@ -16,6 +16,7 @@ const char* toString(TargetStatus s) {
     case TargetStatus::kOutOfOrder: return "out-of-order";
     case TargetStatus::kMalformed: return "malformed";
     case TargetStatus::kForeign: return "foreign";
+    case TargetStatus::kReconfiguration: return "reconfiguration";
   }
   return "?";
 }
@@ -26,6 +27,7 @@ const char* counterName(Counter c) {
     case Counter::kTargetsAccepted: return "targets_accepted";
     case Counter::kSolved: return "solved";
     case Counter::kUnreachable: return "unreachable";
+    case Counter::kReconfigurations: return "reconfigurations";
     case Counter::kInvalidNumber: return "invalid_number";
     case Counter::kInvalidQuaternion: return "invalid_quaternion";
     case Counter::kUnknownArm: return "unknown_arm";

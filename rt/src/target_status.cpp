@@ -18,12 +18,15 @@ static_assert(mirrors(TargetStatus::kStale, Command::STATUS_STALE));
 static_assert(mirrors(TargetStatus::kOutOfOrder, Command::STATUS_OUT_OF_ORDER));
 static_assert(mirrors(TargetStatus::kMalformed, Command::STATUS_MALFORMED));
 static_assert(mirrors(TargetStatus::kForeign, Command::STATUS_FOREIGN));
+static_assert(mirrors(TargetStatus::kReconfiguration, Command::STATUS_RECONFIGURATION));
 
 }  // namespace
 
 TargetStatus targetStatusOf(SolveStatus s) {
   switch (s) {
     case SolveStatus::kSolved: return TargetStatus::kSolved;
+    // Valid, but a jump: the policy decides whether it is commanded.
+    case SolveStatus::kReconfiguration: return TargetStatus::kReconfiguration;
     // Checked messages carry finite, unit-quaternion targets, so invalid
     // input here means a non-finite number reached the solver.
     case SolveStatus::kInvalidInput: return TargetStatus::kInvalidNumber;

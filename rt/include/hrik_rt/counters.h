@@ -12,6 +12,7 @@ enum class Counter : int {
   kTargetsAccepted,      // passed every check, handed to the IK task
   kSolved,               // IK found a valid solution
   kUnreachable,          // IK found none: last valid command held
+  kReconfigurations,     // IK found a valid solution only beyond one period's step: held or moved to, flagged
   kInvalidNumber,        // NaN or infinite values
   kInvalidQuaternion,    // quaternion norm off by more than the tolerance
   kUnknownArm,           // arm name not in the model, listed twice, or too many arms

@@ -23,6 +23,7 @@ enum class TargetStatus : std::int8_t {
   kOutOfOrder = 7,
   kMalformed = 8,
   kForeign = 9,
+  kReconfiguration = 10,
 };
 const char* toString(TargetStatus s);
 // What the robot program is told of a solve's outcome: the one place the
@@ -46,14 +47,23 @@ struct JointStateFrame {
   JointVector<double> q{};
 };
 
+// How the loop takes an IK result's q.
+enum class GoalChange : std::int8_t {
+  kNone,    // q is the goal already commanded (unreachable, or a reconfiguration held)
+  kFollow,  // q continues the last goal within one period's step: followed in step along the path
+  kMove,    // q is off the path (an acquisition, or a reconfiguration moved to): a flagged move
+};
+
 // One IK result (IK task -> loop).
 struct IkOutput {
   std::int64_t seq = -1;
   std::int64_t utime_us = 0;
   std::int64_t arrival_ns = 0;
   TargetStatus status = TargetStatus::kNoTarget;
-  bool valid = false;           // q may be commanded
-  JointVector<double> q{};
+  bool valid = false;           // the solve found a valid solution (solved or a reconfiguration)
+  bool acquired = false;        // a cold solve (no previous command to continue) that found one
+  GoalChange goal = GoalChange::kNone;
+  JointVector<double> q{};      // the goal to command: the last one commanded unless goal says otherwise
   int iterations = 0, restarts = 0;
   double solve_time_us = 0;
   double position_error = 0, rotation_error = 0;
@@ -67,6 +77,7 @@ struct CommandFrame {
   std::int64_t target_seq = -1, target_utime_us = 0;
   TargetStatus status = TargetStatus::kNoTarget;
   bool holding = false;
+  bool reconfiguring = false;   // moving off the path to an acquired or reconfigured goal
   int iterations = 0, restarts = 0;
   float solve_time_us = 0, position_error = 0, rotation_error = 0;
 };
