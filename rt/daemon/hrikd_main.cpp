@@ -2,6 +2,7 @@
 // in a 100 Hz IK task inside a 1 kHz loop, publishes joint commands and
 // latency statistics. --demo adds the built-in target stream (the tray held
 // while the base drives a circle), published over LCM like any sender.
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -81,6 +82,10 @@ std::string usage() {
          "  --ik-divider N        IK every N loop cycles (default 10: 100 Hz)\n"
          "  --ik-lead-us US       IK starts this long before its loop cycle (default 500)\n"
          "  --ik-warmup-us US     and wakes this much earlier for a warm-up solve, 0 = none (default 300)\n"
+         "  --ik-deadline-us US   every solve stops searching US after its IK cycle's start (default 2000;\n"
+         "                        at most the IK period minus the warm-up)\n"
+         "  --on-reconfiguration hold|move   no solution within one IK period's step of the last goal:\n"
+         "                        hold the last goal (default) or move to the new one, flagged\n"
          "  --watchdog-ms MS      brake to rest and hold after MS without targets (default 200)\n"
          "  --stale-ms MS         reject targets older than MS (sender utime, default 100)\n"
          "  --loop-priority P     SCHED_FIFO priority of the loop (default 80, 0: normal)\n"
@@ -121,6 +126,12 @@ void parse(int argc, char** argv, Options& o) {
   p.integer("--ik-divider", &o.runtime.ik_divider, 1, 1000);
   duration("--ik-lead-us", &o.runtime.ik_lead_ns, 1e3, 0, 1e6);
   duration("--ik-warmup-us", &o.runtime.ik_warmup_ns, 1e3, 0, 5e3);
+  duration("--ik-deadline-us", &o.runtime.ik_deadline_ns, 1e3, 0, 1e6);
+  p.custom("--on-reconfiguration", [&o](const std::string& v, std::string* error) {
+    if (reconfigurationPolicyFromName(v.c_str(), &o.runtime.on_reconfiguration)) return true;
+    *error = "hold or move";
+    return false;
+  });
   duration("--watchdog-ms", &o.runtime.watchdog_ns, 1e6, 1, 1e6);
   p.custom("--stale-ms", [&o](const std::string& v, std::string* error) {
     double d;
@@ -152,6 +163,12 @@ void parse(int argc, char** argv, Options& o) {
   p.text("--stats-channel", &o.channels.stats);
   p.parse(argc, argv);
   if (no_mlock) o.runtime.lock_memory = false;
+  // The solve must end before the next IK cycle's warm-up.
+  const std::int64_t ik_period_ns = 1000000000LL / o.runtime.loop_hz * o.runtime.ik_divider;
+  const std::int64_t room_ns = ik_period_ns - std::min(o.runtime.ik_warmup_ns, ik_period_ns / 2);
+  if (o.runtime.ik_deadline_ns > room_ns)
+    p.fail("--ik-deadline-us " + std::to_string(o.runtime.ik_deadline_ns / 1000) +
+           ": must be at most the IK period minus the warm-up (" + std::to_string(room_ns / 1000) + " us)");
 }
 
 // The built-in demo sender: a thread with its own LCM instance, so the
@@ -220,6 +237,8 @@ int run(int argc, char** argv) {
               model->num_arms, toString(settings.variant), o.url.c_str());
   std::printf("hrikd: loop %d Hz, IK every %d cycles, channels %s -> %s, stats on %s\n", o.runtime.loop_hz,
               o.runtime.ik_divider, o.channels.targets.c_str(), o.channels.command.c_str(), o.channels.stats.c_str());
+  std::printf("hrikd: IK deadline %.0f us after each cycle's start, on reconfiguration: %s\n",
+              runtime.ikDeadlineNs() * 1e-3, toString(o.runtime.on_reconfiguration));
   std::vector<std::string> report;
   runtime.start(&report);
   for (const std::string& line : report) std::printf("hrikd: %s\n", line.c_str());

@@ -2,18 +2,57 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "hrik_rt/clock.h"
 
 namespace hrik::rt {
 
-IkTask::IkTask(const Model& model, const SolverSettings& settings, const double* q_start)
-    : model_(model), solver_(model, settings) {
+namespace {
+
+// The warm-up solve runs its first stage only.
+class PassedDeadline final : public Deadline {
+ public:
+  bool passed() const override { return true; }
+};
+const PassedDeadline kPassed;
+
+}  // namespace
+
+const char* toString(ReconfigurationPolicy p) {
+  switch (p) {
+    case ReconfigurationPolicy::kHold: return "hold";
+    case ReconfigurationPolicy::kMove: return "move";
+  }
+  return "?";
+}
+
+bool reconfigurationPolicyFromName(const char* name, ReconfigurationPolicy* out) {
+  for (ReconfigurationPolicy p : {ReconfigurationPolicy::kHold, ReconfigurationPolicy::kMove}) {
+    if (std::strcmp(name, toString(p)) == 0) {
+      *out = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p) {
+  if (!isValid(s)) return GoalChange::kNone;          // unreachable: the last goal stays
+  if (acquiring) return GoalChange::kMove;            // from wherever the command is: off the path
+  if (s == SolveStatus::kSolved) return GoalChange::kFollow;
+  return p == ReconfigurationPolicy::kMove ? GoalChange::kMove : GoalChange::kNone;  // a reconfiguration
+}
+
+IkTask::IkTask(const Model& model, const SolverSettings& settings, const double* q_start,
+               ReconfigurationPolicy policy)
+    : model_(model), solver_(model, settings), policy_(policy) {
   for (int j = 0; j < model_.num_joints; ++j) last_[j] = q_start[j];
   applyPassiveCouplings(model_, last_.data());
 }
 
-void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkOutput& out) {
+void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, const Deadline& deadline,
+                 IkOutput& out) {
   const Pose<double>* targets[kMaxArms] = {};
   const Pose<double>* previous[kMaxArms] = {};
   bool previous_known = have_last_targets_;
@@ -23,10 +62,14 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkO
     if (target.active[a] && !last_active_[a]) previous_known = false;
   }
   const double* q_init = measured ? measured->q.data() : last_.data();
+  const bool acquire = !tracking_;
 
-  solver_.setBudget(SolveBudget{target.max_iterations, target.restarts});  // the message's numbers mean the same
+  // The message's numbers mean the same as the budget's.
+  solver_.setBudget(SolveBudget{target.max_iterations, target.restarts, &deadline, acquire});
   const std::int64_t t0 = monotonicNs();
-  const SolveResult& r = solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
+  // Acquiring: a cold solve, nothing to continue. Tracking: continue the last goal.
+  const SolveResult& r = acquire ? solver_.solve(targets, q_init)
+                                 : solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
   const std::int64_t t1 = monotonicNs();
 
   out.seq = target.seq;
@@ -37,21 +80,27 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, IkO
   out.solve_time_us = (t1 - t0) * 1e-3;
   out.position_error = r.report.position_error;
   out.rotation_error = r.report.rotation_error;
-  out.valid = r.status == SolveStatus::kSolved;
+  out.valid = isValid(r.status);
+  out.acquired = acquire && out.valid;
   out.status = targetStatusOf(r.status);
-  if (out.valid) {
+  out.goal = goalChangeOf(acquire, r.status, policy_);
+  // Valid: track on from the goal (a held reconfiguration's too). Not: the
+  // next reachable target is acquired.
+  tracking_ = out.valid;
+  if (out.goal != GoalChange::kNone) {
     // A solution that differs from the last one only by rounding (a target
     // sent again) keeps the last one bit for bit: the command stays still.
     double change = 0.0;
     for (int j = 0; j < model_.num_joints; ++j) change = std::max(change, std::abs(r.q[j] - last_[j]));
     if (change > kStillTolerance) last_ = r.q;
+    else if (out.goal == GoalChange::kFollow) out.goal = GoalChange::kNone;
     for (int a = 0; a < model_.num_arms; ++a) {
       last_active_[a] = target.active[a];
       last_targets_[a] = target.pose[a];
     }
     have_last_targets_ = true;
   }
-  out.q = last_;  // the last valid solution: what the loop keeps commanding
+  out.q = last_;  // the goal the loop commands
 }
 
 void IkTask::restartFrom(const double* q) {
@@ -59,12 +108,14 @@ void IkTask::restartFrom(const double* q) {
   applyPassiveCouplings(model_, last_.data());
   last_active_.fill(false);
   have_last_targets_ = false;
+  tracking_ = false;
 }
 
 bool IkTask::warmUp() {
   if (!have_last_targets_) return false;
   const Pose<double>* targets[kMaxArms] = {};
   for (int a = 0; a < model_.num_arms; ++a) targets[a] = last_active_[a] ? &last_targets_[a] : nullptr;
+  solver_.setBudget(SolveBudget{SolveBudget::kConfigured, SolveBudget::kNoRestarts, &kPassed, false});
   solver_.solve(targets, last_.data(), last_.data(), targets);
   return true;
 }

@@ -6,14 +6,42 @@
 
 namespace hrik::rt {
 
+namespace {
+
+// The IK task's deadline: a fixed point of its cycle on the monotonic clock.
+class CycleDeadline final : public Deadline {
+ public:
+  void setAt(std::int64_t at_ns) { at_ns_ = at_ns; }
+  bool passed() const override { return monotonicNs() >= at_ns_; }
+
+ private:
+  std::int64_t at_ns_ = 0;
+};
+
+// The solver's step bound is over the IK period this runtime runs.
+SolverSettings withPeriod(SolverSettings s, std::int64_t ik_period_ns) {
+  s.continuity.period = ik_period_ns * 1e-9;
+  return s;
+}
+
+std::int64_t warmupNs(const RuntimeOptions& o, std::int64_t ik_period_ns) {
+  return std::clamp<std::int64_t>(o.ik_warmup_ns, 0, ik_period_ns / 2);
+}
+
+}  // namespace
+
 Runtime::Runtime(const Model& model, const SolverSettings& solver, const RuntimeOptions& options,
                  const double* q_start)
     : model_(model),
       options_(options),
       loop_period_ns_(1000000000LL / std::max(1, options.loop_hz)),
       ik_period_ns_(loop_period_ns_ * std::max(1, options.ik_divider)),
+      // Never past the period: the next cycle's warm-up starts there.
+      ik_deadline_ns_(std::clamp<std::int64_t>(options.ik_deadline_ns, 0,
+                                               ik_period_ns_ - warmupNs(options, ik_period_ns_))),
+      continuity_(withPeriod(solver, ik_period_ns_).continuity),
       stats_(loop_period_ns_, ik_period_ns_),
-      ik_(model, solver, q_start),
+      ik_(model, withPeriod(solver, ik_period_ns_), q_start, options.on_reconfiguration),
       interpolator_(model, options.interpolator) {
   start_valid_ = interpolator_.reset(ik_.lastSolution().data());
   answered_.q = interpolator_.position();
@@ -57,7 +85,8 @@ void Runtime::ikThread() {
   // IK cycle n starts ik_lead before loop cycle n * ik_divider.
   const std::int64_t lead = std::clamp<std::int64_t>(options_.ik_lead_ns, 0, ik_period_ns_ - 1);
   std::int64_t deadline = t0_ns_ + ik_period_ns_ - lead;
-  const std::int64_t warmup = std::clamp<std::int64_t>(options_.ik_warmup_ns, 0, ik_period_ns_ / 2);
+  const std::int64_t warmup = warmupNs(options_, ik_period_ns_);
+  CycleDeadline solve_deadline;
   while (running_.load(std::memory_order_relaxed)) {
     if (warmup > 0) {
       // After 10 ms asleep the first solve runs several times slower than
@@ -69,22 +98,8 @@ void Runtime::ikThread() {
     waitUntil(deadline, options_.ik_thread.spin_ns + warmup);
     const std::int64_t woke = monotonicNs();
     stats_.ik_jitter.record(woke - deadline);
-    // The command came to rest after a watchdog stop: solve on from there,
-    // not from a goal it never reached.
-    if (rest_after_stop_.update()) ik_.restartFrom(rest_after_stop_.read().data());
-    if (targets_.update()) {  // a target the IK task has not seen
-      const TargetFrame& t = targets_.read();
-      {
-        joint_states_.update();
-        const JointStateFrame& js = joint_states_.read();
-        const bool fresh = js.arrival_ns > 0 && woke - js.arrival_ns <= options_.joint_state_max_age_ns;
-        IkOutput& out = ik_output_.writeSlot();
-        ik_.run(t, fresh ? &js : nullptr, out);
-        stats_.ik_compute.record(static_cast<std::int64_t>(out.solve_time_us * 1e3));
-        stats_.counters.bump(out.valid ? Counter::kSolved : Counter::kUnreachable);
-        ik_output_.publish();
-      }
-    }
+    solve_deadline.setAt(deadline + ik_deadline_ns_);
+    ikCycle(woke, solve_deadline);
     deadline += ik_period_ns_;
     // Overran whole periods: count them and skip ahead (no burst of late cycles).
     const std::int64_t now = monotonicNs();
@@ -94,6 +109,40 @@ void Runtime::ikThread() {
       deadline += missed * ik_period_ns_;
     }
   }
+}
+
+void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
+  // The command came to rest after a watchdog stop: solve on from there,
+  // not from a goal it never reached.
+  if (rest_after_stop_.update()) ik_.restartFrom(rest_after_stop_.read().data());
+  // The watchdog stopped the command (maybe not at rest yet): acquire anew.
+  const std::int64_t stops = watchdog_stops_.load(std::memory_order_acquire);
+  if (stops != stops_seen_) {
+    stops_seen_ = stops;
+    ik_.reacquire();
+  }
+  if (!targets_.update()) return;  // no target the IK task has not seen
+  const TargetFrame& t = targets_.read();
+  joint_states_.update();
+  const JointStateFrame& js = joint_states_.read();
+  const bool fresh = js.arrival_ns > 0 && woke - js.arrival_ns <= options_.joint_state_max_age_ns;
+  IkOutput& out = ik_output_.writeSlot();
+  ik_.run(t, fresh ? &js : nullptr, deadline, out);
+  stats_.ik_compute.record(static_cast<std::int64_t>(out.solve_time_us * 1e3));
+  stats_.counters.bump(!out.valid                                        ? Counter::kUnreachable
+                       : out.status == TargetStatus::kReconfiguration ? Counter::kReconfigurations
+                                                                      : Counter::kSolved);
+  ik_output_.publish();
+}
+
+void Runtime::runCycle(std::int64_t tick, std::int64_t now_ns, const Deadline& ik_deadline) {
+  manual_ = true;
+  const int divider = std::max(1, options_.ik_divider);
+  if (tick > 0 && tick % divider == 0) {
+    const std::int64_t lead = std::clamp<std::int64_t>(options_.ik_lead_ns, 0, ik_period_ns_ - 1);
+    ikCycle(now_ns - lead, ik_deadline);
+  }
+  loopCycle(tick, now_ns);
 }
 
 void Runtime::loopThread() {
@@ -128,7 +177,7 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   if (ik_output_.update()) {
     const IkOutput& out = ik_output_.read();
     answered_ = out;
-    if (out.valid) interpolator_.setGoal(out.q.data());  // else the last valid goal stays
+    takeGoal(out);
     last_arrival_ns_ = out.arrival_ns;
     any_target_ = true;
     answered_now = true;
@@ -140,10 +189,18 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
     stats_.counters.bump(Counter::kWatchdogTrips);
     interpolator_.brake();
     rest_reported_ = false;
+    reconfiguring_ = false;  // braking, not moving to a goal
+    stopped_ = true;
+    watchdog_stops_.fetch_add(1, std::memory_order_release);
   }
   holding_.store(stale, std::memory_order_relaxed);
 
   interpolator_.step(dt);
+  // Off the path until the rest of the way is one a tracking step could
+  // take: from there the goals are followed in step.
+  if (reconfiguring_ &&
+      largestStep(model_, interpolator_.position().data(), interpolator_.goal().data(), continuity_) <= 1.0)
+    reconfiguring_ = false;
   if (interpolator_.braking() && interpolator_.atRest() && !rest_reported_) {
     rest_after_stop_.writeSlot() = interpolator_.position();
     rest_after_stop_.publish();
@@ -159,13 +216,33 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   c.target_utime_us = answered_.utime_us;
   c.status = answered_.status;
   c.holding = stale;
+  c.reconfiguring = reconfiguring_;
   c.iterations = answered_.iterations;
   c.restarts = answered_.restarts;
   c.solve_time_us = static_cast<float>(answered_.solve_time_us);
   c.position_error = static_cast<float>(answered_.position_error);
   c.rotation_error = static_cast<float>(answered_.rotation_error);
   if (!commands_.push(c)) stats_.counters.bump(Counter::kCommandsDropped);
-  if (answered_now) stats_.end_to_end.record(monotonicNs() - answered_.arrival_ns);
+  if (answered_now) stats_.end_to_end.record((manual_ ? now_ns : monotonicNs()) - answered_.arrival_ns);
+}
+
+void Runtime::takeGoal(const IkOutput& out) {
+  switch (out.goal) {
+    case GoalChange::kNone: return;  // the last goal stays
+    case GoalChange::kFollow:
+      if (!reconfiguring_ && !stopped_) {
+        interpolator_.followGoal(out.q.data(), ik_period_ns_ * 1e-9);
+        return;
+      }
+      // Still off the path (or stopped by the watchdog): the command
+      // catches up with the goals as a flagged move.
+      [[fallthrough]];
+    case GoalChange::kMove:
+      interpolator_.setGoal(out.q.data());
+      reconfiguring_ = true;
+      stopped_ = false;
+      return;
+  }
 }
 
 }  // namespace hrik::rt

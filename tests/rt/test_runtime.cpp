@@ -76,6 +76,7 @@ TEST(IkTask, WarmUpChangesNoResult) {
   IkTask plain(*model, SolverSettings(), demo.home().data());
   IkTask warmed(*model, SolverSettings(), demo.home().data());
   EXPECT_FALSE(warmed.warmUp());  // nothing solved yet
+  const NeverDeadline never;
   int warmups = 0;
   for (int i = 1; i <= 300; ++i) {
     TargetFrame t;
@@ -84,9 +85,9 @@ TEST(IkTask, WarmUpChangesNoResult) {
     for (int a = 0; a < model->num_arms; ++a) t.active[a] = true;
     if (i % 50 == 0) t.pose[0].p.x() += 5.0;  // now and then out of reach: the held solution is warmed from
     IkOutput a, b;
-    plain.run(t, nullptr, a);
+    plain.run(t, nullptr, never, a);
     warmups += warmed.warmUp();
-    warmed.run(t, nullptr, b);
+    warmed.run(t, nullptr, never, b);
     ASSERT_EQ(a.valid, b.valid) << i;
     ASSERT_EQ(a.iterations, b.iterations) << i;
     for (int j = 0; j < model->num_joints; ++j) ASSERT_EQ(a.q[j], b.q[j]) << "step " << i << " joint " << j;
@@ -178,6 +179,10 @@ TEST_F(RuntimeTest, WatchdogHoldsAndReportsWhenTargetsStop) {
 // the time its velocity allows, and the command then holds exactly; it
 // never goes on to the goal it was heading for. A new target moves it again.
 TEST_F(RuntimeTest, WatchdogStopsALargeMotionUnderControlAndHolds) {
+  // The far target is a reconfiguration: moved to (the default holds it).
+  RuntimeOptions move = testOptions();
+  move.on_reconfiguration = ReconfigurationPolicy::kMove;
+  runtime = std::make_unique<Runtime>(*model, SolverSettings(), move, demo->home().data());
   runtime->start(nullptr);
   Pose<double> poses[kMaxArms];
   demo->targetsAt(0.0, poses);

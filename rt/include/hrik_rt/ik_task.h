@@ -1,7 +1,19 @@
 #pragma once
 // The 100 Hz IK task: one solve on the newest target, warm-started from the
-// measured joints when they are fresh, else from the last solution. Holds
-// the last valid solution when a target cannot be reached. Allocation-free.
+// measured joints when they are fresh, else from the last goal, within an
+// anytime deadline. Allocation-free.
+//
+// Two modes:
+// - Acquiring (at start, after a watchdog stop, after an unreachable
+//   target): a cold solve (no previous command to continue) with the
+//   restart search (SolveBudget::acquire). A valid solution is a flagged move
+//   (GoalChange::kMove), and the task tracks from it.
+// - Tracking: the solve continues the last goal (q_previous), every joint
+//   within its step bound (hrik/solve/continuity.h). A solution in step is
+//   followed (kFollow). A reconfiguration (valid, but only beyond the bound)
+//   is held or moved to, by the policy; either way it is reported and
+//   counted. An unreachable target keeps the last goal and the next target
+//   is acquired again.
 #include "hrik/solve/solver.h"
 #include "hrik_rt/messages.h"
 
@@ -11,33 +23,63 @@ namespace hrik::rt {
 // rounding, not motion: the last one is kept.
 constexpr double kStillTolerance = 1e-12;
 
+// What the task does with a reconfiguration while tracking.
+enum class ReconfigurationPolicy : std::int8_t {
+  kHold,  // keep the last goal (the robot stops on the path) and track on from it
+  kMove,  // move to the new solution, flagged as off-path motion, and track on from there
+};
+const char* toString(ReconfigurationPolicy p);
+// False if name is not "hold" or "move".
+bool reconfigurationPolicyFromName(const char* name, ReconfigurationPolicy* out);
+
+// How a solve's outcome moves the goal: acquiring (a cold solve), any valid
+// solution is a flagged move; tracking, a solution in step is followed and a
+// reconfiguration is moved to or held by the policy; nothing valid, nothing.
+GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p);
+
+// A deadline that never passes: every solve runs its whole budget (tests,
+// determinism).
+class NeverDeadline final : public Deadline {
+ public:
+  bool passed() const override { return false; }
+};
+
 class IkTask {
  public:
   // q_start: the configuration before the first target (e.g. the robot's home).
-  IkTask(const Model& model, const SolverSettings& settings, const double* q_start);
+  IkTask(const Model& model, const SolverSettings& settings, const double* q_start,
+         ReconfigurationPolicy policy = ReconfigurationPolicy::kHold);
   bool valid() const { return solver_.valid(); }
 
   // Solves `target`; `measured` (or null) is the initial configuration.
-  void run(const TargetFrame& target, const JointStateFrame* measured, IkOutput& out);
+  // The solve searches (warm start, local search, restarts) until `deadline`
+  // passes, checked between its stages; the warm start always runs.
+  void run(const TargetFrame& target, const JointStateFrame* measured, const Deadline& deadline, IkOutput& out);
 
-  // Solves the last solved target again from the last solution and drops
-  // the result: run shortly before a cycle's solve, it brings the solver's
-  // code and data back into the caches and predictors a 10 ms sleep (and a
-  // virtual machine's host) took them from. Changes nothing that run() uses:
-  // solves are deterministic whatever came before. False if nothing was
-  // solved yet.
+  // Solves the last solved target again from the last goal (warm start only)
+  // and drops the result: run shortly before a cycle's solve, it brings the
+  // solver's code and data back into the caches and predictors a 10 ms sleep
+  // (and a virtual machine's host) took them from. Changes nothing that
+  // run() uses: solves are deterministic whatever came before. False if
+  // nothing was solved yet.
   bool warmUp();
 
-  // Forgets the last solution and targets: the next solve starts from q
+  // The command was stopped (watchdog): the next target is acquired.
+  void reacquire() { tracking_ = false; }
+  // Forgets the last goal and targets: the next target is acquired, from q
   // (where the command came to rest after a watchdog stop).
   void restartFrom(const double* q);
 
   const JointVector<double>& lastSolution() const { return last_; }
+  // Whether the next solve continues the last goal (else it acquires).
+  bool tracking() const { return tracking_; }
 
  private:
   const Model& model_;
   Solver solver_;
-  JointVector<double> last_{};                  // last valid solution (the command's goal)
+  ReconfigurationPolicy policy_;
+  bool tracking_ = false;
+  JointVector<double> last_{};                  // the goal commanded last
   std::array<Pose<double>, kMaxArms> last_targets_{};
   std::array<bool, kMaxArms> last_active_{};
   bool have_last_targets_ = false;

@@ -30,6 +30,10 @@ struct RuntimeOptions {
   std::int64_t ik_warmup_ns = 300000;       // and wakes this much earlier for a warm-up solve (0: none)
   std::int64_t watchdog_ns = 200000000;     // no target for this long: brake to rest, hold, report
   std::int64_t joint_state_max_age_ns = 50000000;  // older measured joints are not used
+  // Every solve stops searching (between its stages) this long after its IK
+  // cycle's start; at most the IK period minus the warm-up (clamped).
+  std::int64_t ik_deadline_ns = 2000000;
+  ReconfigurationPolicy on_reconfiguration = ReconfigurationPolicy::kHold;
   ThreadSetup loop_thread{80, -1, 200000};
   ThreadSetup ik_thread{70, -1, 200000};
   bool lock_memory = true;
@@ -56,6 +60,14 @@ class Runtime {
   void start(std::vector<std::string>* report);
   void stop();
 
+  // Loop cycle `tick` at time now_ns, preceded by the IK cycle due before it
+  // (every ik_divider-th tick from ik_divider on, at now_ns - ik_lead), in the
+  // calling thread, with `ik_deadline` for the solve: what the two threads
+  // do, on a clock the caller keeps (tests). Never together with start().
+  void runCycle(std::int64_t tick, std::int64_t now_ns, const Deadline& ik_deadline);
+  // The IK deadline after the cycle start, as clamped.
+  std::int64_t ikDeadlineNs() const { return ik_deadline_ns_; }
+
   // The LCM bridge's side (one writer each).
   LatestValue<TargetFrame>& targetInput() { return targets_; }
   LatestValue<JointStateFrame>& jointStateInput() { return joint_states_; }
@@ -64,6 +76,11 @@ class Runtime {
   RtStats& stats() { return stats_; }
   const RtStats& stats() const { return stats_; }
   const Model& model() const { return model_; }
+  // The IK task's state (tests; read while the threads are not running).
+  const IkTask& ikTask() const { return ik_; }
+  const JointInterpolator& interpolator() const { return interpolator_; }
+  // The step bound the solver keeps, over this runtime's IK period.
+  const Continuity& continuity() const { return continuity_; }
   bool holding() const { return holding_.load(std::memory_order_relaxed); }
   bool realtimeScheduling() const { return fifo_loop_.load() && fifo_ik_.load(); }
   bool memoryLocked() const { return memory_locked_; }
@@ -72,11 +89,15 @@ class Runtime {
  private:
   void loopThread();
   void ikThread();
-  void loopCycle(std::int64_t tick, std::int64_t deadline_ns);
+  void loopCycle(std::int64_t tick, std::int64_t now_ns);
+  void ikCycle(std::int64_t woke_ns, const Deadline& deadline);
+  // The loop takes an IK result's goal (GoalChange).
+  void takeGoal(const IkOutput& out);
 
   const Model& model_;
   RuntimeOptions options_;
-  std::int64_t loop_period_ns_, ik_period_ns_;
+  std::int64_t loop_period_ns_, ik_period_ns_, ik_deadline_ns_;
+  Continuity continuity_;  // the step bound of the solver, over this IK period
   RtStats stats_;
   IkTask ik_;
   JointInterpolator interpolator_;
@@ -91,6 +112,12 @@ class Runtime {
   std::int64_t last_arrival_ns_ = 0;  // of the newest target the IK task handled
   bool any_target_ = false;
   bool rest_reported_ = false;        // the rest after the last watchdog stop went to the IK task
+  bool reconfiguring_ = false;        // moving off the path to a goal, until within one step of it
+  bool stopped_ = false;              // the watchdog stopped the command; no goal since
+  bool manual_ = false;               // runCycle: the caller's clock
+  // Watchdog stops so far (loop -> IK task: acquire the next target).
+  std::atomic<std::int64_t> watchdog_stops_{0};
+  std::int64_t stops_seen_ = 0;       // IK task only
 
   std::atomic<bool> running_{false}, holding_{false}, fifo_loop_{false}, fifo_ik_{false};
   std::atomic<bool> loop_ready_{false}, ik_ready_{false};  // their report lines are written
