@@ -1,6 +1,7 @@
 #include "hrik_rt/runtime.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "hrik_rt/clock.h"
 
@@ -196,11 +197,17 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   holding_.store(stale, std::memory_order_relaxed);
 
   interpolator_.step(dt);
-  // Off the path until the rest of the way is one a tracking step could
-  // take: from there the goals are followed in step.
-  if (reconfiguring_ &&
-      largestStep(model_, interpolator_.position().data(), interpolator_.goal().data(), continuity_) <= 1.0)
-    reconfiguring_ = false;
+  // A flagged move ends at its goal, or once the command has followed the
+  // goals in step for a whole IK period (ticks between segments, which
+  // approach the goal point to point, are not counted).
+  if (reconfiguring_) {
+    if (interpolator_.position() == interpolator_.goal()) {
+      reconfiguring_ = false;
+    } else if (interpolator_.following()) {
+      in_step_ticks_ = inStep() ? in_step_ticks_ + 1 : 0;
+      if (in_step_ticks_ >= std::max(1, options_.ik_divider)) reconfiguring_ = false;
+    }
+  }
   if (interpolator_.braking() && interpolator_.atRest() && !rest_reported_) {
     rest_after_stop_.writeSlot() = interpolator_.position();
     rest_after_stop_.publish();
@@ -226,20 +233,41 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   if (answered_now) stats_.end_to_end.record((manual_ ? now_ns : monotonicNs()) - answered_.arrival_ns);
 }
 
+bool Runtime::inStep() const {
+  // On the followed path (within a fraction of a step of the setpoint), at
+  // its speed (off by no more than that fraction of a step per IK period),
+  // and one step from the goal.
+  const JointInterpolator& i = interpolator_;
+  const JointVector<double>& q = i.position();
+  const double period = ik_period_ns_ * 1e-9;
+  for (int j = 0; j < model_.num_joints; ++j) {
+    if (model_.joints[j].passive) continue;
+    const double tolerance = kInStepFraction * stepBound(model_, j, continuity_);
+    if (std::abs(q[j] - i.setpoint()[j]) > tolerance) return false;
+    if (std::abs(i.velocity()[j] - i.setpointVelocity()[j]) * period > tolerance) return false;
+  }
+  return largestStep(model_, q.data(), i.goal().data(), continuity_) <= 1.0;
+}
+
 void Runtime::takeGoal(const IkOutput& out) {
   switch (out.goal) {
     case GoalChange::kNone: return;  // the last goal stays
     case GoalChange::kFollow:
-      if (!reconfiguring_ && !stopped_) {
+      // In step, or merging onto the path near the end of a flagged move
+      // (flagged until in step). Further away, or after a watchdog stop,
+      // the flagged move goes on to the new goal: a segment from afar
+      // would demand more than the acceleration limits give, and the
+      // command would swing about the path for seconds.
+      if (!stopped_ && (!reconfiguring_ || largestStep(model_, interpolator_.position().data(), out.q.data(),
+                                                       continuity_) <= kMergeSteps)) {
         interpolator_.followGoal(out.q.data(), ik_period_ns_ * 1e-9);
         return;
       }
-      // Still off the path (or stopped by the watchdog): the command
-      // catches up with the goals as a flagged move.
       [[fallthrough]];
     case GoalChange::kMove:
       interpolator_.setGoal(out.q.data());
       reconfiguring_ = true;
+      in_step_ticks_ = 0;
       stopped_ = false;
       return;
   }

@@ -74,6 +74,9 @@ class JointInterpolator {
   bool braking() const { return braking_; }
   // A followGoal() segment is being played.
   bool following() const { return following_; }
+  // Where that segment's setpoint is (valid while following()).
+  const JointVector<double>& setpoint() const { return sp_; }
+  const JointVector<double>& setpointVelocity() const { return sv_; }
   // Every joint at rest (the last step moved nothing).
   bool atRest() const;
 

@@ -43,6 +43,14 @@ struct RuntimeOptions {
   void (*on_rt_thread_start)(const char* thread_name) = nullptr;
 };
 
+// A flagged move ends when its goal is reached, or once the command has
+// followed the goals' path within this fraction of a step
+// (hrik/solve/continuity.h), one step from the goal, for a whole IK period.
+constexpr double kInStepFraction = 0.02;
+// A flagged move goes on to each new goal (setGoal) until the command is
+// this many steps from it; from there the goals are followed (followGoal).
+constexpr double kMergeSteps = 2.0;
+
 class Runtime {
  public:
   using CommandRing = SpscRing<CommandFrame, 256>;
@@ -93,6 +101,8 @@ class Runtime {
   void ikCycle(std::int64_t woke_ns, const Deadline& deadline);
   // The loop takes an IK result's goal (GoalChange).
   void takeGoal(const IkOutput& out);
+  // During a flagged move, while a segment plays: whether the command is in step with it.
+  bool inStep() const;
 
   const Model& model_;
   RuntimeOptions options_;
@@ -112,7 +122,8 @@ class Runtime {
   std::int64_t last_arrival_ns_ = 0;  // of the newest target the IK task handled
   bool any_target_ = false;
   bool rest_reported_ = false;        // the rest after the last watchdog stop went to the IK task
-  bool reconfiguring_ = false;        // moving off the path to a goal, until within one step of it
+  bool reconfiguring_ = false;        // a flagged move: off the path, until in step with the goals
+  int in_step_ticks_ = 0;             // loop ticks in step since
   bool stopped_ = false;              // the watchdog stopped the command; no goal since
   bool manual_ = false;               // runCycle: the caller's clock
   // Watchdog stops so far (loop -> IK task: acquire the next target).
