@@ -96,6 +96,11 @@ TEST(IkTask, WarmUpChangesNoResult) {
 }
 
 TEST_F(RuntimeTest, AnswersTargetsAndItsCommandsReachThem) {
+  // The first target's acquisition (a flagged move from the start) may take
+  // longer than the other tests' watchdog: the last target is not streamed on.
+  RuntimeOptions patient = testOptions();
+  patient.watchdog_ns = 5000000000;
+  runtime = std::make_unique<Runtime>(*model, SolverSettings(), patient, demo->home().data());
   runtime->start(nullptr);
   Pose<double> poses[kMaxArms];
   // 50 targets of the tray demo, the next one sent once the last one is

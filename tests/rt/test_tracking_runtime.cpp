@@ -1,0 +1,447 @@
+// Tracking through the runtime on a clock the test keeps (Runtime::runCycle:
+// the loop and IK cycles in this thread, 1 ms a tick, a deadline that never
+// passes, so every run is the same): the first target is acquired within
+// one IK cycle as a flagged move, continuous goals are followed in step
+// (the commanded TCPs stay on the path), a watchdog stop and an unreachable
+// stretch are followed by a flagged acquisition, reconfigurations are held
+// or moved to by the policy, and the IK deadline bounds the search. Every
+// command is checked against every limit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "../test_support.h"
+#include "hrik/workloads/tracking_paths.h"
+#include "hrik_rt/clock.h"
+#include "hrik_rt/demo_targets.h"
+#include "hrik_rt/runtime.h"
+
+namespace hrik::rt {
+namespace {
+
+constexpr std::int64_t kMs = 1000000;
+
+RuntimeOptions fakeClockOptions(ReconfigurationPolicy policy = ReconfigurationPolicy::kHold) {
+  RuntimeOptions o;
+  o.lock_memory = false;
+  o.watchdog_ns = 100 * kMs;
+  o.on_reconfiguration = policy;
+  return o;
+}
+
+// A runtime driven tick by tick; every command is checked (limits, speed,
+// acceleration against the one before, no NaN) and kept.
+class Driven {
+ public:
+  Driven(const Model& m, const JointVector<double>& start, const RuntimeOptions& o,
+         const SolverSettings& s = SolverSettings())
+      : model(m), runtime(m, s, o, start.data()), limits(m, o.interpolator), acceleration(o.interpolator.acceleration) {}
+
+  std::int64_t now() const { return kT0 + tick * kMs; }
+  // A target of every arm, arriving now.
+  void send(const std::array<Pose<double>, kMaxArms>& poses) {
+    TargetFrame& f = runtime.targetInput().writeSlot();
+    f = TargetFrame();
+    f.seq = ++seq;
+    f.utime_us = realtimeUs();
+    f.arrival_ns = now();
+    for (int a = 0; a < model.num_arms; ++a) f.active[a] = true, f.pose[a] = poses[a];
+    runtime.targetInput().publish();
+  }
+  const CommandFrame& step() {
+    runtime.runCycle(tick, now(), never);
+    ++tick;
+    CommandFrame c;
+    EXPECT_TRUE(runtime.popCommand(c));
+    EXPECT_FALSE(runtime.popCommand(c)) << "one command per cycle";
+    check(c);
+    commands.push_back(c);
+    goals.push_back(runtime.interpolator().goal());
+    return commands.back();
+  }
+  // Streams `poses` at 100 Hz (one target every 10 ticks, sent between IK cycles) for `ticks` ticks.
+  void stream(const std::array<Pose<double>, kMaxArms>& poses, int ticks) {
+    for (int i = 0; i < ticks; ++i) {
+      if (tick % 10 == 5) send(poses);
+      step();
+    }
+  }
+  void check(const CommandFrame& c) {
+    ASSERT_LE(limitViolation(model, c.q.data()), 0.0) << "tick " << c.tick;
+    for (int j = 0; j < model.num_joints; ++j) {
+      ASSERT_TRUE(std::isfinite(c.q[j]) && std::isfinite(c.v[j])) << "tick " << c.tick;
+      ASSERT_LE(std::abs(c.v[j]), limits.velocityLimit(j) * (1 + 1e-9)) << "tick " << c.tick << " joint " << j;
+      if (!commands.empty())
+        ASSERT_LE(std::abs(c.v[j] - commands.back().v[j]) / 1e-3, acceleration * (1 + 1e-6))
+            << "tick " << c.tick << " joint " << j;
+    }
+  }
+  double tcpError(const CommandFrame& c, const std::array<Pose<double>, kMaxArms>& poses) const {
+    LinkFrames<double> f;
+    forwardKinematics(model, c.q.data(), f.data());
+    double worst = 0;
+    for (int a = 0; a < model.num_arms; ++a)
+      worst = std::max({worst, test::positionError(f[model.arms[a].tcp_link], poses[a]),
+                        test::rotationError(f[model.arms[a].tcp_link], poses[a])});
+    return worst;
+  }
+
+  static constexpr std::int64_t kT0 = 1000000 * kMs;  // any fixed start
+  const Model& model;
+  Runtime runtime;
+  JointInterpolator limits;
+  double acceleration;
+  NeverDeadline never;
+  std::int64_t tick = 0, seq = 0;
+  std::vector<CommandFrame> commands;
+  std::vector<JointVector<double>> goals;  // the interpolator's goal after each command
+  // The command's distance from its goal, in step bounds.
+  double steps(std::size_t i) const {
+    return largestStep(model, commands[i].q.data(), goals[i].data(), runtime.continuity());
+  }
+};
+
+std::array<Pose<double>, kMaxArms> posesAt(const Model& m, const JointVector<double>& q) {
+  return workloads::tcpPoses(m, q);
+}
+
+// A valid configuration far from q at every arm joint (seeded), its TCPs a
+// target the warm start from q does not reach.
+JointVector<double> farConfiguration(const Model& m, const JointVector<double>& q, std::uint64_t seed) {
+  workloads::Random rng(seed);
+  for (;;) {
+    const JointVector<double> c = workloads::validConfiguration(m, rng);
+    double nearest = INFINITY;
+    for (int a = 0; a < m.num_arms; ++a)
+      for (int k = 0; k < kArmJoints; ++k)
+        nearest = std::min(nearest, std::abs(c[m.arms[a].joint[k]] - q[m.arms[a].joint[k]]));
+    if (nearest > 0.3) return c;
+  }
+}
+
+// The decision table of the IK task, every case.
+TEST(GoalChange, AcquisitionMovesFlaggedTrackingFollowsReconfigurationByPolicy) {
+  using P = ReconfigurationPolicy;
+  for (P p : {P::kHold, P::kMove}) {
+    EXPECT_EQ(goalChangeOf(true, SolveStatus::kSolved, p), GoalChange::kMove);
+    EXPECT_EQ(goalChangeOf(true, SolveStatus::kReconfiguration, p), GoalChange::kMove);
+    EXPECT_EQ(goalChangeOf(false, SolveStatus::kSolved, p), GoalChange::kFollow);
+    for (bool acquiring : {false, true})
+      for (SolveStatus s : {SolveStatus::kNoValidSolution, SolveStatus::kOutOfReach, SolveStatus::kInvalidInput})
+        EXPECT_EQ(goalChangeOf(acquiring, s, p), GoalChange::kNone);
+  }
+  EXPECT_EQ(goalChangeOf(false, SolveStatus::kReconfiguration, P::kHold), GoalChange::kNone);
+  EXPECT_EQ(goalChangeOf(false, SolveStatus::kReconfiguration, P::kMove), GoalChange::kMove);
+  ReconfigurationPolicy parsed;
+  EXPECT_TRUE(reconfigurationPolicyFromName("hold", &parsed) && parsed == P::kHold);
+  EXPECT_TRUE(reconfigurationPolicyFromName("move", &parsed) && parsed == P::kMove);
+  EXPECT_FALSE(reconfigurationPolicyFromName("jump", &parsed));
+}
+
+// At start the command holds the start configuration until a target is
+// acquired (not while the first targets are unreachable); the first
+// reachable target, far from the start, is answered by the first IK cycle
+// after it arrives, valid and flagged, and the command moves there within
+// every limit, flagged until the rest of the way is one step, and reaches it.
+TEST(TrackingRuntime, AcquiresAFarFirstTargetWithinOneIkCycleFlaggedAndReachesIt) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  // Targets the warm start from the start configuration does not reach (the
+  // restart search finds them).
+  for (std::uint64_t seed : {5, 8, 30}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Driven d(*model, demo.home(), fakeClockOptions());
+    const JointVector<double> start = d.runtime.ikTask().lastSolution();
+    auto unreachable = posesAt(*model, start);
+    unreachable[0].p.x() += 3.0;
+    d.stream(unreachable, 60);
+    for (const CommandFrame& c : d.commands) {
+      ASSERT_EQ(c.q, start) << "tick " << c.tick;
+      ASSERT_FALSE(c.reconfiguring);
+    }
+    EXPECT_EQ(d.commands.back().status, TargetStatus::kUnreachable);
+
+    const JointVector<double> far = farConfiguration(*model, start, seed);
+    const auto target = posesAt(*model, far);
+    while (d.tick % 10 != 5) d.step();
+    d.send(target);
+    const std::int64_t first = d.seq;
+    for (int i = 0; i < 5; ++i) EXPECT_NE(d.step().target_seq, first);  // before the IK cycle
+    const CommandFrame& answer = d.step();                                // the IK cycle's own tick
+    ASSERT_EQ(answer.target_seq, first) << "not answered by the first IK cycle after it";
+    ASSERT_EQ(answer.status, TargetStatus::kSolved);
+    EXPECT_TRUE(answer.reconfiguring);
+    EXPECT_GT(d.runtime.stats().counters.get(Counter::kSolved), 0);
+    // Streamed on until it is reached: flagged, then in step and no more flagged.
+    const std::size_t from = d.commands.size() - 1;
+    d.stream(target, 10000);
+    std::size_t unflagged = 0;
+    for (std::size_t i = from; i < d.commands.size(); ++i) {
+      if (!d.commands[i].reconfiguring && unflagged == 0) unflagged = i;
+      if (unflagged > 0) ASSERT_FALSE(d.commands[i].reconfiguring) << "flagged again at tick " << d.commands[i].tick;
+      ASSERT_NE(d.commands[i].status, TargetStatus::kUnreachable);
+    }
+    ASSERT_GT(unflagged, from) << "still flagged after 10 s";
+    EXPECT_LE(d.steps(unflagged), 1.0);
+    EXPECT_GT(d.steps(from), 1.0) << "the test needs a first target further than one step";
+    // On the target: the tracking solves of the same target may still move
+    // the goal along the self-motion, by less than a step.
+    EXPECT_LE(d.steps(d.commands.size() - 1), 1.0);
+    EXPECT_LT(d.tcpError(d.commands.back(), target), 1e-6);
+  }
+}
+
+// A deadline that passes after its first `checks` checks.
+class CountingDeadline final : public Deadline {
+ public:
+  explicit CountingDeadline(int checks) : left_(checks) {}
+  bool passed() const override { return left_-- <= 0; }
+
+ private:
+  mutable int left_;
+};
+
+// The IK task's deadline reaches the search: an acquisition that needs
+// restarts runs none with a deadline already passed, at most k with one
+// that passes after k checks, and all it needs with none.
+TEST(IkTask, TheDeadlineBoundsTheAcquisitionSearch) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  const JointVector<double> far = farConfiguration(*model, demo.home(), 5);
+  TargetFrame t;
+  t.seq = 1;
+  const auto poses = posesAt(*model, far);
+  for (int a = 0; a < model->num_arms; ++a) t.active[a] = true, t.pose[a] = poses[a];
+  IkTask task(*model, SolverSettings(), demo.home().data());
+  IkOutput unbounded, none, few;
+  task.run(t, nullptr, NeverDeadline(), unbounded);
+  ASSERT_TRUE(unbounded.valid && unbounded.acquired);
+  ASSERT_GT(unbounded.restarts, 3) << "the test needs a target that takes restarts";
+  task.restartFrom(demo.home().data());
+  task.run(t, nullptr, CountingDeadline(0), none);
+  EXPECT_EQ(none.restarts, 0);
+  EXPECT_FALSE(none.valid);
+  EXPECT_FALSE(task.tracking());
+  task.restartFrom(demo.home().data());
+  task.run(t, nullptr, CountingDeadline(2), few);
+  EXPECT_LE(few.restarts, 2);
+  EXPECT_FALSE(few.valid);
+  // The same search again, unbounded: the same answer bit for bit.
+  IkOutput again;
+  task.restartFrom(demo.home().data());
+  task.run(t, nullptr, NeverDeadline(), again);
+  EXPECT_EQ(again.q, unbounded.q);
+  EXPECT_EQ(again.restarts, unbounded.restarts);
+}
+
+// The commanded TCP's distance from the path, lag excluded: the nearest
+// point of the last `window` seconds of it, the worst arm, at time t.
+double distanceFromPath(const Model& m, const workloads::JointPath& path, const JointVector<double>& q, double t,
+                        double window) {
+  const auto at = posesAt(m, q);
+  double best = INFINITY;
+  for (double s = std::max(0.0, t - window); s <= std::min(t, path.duration()); s += 1e-3) {
+    const auto p = posesAt(m, path.at(s));
+    double worst = 0;
+    for (int a = 0; a < m.num_arms; ++a) worst = std::max(worst, (at[a].p - p[a].p).norm());
+    best = std::min(best, worst);
+  }
+  return best;
+}
+
+// Continuous goals are followed in step: along a smooth path streamed at
+// 100 Hz, every command after the first target's acquisition puts both TCPs
+// within 1 mm of the path (lag excluded), no command is flagged, and the
+// command never stops between goals.
+TEST(TrackingRuntime, FollowsContinuousGoalsAlongThePath) {
+  const auto model = test::loadShipped("justin");
+  workloads::PathOptions po;
+  po.kind = workloads::PathKind::kTame;
+  po.duration_s = 5;
+  po.seed = 1;
+  const workloads::JointPath path(*model, po);
+  Driven d(*model, path.sample(0), fakeClockOptions());
+  while (d.tick % 10 != 5) d.step();
+  const std::int64_t first_tick = d.tick;
+  for (int k = 0; k < path.numSamples(); ++k) d.stream(posesAt(*model, path.sample(k)), 10);
+  double worst = 0;
+  int checked = 0;
+  bool acquired = false;
+  for (const CommandFrame& c : d.commands) {
+    // The acquisition of the first target: the cold solve need not return
+    // the start itself (the criteria choose among the solutions).
+    acquired = acquired || (c.target_seq >= 1 && !c.reconfiguring);
+    if (!acquired) continue;
+    ASSERT_FALSE(c.reconfiguring) << "tick " << c.tick;
+    ASSERT_EQ(c.status, TargetStatus::kSolved) << "tick " << c.tick;
+    const double t = (c.tick - first_tick) * 1e-3;
+    worst = std::max(worst, distanceFromPath(*model, path, c.q, t, 0.5));
+    ++checked;
+    double speed = 0;
+    for (int j = 0; j < model->num_joints; ++j) speed = std::max(speed, std::abs(c.v[j]));
+    ASSERT_GT(speed, 0.0) << "stopped between goals at tick " << c.tick;
+  }
+  EXPECT_GT(checked, 3000) << "the first target's flagged move took more than 2 s";
+  EXPECT_LT(worst, 1e-3) << "metres";
+}
+
+// The tray demo's targets at 100 Hz, streamed from `from` seconds into it
+// for `ticks` ticks.
+void streamDemo(Driven& d, const TrayDemo& demo, double from, int ticks) {
+  for (int i = 0; i < ticks; ++i) {
+    if (d.tick % 10 == 5) {
+      std::array<Pose<double>, kMaxArms> poses;
+      demo.targetsAt(from + i * 1e-3, poses.data());
+      d.send(poses);
+    }
+    d.step();
+  }
+}
+
+// The first command answering target `seq` (or null).
+const CommandFrame* firstAnswer(const Driven& d, std::int64_t seq) {
+  for (const CommandFrame& c : d.commands)
+    if (c.target_seq == seq) return &c;
+  return nullptr;
+}
+
+// After a watchdog stop the next target is acquired: a cold solve, its
+// answer a flagged move; the stop itself is holding, not flagged.
+TEST(TrackingRuntime, AWatchdogStopIsFollowedByAFlaggedAcquisition) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  Driven d(*model, demo.home(), fakeClockOptions());
+  streamDemo(d, demo, 0.0, 2000);
+  ASSERT_TRUE(d.runtime.ikTask().tracking());
+  ASSERT_FALSE(d.commands.back().reconfiguring) << "the first acquisition did not end";
+  const std::size_t silent = d.commands.size();
+  for (int i = 0; i < 400; ++i) d.step();  // no targets: the watchdog (100 ms) stops the command
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kWatchdogTrips), 1);
+  for (std::size_t i = silent; i < d.commands.size(); ++i) ASSERT_FALSE(d.commands[i].reconfiguring);
+  ASSERT_TRUE(d.commands.back().holding);
+  const std::int64_t resumed = d.seq + 1;
+  streamDemo(d, demo, 2.4, 2000);
+  const CommandFrame* answer = firstAnswer(d, resumed);
+  ASSERT_NE(answer, nullptr);
+  EXPECT_EQ(answer->status, TargetStatus::kSolved);
+  EXPECT_TRUE(answer->reconfiguring) << "the acquisition after a stop is a flagged move";
+  EXPECT_FALSE(answer->holding);
+  EXPECT_FALSE(d.commands.back().reconfiguring) << "still flagged 2 s later";
+}
+
+// An unreachable stretch holds the last goal (unflagged: nothing moves);
+// the next reachable target is acquired, flagged.
+TEST(TrackingRuntime, AnUnreachableStretchIsFollowedByAFlaggedAcquisition) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  Driven d(*model, demo.home(), fakeClockOptions());
+  streamDemo(d, demo, 0.0, 2000);
+  ASSERT_FALSE(d.commands.back().reconfiguring);
+  std::array<Pose<double>, kMaxArms> away;
+  demo.targetsAt(2.0, away.data());
+  away[0].p.x() += 3.0;
+  const std::size_t from = d.commands.size();
+  d.stream(away, 50);  // five targets nothing reaches
+  for (int i = 0; i < 6; ++i) d.step();  // the last one answered
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kUnreachable), 5);
+  EXPECT_EQ(d.commands.back().status, TargetStatus::kUnreachable);
+  for (std::size_t i = from; i < d.commands.size(); ++i) ASSERT_FALSE(d.commands[i].reconfiguring);
+  EXPECT_FALSE(d.runtime.ikTask().tracking());
+  const std::int64_t back = d.seq + 1;
+  streamDemo(d, demo, 2.05, 2000);
+  const CommandFrame* answer = firstAnswer(d, back);
+  ASSERT_NE(answer, nullptr);
+  EXPECT_EQ(answer->status, TargetStatus::kSolved);
+  EXPECT_TRUE(answer->reconfiguring);
+  EXPECT_TRUE(d.runtime.ikTask().tracking());
+  EXPECT_FALSE(d.commands.back().reconfiguring);
+}
+
+// Whether the solver reports a target out of one step's reach from q as a
+// reconfiguration (the continuity of the solver core). Before it does,
+// a jump is solved like any target and the policies have nothing to act on.
+bool solverFlagsReconfigurations(const Model& m, const JointVector<double>& q,
+                                 const std::array<Pose<double>, kMaxArms>& from,
+                                 const std::array<Pose<double>, kMaxArms>& to) {
+  Solver solver(m);
+  const Pose<double>* targets[kMaxArms] = {};
+  const Pose<double>* previous[kMaxArms] = {};
+  for (int a = 0; a < m.num_arms; ++a) targets[a] = &to[a], previous[a] = &from[a];
+  return solver.solve(targets, q.data(), q.data(), previous).status == SolveStatus::kReconfiguration;
+}
+
+// Tracks a target, then streams one whose every solution is a jump from
+// there (the TCPs of a configuration far from it), under a policy.
+struct JumpRun {
+  JumpRun(const Model& m, ReconfigurationPolicy policy) : d(m, TrayDemo(m).home(), fakeClockOptions(policy)) {
+    const TrayDemo demo(m);
+    demo.targetsAt(0.0, near.data());
+    d.stream(near, 2000);
+    settled = d.commands.back();
+    far_q = farConfiguration(m, settled.q, 5);
+    far = posesAt(m, far_q);
+  }
+  Driven d;
+  std::array<Pose<double>, kMaxArms> near{}, far{};
+  CommandFrame settled;
+  JointVector<double> far_q{};
+};
+
+// Hold: the command stays on the last goal (reached bit for bit), unflagged; the
+// status says reconfiguration and each one is counted; tracking goes on
+// from the held goal (the old target again is solved in step).
+TEST(TrackingRuntime, HoldPolicyHoldsCountsAndTracksOnFromTheHeldGoal) {
+  const auto model = test::loadShipped("justin");
+  JumpRun run(*model, ReconfigurationPolicy::kHold);
+  Driven& d = run.d;
+  ASSERT_FALSE(run.settled.reconfiguring);
+  if (!solverFlagsReconfigurations(*model, d.runtime.ikTask().lastSolution(), run.near, run.far))
+    GTEST_SKIP() << "the solver core does not report reconfigurations yet";
+  const std::size_t from = d.commands.size();
+  d.stream(run.far, 300);  // 30 targets
+  EXPECT_EQ(d.commands.back().status, TargetStatus::kReconfiguration);
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kReconfigurations), 30);
+  const JointVector<double> held = d.goals[from - 1];
+  for (std::size_t i = from; i < d.commands.size(); ++i) {
+    ASSERT_EQ(d.goals[i], held) << "tick " << d.commands[i].tick;
+    ASSERT_FALSE(d.commands[i].reconfiguring);
+  }
+  EXPECT_EQ(d.commands.back().q, held);
+  EXPECT_TRUE(d.runtime.ikTask().tracking());
+  d.stream(run.near, 300);
+  EXPECT_EQ(d.commands.back().status, TargetStatus::kSolved);
+  EXPECT_FALSE(d.commands.back().reconfiguring);
+  EXPECT_LT(d.tcpError(d.commands.back(), run.near), 1e-6);
+}
+
+// Move: the command moves to the new solution, flagged on every command
+// from the answer until it is in step again; it gets there within every
+// limit and tracks on from it.
+TEST(TrackingRuntime, MovePolicyMovesFlaggedAndTracksOnFromTheNewGoal) {
+  const auto model = test::loadShipped("justin");
+  JumpRun run(*model, ReconfigurationPolicy::kMove);
+  Driven& d = run.d;
+  ASSERT_FALSE(run.settled.reconfiguring);
+  if (!solverFlagsReconfigurations(*model, d.runtime.ikTask().lastSolution(), run.near, run.far))
+    GTEST_SKIP() << "the solver core does not report reconfigurations yet";
+  while (d.tick % 10 != 5) d.step();
+  d.send(run.far);
+  const std::int64_t jump = d.seq;
+  d.stream(run.far, 10000);
+  const CommandFrame* answer = firstAnswer(d, jump);
+  ASSERT_NE(answer, nullptr);
+  EXPECT_EQ(answer->status, TargetStatus::kReconfiguration);
+  EXPECT_GE(d.runtime.stats().counters.get(Counter::kReconfigurations), 1);
+  std::size_t i = answer - d.commands.data();
+  for (; i < d.commands.size() && d.commands[i].reconfiguring; ++i) {
+  }
+  ASSERT_LT(i, d.commands.size()) << "still flagged after 10 s";
+  EXPECT_GT(i - (answer - d.commands.data()), 100u) << "a jump this far takes longer than 0.1 s";
+  for (; i < d.commands.size(); ++i) ASSERT_FALSE(d.commands[i].reconfiguring) << "flagged again";
+  EXPECT_EQ(d.commands.back().status, TargetStatus::kSolved);
+  EXPECT_LT(d.tcpError(d.commands.back(), run.far), 1e-6);
+}
+
+}  // namespace
+}  // namespace hrik::rt
