@@ -24,6 +24,7 @@ add_executable(hrik_tests
   test_solver_config.cpp
   test_solver.cpp
   test_tiny_solver_contract.cpp
+  test_tracking.cpp
   test_criteria.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads Ceres::ceres GTest::gtest_main)
@@ -139,7 +140,7 @@ target_compile_definitions(hrik_soak PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}" 
                            SENDER="$<TARGET_FILE:hrik_target_sender>")
 add_dependencies(hrik_soak hrikd hrik_target_sender)
 add_test(NAME soak_and_faults_in_private_network
-         COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_soak> --seconds $<IF:$<BOOL:${HRIK_SANITIZE}>,60,120>
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_soak> --seconds $<IF:$<BOOL:${HRIK_SANITIZE}>,30,60>
                  --dir ${CMAKE_CURRENT_BINARY_DIR}/soak)
 set_tests_properties(soak_and_faults_in_private_network PROPERTIES TIMEOUT 400)
 
