@@ -400,6 +400,7 @@ TEST(TrackingRuntime, HoldPolicyHoldsCountsAndTracksOnFromTheHeldGoal) {
     GTEST_SKIP() << "the solver core does not report reconfigurations yet";
   const std::size_t from = d.commands.size();
   d.stream(run.far, 300);  // 30 targets
+  for (int i = 0; i < 6; ++i) d.step();  // the last one answered
   EXPECT_EQ(d.commands.back().status, TargetStatus::kReconfiguration);
   EXPECT_EQ(d.runtime.stats().counters.get(Counter::kReconfigurations), 30);
   const JointVector<double> held = d.goals[from - 1];
@@ -428,6 +429,7 @@ TEST(TrackingRuntime, MovePolicyMovesFlaggedAndTracksOnFromTheNewGoal) {
   while (d.tick % 10 != 5) d.step();
   d.send(run.far);
   const std::int64_t jump = d.seq;
+  d.step();
   d.stream(run.far, 10000);
   const CommandFrame* answer = firstAnswer(d, jump);
   ASSERT_NE(answer, nullptr);
