@@ -15,7 +15,7 @@ criteria:
   reach_margin: 1.0e-4      # metres: aim this far inside an arm's reach
   still_scale: 0.01         # c4: TCP motion (m + rad) at which the extra motion weight halves
   step_margin: 0.7          # c6 (tracking) acts beyond this fraction of a joint's step bound
-  tilt_margin: 0.5          # c5 while tracking (single arm): below this shoulder or wrist tilt
+  tilt_margin: 0.5          # c5 while tracking: below this shoulder or wrist tilt
   weights:                  # all >= 0
     reach: 1.0e4            # per metre beyond the reach margin
     beyond_limit: 100       # c2, per radian beyond a limit (whole body, nonlinear)
@@ -24,9 +24,10 @@ criteria:
     c3_motion: 0.05         # joint motion from the previous command, per radian
     c4_motion_still: 0.5    # extra motion weight while the targets stand still
     c5_singular: 0.1        # singularity avoidance
-    c3_tracking_motion: 1   # c3 while tracking (single arm), per step bound of motion
-    c6_step: 30             # tracking (single arm): per step bound beyond the margin
+    c3_tracking_motion: 1   # c3 while tracking, per step bound of motion
+    c6_step: 30             # tracking: per step bound beyond the margin
     c5_tracking_tilt: 30    # c5 while tracking (single arm): shoulder and wrist tilts
+    c5_tracking_tilt_whole_body: 3  # the same in the whole body
   # c1 targets per arm name, root frame, metres, e.g.
   #   right: [0.3, -0.5, 0.8]
   elbow_points: {}

@@ -44,7 +44,15 @@ TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
   const int P = p.numVariables(), R = kMaxBodyResiduals;
   std::mt19937_64 rng(41);
   int compared = 0, skipped = 0, nonzero = 0;
+  // The tracking rows' gains (c3 per step bound, c6, the tilts): their
+  // slopes are checked relative to them.
+  double tracking_gain = 1.0;
+  for (int j = 0; j < m->num_joints; ++j)
+    tracking_gain = std::max(tracking_gain, (criteria.weight_tracking_motion + criteria.weight_step) /
+                                                stepBound(*m, j, setup.continuity));
+  tracking_gain = std::max(tracking_gain, criteria.weight_tilt_body / criteria.tilt_margin);
   for (int n = 0; n < 300; ++n) {
+    const bool tracking = n % 2 == 1;  // every other sample with the tracking criteria
     const JointVector<double> q = test::validConfiguration(*m, rng);
     JointVector<double> previous = q, other = q;
     for (int j = 0; j < m->num_joints; ++j) {
@@ -55,6 +63,7 @@ TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
     if (c.out_of_reach) t.pose[0].p += 0.4 * (t.pose[0].p - test::tcpTargets(*m, q).pose[1].p).normalized();
     std::array<double, kMaxBodyParameters> x;
     p.prepare(t.ptr.data(), q.data(), previous.data(), nullptr, x.data());
+    if (!tracking) p.stopTracking();
     Residuals r{};
     std::array<double, kMaxBodyResiduals * kMaxBodyParameters> jac{};
     p.residuals(x.data(), r.data());
@@ -79,8 +88,9 @@ TEST_P(WholeBodyJacobian, MatchesCentralDifferencesOfTheResiduals) {
           continue;
         }
         const double numeric = (4.0 * (plus2[k] - minus2[k]) / h - (plus[k] - minus[k]) / (2 * h)) / 3.0;
-        ASSERT_NEAR(jac[col * R + k], numeric, 1e-5 * scale)
-            << c.name << " sample " << n << " residual " << k << " variable " << col;
+        ASSERT_NEAR(jac[col * R + k], numeric, 1e-5 * scale * (tracking ? tracking_gain : 1.0))
+            << c.name << " sample " << n << " residual " << k << " variable " << col
+            << (tracking ? " (tracking)" : "");
         ++compared;
         nonzero += std::abs(numeric) > 1e-6;
       }

@@ -87,7 +87,8 @@ bool ArmIkSolver::continueLocally(double& psi, ArmSolution<double>& best) {
   return true;
 }
 
-const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* q_init, const double* q_previous) {
+const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* q_init, const double* q_previous,
+                                      const Pose<double>* previous_target) {
   ArmIkResult& r = result_;
   r = ArmIkResult();
   bool finite = true;
@@ -124,7 +125,9 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   // Warm start: the initial configuration's own branch and arm angle; when
   // tracking, the previous command's, continued through a singular crossing.
   const bool tracking = q_previous != nullptr;
-  criteria_.tracking = tracking;
+  const Pose<double>* now[1] = {&target};
+  const Pose<double>* before[1] = {previous_target};
+  criteria_.tracking = tracking && targetMotion(now, previous_target ? before : nullptr, 1) != 0.0;
   const double* seed = tracking ? criteria_.reference.data() : qa;
   ArmBranch own = branchOf(g, ArmAlgorithm::kArmAngle, seed);
   double psi = armAngleOf(g, seed);

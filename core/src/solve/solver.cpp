@@ -79,7 +79,7 @@ const SolveResult& Solver::solve(const Pose<double>* const* targets, const doubl
   } else if (nonlinear_) {
     result_ = nonlinear_->solve(targets, q_init, q_previous);
   } else if (arm_) {
-    solveSingleArm(targets, q_init, q_previous);
+    solveSingleArm(targets, q_init, q_previous, previous_targets);
   } else {
     result_ = body_->solve(targets, q_init, q_previous, previous_targets);
   }
@@ -87,10 +87,12 @@ const SolveResult& Solver::solve(const Pose<double>* const* targets, const doubl
   return result_;
 }
 
-void Solver::solveSingleArm(const Pose<double>* const* targets, const double* q_init, const double* q_previous) {
+void Solver::solveSingleArm(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+                            const Pose<double>* const* previous_targets) {
   SolveResult& r = result_;
   if (targets[0] != nullptr) {
-    r = static_cast<const SolveResult&>(arm_->solve(*targets[0], q_init, q_previous));
+    r = static_cast<const SolveResult&>(
+        arm_->solve(*targets[0], q_init, q_previous, previous_targets ? previous_targets[0] : nullptr));
     return;
   }
   // The only arm inactive: hold everything, recouple, report the limits.

@@ -50,7 +50,9 @@ struct Criteria {
   double weight_singular = 0.1;              // c5
   double weight_tracking_motion = 1.0;       // c3 while tracking, per step bound of motion
   double weight_step = 30.0;                 // c6, per step bound beyond the margin
-  double weight_tilt = 30.0;                 // c5 while tracking, per tilt measure below the margin
+  double weight_tilt = 30.0;                 // c5 while tracking (single arm), per tilt measure below the margin
+  double weight_tilt_body = 3.0;             // the same in the whole body, where the tilts also pull the
+                                             // torso (30 there doubles the reconfigurations: docs/tracking.md)
   // c1 targets by arm, root frame, metres (Eigen leaves a default vector uninitialised).
   std::array<Eigen::Vector3d, kMaxArms> elbow_points{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                                      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
@@ -86,6 +88,7 @@ inline constexpr CriteriaKey kCriteriaKeys[] = {
     {true, "c3_tracking_motion", &Criteria::weight_tracking_motion, 0.0, true, kNoUpperBound, false},
     {true, "c6_step", &Criteria::weight_step, 0.0, true, kNoUpperBound, false},
     {true, "c5_tracking_tilt", &Criteria::weight_tilt, 0.0, true, kNoUpperBound, false},
+    {true, "c5_tracking_tilt_whole_body", &Criteria::weight_tilt_body, 0.0, true, kNoUpperBound, false},
 };
 
 // The criteria at a returned solution, each as the sum of its squared

@@ -25,20 +25,26 @@ HRIK_INLINE Penalty<T> motionPenalty(const T& q, double reference, double weight
 // by how far the active targets moved since the previous ones (the largest
 // of position plus rotation over the arms). Only c3 without previous targets
 // (null, or null for an active arm).
-inline double motionWeight(const Criteria& c, const Pose<double>* const* targets,
-                           const Pose<double>* const* previous_targets, int num_arms) {
+// How far the active targets moved since the previous ones: the largest of
+// position plus rotation over the arms; negative if unknown (no previous
+// targets, or none for an active arm).
+inline double targetMotion(const Pose<double>* const* targets, const Pose<double>* const* previous_targets,
+                           int num_arms) {
+  if (previous_targets == nullptr) return -1.0;
   double tcp_motion = 0.0;
-  bool known = previous_targets != nullptr;
-  for (int a = 0; a < num_arms && known; ++a) {
+  for (int a = 0; a < num_arms; ++a) {
     if (targets[a] == nullptr) continue;
-    if (previous_targets[a] == nullptr) {
-      known = false;
-      break;
-    }
+    if (previous_targets[a] == nullptr) return -1.0;
     tcp_motion = std::max(tcp_motion, (targets[a]->p - previous_targets[a]->p).norm() +
                                           rotationDistance(targets[a]->R, previous_targets[a]->R));
   }
-  return c.weight_motion + (known ? c.weight_motion_still / (1.0 + tcp_motion / c.still_scale) : 0.0);
+  return tcp_motion;
+}
+
+inline double motionWeight(const Criteria& c, const Pose<double>* const* targets,
+                           const Pose<double>* const* previous_targets, int num_arms) {
+  const double tcp_motion = targetMotion(targets, previous_targets, num_arms);
+  return c.weight_motion + (tcp_motion >= 0.0 ? c.weight_motion_still / (1.0 + tcp_motion / c.still_scale) : 0.0);
 }
 
 }  // namespace hrik

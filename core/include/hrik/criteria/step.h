@@ -37,11 +37,34 @@ HRIK_INLINE Penalty<T> stepPenalty(const T& q, double reference, double inv_step
   return {T(c.weight_step) * (x - c.step_margin), slope, true};
 }
 
-// c5 while tracking, of one tilt measure (a sine): linear below tilt_margin.
+// c3 and c6 of one joint in one residual (the whole body's motion row while
+// tracking): c3 with its tracking weight, plus c6 signed like the motion, so
+// the two add up and the row's square is at least the sum of theirs.
 template <class T>
-HRIK_INLINE Penalty<T> tiltPenalty(const T& measure, const Criteria& c) {
-  Penalty<T> p = belowMargin(measure, c.tilt_margin, c.weight_tilt);
-  p.active = p.active && c.weight_tilt > 0.0;
+HRIK_INLINE Penalty<T> trackingMotionPenalty(const T& q, double reference, double motion_weight, double inv_step_bound,
+                                             const Criteria& c) {
+  T sin_half, cos_half;
+  sinCos(T(0.5 * (q - reference)), sin_half, cos_half);
+  const double w = motion_weight + c.weight_tracking_motion * inv_step_bound;
+  Penalty<T> p{(2.0 * w) * sin_half, w * cos_half, true};
+  const bool negative = sin_half < 0.0;
+  const T x = T(2.0 * inv_step_bound) * (negative ? T(-sin_half) : sin_half);
+  if (x > c.step_margin && c.weight_step > 0.0) {
+    const T beyond = T(c.weight_step) * (x - c.step_margin);
+    p.value += negative ? T(-beyond) : beyond;
+    p.slope += T(c.weight_step * inv_step_bound) * cos_half;
+  }
+  return p;
+}
+
+// c5 while tracking, of one tilt measure (a sine): linear below tilt_margin,
+// weight_tilt in the single arm, weight_tilt_body in the whole body.
+enum class TiltWeight : bool { kArm, kWholeBody };
+template <class T>
+HRIK_INLINE Penalty<T> tiltPenalty(const T& measure, const Criteria& c, TiltWeight which = TiltWeight::kArm) {
+  const double w = which == TiltWeight::kArm ? c.weight_tilt : c.weight_tilt_body;
+  Penalty<T> p = belowMargin(measure, c.tilt_margin, w);
+  p.active = p.active && w > 0.0;
   return p;
 }
 

@@ -153,8 +153,11 @@ class ArmIkSolver {
   // q_previous (optional, all joints): the last command. Given, the solve
   // tracks it (the motion reference, the step bound, the local search; the
   // other joints are still taken from q_init); otherwise q_init is the
-  // motion reference and nothing bounds the step.
-  const ArmIkResult& solve(const Pose<double>& target, const double* q_init, const double* q_previous = nullptr);
+  // motion reference and nothing bounds the step. previous_target (optional):
+  // the target q_previous answered; the same target again needs no tracking
+  // criteria (they would creep the arm angle while nothing moves).
+  const ArmIkResult& solve(const Pose<double>& target, const double* q_init, const double* q_previous = nullptr,
+                           const Pose<double>* previous_target = nullptr);
 
   // Budget of the next solves: max_iterations lowers the LM iterations of the
   // warm start and of the polish (the complete search always runs when the

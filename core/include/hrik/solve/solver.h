@@ -89,7 +89,8 @@ class Solver {
                            const Pose<double>* const* previous_targets = nullptr);
 
  private:
-  void solveSingleArm(const Pose<double>* const* targets, const double* q_init, const double* q_previous);
+  void solveSingleArm(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+                      const Pose<double>* const* previous_targets);
 
   const Model& model_;
   SolverSettings settings_;

@@ -12,7 +12,10 @@
 // the same public calls. Works at full capacity; fixed memory.
 #include <array>
 
+#include "hrik/criteria/penalty.h"
+#include "hrik/solve/continuity.h"
 #include "hrik/solve/whole_body_state.h"
+#include "hrik/srs/analysis.h"
 
 namespace hrik {
 
@@ -25,6 +28,7 @@ class WholeBodyProblem {
     // Arms with gaps in their arm angle get the arc mapping; false gives
     // them the raw arm angle (for comparison only).
     bool map_arm_angles = true;
+    Continuity continuity;  // tracking: every joint's step bound
   };
 
   // Once per model. False for a model this problem does not cover (no arm,
@@ -49,6 +53,9 @@ class WholeBodyProblem {
   int numResiduals() const { return structure_.layout.size(); }
   const whole_body::Structure& structure() const { return structure_; }
   const whole_body::SolveData& solveData() const { return data_; }
+  // The rest of this solve without the tracking criteria: when nothing
+  // within the step bound reaches, reach must not be traded for a small step.
+  void stopTracking() { data_.tracking = false; }
   const whole_body::Evaluation& lastPoint() const { return point_; }
   const whole_body::BestPoint& best() const { return best_; }
 
@@ -75,6 +82,12 @@ class WholeBodyProblem {
                     double* r) const;
   // c2 and c3/c4 of joint j at qv; false if it is beyond its limits.
   bool jointResiduals(int j, const JointVector<double>& qv, double* r) const;
+  // The rows whose function changes while tracking (criteria/step.h): a
+  // joint's c3 (+ c6), an arm's c5 (its singularity distance, or its
+  // shoulder and wrist tilts), and one tilt's penalty at cos/sin of the joints.
+  Penalty<double> motionRow(int j, double q) const;
+  Penalty<double> singularRow(int a, const ArmSolution<double>& s) const;
+  Penalty<double> tiltOf(int a, ArmSingularity which, const double* cq, const double* sq) const;
   // Arm a's closed form at base for its LM variable u.
   ArmSolution<double> solveArmAt(int a, double u, const Pose<double>& base) const;
 

@@ -19,6 +19,7 @@ struct Structure {
   Criteria criteria;
   Derivatives derivatives = Derivatives::kImplicit;
   double difference_step = 1e-7;
+  JointVector<double> inv_step_bound{};                // tracking: 1 / each joint's step bound
   WholeBodyLayout layout{0, 0};
   int num_torso = 0;                                   // torso variables, then one arm angle per arm
   std::array<int, kMaxBodyParameters> torso_joint{};   // joint index of each torso variable
@@ -43,6 +44,7 @@ struct SolveData {
   JointVector<double> reference{};                     // previous command (c3/c4), all joints
   std::array<bool, kMaxJoints> solved_by_arm{};        // joint written by an active arm's closed form
   double motion_weight = 0;                            // c3 + c4 for this solve
+  bool tracking = false;                               // q_previous given: c3 per step bound, c6, c5 of the tilts
   std::array<double, kMaxArms> arc_centre{};           // a mapped arm's arc, by its centre where it was chosen
 };
 

@@ -8,10 +8,34 @@
 #include "hrik/criteria/motion.h"
 #include "hrik/criteria/reach.h"
 #include "hrik/criteria/singularity.h"
+#include "hrik/criteria/step.h"
 #include "hrik/solve/whole_body_problem.h"
 #include "hrik/srs/analysis.h"
 
 namespace hrik {
+
+Penalty<double> WholeBodyProblem::motionRow(int j, double q) const {
+  return data_.tracking ? trackingMotionPenalty(q, data_.reference[j], data_.motion_weight,
+                                                structure_.inv_step_bound[j], structure_.criteria)
+                        : motionPenalty(q, data_.reference[j], data_.motion_weight);
+}
+
+Penalty<double> WholeBodyProblem::tiltOf(int a, ArmSingularity which, const double* cq, const double* sq) const {
+  const Arm& arm = structure_.model->arms[a];
+  return tiltPenalty(armAngleSingularityMeasure(arm.geometry, cq, sq, data_.branch[a], which), structure_.criteria,
+                     TiltWeight::kWholeBody);
+}
+
+Penalty<double> WholeBodyProblem::singularRow(int a, const ArmSolution<double>& s) const {
+  if (!data_.tracking) return singularityPenalty(s.singularity_distance, structure_.criteria);
+  Penalty<double> sum;
+  for (ArmSingularity which : {ArmSingularity::kShoulder, ArmSingularity::kWrist}) {
+    const Penalty<double> p = tiltOf(a, which, s.cos_q.data(), s.sin_q.data());
+    sum.value += p.value;
+    sum.active = sum.active || p.active;
+  }
+  return sum;
+}
 
 ArmSolution<double> WholeBodyProblem::solveArmAt(int a, double u, const Pose<double>& base) const {
   const Arm& arm = structure_.model->arms[a];
@@ -25,7 +49,7 @@ inline bool WholeBodyProblem::jointResiduals(int j, const JointVector<double>& q
   const double gap = limitGap(qv[j], lim.lower, lim.upper);
   r[L.limit(j)] = limitPenalty(gap, structure_.criteria).value;
   if (!structure_.model->joints[j].passive)
-    r[L.motion(j)] = motionPenalty(qv[j], data_.reference[j], data_.motion_weight).value;
+    r[L.motion(j)] = motionRow(j, qv[j]).value;
   return gap >= 0.0;
 }
 
@@ -36,7 +60,7 @@ bool WholeBodyProblem::armResiduals(int a, const ArmSolution<double>& s, const P
   const Arm& arm = structure_.model->arms[a];
   for (int k = 0; k < kArmJoints; ++k) qv[arm.joint[k]] = s.q[k];
   r[L.reach(a)] = reachPenalty(s.reach_excess, c).value;
-  r[L.singular(a)] = singularityPenalty(s.singularity_distance, c).value;
+  r[L.singular(a)] = singularRow(a, s).value;
   bool within = true;
   for (int k = 0; k < kArmJoints; ++k) within = jointResiduals(arm.joint[k], qv, r) && within;
   if (elbowActs(c)) {

@@ -117,7 +117,7 @@ bool WholeBodyProblem::armRateColumns(int a, JointRates& rates, const JacobianVi
 void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const JacobianView& J) const {
   const whole_body::Structure& st = structure_;
   const ArmSolution<double>& s = point_.arm[a];
-  const Penalty<double> singular = singularityPenalty(s.singularity_distance, st.criteria);
+  const Penalty<double> singular = singularRow(a, s);
   if (!singular.active) return;
   const Arm& arm = st.model->arms[a];
   const SrsGeometry& g = arm.geometry;
@@ -126,8 +126,12 @@ void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const 
   const double* cq = s.cos_q.data();
   const double* sq = s.sin_q.data();
   // Only the smallest measure is differenced: the minimum's slope is its.
+  // While tracking, each active tilt on its own (the row is their sum).
   ArmSingularity nearest;
   const double sigma = armAngleSingularityDistance(g, cq, sq, branch, &nearest);
+  const ArmSingularity tilts[2] = {ArmSingularity::kShoulder, ArmSingularity::kWrist};
+  Penalty<double> tilt[2];
+  for (int i = 0; i < 2 && data_.tracking; ++i) tilt[i] = tiltOf(a, tilts[i], cq, sq);
   const int num_columns = st.variables();
   for (int c = 0; c < num_columns; ++c) {
     // cos and sin of q + delta by the addition formulas: delta <= 1e-6
@@ -142,6 +146,13 @@ void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const 
       moves = moves || delta != 0.0;
     }
     if (!moves) continue;
+    if (data_.tracking) {
+      double slope = 0.0;
+      for (int i = 0; i < 2; ++i)
+        if (tilt[i].active) slope += (tiltOf(a, tilts[i], cp, sp).value - tilt[i].value) / h;
+      J(st.layout.singular(a), c) = slope;
+      continue;
+    }
     const double slope = (armAngleSingularityMeasure(g, cp, sp, branch, nearest) - sigma) / h;
     J(st.layout.singular(a), c) = singular.slope * slope;
   }
@@ -200,7 +211,7 @@ void WholeBodyProblem::jointCriteriaColumns(const JointRates& rates, const Jacob
       for (int c = 0; c < num_columns; ++c) J(L.limit(j), c) = limit.slope * d_gap(c);
     }
     if (m.joints[j].passive) continue;
-    const double slope = motionPenalty(q[j], data_.reference[j], data_.motion_weight).slope;
+    const double slope = motionRow(j, q[j]).slope;
     for (int c = 0; c < num_columns; ++c) J(L.motion(j), c) = slope * rates(j, c);
   }
 }

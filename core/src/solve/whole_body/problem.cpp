@@ -15,6 +15,7 @@ bool WholeBodyProblem::configure(const Model& m, const Setup& setup, const Crite
   s.criteria = criteria;
   s.derivatives = setup.derivatives;
   s.difference_step = setup.difference_step;
+  for (int j = 0; j < m.num_joints; ++j) s.inv_step_bound[j] = 1.0 / stepBound(m, j, setup.continuity);
   s.layout = WholeBodyLayout{m.num_arms, m.num_joints};
   if (m.num_arms <= 0 || m.num_arms > kMaxArms) return false;
   // Torso variables: active joints outside every arm.
@@ -48,6 +49,10 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
   applyPassiveCouplings(m, d.held.data());
   for (int j = 0; j < m.num_joints; ++j) d.reference[j] = q_previous ? q_previous[j] : d.held[j];
   d.motion_weight = motionWeight(structure_.criteria, targets, previous_targets, m.num_arms);
+  // Targets that stand still need no continuity criteria (the warm start
+  // is the previous solution); with them the tilts would creep the null
+  // space while nothing moves.
+  d.tracking = q_previous != nullptr && targetMotion(targets, previous_targets, m.num_arms) != 0.0;
   std::fill(x, x + kMaxBodyParameters, 0.0);
   for (int i = 0; i < structure_.num_torso; ++i) x[i] = d.held[structure_.torso_joint[i]];
   for (int a = 0; a < m.num_arms; ++a) {

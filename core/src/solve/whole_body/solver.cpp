@@ -11,10 +11,11 @@ namespace hrik {
 
 namespace {
 
-WholeBodyProblem::Setup setupOf(const WholeBodyOptions& o) {
+WholeBodyProblem::Setup setupOf(const WholeBodyOptions& o, const Continuity& continuity) {
   WholeBodyProblem::Setup s;
   s.derivatives = o.derivatives;
   s.difference_step = o.difference_step;
+  s.continuity = continuity;
   return s;
 }
 
@@ -29,7 +30,7 @@ WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& opt
       restarts_(options.restarts),
       small_(problem_, LastJacobian::kSkip),
       large_(problem_, LastJacobian::kSkip) {
-  if (!problem_.configure(model_, setupOf(options), criteria)) return;  // not covered: valid_ stays false
+  if (!problem_.configure(model_, setupOf(options, continuity), criteria)) return;  // not covered: valid_ stays false
   valid_ = true;
   use_small_ = problem_.numVariables() <= kSmallBodyParameters && problem_.numResiduals() <= kSmallBodyResiduals;
   const LmStopRule rule{options.max_iterations, options.cost_change_tolerance, options.step_tolerance};
@@ -86,8 +87,9 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
     r.status = SolveStatus::kInvalidInput;
     return r;
   }
-  Variables x;
+  Variables x, x0;
   problem_.prepare(targets, q_init, q_previous, previous_targets, x.data());
+  x0 = x;
   runLm(x, true, r);                               // 1. from the initial configuration
   recover(x, r);                                   // 2. from the best point
   const whole_body::BestPoint& best = problem_.best();
@@ -98,8 +100,16 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
       !pastDeadline()) {
     JointVector<double> local;
     if (continueLocally(targets, q_previous, r.q.data(), local)) r.q = local, continued = true;  // 3. near the last command
+    if (!continued && !best.valid()) {  // 4. reach first: LM again without the tracking criteria
+      problem_.stopTracking();
+      x = x0;
+      runLm(x, true, r);
+      recover(x, r);
+      r.q = best.q;
+      r.criteria = best.criteria;
+    }
   }
-  if (!continued && restarts_ > 0 && !best.valid()) {  // 4. from other torso poses
+  if (!continued && restarts_ > 0 && !best.valid()) {  // 5. from other torso poses
     restart(r);
     r.q = best.q;
     r.criteria = best.criteria;
