@@ -1,6 +1,7 @@
 // The real-time threads allocate nothing after start-up: counts every
 // operator new made on the loop and IK threads over thousands of cycles
-// (targets solved, an unreachable one, the watchdog tripping).
+// (acquisitions, tracking, an unreachable target, a reconfiguration under
+// either policy, the watchdog tripping).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -12,6 +13,7 @@
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/runtime.h"
+#include "hrik/workloads/tracking_paths.h"
 
 namespace {
 thread_local bool t_counting = false;  // on the loop and IK threads
@@ -21,7 +23,11 @@ bool countAllocationHere() { return t_counting; }
 namespace hrik::rt {
 namespace {
 
-TEST(RealTimeThreads, AllocateNothingOverThousandsOfCycles) {
+// Targets solved (the first one an acquisition: a cold solve with restarts
+// under the IK deadline), followed in step, an unreachable one and the
+// acquisition after it, a jump (a reconfiguration, held or moved to by the
+// policy), the watchdog tripping and the acquisition after it.
+void runWithoutAllocating(ReconfigurationPolicy policy) {
   const auto model = test::loadShipped("justin");
   const TrayDemo demo(*model);
   RuntimeOptions o;
@@ -29,30 +35,52 @@ TEST(RealTimeThreads, AllocateNothingOverThousandsOfCycles) {
   o.ik_thread.priority = 0;
   o.lock_memory = false;
   o.watchdog_ns = 50000000;
+  o.on_reconfiguration = policy;
   o.on_rt_thread_start = [](const char*) { t_counting = true; };
   Runtime runtime(*model, SolverSettings(), o, demo.home().data());
+  g_counted_allocations = 0;
   runtime.start(nullptr);
-  Pose<double> poses[kMaxArms];
+  // A configuration far from the tray's: its TCPs are a jump from there.
+  JointVector<double> far = demo.home();
+  for (int a = 0; a < model->num_arms; ++a)
+    for (int k = 0; k < kArmJoints; ++k) far[model->arms[a].joint[k]] += k % 2 ? 0.5 : -0.5;
+  const auto jump = workloads::tcpPoses(*model, far);
   long commands = 0;
   CommandFrame c;
-  for (int seq = 1; seq <= 300; ++seq) {
+  bool flagged = false;
+  auto send = [&](int seq, double pause_ms) {
+    Pose<double> poses[kMaxArms];
     demo.targetsAt(seq * 0.01, poses);
-    if (seq == 150) poses[0].p.x() += 3.0;  // one unreachable target
+    if (seq == 150) poses[0].p.x() += 3.0;                                     // one unreachable target
+    if (seq >= 220 && seq < 230) std::copy(jump.begin(), jump.begin() + model->num_arms, poses);  // a jump
     TargetFrame& f = runtime.targetInput().writeSlot();
     f.seq = seq;
     f.arrival_ns = monotonicNs();
     for (int a = 0; a < model->num_arms; ++a) f.active[a] = true, f.pose[a] = poses[a];
     runtime.targetInput().publish();
-    sleepUntil(monotonicNs() + 10000000);
-    while (runtime.popCommand(c)) ++commands;
-  }
+    sleepUntil(monotonicNs() + static_cast<std::int64_t>(pause_ms * 1e6));
+    while (runtime.popCommand(c)) ++commands, flagged = flagged || c.reconfiguring;
+  };
+  for (int seq = 1; seq <= 300; ++seq) send(seq, 10);
   sleepUntil(monotonicNs() + 200000000);  // the watchdog trips
-  while (runtime.popCommand(c)) ++commands;
+  for (int seq = 301; seq <= 350; ++seq) send(seq, 10);  // and the next target is acquired
   runtime.stop();
-  EXPECT_GT(commands, 2500);
+  while (runtime.popCommand(c)) ++commands, flagged = flagged || c.reconfiguring;
+  EXPECT_GT(commands, 3000);
   EXPECT_GT(runtime.stats().counters.get(Counter::kSolved), 250);
+  EXPECT_GE(runtime.stats().counters.get(Counter::kUnreachable), 1);
   EXPECT_EQ(runtime.stats().counters.get(Counter::kWatchdogTrips), 1);
+  EXPECT_GE(runtime.stats().counters.get(Counter::kReconfigurations), 1);
+  EXPECT_TRUE(flagged);
   EXPECT_EQ(g_counted_allocations.load(), 0);
+}
+
+TEST(RealTimeThreads, AllocateNothingOverThousandsOfCyclesHoldingReconfigurations) {
+  runWithoutAllocating(ReconfigurationPolicy::kHold);
+}
+
+TEST(RealTimeThreads, AllocateNothingOverThousandsOfCyclesMovingToReconfigurations) {
+  runWithoutAllocating(ReconfigurationPolicy::kMove);
 }
 
 }  // namespace
