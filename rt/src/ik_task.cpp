@@ -65,25 +65,44 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   const bool acquire = !tracking_;
 
   // The message's numbers mean the same as the budget's.
-  solver_.setBudget(SolveBudget{target.max_iterations, target.restarts, &deadline, acquire});
+  const SolveBudget budget{target.max_iterations, target.restarts, &deadline, acquire};
+  solver_.setBudget(budget);
   const std::int64_t t0 = monotonicNs();
   // Acquiring: a cold solve, nothing to continue. Tracking: continue the last goal.
-  const SolveResult& r = acquire ? solver_.solve(targets, q_init)
-                                 : solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
+  const SolveResult* r = acquire ? &solver_.solve(targets, q_init)
+                                 : &solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
+  SolveStatus status = r->status;
+  int iterations = r->iterations, restarts = r->restarts;
+  if (!acquire && !isValid(status)) {
+    // Nothing valid within reach of the last goal (the real-time variant
+    // does not restart while tracking): search from anywhere, as an
+    // acquisition would, within what is left of the deadline. What it
+    // finds beyond one step is a reconfiguration, for the policy; the
+    // robot program sees the jump either way.
+    SolveBudget cold = budget;
+    cold.acquire = true;
+    solver_.setBudget(cold);
+    r = &solver_.solve(targets, q_init);
+    iterations += r->iterations, restarts += r->restarts;
+    status = !isValid(r->status) ? r->status
+             : largestStep(model_, r->q.data(), last_.data(), solver_.settings().continuity) <= 1.0
+                 ? SolveStatus::kSolved
+                 : SolveStatus::kReconfiguration;
+  }
   const std::int64_t t1 = monotonicNs();
 
   out.seq = target.seq;
   out.utime_us = target.utime_us;
   out.arrival_ns = target.arrival_ns;
-  out.iterations = r.iterations;
-  out.restarts = r.restarts;
+  out.iterations = iterations;
+  out.restarts = restarts;
   out.solve_time_us = (t1 - t0) * 1e-3;
-  out.position_error = r.report.position_error;
-  out.rotation_error = r.report.rotation_error;
-  out.valid = isValid(r.status);
+  out.position_error = r->report.position_error;
+  out.rotation_error = r->report.rotation_error;
+  out.valid = isValid(status);
   out.acquired = acquire && out.valid;
-  out.status = targetStatusOf(r.status);
-  out.goal = goalChangeOf(acquire, r.status, policy_);
+  out.status = targetStatusOf(status);
+  out.goal = goalChangeOf(acquire, status, policy_);
   // Valid: track on from the goal (a held reconfiguration's too). Not: the
   // next reachable target is acquired.
   tracking_ = out.valid;
@@ -91,8 +110,8 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     // A solution that differs from the last one only by rounding (a target
     // sent again) keeps the last one bit for bit: the command stays still.
     double change = 0.0;
-    for (int j = 0; j < model_.num_joints; ++j) change = std::max(change, std::abs(r.q[j] - last_[j]));
-    if (change > kStillTolerance) last_ = r.q;
+    for (int j = 0; j < model_.num_joints; ++j) change = std::max(change, std::abs(r->q[j] - last_[j]));
+    if (change > kStillTolerance) last_ = r->q;
     else if (out.goal == GoalChange::kFollow) out.goal = GoalChange::kNone;
     for (int a = 0; a < model_.num_arms; ++a) {
       last_active_[a] = target.active[a];

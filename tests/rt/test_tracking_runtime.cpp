@@ -445,5 +445,43 @@ TEST(TrackingRuntime, MovePolicyMovesFlaggedAndTracksOnFromTheNewGoal) {
   EXPECT_LT(d.tcpError(d.commands.back(), run.far), 1e-6);
 }
 
+// A jump the tracking solve finds nothing for (the real-time variant does not
+// restart while tracking): the cold search in the same cycle finds it, and
+// it is a reconfiguration, held or moved to by the policy, rather than an
+// unreachable target whose successor is acquired whatever the policy.
+TEST(IkTask, AJumpTrackingCannotReachIsAReconfigurationFoundByTheColdSearch) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  std::array<Pose<double>, kMaxArms> near;
+  demo.targetsAt(0.0, near.data());
+  const auto far = posesAt(*model, farConfiguration(*model, demo.home(), 5));
+  for (ReconfigurationPolicy p : {ReconfigurationPolicy::kHold, ReconfigurationPolicy::kMove}) {
+    SCOPED_TRACE(toString(p));
+    IkTask task(*model, SolverSettings(), demo.home().data(), p);
+    TargetFrame t;
+    for (int a = 0; a < model->num_arms; ++a) t.active[a] = true, t.pose[a] = near[a];
+    IkOutput out;
+    t.seq = 1;
+    task.run(t, nullptr, NeverDeadline(), out);
+    ASSERT_TRUE(out.acquired);
+    const JointVector<double> tracked = out.q;
+    for (int a = 0; a < model->num_arms; ++a) t.pose[a] = far[a];
+    t.seq = 2;
+    task.run(t, nullptr, NeverDeadline(), out);
+    EXPECT_EQ(out.status, TargetStatus::kReconfiguration);
+    EXPECT_TRUE(out.valid);
+    EXPECT_FALSE(out.acquired);
+    EXPECT_GT(out.restarts, 0) << "found without the cold search: the test needs a harder jump";
+    EXPECT_TRUE(task.tracking());
+    if (p == ReconfigurationPolicy::kHold) {
+      EXPECT_EQ(out.goal, GoalChange::kNone);
+      EXPECT_EQ(out.q, tracked);
+    } else {
+      EXPECT_EQ(out.goal, GoalChange::kMove);
+      EXPECT_GT(largestStep(*model, out.q.data(), tracked.data(), Continuity()), 1.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hrik::rt

@@ -12,8 +12,10 @@
 //   within its step bound (hrik/solve/continuity.h). A solution in step is
 //   followed (kFollow). A reconfiguration (valid, but only beyond the bound)
 //   is held or moved to, by the policy; either way it is reported and
-//   counted. An unreachable target keeps the last goal and the next target
-//   is acquired again.
+//   counted. When the tracking solve finds nothing valid, a cold search
+//   (as in acquiring) follows in the same cycle: what it finds is a
+//   reconfiguration (or, within one step, solved). A target neither finds
+//   is unreachable: the last goal stays and the next target is acquired.
 #include "hrik/solve/solver.h"
 #include "hrik_rt/messages.h"
 
