@@ -2,8 +2,10 @@
 // Runs inside a private network namespace (tools/in_private_network.sh, as
 // CTest starts it): nothing leaves loopback. Checks that targets are
 // answered, the commanded joints reach the targets through FK, each kind of
-// bad input is counted and survived with the command held, the watchdog
-// holds when the sender is killed, and SIGTERM shuts down cleanly.
+// bad input is counted and survived with the command held, the first
+// target is acquired as a flagged move and a jump is reported as a
+// reconfiguration (held, or moved to flagged), the watchdog holds when the
+// sender is killed, and SIGTERM shuts down cleanly.
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 #include <signal.h>
@@ -186,6 +188,18 @@ class DaemonOverLcm : public ::testing::Test {
   }
 
   void burst(bool small_buffer);
+  // Streams `poses` at 100 Hz for `seconds` (seq counting on); the commands received meanwhile.
+  std::vector<hrik_lcm::joint_command_t> streamFor(lcm::LCM& lcm, std::int64_t& seq, const Pose<double>* poses,
+                                                   double seconds) {
+    const std::int64_t start = monotonicNs();
+    for (std::int64_t k = 1; monotonicNs() - start < static_cast<std::int64_t>(seconds * 1e9); ++k) {
+      auto msg = targets(++seq, poses);
+      lcm.publish("HRIK_TCP_TARGETS", &msg);
+      rt::sleepUntil(start + k * 10000000);
+    }
+    usleep(100000);  // the last answers
+    return listener.commands();
+  }
 
   std::unique_ptr<Model> model;
   Listener listener;
@@ -442,6 +456,71 @@ TEST_F(DaemonOverLcm, WatchdogHoldsWhenTheSenderIsKilledAndShutdownIsClean) {
   EXPECT_NE(text.str().find("latency over"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("end_to_end"), std::string::npos);
 }
+
+// The first target is acquired as a flagged move (reconfiguring on its first
+// answer, off once the command is in step, the target reached); a jump
+// under the default policy is reported (STATUS_RECONFIGURATION, counted)
+// and held, unflagged; under --on-reconfiguration move it is moved to,
+// flagged, and reached.
+TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
+  const rt::TrayDemo demo(*model);
+  Pose<double> start[kMaxArms], jump[kMaxArms];
+  demo.targetsAt(0.0, start);
+  JointVector<double> far = demo.home();
+  for (int a = 0; a < model->num_arms; ++a)
+    for (int k = 0; k < kArmJoints; ++k) far[model->arms[a].joint[k]] += k % 2 ? 0.5 : -0.5;
+  const test::Targets far_targets = test::tcpTargets(*model, far);
+  for (int a = 0; a < model->num_arms; ++a) jump[a] = far_targets.pose[a];
+  for (const bool move : {false, true}) {
+    SCOPED_TRACE(move ? "--on-reconfiguration move" : "the default policy (hold)");
+    if (move) restartDaemon({"--on-reconfiguration", "move"});
+    lcm::LCM& lcm = listener.lcm();
+    std::int64_t seq = 0;
+    listener.clearCommands();
+    auto cs = streamFor(lcm, seq, start, 3.0);
+    expectSafe(cs);
+    std::size_t first = 0;
+    while (first < cs.size() && cs[first].target_seq < 1) ++first;
+    ASSERT_LT(first, cs.size()) << "no target answered";
+    EXPECT_EQ(cs[first].status, hrik_lcm::joint_command_t::STATUS_SOLVED);
+    EXPECT_TRUE(cs[first].reconfiguring) << "the acquisition is a flagged move";
+    EXPECT_FALSE(cs.back().reconfiguring) << "still flagged after 3 s";
+    EXPECT_FALSE(cs.back().holding);
+    const hrik_lcm::joint_command_t settled = cs.back();
+
+    listener.clearCommands();  // (no pause: a watchdog stop would make the jump an acquisition)
+    cs = streamFor(lcm, seq, jump, move ? 4.0 : 1.0);
+    expectSafe(cs);
+    EXPECT_GT(listener.counterAfterNextStats("reconfigurations"), 0);
+    std::size_t answer = 0;
+    while (answer < cs.size() && cs[answer].status != hrik_lcm::joint_command_t::STATUS_RECONFIGURATION) ++answer;
+    ASSERT_LT(answer, cs.size()) << "the jump was not reported";
+    if (!move) {
+      for (const auto& c : cs) {
+        ASSERT_FALSE(c.reconfiguring);
+        for (int j = 0; j < c.num_joints; ++j) ASSERT_EQ(c.joint_position[j], settled.joint_position[j]);
+      }
+      EXPECT_EQ(cs.back().status, hrik_lcm::joint_command_t::STATUS_RECONFIGURATION);
+    } else {
+      // Flagged from the answer on until in step again, then never again;
+      // before the answer the command did not move.
+      for (std::size_t i = 0; i < answer; ++i)
+        for (int j = 0; j < cs[i].num_joints; ++j) ASSERT_EQ(cs[i].joint_position[j], settled.joint_position[j]);
+      std::size_t i = answer;
+      while (i < cs.size() && cs[i].reconfiguring) ++i;
+      EXPECT_GT(i, answer) << "the move to the reconfiguration was not flagged";
+      ASSERT_LT(i, cs.size()) << "still flagged after 4 s";
+      for (; i < cs.size(); ++i) ASSERT_FALSE(cs[i].reconfiguring) << "flagged again";
+      EXPECT_EQ(cs.back().status, hrik_lcm::joint_command_t::STATUS_SOLVED);
+      JointVector<double> q{};
+      for (int j = 0; j < cs.back().num_joints; ++j) q[j] = cs.back().joint_position[j];
+      LinkFrames<double> f;
+      forwardKinematics(*model, q.data(), f.data());
+      for (int a = 0; a < model->num_arms; ++a) EXPECT_LT(test::positionError(f[model->arms[a].tcp_link], jump[a]), 1e-6);
+    }
+  }
+}
+
 
 }  // namespace
 }  // namespace hrik
