@@ -2,10 +2,14 @@
 // LCM, as an outsider sees it. Streams the TCP targets of one tracking path
 // (tracking_paths.h) at 100 Hz, records every 1 kHz joint command the daemon
 // sends back, and reports what the robot would have done: how many targets
-// were solved, when tracking began, and how far the commanded TCPs (forward
-// kinematics of each command) were from the target path, lag excluded: the
-// distance to the nearest point of the last 0.5 s of the path, every arm at
-// the same instant. Also checks every command's limits.
+// were solved or reported as reconfigurations, when tracking began and when
+// the command was first in step (unflagged), the share of commands flagged
+// `reconfiguring`, the jumps of the commanded motion (a joint moving beyond
+// its step bound over one IK period) flagged and unflagged, and how far the
+// commanded TCPs (forward kinematics of each command) were from the target
+// path, lag excluded: the distance to the nearest point of the last 0.5 s of
+// the path, every arm at the same instant, over the unflagged commands and
+// over every command. Also checks every command's limits.
 //
 //   hrik_tracking_client [--model FILE] [--kind tame|full-range|singular] [--seed S]
 //       [--duration S] [--lcm-url URL] [--settle S] [--markdown FILE] [--label TEXT]
@@ -30,7 +34,9 @@
 #include "latency_stats.h"
 #include "main_guard.h"
 #include "options.h"
+#include "tracking_metrics.h"
 #include "hrik/loader/model_loader.h"
+#include "hrik/solve/continuity.h"
 #include "hrik/workloads/tracking_paths.h"
 
 namespace {
@@ -70,11 +76,11 @@ Options parse(int argc, char** argv) {
 }
 
 struct Command {
-  std::int64_t utime;
+  std::int64_t utime, tick;
   JointVector<double> q, v;
   std::int64_t target_seq;
   int status;
-  bool holding;
+  bool holding, reconfiguring;
 };
 
 class Recorder {
@@ -83,7 +89,7 @@ class Recorder {
     hrik_lcm::joint_command_t c;
     const int size = static_cast<int>(rbuf->data_size);
     if (c.decode(rbuf->data, 0, size) != size) return;
-    Command k{c.utime, {}, {}, c.target_seq, c.status, c.holding};
+    Command k{c.utime, c.tick, {}, {}, c.target_seq, c.status, c.holding != 0, c.reconfiguring != 0};
     for (int j = 0; j < c.num_joints && j < kMaxJoints; ++j) k.q[j] = c.joint_position[j], k.v[j] = c.joint_velocity[j];
     std::lock_guard<std::mutex> l(self->m_);
     self->commands_.push_back(k);
@@ -181,31 +187,64 @@ int run(int argc, char** argv) {
   for (int i = 0; i < nf; ++i) tcp[i] = tcpPoses(m, path.at(i * fine));
 
   // Per target: the status of the last command that answered it.
+  using C = hrik_lcm::joint_command_t;
   std::map<std::int64_t, int> status_of;
-  std::int64_t acquired_utime = -1;
+  std::int64_t acquired_utime = -1, in_step_utime = -1;
+  int flagged_commands = 0;
   for (const Command& c : commands) {
+    flagged_commands += c.reconfiguring;
     if (c.target_seq < 1) continue;
     status_of[c.target_seq] = c.status;
-    if (acquired_utime < 0 && c.status == hrik_lcm::joint_command_t::STATUS_SOLVED) acquired_utime = c.utime;
+    if (acquired_utime < 0 && c.status == C::STATUS_SOLVED) acquired_utime = c.utime;
+    if (acquired_utime >= 0 && in_step_utime < 0 && !c.reconfiguring) in_step_utime = c.utime;
   }
-  int solved = 0, unreachable = 0, answered = 0;
+  int solved = 0, reconfiguration = 0, unreachable = 0, answered = 0;
   for (const auto& [seq, status] : status_of) {
     ++answered;
-    solved += status == hrik_lcm::joint_command_t::STATUS_SOLVED;
-    unreachable += status == hrik_lcm::joint_command_t::STATUS_UNREACHABLE;
+    solved += status == C::STATUS_SOLVED;
+    reconfiguration += status == C::STATUS_RECONFIGURATION;
+    unreachable += status == C::STATUS_UNREACHABLE;
   }
 
-  std::vector<double> distance_mm;
+  // Jumps of the commanded motion: a joint moving further over one IK
+  // period (10 loop ticks) than its step bound, the one the solvers keep.
+  // Each run of such windows is one jump, unflagged if any command in it
+  // was not flagged (reconfiguring): the robot program was not told.
+  const Continuity continuity;
+  const int ticks_per_period = static_cast<int>(std::lround(continuity.period / 1e-3));
+  int flagged_jumps = 0, unflagged_jumps = 0;
+  bool in_jump = false, jump_unflagged = false;
+  auto endJump = [&] {
+    if (in_jump) (jump_unflagged ? unflagged_jumps : flagged_jumps) += 1;
+    in_jump = jump_unflagged = false;
+  };
+  for (std::size_t i = static_cast<std::size_t>(ticks_per_period); i < commands.size(); ++i) {
+    const Command &c = commands[i], &before = commands[i - ticks_per_period];
+    if (c.tick - before.tick != ticks_per_period) {  // a command lost in between: no window here
+      endJump();
+      continue;
+    }
+    const bool jump = workloads::stepBetween(m, before.q, c.q, continuity).jump;
+    if (!jump) {
+      endJump();
+      continue;
+    }
+    in_jump = true;
+    for (std::size_t k = i - ticks_per_period; k <= i; ++k) jump_unflagged = jump_unflagged || !commands[k].reconfiguring;
+  }
+  endJump();
+
+  // The commanded TCPs against the path, from the first solved target on:
+  // every command, and the commands not flagged.
+  std::vector<double> all_mm, unflagged_mm;
   double worst_speed = 0, worst_limit = 0;
   int over_1mm = 0, over_20mm = 0;
-  const Command* before = nullptr;
   for (const Command& c : commands) {
     for (int j = 0; j < m.num_joints; ++j) {
       const double vmax = m.joints[j].velocity;
       if (std::isfinite(vmax) && vmax > 0) worst_speed = std::max(worst_speed, std::abs(c.v[j]) / vmax);
     }
     worst_limit = std::max(worst_limit, limitViolation(m, c.q.data()));
-    before = &c;
     if (acquired_utime < 0 || c.utime < acquired_utime) continue;
     const double t = (c.utime - sent_utime[0]) * 1e-6;
     if (t > o.duration + o.window) continue;  // the path has ended
@@ -219,30 +258,36 @@ int run(int argc, char** argv) {
       best = std::min(best, worst);
     }
     if (!std::isfinite(best)) continue;
-    distance_mm.push_back(1e3 * best);
+    all_mm.push_back(1e3 * best);
+    if (c.reconfiguring) continue;
+    unflagged_mm.push_back(1e3 * best);
     over_1mm += best > 1e-3;
     over_20mm += best > 20e-3;
   }
-  (void)before;
 
-  std::string row = "| " + (o.label.empty() ? std::string(m.name.c_str()) : o.label) + " | " + toString(o.kind) + " " +
-                    std::to_string(o.seed) + " | " + std::to_string(n) + " | " +
-                    fmt("%.2f %%", 100.0 * solved / std::max(1, n)) + " | " + std::to_string(unreachable) + " | " +
-                    (acquired_utime < 0 ? std::string("never") : fmt("%.2f", (acquired_utime - sent_utime[0]) * 1e-6)) +
-                    " | ";
-  if (distance_mm.empty()) {
-    row += "- | - | - |";
-  } else {
-    const bench::LatencySummary d = bench::summarize(distance_mm);
-    row += fmt("%.3f", d.median) + " / " + fmt("%.3f", d.p99) + " / " + fmt("%.3f", d.p999) + " / " +
-           fmt("%.1f", d.max) + " | " + fmt("%.2f %%", 100.0 * over_1mm / distance_mm.size()) + " | " +
-           fmt("%.2f %%", 100.0 * over_20mm / distance_mm.size()) + " |";
-  }
-  row += " " + fmt("%.3f", worst_speed) + " | " + fmt("%.1e", worst_limit) + " |\n";
+  const auto seconds = [&](std::int64_t utime) {
+    return utime < 0 ? std::string("never") : fmt("%.2f", (utime - sent_utime[0]) * 1e-6);
+  };
+  const auto distances = [&](const std::vector<double>& mm) {
+    if (mm.empty()) return std::string("-");
+    const bench::LatencySummary d = bench::summarize(mm);
+    return fmt("%.3f", d.median) + " / " + fmt("%.3f", d.p99) + " / " + fmt("%.3f", d.p999) + " / " + fmt("%.1f", d.max);
+  };
+  const auto share = [&](int k, std::size_t n) { return n == 0 ? std::string("-") : fmt("%.2f %%", 100.0 * k / n); };
+  const std::string row =
+      "| " + (o.label.empty() ? std::string(m.name.c_str()) : o.label) + " | " + toString(o.kind) + " " +
+      std::to_string(o.seed) + " | " + std::to_string(n) + " | " + fmt("%.2f %%", 100.0 * solved / std::max(1, n)) +
+      " | " + std::to_string(reconfiguration) + " | " + std::to_string(unreachable) + " | " + seconds(acquired_utime) +
+      " | " + seconds(in_step_utime) + " | " + share(flagged_commands, commands.size()) + " | " +
+      std::to_string(flagged_jumps) + " / " + std::to_string(unflagged_jumps) + " | " + distances(unflagged_mm) +
+      " | " + share(over_1mm, unflagged_mm.size()) + " | " + share(over_20mm, unflagged_mm.size()) + " | " +
+      distances(all_mm) + " | " + fmt("%.3f", worst_speed) + " | " + fmt("%.1e", worst_limit) + " |\n";
   const std::string header =
-      "| model | path | targets | solved | unreachable | tracking from (s) | commanded TCP to path (mm): median / p99 / "
-      "p99.9 / max | > 1 mm | > 20 mm | max speed / limit | max limit violation (rad) |\n"
-      "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|\n";
+      "| model | path | targets | solved | reconfiguration | unreachable | tracking from (s) | in step from (s) | "
+      "flagged commands | commanded jumps: flagged / unflagged | commanded TCP to path (mm), unflagged commands: "
+      "median / p99 / p99.9 / max | > 1 mm | > 20 mm | every command: median / p99 / p99.9 / max | "
+      "max speed / limit | max limit violation (rad) |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---:|---:|\n";
   std::fputs((header + row).c_str(), stdout);
   if (!o.markdown.empty()) {
     const bool fresh = !std::ifstream(o.markdown).good();
