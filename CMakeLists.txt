@@ -24,6 +24,13 @@ if(HRIK_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)  # FindLCM.cmake
+include(GNUInstallDirs)
+# Where the installed package keeps its data (cmake/install.cmake); the tools find
+# the models there relative to their own directory (tools/common/model_dir.h).
+set(HRIK_INSTALL_MODELDIR ${CMAKE_INSTALL_DATADIR}/hrik/models)
+set(HRIK_INSTALL_LCMDIR ${CMAKE_INSTALL_DATADIR}/hrik/lcmtypes)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
@@ -40,6 +47,7 @@ if(HRIK_FUZZ)
 endif()
 add_subdirectory(rt)
 add_subdirectory(tools)
+include(cmake/install.cmake)
 
 if(HRIK_BUILD_TESTS)
   enable_testing()

@@ -22,7 +22,10 @@ add_library(hrik_core
   src/solve/nonlinear_problem.cpp
   src/solve/nonlinear_solver.cpp
 )
-target_include_directories(hrik_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(hrik::core ALIAS hrik_core)
+set_target_properties(hrik_core PROPERTIES EXPORT_NAME core)
+target_include_directories(hrik_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Ceres REQUIRED)  # header-only parts: TinySolver and Jets
 target_link_libraries(hrik_core PUBLIC Eigen3::Eigen Ceres::ceres)
 
@@ -37,5 +40,8 @@ add_library(hrik_loader
   loader/src/text_file.cpp
 )
 # Users include "hrik/loader/...": the readers under loader/src stay private.
-target_include_directories(hrik_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/loader/include)
+add_library(hrik::loader ALIAS hrik_loader)
+set_target_properties(hrik_loader PROPERTIES EXPORT_NAME loader)
+target_include_directories(hrik_loader PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/loader/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hrik_loader PUBLIC hrik_core PRIVATE PkgConfig::URDFDOM yaml-cpp)

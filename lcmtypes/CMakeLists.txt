@@ -2,8 +2,7 @@
 # daemon and tests, Python modules for the tools, and a jar so lcm-spy can
 # show our messages (when a Java compiler is installed).
 find_program(LCM_GEN lcm-gen REQUIRED)
-find_library(LCM_LIBRARY lcm REQUIRED)
-find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
+find_package(LCM REQUIRED)  # cmake/FindLCM.cmake: LCM::lcm
 
 set(HRIK_LCM_TYPES tcp_targets_t joint_state_t joint_command_t latency_histogram_t rt_stats_t)
 set(lcm_files "")
@@ -30,12 +29,21 @@ add_custom_command(
 add_custom_target(hrik_lcmtypes_gen ALL DEPENDS ${cpp_headers} ${py_modules})
 
 add_library(hrik_lcmtypes INTERFACE)
+add_library(hrik::lcmtypes ALIAS hrik_lcmtypes)
+set_target_properties(hrik_lcmtypes PROPERTIES EXPORT_NAME lcmtypes)
 add_dependencies(hrik_lcmtypes hrik_lcmtypes_gen)
-target_include_directories(hrik_lcmtypes SYSTEM INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/cpp ${LCM_INCLUDE_DIR})
-target_link_libraries(hrik_lcmtypes INTERFACE ${LCM_LIBRARY})
+target_include_directories(hrik_lcmtypes SYSTEM INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/cpp>)
+# (Not SYSTEM: CMake would export that relative path unprefixed. A consumer sees
+# an imported target's includes as system headers anyway.)
+target_include_directories(hrik_lcmtypes INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(hrik_lcmtypes INTERFACE LCM::lcm)
 
 # For the Python tools: PYTHONPATH=<build>/lcmtypes/python
 set(HRIK_LCM_PYTHONPATH ${CMAKE_CURRENT_BINARY_DIR}/python PARENT_SCOPE)
+# For the install rules (cmake/install.cmake).
+set(HRIK_LCM_FILES ${lcm_files} PARENT_SCOPE)
+set(HRIK_LCM_CPP_DIR ${CMAKE_CURRENT_BINARY_DIR}/cpp PARENT_SCOPE)
+set(HRIK_LCM_JAR ${CMAKE_CURRENT_BINARY_DIR}/hrik_lcmtypes.jar PARENT_SCOPE)
 
 find_package(Java COMPONENTS Development QUIET)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)

@@ -18,9 +18,11 @@ add_library(hrik_rt
   src/target_status.cpp
   src/target_message.cpp
 )
-target_include_directories(hrik_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(hrik::rt ALIAS hrik_rt)
+set_target_properties(hrik_rt PROPERTIES EXPORT_NAME rt)
+target_include_directories(hrik_rt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hrik_rt PUBLIC hrik_core hrik_lcmtypes Threads::Threads)
 
 add_executable(hrikd daemon/hrikd_main.cpp)
 target_link_libraries(hrikd PRIVATE hrik_rt hrik_loader hrik_tools_common)
-target_compile_definitions(hrikd PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")

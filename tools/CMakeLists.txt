@@ -49,7 +49,6 @@ endif()
 # Sends TCP targets to the daemon over LCM (tray demo, random, replay).
 add_executable(hrik_target_sender sender/target_sender_main.cpp)
 target_link_libraries(hrik_target_sender PRIVATE hrik_rt hrik_loader hrik_workloads hrik_tools_common)
-target_compile_definitions(hrik_target_sender PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 
 # The reachability experiment (docs/experiments.md): error rate and solve time of
 # every variant and KDL against the deviation of the initial guess.
@@ -77,4 +76,3 @@ endif()
 add_executable(hrik_tracking_client tracking/tracking_client_main.cpp)
 target_include_directories(hrik_tracking_client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench ${CMAKE_CURRENT_SOURCE_DIR}/tracking)
 target_link_libraries(hrik_tracking_client PRIVATE hrik_workloads hrik_rt hrik_loader hrik_tools_common)
-target_compile_definitions(hrik_tracking_client PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")

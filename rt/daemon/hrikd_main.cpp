@@ -22,6 +22,7 @@
 #include "hrik/loader/model_loader.h"
 #include "hrik/loader/solver_config.h"
 #include "main_guard.h"
+#include "model_dir.h"
 #include "options.h"
 
 namespace {
@@ -52,7 +53,7 @@ void guardedThread(const char* name, Body body) {
 }
 
 struct Options {
-  std::string model = std::string(HRIK_MODEL_DIR) + "/justin.yaml";
+  std::string model = tools::shippedModelDir() + "/justin.yaml";
   std::string url = kDefaultLcmUrl;
   Channels channels;
   RuntimeOptions runtime;

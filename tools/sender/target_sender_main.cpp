@@ -30,6 +30,7 @@
 #include "hrik_rt/lcm_bridge.h"
 #include "main_guard.h"
 #include "hrik/loader/model_loader.h"
+#include "model_dir.h"
 #include "options.h"
 #include "pose_line.h"
 #include "hrik/loader/text_file.h"
@@ -46,7 +47,7 @@ volatile std::sig_atomic_t g_stop = 0;
 extern "C" void onSignal(int) { g_stop = 1; }
 
 struct Options {
-  std::string mode = "tray", file, model = std::string(HRIK_MODEL_DIR) + "/justin.yaml";
+  std::string mode = "tray", file, model = tools::shippedModelDir() + "/justin.yaml";
   std::string url = kDefaultLcmUrl, channel = "HRIK_TCP_TARGETS";
   std::string clock_offset_file;  // tests only: CLOCK_REALTIME steps, read before every target
   double rate = 100, duration = 0, step = 0.02;

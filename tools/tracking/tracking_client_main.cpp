@@ -29,6 +29,7 @@
 #include "hrik_rt/lcm_bridge.h"
 #include "latency_stats.h"
 #include "main_guard.h"
+#include "model_dir.h"
 #include "options.h"
 #include "hrik/loader/model_loader.h"
 #include "hrik/workloads/tracking_paths.h"
@@ -39,7 +40,7 @@ using namespace hrik;
 using namespace hrik::workloads;
 
 struct Options {
-  std::string model = std::string(HRIK_MODEL_DIR) + "/justin.yaml";
+  std::string model = tools::shippedModelDir() + "/justin.yaml";
   PathKind kind = PathKind::kTame;
   std::uint64_t seed = 1;
   double duration = 60, settle = 1.0, window = 0.5;
