@@ -151,3 +151,16 @@ add_test(NAME python_tools_in_private_network
                  $<TARGET_FILE:hrikd> ${CMAKE_SOURCE_DIR}/.venv/bin/python ${HRIK_LCM_PYTHONPATH} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/python_tools_out)
 set_tests_properties(python_tools_in_private_network PROPERTIES TIMEOUT 120)
+
+# The installed package as a user embeds it: install into a fresh prefix, then
+# build and run a project outside the tree that has only find_package(hrik).
+set(consumer_flags "")
+if(HRIK_SANITIZE)
+  set(consumer_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME install_and_find_package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+                 -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DVERSION=${PROJECT_VERSION}
+                 -DEXTRA_FLAGS=${consumer_flags} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_consumer.cmake)
+set_tests_properties(install_and_find_package_consumer PROPERTIES TIMEOUT 300)
