@@ -102,6 +102,12 @@ add_test(NAME batch_tool_iiwa14
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml
                  -DCONFIG=${HRIK_MODEL_DIR}/solver.yaml -DMODE=solve
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_iiwa14 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
+# Threads change neither the results nor their order: Justin with restarts
+# (their random draws), across several input chunks.
+add_test(NAME batch_tool_threads_same_output
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/justin.yaml
+                 -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/solver_iterative.yaml -DINIT_NOISE=0.2 -DN=700 -DMODE=threads
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_threads -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
 add_test(NAME batch_tool_malformed_lines
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml -DMODE=malformed
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_malformed -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)

@@ -5,6 +5,9 @@
 # malformed: generated targets mixed with malformed lines: exit 1, stderr names
 #            each malformed line, which gets a 'malformed' result, and the
 #            good lines are still solved.
+# threads:   generated targets with malformed lines among them, solved with
+#            --threads 1, 3 and the default (every core), --no-times: the
+#            results, the messages and the exit codes are byte for byte the same.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 if(NOT N)
@@ -106,6 +109,53 @@ elseif(MODE STREQUAL "malformed")
     list(GET expect_lines ${i} line)
     list(GET expect ${i} status)
     expect_status("${results}" ${line} ${status})
+  endforeach()
+elseif(MODE STREQUAL "threads")
+  # A malformed line every 97 targets, so messages and results interleave across chunks.
+  file(WRITE ${OUT}/mixed.txt "")
+  set(i 0)
+  foreach(t IN LISTS generated)
+    math(EXPR bad "${i} % 97")
+    if(bad EQUAL 0)
+      file(APPEND ${OUT}/mixed.txt "0.4 abc 0.5 1 0 0 0\n")
+    endif()
+    file(APPEND ${OUT}/mixed.txt "${t}\n")
+    math(EXPR i "${i} + 1")
+  endforeach()
+  foreach(threads 1 3 default)
+    set(threads_args --threads ${threads})
+    if(threads STREQUAL "default")
+      set(threads_args)
+    endif()
+    execute_process(COMMAND ${TOOL} --model ${MODEL} ${config_args} --in ${OUT}/mixed.txt --out ${OUT}/results_${threads}.txt
+                            ${threads_args} --no-times
+                    RESULT_VARIABLE rc_${threads} ERROR_FILE ${OUT}/errors_${threads}.txt)
+  endforeach()
+  if(NOT rc_1 EQUAL 1)  # the malformed lines
+    message(FATAL_ERROR "hrik_batch --threads 1 exited with ${rc_1}, expected 1")
+  endif()
+  file(STRINGS ${OUT}/results_1.txt results REGEX "^[^#]")
+  list(LENGTH results count)
+  math(EXPR expected "${N} + (${N} + 96) / 97")
+  if(NOT count EQUAL expected)
+    message(FATAL_ERROR "${count} result lines, expected ${expected}")
+  endif()
+  file(STRINGS ${OUT}/results_1.txt solved REGEX "^[0-9]+ solved ")
+  list(LENGTH solved count)
+  if(count EQUAL 0)
+    message(FATAL_ERROR "nothing solved: the comparison would say nothing")
+  endif()
+  foreach(threads 3 default)
+    if(NOT rc_${threads} EQUAL rc_1)
+      message(FATAL_ERROR "--threads ${threads} exited with ${rc_${threads}}, --threads 1 with ${rc_1}")
+    endif()
+    foreach(f results errors)
+      execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/${f}_1.txt ${OUT}/${f}_${threads}.txt
+                      RESULT_VARIABLE differ)
+      if(NOT differ EQUAL 0)
+        message(FATAL_ERROR "--threads ${threads}: ${f} differ from --threads 1 (${OUT}/${f}_*.txt)")
+      endif()
+    endforeach()
   endforeach()
 else()
   message(FATAL_ERROR "unknown MODE '${MODE}'")

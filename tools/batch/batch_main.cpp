@@ -15,6 +15,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "hrik/loader/model_loader.h"
 #include "hrik/loader/solver_config.h"
@@ -22,6 +23,7 @@
 #include "hrik/workloads/configurations.h"
 #include "main_guard.h"
 #include "options.h"
+#include "parallel_for.h"
 #include "target_line.h"
 #include "hrik/loader/text_file.h"
 
@@ -30,12 +32,16 @@ namespace {
 using namespace hrik;
 
 const char* kUsage =
-    "usage: hrik_batch --model MODEL.yaml [--config SOLVER.yaml] [--in FILE|-] [--out FILE|-]\n"
+    "usage: hrik_batch --model MODEL.yaml [--config SOLVER.yaml] [--in FILE|-] [--out FILE|-] [--threads N]\n"
+    "                  [--no-times]\n"
     "       hrik_batch --model MODEL.yaml --make-targets N [--seed S] [--init-noise RAD] [--out FILE|-]\n"
     "  --model         robot sidecar (YAML) to load (required)\n"
     "  --config        solver configuration (default: the built-in defaults, as in models/solver.yaml)\n"
     "  --in            targets, one per line (default -: standard input)\n"
     "  --out           results (default -: standard output)\n"
+    "  --threads       solve on N threads, one solver each (default: every core); the results, their\n"
+    "                  order and the messages are the same for any N, except the measured times\n"
+    "  --no-times      write nan for the solve times: then the whole output is the same for any N\n"
     "  --make-targets  write N reachable targets instead of solving (FK of random valid configurations)\n"
     "  --seed          seed of --make-targets (default 1)\n"
     "  --init-noise    with --make-targets: also write 'init', the generating configuration plus\n"
@@ -59,6 +65,8 @@ struct Options {
   std::int64_t make_targets = -1;  // -1: solve
   std::uint64_t seed = 1;
   double init_noise = -1;  // radians; < 0: no 'init' written
+  int threads = 0;         // 0: every core
+  bool no_times = false;
 };
 
 [[noreturn]] void startupError(const std::string& message) {
@@ -79,11 +87,14 @@ Options parseOptions(int argc, char** argv) {
   p.integer("--make-targets", &o.make_targets, 0, 100000000);
   p.unsignedInteger("--seed", &o.seed);
   p.number("--init-noise", &o.init_noise, 0.0, 10.0);
+  p.integer("--threads", &o.threads, 1, 1024);
+  p.flag("--no-times", &o.no_times);
   p.parse(argc, argv);
   if (o.model.empty()) p.fail("--model is required");
   if (o.make_targets >= 0 && !o.config.empty()) p.fail("--config does not apply to --make-targets");
   if (o.make_targets >= 0 && o.in != "-") p.fail("--in does not apply to --make-targets");
   if (o.make_targets < 0 && o.init_noise >= 0) p.fail("--init-noise needs --make-targets");
+  if (o.make_targets >= 0 && (o.threads > 0 || o.no_times)) p.fail("--threads and --no-times do not apply to --make-targets");
   return o;
 }
 
@@ -135,14 +146,18 @@ SolverSettings settingsFor(const Model& m, const Options& o) {
   return s;
 }
 
-void printResult(FILE* out, long line, const char* status, const SolveResult* r, int num_joints) {
+void printResult(FILE* out, long line, const char* status, const SolveResult* r, int num_joints, bool times) {
   if (r == nullptr) {  // malformed: the columns stay, filled with nan
-    std::fprintf(out, "%ld %s 0 0 0 nan nan", line, status);
+    std::fprintf(out, "%ld %s 0 0 %s nan nan", line, status, times ? "0" : "nan");
     for (int j = 0; j < num_joints + 5; ++j) std::fprintf(out, " nan");  // joints, then the criteria
   } else {
-    std::fprintf(out, "%ld %s %d %d %.3f %.17g %.17g", line, status, r->iterations, r->restarts,
-                 static_cast<double>(r->solve_time.count()) * 1e-3, r->report.position_error,
-                 r->report.rotation_error);
+    std::fprintf(out, "%ld %s %d %d", line, status, r->iterations, r->restarts);
+    if (times) {
+      std::fprintf(out, " %.3f", static_cast<double>(r->solve_time.count()) * 1e-3);
+    } else {
+      std::fprintf(out, " nan");
+    }
+    std::fprintf(out, " %.17g %.17g", r->report.position_error, r->report.rotation_error);
     for (int j = 0; j < num_joints; ++j) std::fprintf(out, " %.17g", r->q[j]);
     const CriteriaValues& c = r->criteria;
     std::fprintf(out, " %.6g %.6g %.6g %.6g %.6g", c.reach, c.elbow, c.limits, c.motion, c.singular);
@@ -150,8 +165,26 @@ void printResult(FILE* out, long line, const char* status, const SolveResult* r,
   std::fprintf(out, "\n");
 }
 
+// A chunk of input lines, solved in parallel and written in input order.
+struct BatchLine {
+  long line = 0;
+  std::string text;
+  std::string error;  // non-empty: malformed
+  SolveResult result;
+};
+// Lines read before a chunk is solved: enough to keep every thread busy,
+// bounded so a file of any size streams through fixed memory.
+constexpr std::size_t kLinesPerThread = 256;
+
 int solveAll(const Model& m, const Options& o) {
-  Solver solver(m, settingsFor(m, o));
+  const SolverSettings settings = settingsFor(m, o);
+  const int threads = tools::workerCount(o.threads);
+  // One solver per thread; each line is solved from its own initial
+  // configuration without tracking, and a solve does not depend on the ones
+  // before it, so the results do not depend on which thread solved a line.
+  std::vector<std::unique_ptr<Solver>> solvers;
+  for (int t = 0; t < threads; ++t) solvers.push_back(std::make_unique<Solver>(m, settings));
+  const Solver& solver = *solvers.front();
   if (!solver.valid()) startupError("model '" + std::string(m.name.view()) + "': no solver covers this model");
   std::ifstream file;
   if (o.in != "-") {
@@ -175,24 +208,44 @@ int solveAll(const Model& m, const Options& o) {
   std::fprintf(out, " reach c1_elbow c2_limits c3_c4_motion c5_singular\n");
 
   const JointVector<double> mid = workloads::midConfiguration(m);
-  bool all_solved = true;
-  std::string text;
-  for (long line = 1; std::getline(in, text); ++line) {
-    if (batch::isBlankOrComment(text)) continue;
+  const auto solveLine = [&](int worker, BatchLine& b) {
     batch::TargetLine t;
-    std::string error;
-    if (!batch::parseTargetLine(m, text, &t, &error)) {
-      std::cerr << "hrik_batch: " << in_name << " line " << line << ": " << error << "\n";
-      printResult(out, line, "malformed", nullptr, m.num_joints);
-      all_solved = false;
-      continue;
+    b.error.clear();
+    if (!batch::parseTargetLine(m, b.text, &t, &b.error)) {
+      if (b.error.empty()) b.error = "malformed";
+      return;
     }
     std::array<const Pose<double>*, kMaxArms> targets{};
     for (int a = 0; a < m.num_arms; ++a) targets[a] = t.active[a] ? &t.target[a] : nullptr;
-    const SolveResult& r = solver.solve(targets.data(), t.has_init ? t.q_init.data() : mid.data());
-    printResult(out, line, toString(r.status), &r, m.num_joints);
-    all_solved = all_solved && r.status == SolveStatus::kSolved;
+    b.result = solvers[static_cast<std::size_t>(worker)]->solve(targets.data(), t.has_init ? t.q_init.data() : mid.data());
+  };
+
+  bool all_solved = true;
+  std::vector<BatchLine> chunk(kLinesPerThread * static_cast<std::size_t>(threads));
+  std::size_t filled = 0;
+  const auto flush = [&] {
+    tools::parallelFor(threads, filled, [&](int worker, std::size_t i) { solveLine(worker, chunk[i]); });
+    for (std::size_t i = 0; i < filled; ++i) {
+      const BatchLine& b = chunk[i];
+      if (!b.error.empty()) {
+        std::cerr << "hrik_batch: " << in_name << " line " << b.line << ": " << b.error << "\n";
+        printResult(out, b.line, "malformed", nullptr, m.num_joints, !o.no_times);
+        all_solved = false;
+      } else {
+        printResult(out, b.line, toString(b.result.status), &b.result, m.num_joints, !o.no_times);
+        all_solved = all_solved && b.result.status == SolveStatus::kSolved;
+      }
+    }
+    filled = 0;
+  };
+  std::string text;
+  for (long line = 1; std::getline(in, text); ++line) {
+    if (batch::isBlankOrComment(text)) continue;
+    chunk[filled].line = line;
+    chunk[filled].text.swap(text);
+    if (++filled == chunk.size()) flush();
   }
+  flush();
   if (in.bad()) startupError(in_name + ": read error");
   if ((out == stdout ? std::fflush(out) : std::fclose(out)) != 0) startupError(o.out + ": write error");
   return all_solved ? 0 : 1;
