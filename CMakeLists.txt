@@ -14,6 +14,7 @@ endif()
 option(HRIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HRIK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HRIK_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(HRIK_BUILD_PYTHON "Build the Python module hrik (Debian's pybind11; not with the sanitizers)" ON)
 option(HRIK_FUZZ "Build only the libFuzzer targets, with clang (tools/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -39,6 +40,21 @@ find_package(yaml-cpp REQUIRED)
 # Where the shipped robot models live, for tools and tests.
 set(HRIK_MODEL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 
+if(HRIK_BUILD_PYTHON AND (HRIK_SANITIZE OR HRIK_FUZZ))
+  set(HRIK_BUILD_PYTHON OFF)  # an instrumented module needs the sanitizer runtime preloaded into Python
+endif()
+if(HRIK_BUILD_PYTHON)
+  # Debian's Python, whose NumPy and pytest tools/setup.sh installs, over any other on the PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  # The static libraries the module links must be position independent.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(lcmtypes)
 if(HRIK_FUZZ)
@@ -47,6 +63,9 @@ if(HRIK_FUZZ)
 endif()
 add_subdirectory(rt)
 add_subdirectory(tools)
+if(HRIK_BUILD_PYTHON)
+  add_subdirectory(tools/python)
+endif()
 include(cmake/install.cmake)
 
 if(HRIK_BUILD_TESTS)

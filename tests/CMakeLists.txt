@@ -170,3 +170,11 @@ add_test(NAME install_and_find_package_consumer
                  -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DVERSION=${PROJECT_VERSION}
                  -DEXTRA_FLAGS=${consumer_flags} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_consumer.cmake)
 set_tests_properties(install_and_find_package_consumer PROPERTIES TIMEOUT 300)
+
+# The Python module (docs/python.md) with pytest, in Debian's Python.
+if(HRIK_BUILD_PYTHON)
+  add_test(NAME python_module_pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module_pytest PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${HRIK_PYTHON_MODULE_DIR};HRIK_MODEL_DIR=${HRIK_MODEL_DIR};HRIK_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data" TIMEOUT 120)
+endif()

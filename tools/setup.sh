@@ -11,6 +11,7 @@ DEBIAN_PACKAGES=(
   liborocos-kdl-dev liburdfdom-dev libyaml-cpp-dev
   clang-14 libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
   iproute2 util-linux
 )
 

@@ -1,0 +1,138 @@
+"""The Python module against the shipped models: loading and its errors,
+forward kinematics, single and tracking solves, the batch solve and its
+independence of the thread count."""
+import os
+
+import numpy as np
+import pytest
+
+import hrik
+
+MODELS = os.environ["HRIK_MODEL_DIR"]
+
+
+@pytest.fixture(scope="module")
+def justin():
+    return hrik.Model(os.path.join(MODELS, "justin.yaml"))
+
+
+def test_model_loads_with_names(justin):
+    assert justin.name == "justin"
+    assert justin.num_joints == 18
+    assert justin.joint_names[0] == "torso_1"
+    assert sorted(justin.arm_names) == ["left", "right"]
+
+
+def test_load_errors_carry_the_loaders_message(tmp_path):
+    with pytest.raises(hrik.LoadError, match="nonexistent.yaml"):
+        hrik.Model(str(tmp_path / "nonexistent.yaml"))
+    bad = tmp_path / "solver.yaml"
+    bad.write_text("variant: no-such-variant\n")
+    model = hrik.Model(os.path.join(MODELS, "iiwa14.yaml"))
+    with pytest.raises(hrik.LoadError, match="variant"):
+        hrik.Solver(model, str(bad))
+
+
+def test_forward_kinematics_shapes_and_rotation(justin):
+    poses = justin.forward_kinematics(np.zeros(justin.num_joints))
+    assert poses.shape == (2, 4, 4)
+    for h in poses:
+        assert np.allclose(h[:3, :3] @ h[:3, :3].T, np.eye(3), atol=1e-12)
+        assert np.array_equal(h[3], [0, 0, 0, 1])
+    with pytest.raises(ValueError):
+        justin.forward_kinematics(np.zeros(3))
+
+
+def valid_configurations(model, count, seed):
+    """Configurations around the middle of the static limits that the solver confirms valid
+    (solved from themselves, variable limits included), with their TCP poses."""
+    solver = hrik.Solver(model)
+    rng = np.random.default_rng(seed)
+    limits = np.nan_to_num(model.joint_limits, posinf=np.pi, neginf=-np.pi)
+    mid, half = limits.mean(axis=1), 0.5 * (limits[:, 1] - limits[:, 0])
+    configurations, poses = [], []
+    while len(configurations) < count:
+        q = mid + rng.uniform(-0.3, 0.3, model.num_joints) * half
+        r = solver.solve(model.forward_kinematics(q), q)
+        if r["status"] == "solved":
+            configurations.append(r["q"])
+            poses.append(model.forward_kinematics(r["q"]))
+    return np.array(configurations), np.array(poses)
+
+
+def nearby(configurations, eps, seed):
+    return configurations + np.random.default_rng(seed).uniform(-eps, eps, configurations.shape)
+
+
+def test_single_solve_reaches_the_targets(justin):
+    configurations, targets = valid_configurations(justin, 20, seed=1)
+    guesses = nearby(configurations, 0.02, seed=2)
+    solver = hrik.Solver(justin)
+    solved = 0
+    for t, g in zip(targets, guesses):
+        r = solver.solve(t, g)
+        if r["status"] == "solved":
+            solved += 1
+            assert r["position_error"] < 1e-6
+            assert np.allclose(justin.forward_kinematics(r["q"]), t, atol=1e-6)
+    assert solved >= 18
+
+
+def test_tracking_keeps_steps_bounded_or_flags_them(justin):
+    """The tracking contract (hrik/solve/result.h): every joint within its step bound of the
+    previous command, or the status says reconfiguration; the TCPs are reached either way."""
+    configurations, poses = valid_configurations(justin, 1, seed=3)
+    solver = hrik.Solver(justin)
+    q = configurations[0]
+    statuses = []
+    for k in range(1, 21):
+        t = poses[0].copy()
+        t[:, 2, 3] += 0.001 * k  # both hands rise 1 mm per solve
+        r = solver.solve(t, q, q_previous=q)
+        statuses.append(r["status"])
+        assert r["status"] in ("solved", "reconfiguration"), (k, r)
+        assert r["position_error"] < 1e-6
+        if r["status"] == "solved":
+            assert r["step"] <= 1.0
+        q = r["q"]
+    assert "solved" in statuses
+
+
+def test_inactive_arm_holds_its_joints(justin):
+    configurations, poses = valid_configurations(justin, 1, seed=4)
+    solver = hrik.Solver(justin)
+    q = configurations[0]
+    t = poses[0].copy()
+    t[0, 2, 3] += 0.005
+    t[1] = np.nan  # the second arm inactive
+    r = solver.solve(t, q)
+    assert r["status"] == "solved", r
+    assert np.allclose(justin.forward_kinematics(r["q"])[0], t[0], atol=1e-6)
+
+
+def test_batch_is_the_same_for_any_thread_count(justin):
+    configurations, targets = valid_configurations(justin, 40, seed=5)
+    guesses = nearby(configurations, 0.05, seed=6)
+    iterative = os.path.join(os.environ["HRIK_TEST_DATA"], "solver_iterative.yaml")
+    one = hrik.solve_batch(justin, targets, guesses, config=iterative, threads=1)
+    for threads in (2, 3, 0):
+        other = hrik.solve_batch(justin, targets, guesses, config=iterative, threads=threads)
+        for a, b in zip(one, other):
+            assert np.array_equal(a, b)
+    status, q, errors = one
+    assert status.shape == (len(targets),) and q.shape == (len(targets), justin.num_joints)
+    solved = status == hrik.STATUSES.index("solved")
+    assert solved.sum() >= 38
+    assert np.all(errors[solved, 0] < 1e-6)
+    # Each batch result is the single solve's.
+    solver = hrik.Solver(justin, iterative)
+    for i in range(0, len(targets), 7):
+        r = solver.solve(targets[i], guesses[i])
+        assert np.array_equal(r["q"], q[i])
+
+
+def test_batch_rejects_bad_shapes(justin):
+    with pytest.raises(ValueError, match="targets"):
+        hrik.solve_batch(justin, np.zeros((3, 1, 4, 4)), np.zeros(justin.num_joints))
+    with pytest.raises(ValueError, match="q_init"):
+        hrik.solve_batch(justin, np.zeros((3, 2, 4, 4)), np.zeros((2, justin.num_joints)))

@@ -1,0 +1,247 @@
+// The Python module `hrik` (docs/python.md): a model and a solver
+// configuration from files, forward kinematics, single solves (cold or
+// tracking a previous command) and a batch solve over NumPy arrays that
+// releases the GIL and runs one Solver per thread. Poses cross as 4 x 4
+// homogeneous matrices, one per arm in the model's arm order; an arm whose
+// matrix is all NaN is inactive (it holds its joints). Loader errors become
+// hrik.LoadError with the loader's message.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hrik/loader/model_loader.h"
+#include "hrik/loader/solver_config.h"
+#include "hrik/model/kinematics.h"
+#include "hrik/solve/solver.h"
+#include "parallel_for.h"
+
+namespace py = pybind11;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+struct LoadError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct PyModel {
+  std::unique_ptr<hrik::Model> model;
+};
+
+PyModel loadModel(const std::string& path) {
+  hrik::LoadError err;
+  std::unique_ptr<hrik::Model> m = hrik::loadModel(path, &err);
+  if (!m) throw LoadError(err.what());
+  return PyModel{std::move(m)};
+}
+
+hrik::SolverSettings loadSettings(const hrik::Model& m, const std::string& config) {
+  hrik::SolverConfig c;
+  hrik::LoadError err;
+  if (!config.empty() && !hrik::loadSolverConfig(config, &c, &err)) throw LoadError(err.what());
+  hrik::SolverSettings s;
+  if (!hrik::toSolverSettings(c, m, &s, &err)) throw LoadError(err.what());
+  return s;
+}
+
+void checkShape(const Array& a, std::vector<py::ssize_t> shape, const char* what) {
+  bool ok = a.ndim() == static_cast<py::ssize_t>(shape.size());
+  for (std::size_t i = 0; ok && i < shape.size(); ++i) ok = a.shape(static_cast<py::ssize_t>(i)) == shape[i];
+  if (!ok) {
+    std::string s = std::string(what) + ": expected shape (";
+    for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
+    throw py::value_error(s + ")");
+  }
+}
+
+// Targets of one solve from num_arms consecutive 4 x 4 matrices (row-major).
+struct Targets {
+  std::array<hrik::Pose<double>, hrik::kMaxArms> pose{};
+  std::array<const hrik::Pose<double>*, hrik::kMaxArms> ptr{};
+};
+void readTargets(const hrik::Model& m, const double* t, Targets* out) {
+  for (int a = 0; a < m.num_arms; ++a) {
+    const double* h = t + 16 * a;
+    bool all_nan = true;
+    for (int i = 0; i < 16; ++i) all_nan = all_nan && std::isnan(h[i]);
+    if (all_nan) {
+      out->ptr[a] = nullptr;
+      continue;
+    }
+    hrik::Pose<double>& p = out->pose[a];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) p.R(r, c) = h[4 * r + c];
+      p.p[r] = h[4 * r + 3];
+    }
+    out->ptr[a] = &p;
+  }
+}
+
+py::array_t<double> poseMatrix(const hrik::Pose<double>& p) {
+  py::array_t<double> h({4, 4});
+  auto v = h.mutable_unchecked<2>();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) v(r, c) = r < 3 ? (c < 3 ? p.R(r, c) : p.p[r]) : (c == 3 ? 1.0 : 0.0);
+  return h;
+}
+
+py::array_t<double> jointArray(const hrik::JointVector<double>& q, int n) {
+  py::array_t<double> a(n);
+  for (int j = 0; j < n; ++j) a.mutable_at(j) = q[j];
+  return a;
+}
+
+py::dict resultDict(const hrik::SolveResult& r, int n) {
+  py::dict d;
+  d["status"] = hrik::toString(r.status);
+  d["q"] = jointArray(r.q, n);
+  d["iterations"] = r.iterations;
+  d["restarts"] = r.restarts;
+  d["step"] = r.step;
+  d["position_error"] = r.report.position_error;
+  d["rotation_error"] = r.report.rotation_error;
+  d["solve_time_us"] = static_cast<double>(r.solve_time.count()) * 1e-3;
+  return d;
+}
+
+class PySolver {
+ public:
+  PySolver(const PyModel& m, const std::string& config)
+      : model_(*m.model), solver_(model_, loadSettings(model_, config)) {
+    if (!solver_.valid()) throw py::value_error("no solver covers model '" + std::string(model_.name.view()) + "'");
+  }
+
+  py::dict solve(const Array& targets, const Array& q_init, std::optional<Array> q_previous) {
+    const int n = model_.num_joints;
+    checkShape(targets, {model_.num_arms, 4, 4}, "targets");
+    checkShape(q_init, {n}, "q_init");
+    if (q_previous) checkShape(*q_previous, {n}, "q_previous");
+    Targets t;
+    readTargets(model_, targets.data(), &t);
+    const hrik::SolveResult& r =
+        solver_.solve(t.ptr.data(), q_init.data(), q_previous ? q_previous->data() : nullptr);
+    return resultDict(r, n);
+  }
+
+ private:
+  const hrik::Model& model_;
+  hrik::Solver solver_;
+};
+
+// Solves targets[i] from q_init[i] (or one q_init for all) on `threads`
+// threads, one Solver each, without the GIL. Each solve depends only on its
+// own inputs, so the results are the same for any thread count.
+py::tuple solveBatch(const PyModel& pm, const Array& targets, const Array& q_init, const std::string& config,
+                     int threads) {
+  const hrik::Model& m = *pm.model;
+  const int n = m.num_joints;
+  if (targets.ndim() != 4) throw py::value_error("targets: expected shape (N, num_arms, 4, 4)");
+  const py::ssize_t count = targets.shape(0);
+  checkShape(targets, {count, m.num_arms, 4, 4}, "targets");
+  const bool one_init = q_init.ndim() == 1;
+  if (one_init) checkShape(q_init, {n}, "q_init"); else checkShape(q_init, {count, n}, "q_init");
+  const hrik::SolverSettings settings = loadSettings(m, config);
+  const int workers = hrik::tools::workerCount(threads);
+
+  py::array_t<double> q_out({count, static_cast<py::ssize_t>(n)});
+  py::array_t<std::int8_t> status_out(count);
+  py::array_t<double> error_out({count, static_cast<py::ssize_t>(2)});
+  double* q = q_out.mutable_data();
+  std::int8_t* status = status_out.mutable_data();
+  double* error = error_out.mutable_data();
+  const double* t = targets.data();
+  const double* init = q_init.data();
+  {
+    py::gil_scoped_release release;
+    std::vector<std::unique_ptr<hrik::Solver>> solvers;
+    for (int w = 0; w < workers; ++w) solvers.push_back(std::make_unique<hrik::Solver>(m, settings));
+    if (!solvers.front()->valid()) throw std::invalid_argument("no solver covers this model");
+    hrik::tools::parallelFor(workers, static_cast<std::size_t>(count), [&](int w, std::size_t i) {
+      Targets ti;
+      readTargets(m, t + i * 16 * static_cast<std::size_t>(m.num_arms), &ti);
+      const hrik::SolveResult& r =
+          solvers[static_cast<std::size_t>(w)]->solve(ti.ptr.data(), one_init ? init : init + i * static_cast<std::size_t>(n));
+      for (int j = 0; j < n; ++j) q[i * static_cast<std::size_t>(n) + j] = r.q[j];
+      status[i] = static_cast<std::int8_t>(r.status);
+      error[2 * i] = r.report.position_error;
+      error[2 * i + 1] = r.report.rotation_error;
+    });
+  }
+  return py::make_tuple(status_out, q_out, error_out);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(hrik, mod) {
+  mod.doc() = "Real-time inverse kinematics for highly redundant robots (docs/python.md)";
+  py::register_exception<LoadError>(mod, "LoadError", PyExc_ValueError);
+
+  py::list statuses;
+  for (auto s : {hrik::SolveStatus::kSolved, hrik::SolveStatus::kReconfiguration, hrik::SolveStatus::kNoValidSolution,
+                 hrik::SolveStatus::kOutOfReach, hrik::SolveStatus::kInvalidInput})
+    statuses.append(hrik::toString(s));
+  mod.attr("STATUSES") = statuses;  // solve_batch's status codes index this list
+
+  py::class_<PyModel>(mod, "Model")
+      .def(py::init(&loadModel), py::arg("path"), "Loads a robot sidecar YAML and its URDF.")
+      .def_property_readonly("name", [](const PyModel& m) { return std::string(m.model->name.view()); })
+      .def_property_readonly("num_joints", [](const PyModel& m) { return m.model->num_joints; })
+      .def_property_readonly("joint_names",
+                             [](const PyModel& m) {
+                               std::vector<std::string> v;
+                               for (int j = 0; j < m.model->num_joints; ++j) v.emplace_back(m.model->joints[j].name.view());
+                               return v;
+                             })
+      .def_property_readonly("arm_names",
+                             [](const PyModel& m) {
+                               std::vector<std::string> v;
+                               for (int a = 0; a < m.model->num_arms; ++a) v.emplace_back(m.model->arms[a].name.view());
+                               return v;
+                             })
+      .def_property_readonly("joint_limits",
+                             [](const PyModel& pm) {
+                               const hrik::Model& m = *pm.model;
+                               py::array_t<double> l({static_cast<py::ssize_t>(m.num_joints), py::ssize_t{2}});
+                               for (int j = 0; j < m.num_joints; ++j) {
+                                 l.mutable_at(j, 0) = m.joints[j].lower;
+                                 l.mutable_at(j, 1) = m.joints[j].upper;
+                               }
+                               return l;
+                             },
+                             "Static limits (num_joints x 2: lower, upper); variable limits narrow them.")
+      .def(
+          "forward_kinematics",
+          [](const PyModel& pm, const Array& q) {
+            const hrik::Model& m = *pm.model;
+            checkShape(q, {m.num_joints}, "q");
+            hrik::LinkFrames<double> frames;
+            hrik::forwardKinematics(m, q.data(), frames.data());
+            py::array_t<double> out({static_cast<py::ssize_t>(m.num_arms), py::ssize_t{4}, py::ssize_t{4}});
+            for (int a = 0; a < m.num_arms; ++a) {
+              const py::array_t<double> h = poseMatrix(frames[m.arms[a].tcp_link]);
+              std::copy(h.data(), h.data() + 16, out.mutable_data() + 16 * a);
+            }
+            return out;
+          },
+          py::arg("q"), "Every arm's TCP pose (num_arms x 4 x 4) at the joints q (all joints, model order).");
+
+  py::class_<PySolver>(mod, "Solver")
+      .def(py::init<const PyModel&, const std::string&>(), py::arg("model"), py::arg("config") = "",
+           py::keep_alive<1, 2>(), "The model's solver with a solver configuration file (default: built-in defaults).")
+      .def("solve", &PySolver::solve, py::arg("targets"), py::arg("q_init"), py::arg("q_previous") = py::none(),
+           "Solves the targets (num_arms x 4 x 4; an all-NaN matrix holds that arm) from q_init; given "
+           "q_previous, tracks it (every joint within its step bound, or status 'reconfiguration').");
+
+  mod.def("solve_batch", &solveBatch, py::arg("model"), py::arg("targets"), py::arg("q_init"), py::arg("config") = "",
+          py::arg("threads") = 0,
+          "Solves targets[i] (N x num_arms x 4 x 4) from q_init[i] (N x num_joints, or one vector for all) on "
+          "`threads` threads (0: every core) without the GIL; returns (status codes into STATUSES, q, "
+          "[position_error, rotation_error]), the same for any thread count.");
+}
