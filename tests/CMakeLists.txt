@@ -102,6 +102,12 @@ add_test(NAME batch_tool_iiwa14
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml
                  -DCONFIG=${HRIK_MODEL_DIR}/solver.yaml -DMODE=solve
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_iiwa14 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
+# Threads change neither the results nor their order: Justin with restarts
+# (their random draws), across several input chunks.
+add_test(NAME batch_tool_threads_same_output
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/justin.yaml
+                 -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/solver_iterative.yaml -DINIT_NOISE=0.2 -DN=700 -DMODE=threads
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_threads -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
 add_test(NAME batch_tool_malformed_lines
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml -DMODE=malformed
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_malformed -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
@@ -151,3 +157,24 @@ add_test(NAME python_tools_in_private_network
                  $<TARGET_FILE:hrikd> ${CMAKE_SOURCE_DIR}/.venv/bin/python ${HRIK_LCM_PYTHONPATH} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/python_tools_out)
 set_tests_properties(python_tools_in_private_network PROPERTIES TIMEOUT 120)
+
+# The installed package as a user embeds it: install into a fresh prefix, then
+# build and run a project outside the tree that has only find_package(hrik).
+set(consumer_flags "")
+if(HRIK_SANITIZE)
+  set(consumer_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME install_and_find_package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+                 -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DVERSION=${PROJECT_VERSION}
+                 -DEXTRA_FLAGS=${consumer_flags} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_consumer.cmake)
+set_tests_properties(install_and_find_package_consumer PROPERTIES TIMEOUT 300)
+
+# The Python module (docs/python.md) with pytest, in Debian's Python.
+if(HRIK_BUILD_PYTHON)
+  add_test(NAME python_module_pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module_pytest PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${HRIK_PYTHON_MODULE_DIR};HRIK_MODEL_DIR=${HRIK_MODEL_DIR};HRIK_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data" TIMEOUT 120)
+endif()
