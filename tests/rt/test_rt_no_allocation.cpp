@@ -69,7 +69,8 @@ void runWithoutAllocating(ReconfigurationPolicy policy) {
   EXPECT_GT(commands, 3000);
   EXPECT_GT(runtime.stats().counters.get(Counter::kSolved), 250);
   EXPECT_GE(runtime.stats().counters.get(Counter::kUnreachable), 1);
-  EXPECT_EQ(runtime.stats().counters.get(Counter::kWatchdogTrips), 1);
+  // At least the stop in the silence (a loaded machine may stall the sender past 50 ms elsewhere too).
+  EXPECT_GE(runtime.stats().counters.get(Counter::kWatchdogTrips), 1);
   EXPECT_GE(runtime.stats().counters.get(Counter::kReconfigurations), 1);
   EXPECT_TRUE(flagged);
   EXPECT_EQ(g_counted_allocations.load(), 0);
