@@ -87,6 +87,8 @@ std::string usage() {
          "                        at most the IK period minus the warm-up)\n"
          "  --on-reconfiguration hold|move   no solution within one IK period's step of the last goal:\n"
          "                        hold the last goal (default) or move to the new one, flagged\n"
+         "  --hold-seconds S      hold: a target in step with the held goal resumes tracking; after S\n"
+         "                        (default 0.5; 0: at once) the current target is acquired and moved to, flagged\n"
          "  --watchdog-ms MS      brake to rest and hold after MS without targets (default 200)\n"
          "  --stale-ms MS         reject targets older than MS (sender utime, default 100)\n"
          "  --loop-priority P     SCHED_FIFO priority of the loop (default 80, 0: normal)\n"
@@ -133,6 +135,7 @@ void parse(int argc, char** argv, Options& o) {
     *error = "hold or move";
     return false;
   });
+  duration("--hold-seconds", &o.runtime.hold_ns, 1e9, 0, 1e6);
   duration("--watchdog-ms", &o.runtime.watchdog_ns, 1e6, 1, 1e6);
   p.custom("--stale-ms", [&o](const std::string& v, std::string* error) {
     double d;
@@ -238,8 +241,11 @@ int run(int argc, char** argv) {
               model->num_arms, toString(settings.variant), o.url.c_str());
   std::printf("hrikd: loop %d Hz, IK every %d cycles, channels %s -> %s, stats on %s\n", o.runtime.loop_hz,
               o.runtime.ik_divider, o.channels.targets.c_str(), o.channels.command.c_str(), o.channels.stats.c_str());
-  std::printf("hrikd: IK deadline %.0f us after each cycle's start, on reconfiguration: %s\n",
-              runtime.ikDeadlineNs() * 1e-3, toString(o.runtime.on_reconfiguration));
+  std::printf("hrikd: IK deadline %.0f us after each cycle's start, on reconfiguration: %s", runtime.ikDeadlineNs() * 1e-3,
+              toString(o.runtime.on_reconfiguration));
+  if (o.runtime.on_reconfiguration == ReconfigurationPolicy::kHold)
+    std::printf(" for %g s, then acquire", o.runtime.hold_ns * 1e-9);
+  std::printf("\n");
   std::vector<std::string> report;
   runtime.start(&report);
   for (const std::string& line : report) std::printf("hrikd: %s\n", line.c_str());

@@ -45,8 +45,8 @@ GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p) 
 }
 
 IkTask::IkTask(const Model& model, const SolverSettings& settings, const double* q_start,
-               ReconfigurationPolicy policy)
-    : model_(model), solver_(model, settings), policy_(policy) {
+               ReconfigurationPolicy policy, std::int64_t hold_ns)
+    : model_(model), solver_(model, settings), policy_(policy), hold_ns_(std::max<std::int64_t>(0, hold_ns)) {
   for (int j = 0; j < model_.num_joints; ++j) last_[j] = q_start[j];
   applyPassiveCouplings(model_, last_.data());
 }
@@ -63,6 +63,12 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   }
   const double* q_init = measured ? measured->q.data() : last_.data();
   const bool acquire = !tracking_;
+  // A hold lasts hold_ns_ of the targets' arrival time from the first target
+  // held: a reconfiguration that arrives later is not held again, the path
+  // has moved on. (The sender's stamps are not used: they need not be
+  // monotonic.)
+  const bool hold_over = !acquire && policy_ == ReconfigurationPolicy::kHold &&
+                         target.arrival_ns - (held_ ? held_since_ns_ : target.arrival_ns) >= hold_ns_;
 
   // The message's numbers mean the same as the budget's.
   const SolveBudget budget{target.max_iterations, target.restarts, &deadline, acquire};
@@ -73,21 +79,32 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
                                  : &solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
   SolveStatus status = r->status;
   int iterations = r->iterations, restarts = r->restarts;
-  if (!acquire && !isValid(status)) {
+  bool reacquired = false;
+  if (!acquire && (!isValid(status) || (hold_over && status == SolveStatus::kReconfiguration))) {
     // Nothing valid within reach of the last goal (the real-time variant
-    // does not restart while tracking): search from anywhere, as an
-    // acquisition would, within what is left of the deadline. What it
-    // finds beyond one step is a reconfiguration, for the policy; the
-    // robot program sees the jump either way.
+    // does not restart while tracking), or nothing in step with a goal held
+    // too long: search from anywhere, as an acquisition would, within what
+    // is left of the deadline. What it finds beyond one step is a
+    // reconfiguration, for the policy (moved to once the hold is over); the
+    // robot program sees the jump either way. If the cold search finds
+    // nothing, the tracking solve's reconfiguration stands.
+    const bool tracking_valid = isValid(status);
+    if (tracking_valid) tracking_result_ = *r;  // r is the solver's, overwritten by the next solve
     SolveBudget cold = budget;
     cold.acquire = true;
     solver_.setBudget(cold);
     r = &solver_.solve(targets, q_init);
     iterations += r->iterations, restarts += r->restarts;
-    status = !isValid(r->status) ? r->status
-             : largestStep(model_, r->q.data(), last_.data(), solver_.settings().continuity) <= 1.0
-                 ? SolveStatus::kSolved
-                 : SolveStatus::kReconfiguration;
+    if (isValid(r->status)) {
+      status = largestStep(model_, r->q.data(), last_.data(), solver_.settings().continuity) <= 1.0
+                   ? SolveStatus::kSolved
+                   : SolveStatus::kReconfiguration;
+    } else if (tracking_valid) {
+      r = &tracking_result_;
+    } else {
+      status = r->status;
+    }
+    reacquired = hold_over && status == SolveStatus::kReconfiguration;
   }
   const std::int64_t t1 = monotonicNs();
 
@@ -102,10 +119,16 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   out.valid = isValid(status);
   out.acquired = acquire && out.valid;
   out.status = targetStatusOf(status);
-  out.goal = goalChangeOf(acquire, status, policy_);
+  out.reacquired_after_hold = reacquired;
+  // A hold that is over moves to what it found, flagged.
+  out.goal = goalChangeOf(acquire, status, hold_over ? ReconfigurationPolicy::kMove : policy_);
   // Valid: track on from the goal (a held reconfiguration's too). Not: the
   // next reachable target is acquired.
   tracking_ = out.valid;
+  // A reconfiguration held starts a hold or goes on with it; anything else ends it.
+  const bool held = status == SolveStatus::kReconfiguration && out.goal == GoalChange::kNone;
+  if (held && !held_) held_since_ns_ = target.arrival_ns;
+  held_ = held;
   if (out.goal != GoalChange::kNone) {
     // A solution that differs from the last one only by rounding (a target
     // sent again) keeps the last one bit for bit: the command stays still.
@@ -128,6 +151,7 @@ void IkTask::restartFrom(const double* q) {
   last_active_.fill(false);
   have_last_targets_ = false;
   tracking_ = false;
+  held_ = false;
 }
 
 bool IkTask::warmUp() {

@@ -42,7 +42,7 @@ Runtime::Runtime(const Model& model, const SolverSettings& solver, const Runtime
                                                ik_period_ns_ - warmupNs(options, ik_period_ns_))),
       continuity_(withPeriod(solver, ik_period_ns_).continuity),
       stats_(loop_period_ns_, ik_period_ns_),
-      ik_(model, withPeriod(solver, ik_period_ns_), q_start, options.on_reconfiguration),
+      ik_(model, withPeriod(solver, ik_period_ns_), q_start, options.on_reconfiguration, options.hold_ns),
       interpolator_(model, options.interpolator) {
   start_valid_ = interpolator_.reset(ik_.lastSolution().data());
   answered_.q = interpolator_.position();
@@ -133,6 +133,7 @@ void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
   stats_.counters.bump(!out.valid                                        ? Counter::kUnreachable
                        : out.status == TargetStatus::kReconfiguration ? Counter::kReconfigurations
                                                                       : Counter::kSolved);
+  if (out.reacquired_after_hold) stats_.counters.bump(Counter::kHoldReacquisitions);
   ik_output_.publish();
 }
 

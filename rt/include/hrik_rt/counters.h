@@ -13,6 +13,7 @@ enum class Counter : int {
   kSolved,               // IK found a valid solution
   kUnreachable,          // IK found none: last valid command held
   kReconfigurations,     // IK found a valid solution only beyond one period's step: held or moved to, flagged
+  kHoldReacquisitions,   // a hold ran its time: the current target acquired and moved to, flagged
   kInvalidNumber,        // NaN or infinite values
   kInvalidQuaternion,    // quaternion norm off by more than the tolerance
   kUnknownArm,           // arm name not in the model, listed twice, or too many arms

@@ -16,6 +16,10 @@
 //   (as in acquiring) follows in the same cycle: what it finds is a
 //   reconfiguration (or, within one step, solved). A target neither finds
 //   is unreachable: the last goal stays and the next target is acquired.
+// - A hold ends: a target in step with the held goal is followed at once; a
+//   reconfiguration that arrives `hold` or more after the first held one
+//   is acquired (the cold search, after the tracking solve) and moved to,
+//   flagged, whatever the policy, and the task tracks on from there.
 #include "hrik/solve/solver.h"
 #include "hrik_rt/messages.h"
 
@@ -27,7 +31,7 @@ constexpr double kStillTolerance = 1e-12;
 
 // What the task does with a reconfiguration while tracking.
 enum class ReconfigurationPolicy : std::int8_t {
-  kHold,  // keep the last goal (the robot stops on the path) and track on from it
+  kHold,  // keep the last goal (the robot stops on the path) and track on from it, for a while
   kMove,  // move to the new solution, flagged as off-path motion, and track on from there
 };
 const char* toString(ReconfigurationPolicy p);
@@ -39,6 +43,10 @@ bool reconfigurationPolicyFromName(const char* name, ReconfigurationPolicy* out)
 // reconfiguration is moved to or held by the policy; nothing valid, nothing.
 GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p);
 
+// How long a held reconfiguration lasts, in the targets' arrival time,
+// before the current target is acquired and moved to (hrikd --hold-seconds).
+constexpr std::int64_t kDefaultHoldNs = 500000000;
+
 // A deadline that never passes: every solve runs its whole budget (tests,
 // determinism).
 class NeverDeadline final : public Deadline {
@@ -49,8 +57,9 @@ class NeverDeadline final : public Deadline {
 class IkTask {
  public:
   // q_start: the configuration before the first target (e.g. the robot's home).
+  // hold_ns: how long kHold holds a reconfiguration (0: not at all, it is acquired at once).
   IkTask(const Model& model, const SolverSettings& settings, const double* q_start,
-         ReconfigurationPolicy policy = ReconfigurationPolicy::kHold);
+         ReconfigurationPolicy policy = ReconfigurationPolicy::kHold, std::int64_t hold_ns = kDefaultHoldNs);
   bool valid() const { return solver_.valid(); }
 
   // Solves `target`; `measured` (or null) is the initial configuration.
@@ -67,7 +76,7 @@ class IkTask {
   bool warmUp();
 
   // The command was stopped (watchdog): the next target is acquired.
-  void reacquire() { tracking_ = false; }
+  void reacquire() { tracking_ = false, held_ = false; }
   // Forgets the last goal and targets: the next target is acquired, from q
   // (where the command came to rest after a watchdog stop).
   void restartFrom(const double* q);
@@ -75,12 +84,18 @@ class IkTask {
   const JointVector<double>& lastSolution() const { return last_; }
   // Whether the next solve continues the last goal (else it acquires).
   bool tracking() const { return tracking_; }
+  // Whether the last goal is a held reconfiguration's (the hold not over).
+  bool holding() const { return held_; }
 
  private:
   const Model& model_;
   Solver solver_;
+  SolveResult tracking_result_{};  // kept across a cold search that may find nothing
   ReconfigurationPolicy policy_;
+  std::int64_t hold_ns_;
   bool tracking_ = false;
+  bool held_ = false;                           // the last goal is held against a reconfiguration
+  std::int64_t held_since_ns_ = 0;              // the arrival of the first target held
   JointVector<double> last_{};                  // the goal commanded last
   std::array<Pose<double>, kMaxArms> last_targets_{};
   std::array<bool, kMaxArms> last_active_{};

@@ -62,6 +62,7 @@ struct IkOutput {
   TargetStatus status = TargetStatus::kNoTarget;
   bool valid = false;           // the solve found a valid solution (solved or a reconfiguration)
   bool acquired = false;        // a cold solve (no previous command to continue) that found one
+  bool reacquired_after_hold = false;  // a hold ran out: this target was acquired and is moved to
   GoalChange goal = GoalChange::kNone;
   JointVector<double> q{};      // the goal to command: the last one commanded unless goal says otherwise
   int iterations = 0, restarts = 0;

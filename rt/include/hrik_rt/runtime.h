@@ -34,6 +34,8 @@ struct RuntimeOptions {
   // cycle's start; at most the IK period minus the warm-up (clamped).
   std::int64_t ik_deadline_ns = 2000000;
   ReconfigurationPolicy on_reconfiguration = ReconfigurationPolicy::kHold;
+  // kHold: a reconfiguration held this long (targets' arrival time) is acquired and moved to, flagged.
+  std::int64_t hold_ns = kDefaultHoldNs;
   ThreadSetup loop_thread{80, -1, 200000};
   ThreadSetup ik_thread{70, -1, 200000};
   bool lock_memory = true;
