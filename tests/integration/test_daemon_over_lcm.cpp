@@ -460,8 +460,9 @@ TEST_F(DaemonOverLcm, WatchdogHoldsWhenTheSenderIsKilledAndShutdownIsClean) {
 // The first target is acquired as a flagged move (reconfiguring on its first
 // answer, off once the command is in step, the target reached); a jump
 // under the default policy is reported (STATUS_RECONFIGURATION, counted)
-// and held, unflagged; under --on-reconfiguration move it is moved to,
-// flagged, and reached.
+// and held, unflagged, then (the hold time over) acquired and moved to,
+// flagged, and reached; under --on-reconfiguration move it is moved to at
+// once, flagged, and reached.
 TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
   const rt::TrayDemo demo(*model);
   Pose<double> start[kMaxArms], jump[kMaxArms];
@@ -489,18 +490,26 @@ TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
     const hrik_lcm::joint_command_t settled = cs.back();
 
     listener.clearCommands();  // (no pause: a watchdog stop would make the jump an acquisition)
-    cs = streamFor(lcm, seq, jump, move ? 4.0 : 1.0);
+    cs = streamFor(lcm, seq, jump, 4.0);
     expectSafe(cs);
     EXPECT_GT(listener.counterAfterNextStats("reconfigurations"), 0);
     std::size_t answer = 0;
     while (answer < cs.size() && cs[answer].status != hrik_lcm::joint_command_t::STATUS_RECONFIGURATION) ++answer;
     ASSERT_LT(answer, cs.size()) << "the jump was not reported";
     if (!move) {
-      for (const auto& c : cs) {
-        ASSERT_FALSE(c.reconfiguring);
-        for (int j = 0; j < c.num_joints; ++j) ASSERT_EQ(c.joint_position[j], settled.joint_position[j]);
-      }
-      EXPECT_EQ(cs.back().status, hrik_lcm::joint_command_t::STATUS_RECONFIGURATION);
+      // Held (unflagged, still) until the hold time is over, then a flagged
+      // move that starts at a reconfiguration; the hold is not timed here.
+      EXPECT_FALSE(cs[answer].reconfiguring) << "the jump was not held";
+      std::size_t i = 0;
+      for (; i < cs.size() && !cs[i].reconfiguring; ++i)
+        for (int j = 0; j < cs[i].num_joints; ++j) ASSERT_EQ(cs[i].joint_position[j], settled.joint_position[j]);
+      ASSERT_LT(i, cs.size()) << "still held after 4 s (the hold time is 0.5 s)";
+      EXPECT_EQ(cs[i].status, hrik_lcm::joint_command_t::STATUS_RECONFIGURATION);
+      EXPECT_GT(i, answer);
+      EXPECT_GT(listener.counterAfterNextStats("hold_reacquisitions"), 0);
+      while (i < cs.size() && cs[i].reconfiguring) ++i;
+      ASSERT_LT(i, cs.size()) << "still flagged at the end";
+      EXPECT_EQ(cs[i].status, hrik_lcm::joint_command_t::STATUS_SOLVED) << "not tracking after the move";
     } else {
       // Flagged from the answer on until in step again; before the answer
       // the command did not move. A later flagged stretch is another

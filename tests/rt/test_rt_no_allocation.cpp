@@ -1,7 +1,7 @@
 // The real-time threads allocate nothing after start-up: counts every
 // operator new made on the loop and IK threads over thousands of cycles
 // (acquisitions, tracking, an unreachable target, a reconfiguration under
-// either policy, the watchdog tripping).
+// either policy, a hold that runs out and acquires, the watchdog tripping).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -26,7 +26,8 @@ namespace {
 // Targets solved (the first one an acquisition: a cold solve with restarts
 // under the IK deadline), followed in step, an unreachable one and the
 // acquisition after it, a jump (a reconfiguration, held or moved to by the
-// policy), the watchdog tripping and the acquisition after it.
+// policy; held longer than the hold time, so a hold ends in an acquisition),
+// the watchdog tripping and the acquisition after it.
 void runWithoutAllocating(ReconfigurationPolicy policy) {
   const auto model = test::loadShipped("justin");
   const TrayDemo demo(*model);
@@ -36,6 +37,7 @@ void runWithoutAllocating(ReconfigurationPolicy policy) {
   o.lock_memory = false;
   o.watchdog_ns = 50000000;
   o.on_reconfiguration = policy;
+  o.hold_ns = 50000000;  // the jump lasts at least 190 ms of the sender's sleeps
   o.on_rt_thread_start = [](const char*) { t_counting = true; };
   Runtime runtime(*model, SolverSettings(), o, demo.home().data());
   g_counted_allocations = 0;
@@ -52,7 +54,7 @@ void runWithoutAllocating(ReconfigurationPolicy policy) {
     Pose<double> poses[kMaxArms];
     demo.targetsAt(seq * 0.01, poses);
     if (seq == 150) poses[0].p.x() += 3.0;                                     // one unreachable target
-    if (seq >= 220 && seq < 230) std::copy(jump.begin(), jump.begin() + model->num_arms, poses);  // a jump
+    if (seq >= 220 && seq < 240) std::copy(jump.begin(), jump.begin() + model->num_arms, poses);  // a jump
     TargetFrame& f = runtime.targetInput().writeSlot();
     f.seq = seq;
     f.arrival_ns = monotonicNs();
@@ -73,6 +75,9 @@ void runWithoutAllocating(ReconfigurationPolicy policy) {
   EXPECT_GE(runtime.stats().counters.get(Counter::kWatchdogTrips), 1);
   EXPECT_GE(runtime.stats().counters.get(Counter::kReconfigurations), 1);
   EXPECT_TRUE(flagged);
+  if (policy == ReconfigurationPolicy::kHold) {
+    EXPECT_GE(runtime.stats().counters.get(Counter::kHoldReacquisitions), 1);
+  }
   EXPECT_EQ(g_counted_allocations.load(), 0);
 }
 

@@ -371,10 +371,16 @@ bool solverFlagsReconfigurations(const Model& m, const JointVector<double>& q,
   return solver.solve(targets, q.data(), q.data(), previous).status == SolveStatus::kReconfiguration;
 }
 
+RuntimeOptions withHold(RuntimeOptions o, std::int64_t hold_ns) {
+  o.hold_ns = hold_ns;
+  return o;
+}
+
 // Tracks a target, then streams one whose every solution is a jump from
 // there (the TCPs of a configuration far from it), under a policy.
 struct JumpRun {
-  JumpRun(const Model& m, ReconfigurationPolicy policy) : d(m, TrayDemo(m).home(), fakeClockOptions(policy)) {
+  JumpRun(const Model& m, ReconfigurationPolicy policy, std::int64_t hold_ns = kDefaultHoldNs)
+      : d(m, TrayDemo(m).home(), withHold(fakeClockOptions(policy), hold_ns)) {
     const TrayDemo demo(m);
     demo.targetsAt(0.0, near.data());
     d.stream(near, 2000);
@@ -388,9 +394,10 @@ struct JumpRun {
   JointVector<double> far_q{};
 };
 
-// Hold: the command stays on the last goal (reached bit for bit), unflagged; the
-// status says reconfiguration and each one is counted; tracking goes on
-// from the held goal (the old target again is solved in step).
+// Hold, for less than the hold time: the command stays on the last goal
+// (reached bit for bit), unflagged; the status says reconfiguration and each
+// one is counted; tracking goes on from the held goal (the old target again
+// is solved in step).
 TEST(TrackingRuntime, HoldPolicyHoldsCountsAndTracksOnFromTheHeldGoal) {
   const auto model = test::loadShipped("justin");
   JumpRun run(*model, ReconfigurationPolicy::kHold);
@@ -410,10 +417,112 @@ TEST(TrackingRuntime, HoldPolicyHoldsCountsAndTracksOnFromTheHeldGoal) {
   }
   EXPECT_EQ(d.commands.back().q, held);
   EXPECT_TRUE(d.runtime.ikTask().tracking());
+  EXPECT_TRUE(d.runtime.ikTask().holding());
   d.stream(run.near, 300);
   EXPECT_EQ(d.commands.back().status, TargetStatus::kSolved);
   EXPECT_FALSE(d.commands.back().reconfiguring);
   EXPECT_LT(d.tcpError(d.commands.back(), run.near), 1e-6);
+  EXPECT_FALSE(d.runtime.ikTask().holding());
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kHoldReacquisitions), 0);
+}
+
+// Streams `poses` from the next target on until `targets` of them have been
+// sent and answered; returns the seq of the first.
+std::int64_t streamTargets(Driven& d, const std::array<Pose<double>, kMaxArms>& poses, int targets) {
+  while (d.tick % 10 != 5) d.step();
+  const std::int64_t first = d.seq + 1;
+  d.stream(poses, 10 * targets);
+  for (int i = 0; i < 6; ++i) d.step();  // the last one answered
+  return first;
+}
+
+// Checks a hold that starts at target `first`: every command answering a
+// target that arrived less than hold_ns after it stays on the held goal,
+// unflagged, a reconfiguration; the first one at or after hold_ns is
+// acquired and moved to, flagged, still a reconfiguration (a jump), and
+// counted once. Returns the index of that command.
+std::size_t expectHoldThenReacquisition(const Driven& d, std::int64_t first, std::int64_t hold_ns,
+                                        const JointVector<double>& held) {
+  const std::int64_t reacquired = first + hold_ns / (10 * kMs);  // one target per 10 ms
+  std::size_t i = 0;
+  while (i < d.commands.size() && d.commands[i].target_seq < first) ++i;
+  EXPECT_LT(i, d.commands.size());
+  for (; i < d.commands.size() && d.commands[i].target_seq < reacquired; ++i) {
+    EXPECT_EQ(d.goals[i], held) << "tick " << d.commands[i].tick;
+    EXPECT_FALSE(d.commands[i].reconfiguring) << "tick " << d.commands[i].tick;
+    EXPECT_EQ(d.commands[i].status, TargetStatus::kReconfiguration) << "tick " << d.commands[i].tick;
+  }
+  EXPECT_LT(i, d.commands.size()) << "no target answered after the hold time";
+  if (i == d.commands.size()) return i;
+  EXPECT_EQ(d.commands[i].target_seq, reacquired);
+  EXPECT_EQ(d.commands[i].status, TargetStatus::kReconfiguration);
+  EXPECT_TRUE(d.commands[i].reconfiguring) << "the move after a hold is not flagged";
+  EXPECT_NE(d.goals[i], held);
+  EXPECT_GT(d.steps(i), 1.0) << "the test needs a jump";
+  return i;
+}
+
+// Hold, for the hold time (the default and a shorter one): then the current
+// target is acquired and moved to, flagged until in step, reached within
+// every limit, and tracked on from there; one reacquisition is counted.
+TEST(TrackingRuntime, HoldPolicyReacquiresTheTargetAfterTheHoldTimeFlagged) {
+  const auto model = test::loadShipped("justin");
+  for (std::int64_t hold_ns : {kDefaultHoldNs, 200 * kMs}) {
+    SCOPED_TRACE("hold " + std::to_string(hold_ns / kMs) + " ms");
+    JumpRun run(*model, ReconfigurationPolicy::kHold, hold_ns);
+    Driven& d = run.d;
+    ASSERT_FALSE(run.settled.reconfiguring);
+    if (!solverFlagsReconfigurations(*model, d.runtime.ikTask().lastSolution(), run.near, run.far))
+      GTEST_SKIP() << "the solver core does not report reconfigurations yet";
+    const JointVector<double> held = d.runtime.interpolator().goal();
+    const std::int64_t first = streamTargets(d, run.far, 1000);  // 10 s
+    const std::size_t moved = expectHoldThenReacquisition(d, first, hold_ns, held);
+    ASSERT_LT(moved, d.commands.size());
+    EXPECT_EQ(d.runtime.stats().counters.get(Counter::kHoldReacquisitions), 1);
+    std::size_t i = moved;
+    while (i < d.commands.size() && d.commands[i].reconfiguring) ++i;
+    ASSERT_LT(i, d.commands.size()) << "still flagged 9 s after the reacquisition";
+    EXPECT_GT(i - moved, 100u) << "a jump this far takes longer than 0.1 s";
+    for (; i < d.commands.size(); ++i) {
+      ASSERT_FALSE(d.commands[i].reconfiguring) << "flagged again at tick " << d.commands[i].tick;
+      ASSERT_EQ(d.commands[i].status, TargetStatus::kSolved) << "tick " << d.commands[i].tick;
+    }
+    EXPECT_LT(d.tcpError(d.commands.back(), run.far), 1e-6);
+    EXPECT_FALSE(d.runtime.ikTask().holding());
+  }
+}
+
+// Hold, and the path comes back within the hold time: tracking resumes from
+// the held goal at once, unflagged, with no reacquisition. The next hold
+// gets the whole hold time again (measured from its own first target), then
+// reacquires.
+TEST(TrackingRuntime, HoldPolicyResumesWhenThePathComesBackAndTheNextHoldStartsAnew) {
+  const auto model = test::loadShipped("justin");
+  JumpRun run(*model, ReconfigurationPolicy::kHold);
+  Driven& d = run.d;
+  if (!solverFlagsReconfigurations(*model, d.runtime.ikTask().lastSolution(), run.near, run.far))
+    GTEST_SKIP() << "the solver core does not report reconfigurations yet";
+  const JointVector<double> held = d.runtime.interpolator().goal();
+  const int within = static_cast<int>(kDefaultHoldNs / (10 * kMs)) - 10;  // targets, 0.1 s short of the hold time
+  streamTargets(d, run.far, within);
+  ASSERT_TRUE(d.runtime.ikTask().holding());
+  const std::size_t back = d.commands.size();
+  const std::int64_t near_again = streamTargets(d, run.near, 30);
+  for (std::size_t i = back; i < d.commands.size(); ++i) {
+    if (d.commands[i].target_seq < near_again) continue;  // the last jump's answer
+    ASSERT_FALSE(d.commands[i].reconfiguring) << "tick " << d.commands[i].tick;
+    ASSERT_NE(d.commands[i].status, TargetStatus::kReconfiguration) << "tick " << d.commands[i].tick;
+  }
+  EXPECT_EQ(d.commands.back().status, TargetStatus::kSolved);
+  EXPECT_LT(d.tcpError(d.commands.back(), run.near), 1e-6);
+  EXPECT_FALSE(d.runtime.ikTask().holding());
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kHoldReacquisitions), 0);
+
+  const JointVector<double> held_again = d.runtime.interpolator().goal();
+  EXPECT_LE(largestStep(*model, held_again.data(), held.data(), d.runtime.continuity()), 1.0);
+  const std::int64_t first = streamTargets(d, run.far, 100);
+  ASSERT_LT(expectHoldThenReacquisition(d, first, kDefaultHoldNs, held_again), d.commands.size());
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kHoldReacquisitions), 1);
 }
 
 // Move: the command moves to the new solution, flagged on every command
@@ -479,6 +588,51 @@ TEST(IkTask, AJumpTrackingCannotReachIsAReconfigurationFoundByTheColdSearch) {
     } else {
       EXPECT_EQ(out.goal, GoalChange::kMove);
       EXPECT_GT(largestStep(*model, out.q.data(), tracked.data(), Continuity()), 1.0);
+    }
+  }
+}
+
+// The hold time in the IK task, on the targets' arrival stamps: a jump
+// arriving within it of the first one held is held; one at or after it is
+// acquired (the cold search) and moved to, whatever the arrival of those in
+// between; a hold time of 0 acquires the first jump at once.
+TEST(IkTask, AHoldEndsInAnAcquisitionAtTheHoldTime) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  std::array<Pose<double>, kMaxArms> near;
+  demo.targetsAt(0.0, near.data());
+  const auto far = posesAt(*model, farConfiguration(*model, demo.home(), 5));
+  for (std::int64_t hold_ns : {std::int64_t{0}, 300 * kMs}) {
+    SCOPED_TRACE("hold " + std::to_string(hold_ns / kMs) + " ms");
+    IkTask task(*model, SolverSettings(), demo.home().data(), ReconfigurationPolicy::kHold, hold_ns);
+    TargetFrame t;
+    for (int a = 0; a < model->num_arms; ++a) t.active[a] = true, t.pose[a] = near[a];
+    IkOutput out;
+    t.seq = 1;
+    t.arrival_ns = 1000 * kMs;
+    task.run(t, nullptr, NeverDeadline(), out);
+    ASSERT_TRUE(out.acquired);
+    const JointVector<double> tracked = out.q;
+    for (int a = 0; a < model->num_arms; ++a) t.pose[a] = far[a];
+    const std::int64_t first = 1010 * kMs;
+    for (std::int64_t arrival : {first, first + 10 * kMs, first + hold_ns - 1, first + hold_ns}) {
+      if (hold_ns == 0 && arrival != first) break;
+      ++t.seq;
+      t.arrival_ns = arrival;
+      task.run(t, nullptr, NeverDeadline(), out);
+      EXPECT_EQ(out.status, TargetStatus::kReconfiguration);
+      const bool over = arrival - first >= hold_ns;
+      EXPECT_EQ(out.reacquired_after_hold, over) << "at " << (arrival - first) / kMs << " ms";
+      if (over) {
+        EXPECT_EQ(out.goal, GoalChange::kMove);
+        EXPECT_GT(largestStep(*model, out.q.data(), tracked.data(), Continuity()), 1.0);
+        EXPECT_FALSE(task.holding());
+      } else {
+        EXPECT_EQ(out.goal, GoalChange::kNone);
+        EXPECT_EQ(out.q, tracked);
+        EXPECT_TRUE(task.holding());
+      }
+      EXPECT_TRUE(task.tracking());
     }
   }
 }
