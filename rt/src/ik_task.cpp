@@ -96,7 +96,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     r = &solver_.solve(targets, q_init);
     iterations += r->iterations, restarts += r->restarts;
     if (isValid(r->status)) {
-      status = largestStep(model_, r->q.data(), last_.data(), solver_.settings().continuity) <= 1.0
+      status = withinStepBound(largestStep(model_, r->q.data(), last_.data(), solver_.settings().continuity))
                    ? SolveStatus::kSolved
                    : SolveStatus::kReconfiguration;
     } else if (tracking_valid) {

@@ -247,7 +247,7 @@ bool Runtime::inStep() const {
     if (std::abs(q[j] - i.setpoint()[j]) > tolerance) return false;
     if (std::abs(i.velocity()[j] - i.setpointVelocity()[j]) * period > tolerance) return false;
   }
-  return largestStep(model_, q.data(), i.goal().data(), continuity_) <= 1.0;
+  return withinStepBound(largestStep(model_, q.data(), i.goal().data(), continuity_));
 }
 
 void Runtime::takeGoal(const IkOutput& out) {

@@ -14,14 +14,16 @@
 // The step is measured as the chord 2 sin(d/2) of the motion d, like c3, so
 // it is smooth and periodic.
 #include "hrik/criteria/criteria.h"
+#include "hrik/criteria/motion.h"
 #include "hrik/criteria/penalty.h"
 #include "hrik/math/fast_sincos.h"
 
 namespace hrik {
 
-// c3's weight for a joint whose step bound is 1 / inv_step_bound.
-inline double trackingMotionWeight(const Criteria& c, double inv_step_bound) {
-  return c.weight_motion + c.weight_tracking_motion * inv_step_bound;
+// c3's weight while tracking, for a joint whose step bound is 1 / inv_step_bound:
+// the solve's motion weight (c3, with c4 where it applies) plus the tracking term.
+inline double trackingMotionWeight(const Criteria& c, double motion_weight, double inv_step_bound) {
+  return motion_weight + c.weight_tracking_motion * inv_step_bound;
 }
 
 // c6 of one joint: weight_step * (|chord| / bound - step_margin) beyond the
@@ -43,16 +45,13 @@ HRIK_INLINE Penalty<T> stepPenalty(const T& q, double reference, double inv_step
 template <class T>
 HRIK_INLINE Penalty<T> trackingMotionPenalty(const T& q, double reference, double motion_weight, double inv_step_bound,
                                              const Criteria& c) {
-  T sin_half, cos_half;
-  sinCos(T(0.5 * (q - reference)), sin_half, cos_half);
-  const double w = motion_weight + c.weight_tracking_motion * inv_step_bound;
-  Penalty<T> p{(2.0 * w) * sin_half, w * cos_half, true};
-  const bool negative = sin_half < 0.0;
-  const T x = T(2.0 * inv_step_bound) * (negative ? T(-sin_half) : sin_half);
-  if (x > c.step_margin && c.weight_step > 0.0) {
-    const T beyond = T(c.weight_step) * (x - c.step_margin);
-    p.value += negative ? T(-beyond) : beyond;
-    p.slope += T(c.weight_step * inv_step_bound) * cos_half;
+  Penalty<T> p = motionPenalty(q, reference, trackingMotionWeight(c, motion_weight, inv_step_bound));
+  const Penalty<T> step = stepPenalty(q, reference, inv_step_bound, c);
+  if (step.active) {
+    // stepPenalty's value is |.|, its slope signed: flip both where q < reference.
+    const bool negative = q < reference;
+    p.value += negative ? T(-step.value) : step.value;
+    p.slope += negative ? T(-step.slope) : step.slope;
   }
   return p;
 }

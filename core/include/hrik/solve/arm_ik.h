@@ -96,7 +96,7 @@ struct ArmAngleCriteria {
   void residualsOf(const ArmSolution<T>& s, T* r) const {
     const Criteria& c = *criteria;
     for (int k = 0; k < kArmJoints; ++k) {
-      const double motion_weight = tracking ? trackingMotionWeight(c, inv_step_bound[k]) : c.weight_motion;
+      const double motion_weight = tracking ? trackingMotionWeight(c, c.weight_motion, inv_step_bound[k]) : c.weight_motion;
       r[ArmLayout::motion(k)] = motionPenalty(s.q[k], reference[k], motion_weight).value;
       r[ArmLayout::limit(k)] =
           limitPenalty(limitGap(s.q[k], limits.lower[k], limits.upper[k]), c, BeyondLimit::kFlat).value;
