@@ -28,6 +28,10 @@ target_include_directories(hrik_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Ceres REQUIRED)  # header-only parts: TinySolver and Jets
 target_link_libraries(hrik_core PUBLIC Eigen3::Eigen Ceres::ceres)
+# Eigen and TinySolver are most of every translation unit's compile time:
+# parsed once (the build from scratch is most of CI's time).
+target_precompile_headers(hrik_core PRIVATE <Eigen/Core> <Eigen/Geometry> <ceres/jet.h> <ceres/tiny_solver.h>
+                          <algorithm> <array> <cmath>)
 
 # hrik_loader: start-up only. Reads a URDF plus its sidecar YAML into a Model
 # and reports every problem with the file and element at fault.

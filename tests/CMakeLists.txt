@@ -178,3 +178,10 @@ if(HRIK_BUILD_PYTHON)
   set_tests_properties(python_module_pytest PROPERTIES
                        ENVIRONMENT "PYTHONPATH=${HRIK_PYTHON_MODULE_DIR};HRIK_MODEL_DIR=${HRIK_MODEL_DIR};HRIK_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data" TIMEOUT 120)
 endif()
+
+# The heavy headers every test file parses (gtest, Eigen, Jets), compiled once
+# per test executable: test files are most of a build from scratch.
+foreach(t hrik_tests hrik_rt_tests)  # not the allocation tests: they configure Eigen first
+  target_precompile_headers(${t} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <ceres/jet.h>
+                            <ceres/tiny_solver.h> <algorithm> <array> <cmath> <string> <vector>)
+endforeach()
