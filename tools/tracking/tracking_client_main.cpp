@@ -237,7 +237,7 @@ int run(int argc, char** argv) {
 
   // The commanded TCPs against the path, from the first solved target on:
   // every command, and the commands not flagged.
-  std::vector<double> all_mm, unflagged_mm;
+  std::vector<double> all_mm, unflagged_mm, tracking_mm;
   double worst_speed = 0, worst_limit = 0;
   int over_1mm = 0, over_20mm = 0;
   for (const Command& c : commands) {
@@ -262,6 +262,9 @@ int run(int argc, char** argv) {
     all_mm.push_back(1e3 * best);
     if (c.reconfiguring) continue;
     unflagged_mm.push_back(1e3 * best);
+    // What the daemon calls tracking: its answer solved, no flagged move,
+    // no watchdog stop (a held reconfiguration stands still, off the path).
+    if (c.status == C::STATUS_SOLVED && !c.holding) tracking_mm.push_back(1e3 * best);
     over_1mm += best > 1e-3;
     over_20mm += best > 20e-3;
   }
@@ -282,13 +285,14 @@ int run(int argc, char** argv) {
       " | " + seconds(in_step_utime) + " | " + share(flagged_commands, commands.size()) + " | " +
       std::to_string(flagged_jumps) + " / " + std::to_string(unflagged_jumps) + " | " + distances(unflagged_mm) +
       " | " + share(over_1mm, unflagged_mm.size()) + " | " + share(over_20mm, unflagged_mm.size()) + " | " +
-      distances(all_mm) + " | " + fmt("%.3f", worst_speed) + " | " + fmt("%.1e", worst_limit) + " |\n";
+      distances(all_mm) + " | " + distances(tracking_mm) + " | " + fmt("%.3f", worst_speed) + " | " + fmt("%.1e", worst_limit) + " |\n";
   const std::string header =
       "| model | path | targets | solved | reconfiguration | unreachable | tracking from (s) | in step from (s) | "
       "flagged commands | commanded jumps: flagged / unflagged | commanded TCP to path (mm), unflagged commands: "
       "median / p99 / p99.9 / max | > 1 mm | > 20 mm | every command: median / p99 / p99.9 / max | "
+      "tracking (solved, unflagged, not held): median / p99 / p99.9 / max | "
       "max speed / limit | max limit violation (rad) |\n"
-      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---:|---:|\n";
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---|---:|---:|\n";
   std::fputs((header + row).c_str(), stdout);
   if (!o.markdown.empty()) {
     const bool fresh = !std::ifstream(o.markdown).good();
