@@ -122,7 +122,10 @@ int run(int argc, char** argv) {
     for (int a = 0; a < m.num_arms; ++a) tp[a] = &t[a], pp[a] = previous ? &(*previous)[a] : nullptr;
     const auto t0 = Clock::now();
     const SolveResult& r =
-        (solver ? *solver : ours).solve(tp.data(), init.data(), init.data(), previous ? pp.data() : nullptr);
+        // Tracking rows continue the previous command (init); the guess rows
+        // are cold: a q_previous would bound every joint's step from the guess.
+        (solver ? *solver : ours).solve(tp.data(), init.data(), previous ? init.data() : nullptr,
+                                        previous ? pp.data() : nullptr);
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     record(o, t, r.q, us);
     o.criteria.push_back(r.criteria.total());
