@@ -4,6 +4,7 @@
 add_library(hrik_core
   src/model/model.cpp
   src/model/validity.cpp
+  src/model/reach_bound.cpp
   src/srs/geometry.cpp
   src/srs/analysis.cpp
   src/srs/arm_rates.cpp
@@ -16,6 +17,7 @@ add_library(hrik_core
   src/solve/whole_body/implicit_jacobian.cpp
   src/solve/whole_body/difference_jacobian.cpp
   src/solve/whole_body/restarts.cpp
+  src/solve/whole_body/torso_feasibility.cpp
   src/solve/whole_body/continuation.cpp
   src/solve/whole_body/solver.cpp
   src/solve/solver.cpp

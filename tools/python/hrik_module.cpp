@@ -104,6 +104,7 @@ py::dict resultDict(const hrik::SolveResult& r, int n) {
   d["q"] = jointArray(r.q, n);
   d["iterations"] = r.iterations;
   d["restarts"] = r.restarts;
+  d["restarts_allowed"] = r.restarts_allowed;
   d["step"] = r.step;
   d["position_error"] = r.report.position_error;
   d["rotation_error"] = r.report.rotation_error;

@@ -13,6 +13,8 @@ struct SolveResult {
   SolveStatus status = SolveStatus::kInvalidInput;
   int iterations = 0;       // LM iterations, all runs together
   int restarts = 0;         // restarts that ran (the whole body's restart variant)
+  int restarts_allowed = 0; // the restarts this solve could spend (configured, within the budget):
+                            // kNoValidSolution with restarts == restarts_allowed spent them all
   // Tracking (q_previous given): the largest joint step from q_previous as a
   // fraction of that joint's step bound (hrik/solve/continuity.h); above 1
   // only with kReconfiguration or an invalid result. 0 without q_previous.

@@ -17,7 +17,9 @@ enum class SolveStatus : std::uint8_t {
   kReconfiguration,  // valid as kSolved, but tracking found none within the step bound of q_previous:
                      // some joint moves further than one IK period allows (a jump the program must see)
   kNoValidSolution,  // not valid; q is the solver's best attempt (finite)
-  kOutOfReach,       // single-arm solver only: no arm angle reaches the target (proved before any iteration)
+  kOutOfReach,       // proved before any iteration: no arm angle reaches the target (single arm), or
+                     // no torso pose within the limits brings some wrist within reach (whole body, a
+                     // conservative bound: hrik/model/reach_bound.h); q is q_init, passive recoupled
   kInvalidInput,     // non-finite values, a non-orthonormal rotation, or a solver that is not valid()
 };
 

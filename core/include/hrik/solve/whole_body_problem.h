@@ -67,7 +67,19 @@ class WholeBodyProblem {
   // by the complete arm-angle and branch search at that torso (its branch
   // may change for the rest of the solve). False if a passive joint is
   // beyond its limits or an arm finds nothing within its limits.
-  bool restartPoint(const JointVector<double>& torso_pose, int search_levels, double* x);
+  // Restart k's branch preferences: bits 3a..3a+2 of branch_flips flip arm
+  // a's elbow, wrist and shoulder signs (0: the initial configuration's).
+  bool restartPoint(const JointVector<double>& torso_pose, int search_levels, int branch_flips, double* x);
+  // The feasibility phase (torso_feasibility.cpp): LM over the torso
+  // variables of torso_pose on the conditions a restart needs before any
+  // arm search (each active wrist within the distances joint 4 allows,
+  // torso and passive joints within their limits), at most `iterations`
+  // steps. True, with the pose moved, once they all hold.
+  bool feasibleTorso(JointVector<double>& torso_pose, int iterations);
+  // A conservative bound from the closed forms (hrik/model/reach_bound.h):
+  // some active wrist is farther from every shoulder position the joints
+  // above it allow than the arm reaches, so no torso pose helps.
+  bool wristBeyondEveryTorsoPose() const;
 
  private:
   // Evaluation (evaluation.cpp). Whether every active arm reached its TCP
@@ -113,6 +125,15 @@ class WholeBodyProblem {
   void armDifferenceColumns(const double* x, const double* r, const std::array<bool, kMaxArms>& arms,
                             JointRates& rates, const JacobianView& J);
   void jointCriteriaColumns(const JointRates& rates, const JacobianView& J) const;
+
+  // The feasibility phase's residuals: one per arm, torso variable and
+  // passive joint (zeros where there is none), each how far its value is
+  // beyond its bounds narrowed by margin, and their squared norm.
+  static constexpr int kFeasibilityRows = kMaxArms + kMaxBodyParameters + kMaxPassiveJoints;
+  using FeasibilityRows = Eigen::Matrix<double, kFeasibilityRows, 1>;
+  double feasibilityResiduals(const JointVector<double>& torso_pose, double margin, FeasibilityRows& r);
+  // At most `iterations` LM steps on them from torso_pose; the cost left.
+  double feasibilityLm(JointVector<double>& torso_pose, double margin, int iterations);
 
   whole_body::Structure structure_;
   whole_body::SolveData data_;

@@ -13,6 +13,8 @@
 //   2. recovery: more LM runs from the best point while nothing valid was found;
 //   3. restarts (the restart variant, restarts.cpp): torso poses with every
 //      arm placed by a complete search, then LM, while nothing valid was found.
+// A target whose wrist no torso pose brings within reach (a conservative
+// bound from the closed forms) is kOutOfReach before any of them.
 // The nonlinear baseline, for comparison, is NonlinearSolver.
 #include <ceres/tiny_solver.h>
 
@@ -28,6 +30,12 @@
 #include "hrik/solve/whole_body_problem.h"
 
 namespace hrik {
+
+// How the restart variant picks its torso poses (restarts.cpp).
+enum class RestartSearch : std::uint8_t {
+  kFeasibleRegions,  // low-discrepancy draws carried into the reach and limit set by LM; branches rotated
+  kUniform,          // uniform draws, rejected until one passes the reach test (the older search)
+};
 
 struct WholeBodyOptions {
   int max_iterations = 4;                    // TinySolver iterations per LM run
@@ -46,7 +54,9 @@ struct WholeBodyOptions {
   int restarts = 0;
   std::uint64_t seed = 1;
   int restart_search_levels = 5;             // 2^levels arm-angle samples per arm and restart
-  int restart_draws = 16;                    // random torso poses tried per restart for one that
+  RestartSearch restart_search = RestartSearch::kFeasibleRegions;
+  int feasibility_iterations = 10;           // kFeasibleRegions: LM steps toward the reach and limit set
+  int restart_draws = 16;                    // kUniform: random torso poses tried per restart for one that
                                              // keeps every wrist in reach (cheap: torso chain only)
   Derivatives derivatives = Derivatives::kImplicit;  // or kFiniteDifferences (comparison)
   double difference_step = 1e-7;             // radians, forward differences

@@ -6,6 +6,7 @@
 #include <array>
 
 #include "hrik/criteria/criteria.h"
+#include "hrik/model/reach_bound.h"
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/derivatives.h"
 #include "hrik/solve/whole_body_layout.h"
@@ -31,6 +32,9 @@ struct Structure {
   // Arms whose arm angle has gaps (a skewed shoulder; no shipped arm): their
   // LM variable picks the arm angle inside one feasible arc (arm_angle_arcs.cpp).
   std::array<bool, kMaxArms> mapped{};
+  // Where each arm's shoulder and wrist can be (unreachable targets, the
+  // restarts' feasibility phase).
+  std::array<ArmReachBound, kMaxArms> reach_bound{};
 
   int variables() const { return num_torso + model->num_arms; }
   int armAngleIndex(int a) const { return num_torso + a; }
@@ -46,6 +50,7 @@ struct SolveData {
   double motion_weight = 0;                            // c3 + c4 for this solve
   bool tracking = false;                               // q_previous given: c3 per step bound, c6, c5 of the tilts
   std::array<double, kMaxArms> arc_centre{};           // a mapped arm's arc, by its centre where it was chosen
+  std::array<Eigen::Vector3d, kMaxArms> wrist{};       // each active target's wrist centre, root frame
 };
 
 // One evaluated point: its joints, the torso frames and each arm's solution.

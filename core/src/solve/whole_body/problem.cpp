@@ -38,6 +38,7 @@ bool WholeBodyProblem::configure(const Model& m, const Setup& setup, const Crite
     for (int l = m.arms[a].base_link; l > 0; l = m.links[l].parent)
       if (m.links[l].kind == JointKind::kRevolute) s.base_chain[a][s.base_chain_length[a]++] = l;
   for (int a = 0; a < m.num_arms; ++a) s.mapped[a] = setup.map_arm_angles && armAngleHasGaps(m.arms[a].geometry);
+  for (int a = 0; a < m.num_arms; ++a) s.reach_bound[a] = armReachBound(m, a);
   return s.layout.size() <= kMaxBodyResiduals;
 }
 
@@ -57,6 +58,7 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
   for (int i = 0; i < structure_.num_torso; ++i) x[i] = d.held[structure_.torso_joint[i]];
   for (int a = 0; a < m.num_arms; ++a) {
     d.target[a] = targets[a];
+    d.wrist[a] = targets[a] != nullptr ? wristCentreOf(m.arms[a], *targets[a]) : Eigen::Vector3d::Zero();
     for (int k = 0; k < kArmJoints; ++k) d.solved_by_arm[m.arms[a].joint[k]] = targets[a] != nullptr;
     double qa[kArmJoints];
     for (int k = 0; k < kArmJoints; ++k) qa[k] = d.held[m.arms[a].joint[k]];

@@ -1,14 +1,21 @@
 // The restart variant: while nothing valid was found, LM again from other
 // torso poses, each arm placed there by the complete arm-angle and branch
 // search. The first restart starts from the best point's torso; the others
-// from uniformly random torso poses within the limits, drawn in joint order
-// so a variable-limit table's source joint is drawn before the joint it
-// limits (draws near the initial torso did worse from random guesses). Most
-// random poses leave a wrist out of reach, an elbow angle beyond joint 4's
-// limits or the passive joint beyond its own: each is tested first for the
+// from torso poses within the limits, drawn in joint order so a
+// variable-limit table's source joint is drawn before the joint it limits
+// (draws near the initial torso did worse from random guesses).
+//
+// Most torso poses leave a wrist out of reach, an elbow angle beyond joint
+// 4's limits or the passive joint beyond its own. The default search
+// (RestartSearch::kFeasibleRegions) therefore draws low-discrepancy poses
+// (a shifted Halton sequence: no clusters, no gaps, fixed memory) and
+// carries each into the set where those conditions hold (feasibleTorso,
+// torso_feasibility.cpp) before any arm search, and rotates which elbow,
+// wrist and shoulder branch each arm tries first, so successive restarts
+// cover every branch combination. The older search (kUniform, kept for
+// comparison) draws uniformly and rejects: each draw is tested for the
 // price of the torso chain (torsoCanReach) and drawn again, up to
-// restart_draws times, before the arm search. Deterministic: the generator
-// is reseeded every solve.
+// restart_draws times. Deterministic: both sequences restart every solve.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -56,6 +63,52 @@ bool coupledWithinPassiveLimits(const Model& m, JointVector<double>& q) {
   return true;
 }
 
+// The Halton sequence's k-th point, each coordinate shifted by a fixed
+// offset from the seed (Cranley-Patterson rotation), so another seed gives
+// another sequence of the same quality.
+class TorsoSequence {
+ public:
+  explicit TorsoSequence(std::uint64_t seed) {
+    SplitMix64 rng{seed};
+    for (double& s : shift_) s = rng.uniform(0.0, 1.0);
+  }
+  double coordinate(std::uint64_t k, int dim) const {
+    const double u = radicalInverse(k, kPrimes[dim]) + shift_[dim];
+    return u < 1.0 ? u : u - 1.0;
+  }
+
+ private:
+  static constexpr int kPrimes[kMaxBodyParameters] = {2, 3, 5, 7, 11, 13, 17, 19};
+  static double radicalInverse(std::uint64_t k, int base) {
+    double f = 1.0 / base, r = 0.0;
+    for (; k > 0; k /= base, f /= base) r += f * static_cast<double>(k % base);
+    return r;
+  }
+  double shift_[kMaxBodyParameters];
+};
+
+// The held configuration with torso variable i at coordinate i of point k
+// within its limits at what is set so far (at most [-pi, pi]).
+void sequenceTorsoPose(const whole_body::Structure& s, const JointVector<double>& held, const TorsoSequence& seq,
+                       std::uint64_t k, JointVector<double>& torso) {
+  torso = held;
+  for (int i = 0; i < s.num_torso; ++i) {
+    const int j = s.torso_joint[i];
+    const JointRange lim = jointLimits(*s.model, j, torso.data());
+    const double lo = std::max(lim.lower, -kPi), hi = std::min(lim.upper, kPi);
+    torso[j] = lo + (hi - lo) * seq.coordinate(k, i);
+  }
+}
+
+// Restart k's branch preferences: three bits per arm flip the initial
+// configuration's elbow, wrist and shoulder signs, arm 0's fastest.
+ArmBranch flipped(ArmBranch b, int flips) {
+  if (flips & 1) b.elbow = -b.elbow;
+  if (flips & 2) b.wrist = -b.wrist;
+  if (flips & 4) b.shoulder = -b.shoulder;
+  return b;
+}
+
 }  // namespace
 
 bool WholeBodyProblem::torsoCanReach(const JointVector<double>& torso_pose) {
@@ -82,7 +135,8 @@ bool WholeBodyProblem::torsoCanReach(const JointVector<double>& torso_pose) {
   return true;
 }
 
-bool WholeBodyProblem::restartPoint(const JointVector<double>& torso_pose, int search_levels, double* x) {
+bool WholeBodyProblem::restartPoint(const JointVector<double>& torso_pose, int search_levels, int branch_flips,
+                                    double* x) {
   const whole_body::Structure& st = structure_;
   const Model& m = *st.model;
   JointVector<double> q = torso_pose;
@@ -104,7 +158,8 @@ bool WholeBodyProblem::restartPoint(const JointVector<double>& torso_pose, int s
       limits.lower[k] = lim.lower, limits.upper[k] = lim.upper;
     }
     const ArmSearchResult s = searchArmAngle(arm.geometry, scratch_.frames[arm.base_link], *data_.target[a], limits,
-                                             psi, data_.branch[a], search_levels);
+                                             psi, flipped(data_.branch[a], (branch_flips >> (3 * a)) & 7),
+                                             search_levels);
     if (!s.found) return false;
     psi = s.psi;
     branch[a] = s.branch;
@@ -118,18 +173,24 @@ bool WholeBodyProblem::restartPoint(const JointVector<double>& torso_pose, int s
 
 void WholeBodySolver::restart(SolveResult& r) {
   WholeBodyProblem& p = problem_;
+  const bool regions = options_.restart_search == RestartSearch::kFeasibleRegions;
   SplitMix64 rng{options_.seed};
+  const TorsoSequence sequence(options_.seed);
   JointVector<double> torso = p.best().q;
   for (int k = 0; k < restarts_ && !p.best().valid() && !pastDeadline(); ++k) {
-    if (k > 0) {
+    ++r.restarts;
+    if (regions) {
+      if (k > 0) sequenceTorsoPose(p.structure(), p.solveData().held, sequence, k, torso);
+      if (!p.feasibleTorso(torso, options_.feasibility_iterations)) continue;
+    } else if (k > 0) {
       for (int draw = 0; draw < options_.restart_draws; ++draw) {
         drawTorsoPose(p.structure(), p.solveData().held, rng, torso);
         if (p.torsoCanReach(torso)) break;
       }
     }
-    ++r.restarts;
     Variables x;
-    if (p.restartPoint(torso, options_.restart_search_levels, x.data())) runLm(x, true, r);
+    const int flips = regions && k > 0 ? (k - 1) : 0;
+    if (p.restartPoint(torso, options_.restart_search_levels, flips, x.data())) runLm(x, true, r);
   }
 }
 

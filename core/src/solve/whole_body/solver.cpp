@@ -89,6 +89,13 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   }
   Variables x, x0;
   problem_.prepare(targets, q_init, q_previous, previous_targets, x.data());
+  r.restarts_allowed = restarts_;
+  if (problem_.wristBeyondEveryTorsoPose()) {  // no search can help: say so at once
+    r.q = problem_.solveData().held;
+    r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances);
+    r.status = SolveStatus::kOutOfReach;
+    return r;
+  }
   x0 = x;
   runLm(x, true, r);                               // 1. from the initial configuration
   recover(x, r);                                   // 2. from the best point
