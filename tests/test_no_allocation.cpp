@@ -18,6 +18,7 @@
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/solver.h"
 #include "hrik/srs/analysis.h"
+#include "hrik/workloads/hard_targets.h"
 #include "counting_new.h"
 #include "test_support.h"
 
@@ -152,6 +153,37 @@ TEST(NoAllocation, WholeBodySolverOnJustin) {
     solver.solve(ptr.data(), guess.data(), configs[n % 64].data(), ptr.data());
   }
   EXPECT_EQ(guard.stop(), 0);
+}
+
+// Cold solves of the hard target kinds with both restart searches: the
+// feasibility phase, the low-discrepancy torso poses, the branch rotation and
+// the out-of-reach bound.
+TEST(NoAllocation, WholeBodyRestartSearchesOnHardTargets) {
+  auto m = test::loadShipped("justin");
+  WholeBodyOptions regions;
+  regions.restarts = 200;
+  WholeBodyOptions uniform = regions;
+  uniform.restart_search = RestartSearch::kUniform;
+  WholeBodySolver by_regions(*m, regions), by_uniform(*m, uniform);
+  std::vector<workloads::HardTarget> targets;
+  std::vector<JointVector<double>> guesses;
+  workloads::Random rng(57);
+  for (workloads::HardKind kind : workloads::kHardKinds)
+    for (int i = 0; i < 6; ++i) {
+      targets.push_back(workloads::hardTarget(*m, kind, rng));
+      guesses.push_back(test::randomConfiguration(*m, rng));
+    }
+  int restarts = 0, out_of_reach = 0;
+  AllocationGuard guard;
+  for (int n = 0; n < 2 * static_cast<int>(targets.size()); ++n) {
+    WholeBodySolver& s = n % 2 ? by_uniform : by_regions;
+    const SolveResult& r = s.solve(targets[n / 2].targets.ptr.data(), guesses[n / 2].data());
+    restarts += r.restarts;
+    out_of_reach += r.status == SolveStatus::kOutOfReach;
+  }
+  EXPECT_EQ(guard.stop(), 0);
+  EXPECT_GT(restarts, 0);
+  EXPECT_EQ(out_of_reach, 2 * 6);
 }
 
 // The facade on both kinds of model: one-arm (ArmIkSolver with its search)

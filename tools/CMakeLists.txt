@@ -7,7 +7,7 @@ add_subdirectory(common)
 # tracking paths, target sets. Used by the tests, the benchmarks, the
 # experiment and the tools; hrik_core only.
 add_library(hrik_workloads STATIC workloads/src/configurations.cpp workloads/src/targets.cpp workloads/src/paths.cpp
-            workloads/src/tracking_paths.cpp)
+            workloads/src/tracking_paths.cpp workloads/src/hard_targets.cpp)
 target_include_directories(hrik_workloads PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/workloads/include)
 target_link_libraries(hrik_workloads PUBLIC hrik_core)
 
