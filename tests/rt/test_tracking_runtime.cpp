@@ -208,14 +208,18 @@ class CountingDeadline final : public Deadline {
 TEST(IkTask, TheDeadlineBoundsTheAcquisitionSearch) {
   const auto model = test::loadShipped("justin");
   const TrayDemo demo(*model);
-  const JointVector<double> far = farConfiguration(*model, demo.home(), 5);
   TargetFrame t;
   t.seq = 1;
-  const auto poses = posesAt(*model, far);
-  for (int a = 0; a < model->num_arms; ++a) t.active[a] = true, t.pose[a] = poses[a];
   IkTask task(*model, SolverSettings(), demo.home().data());
   IkOutput unbounded, none, few;
-  task.run(t, nullptr, NeverDeadline(), unbounded);
+  // A far target whose acquisition takes restarts: the restart search finds
+  // most within the first few, so look for one among the far ones.
+  for (std::uint64_t seed = 5; seed < 505 && !(unbounded.valid && unbounded.restarts > 3); ++seed) {
+    const auto poses = posesAt(*model, farConfiguration(*model, demo.home(), seed));
+    for (int a = 0; a < model->num_arms; ++a) t.active[a] = true, t.pose[a] = poses[a];
+    task.restartFrom(demo.home().data());
+    task.run(t, nullptr, NeverDeadline(), unbounded);
+  }
   ASSERT_TRUE(unbounded.valid && unbounded.acquired);
   ASSERT_GT(unbounded.restarts, 3) << "the test needs a target that takes restarts";
   task.restartFrom(demo.home().data());
