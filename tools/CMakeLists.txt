@@ -44,6 +44,9 @@ if(HRIK_BUILD_BENCHMARKS)
   add_executable(hrik_bench_whole_body bench/bench_whole_body.cpp)
   target_link_libraries(hrik_bench_whole_body PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_rt hrik_tools_common)
   target_compile_definitions(hrik_bench_whole_body PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
+  add_executable(hrik_bench_hard_targets bench/bench_hard_targets.cpp)
+  target_link_libraries(hrik_bench_hard_targets PRIVATE hrik_loader hrik_workloads hrik_tools_common)
+  target_compile_definitions(hrik_bench_hard_targets PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 # Sends TCP targets to the daemon over LCM (tray demo, random, replay).
