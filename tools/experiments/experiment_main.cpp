@@ -75,7 +75,7 @@ int run(int argc, char** argv) {
       std::fprintf(stderr, "error: %s does not cover %s\n", caseLabel(c->solver(), c->n()).c_str(), name.c_str());
       return 1;
     }
-  const std::vector<Sample> samples = drawSamples(m, o.targets, o.seed);
+  const std::vector<Sample> samples = drawSamples(m, o.targets, o.seed, o.target_kind);
   const int kdl_count = o.kdl_targets < 0 ? o.targets : std::min(o.targets, o.kdl_targets);
   std::fprintf(stderr, "%s: %d targets, %zu eps values, %zu solvers (KDL on %d targets per eps)\n", name.c_str(),
                o.targets, o.eps_deg.size(), cases.size(), kdl_count);
@@ -114,7 +114,8 @@ int run(int argc, char** argv) {
 
   std::vector<std::pair<std::string, int>> rows;
   for (const auto& c : cases) rows.push_back({c->solver(), c->n()});
-  const std::string summary = summaryMarkdown(name, o.targets, cells, rows, o.eps_deg);
+  const std::string summary =
+      summaryMarkdown(o.target_kind.empty() ? name : name + ", " + o.target_kind + " targets", o.targets, cells, rows, o.eps_deg);
   std::ofstream(summary_path) << summary;
   std::fputs(summary.c_str(), stdout);
   std::fprintf(stderr, "wrote %s and %s\n", csv_path.c_str(), summary_path.c_str());

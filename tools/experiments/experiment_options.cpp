@@ -6,6 +6,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "hrik/workloads/hard_targets.h"
 #include "options.h"
 
 namespace hrik::experiment {
@@ -13,10 +14,12 @@ namespace hrik::experiment {
 namespace {
 
 const char* kUsage =
-    "usage: hrik_experiment [--model NAME|FILE.yaml] [--targets N] [--seed S] [--eps LIST] [--n LIST]\n"
-    "          [--iterative-n LIST] [--iterative-restarts LIST] [--kdl-targets M] [--search-levels LIST] [--out DIR]\n"
+    "usage: hrik_experiment [--model NAME|FILE.yaml] [--targets N] [--target-kind KIND] [--seed S] [--eps LIST]\n"
+    "          [--n LIST]"
+    " [--iterative-n LIST] [--iterative-restarts LIST] [--kdl-targets M] [--search-levels LIST] [--out DIR]\n"
     "          [--plots] [--quick]\n"
-    "  LIST: comma-separated; --eps in degrees, 'none' = uniformly random guess\n";
+    "  LIST: comma-separated; --eps in degrees, 'none' = uniformly random guess\n"
+    "  KIND: stretched-elbows, torso-near-limit, variable-limit, singular-wrists, singular-shoulders, uniform\n";
 
 // A comma-separated list of non-negative numbers (whole ones for budgets),
 // 'none' too where allowed.
@@ -61,6 +64,13 @@ Options parseOptions(int argc, char** argv) {
     return true;
   });
   p.integer("--targets", &o.targets, 1, 100000000);
+  p.custom("--target-kind", [&o](const std::string& v, std::string* error) {
+    workloads::HardKind k;
+    if (!workloads::hardKindFromName(v, &k) || k == workloads::HardKind::kOutOfReach)
+      return *error = "a kind of reachable hard targets (see --help)", false;
+    o.target_kind = v;
+    return true;
+  });
   p.custom("--seed", [&o](const std::string& v, std::string* error) {
     std::int64_t n;
     if (!tools::parseInteger(v, &n) || n < 0) return *error = "a non-negative whole number", false;

@@ -13,6 +13,9 @@ constexpr double kNoGuess = -1.0;
 struct Options {
   std::string model_path;              // YAML model
   int targets = 5000;                  // reachable TCP frames
+  // One of the hard kinds of hrik/workloads/hard_targets.h for the targets
+  // (not out-of-reach: nothing to solve); empty: uniform valid configurations.
+  std::string target_kind;
   unsigned long long seed = 1;         // targets and guesses; fixed by default
   std::vector<double> eps_deg{0, 2, 5, 10, 20, 45, 90, 180, kNoGuess};
   std::vector<int> n{5, 10, 20, 50, 150};  // subchains iteration budgets

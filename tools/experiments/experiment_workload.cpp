@@ -2,15 +2,18 @@
 
 #include "experiment_options.h"
 #include "hrik/workloads/configurations.h"
+#include "hrik/workloads/hard_targets.h"
 #include "hrik/workloads/targets.h"
 
 namespace hrik::experiment {
 
-std::vector<Sample> drawSamples(const Model& m, int count, unsigned long long seed) {
+std::vector<Sample> drawSamples(const Model& m, int count, unsigned long long seed, const std::string& target_kind) {
   std::mt19937_64 rng(seed);
   std::vector<Sample> out(count);
+  workloads::HardKind kind;
+  const bool hard = workloads::hardKindFromName(target_kind, &kind);
   for (Sample& s : out) {
-    s.q_valid = workloads::validConfiguration(m, rng);
+    s.q_valid = hard ? workloads::hardTarget(m, kind, rng).q : workloads::validConfiguration(m, rng);
     s.targets = workloads::tcpTargets(m, s.q_valid).pose;
   }
   return out;

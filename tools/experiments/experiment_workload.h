@@ -5,6 +5,7 @@
 // hrik/workloads/.
 #include <array>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "hrik/model/kinematics.h"
@@ -18,8 +19,9 @@ struct Sample {
   Targets targets{};  // every arm's TCP at q_valid, root frame
 };
 
-// count samples from one seed: q_valid from workloads::validConfiguration.
-std::vector<Sample> drawSamples(const Model& m, int count, unsigned long long seed);
+// count samples from one seed: q_valid from workloads::validConfiguration,
+// or of a hard kind (hrik/workloads/hard_targets.h) when target_kind names one.
+std::vector<Sample> drawSamples(const Model& m, int count, unsigned long long seed, const std::string& target_kind = "");
 
 // workloads::perturbedActiveJoints of q_valid by eps_deg; eps_deg = kNoGuess:
 // workloads::validConfiguration instead.
