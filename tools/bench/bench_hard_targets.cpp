@@ -30,6 +30,7 @@ using Clock = std::chrono::steady_clock;
 struct Row {
   int runs = 0, answered = 0, out_of_reach = 0, spent_all = 0;
   long restarts = 0;
+  int most_restarts = 0;
   std::vector<double> us;
 };
 
@@ -56,8 +57,8 @@ int run(int argc, char** argv) {
                 "result\n\n",
                 m.name.c_str(), args.count, regions.restarts);
   table += line;
-  table += "| kind | torso search | answered | reported out of reach | spent | mean restarts | median (us) | p99 (us) | "
-           "p99.9 (us) | max (us) |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  table += "| kind | torso search | answered | reported out of reach | spent | restarts, mean | restarts, max | median (us) | p99 (us) | "
+           "p99.9 (us) | max (us) |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (int ki = 0; ki < static_cast<int>(std::size(workloads::kHardKinds)); ++ki) {
     const workloads::HardKind kind = workloads::kHardKinds[ki];
     workloads::Random rng(1000 + ki);  // one fixed seed per kind
@@ -81,6 +82,7 @@ int run(int argc, char** argv) {
         ++row.runs;
         row.us.push_back(us);
         row.restarts += r.restarts;
+        row.most_restarts = std::max(row.most_restarts, r.restarts);
         const bool out = r.status == SolveStatus::kOutOfReach;
         row.out_of_reach += out;
         const bool valid = checkValidity(m, r.q.data(), t.targets.ptr.data()).valid;
@@ -91,10 +93,10 @@ int run(int argc, char** argv) {
     for (int s = 0; s < 2; ++s) {
       const Row& row = rows[s];
       const bench::LatencySummary l = bench::summarize(row.us);
-      std::snprintf(line, sizeof line, "| %s | %s | %.2f %% | %d | %d | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
+      std::snprintf(line, sizeof line, "| %s | %s | %.2f %% | %d | %d | %.1f | %d | %.1f | %.1f | %.1f | %.1f |\n",
                     workloads::toString(kind), s == 0 ? "feasible regions" : "uniform (older)",
                     100.0 * row.answered / row.runs, row.out_of_reach, row.spent_all,
-                    static_cast<double>(row.restarts) / row.runs, l.median, l.p99, l.p999, l.max);
+                    static_cast<double>(row.restarts) / row.runs, row.most_restarts, l.median, l.p99, l.p999, l.max);
       table += line;
     }
     std::fputs(table.c_str(), stdout);  // kind by kind: a long run shows progress

@@ -133,6 +133,10 @@ class WholeBodyProblem {
   using FeasibilityRows = Eigen::Matrix<double, kFeasibilityRows, 1>;
   double feasibilityResiduals(const JointVector<double>& torso_pose, double margin, FeasibilityRows& r);
   // At most `iterations` LM steps on them from torso_pose; the cost left.
+  // P: the fixed size of the variables (at least num_torso).
+  static constexpr int kSmallTorso = kSmallBodyParameters - 2;
+  double feasibilityLm(JointVector<double>& torso_pose, double margin, int iterations);
+  template <int P>
   double feasibilityLm(JointVector<double>& torso_pose, double margin, int iterations);
 
   whole_body::Structure structure_;

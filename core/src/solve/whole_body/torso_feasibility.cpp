@@ -18,7 +18,7 @@ namespace {
 // is thinner than that (both arms nearly stretched), LM ends at its best
 // compromise, and if that is not kMargin inside every bound (so the closed
 // forms' own checks never see it on an edge), LM goes on aiming there.
-constexpr double kAim = 0.02;     // metres or radians
+constexpr double kAim = 0.1;      // metres or radians
 constexpr double kMargin = 1e-6;
 
 double hinge(double v, double lo, double hi) { return v < lo ? lo - v : v > hi ? v - hi : 0.0; }
@@ -68,8 +68,8 @@ double WholeBodyProblem::feasibilityResiduals(const JointVector<double>& torso_p
   return r.squaredNorm();
 }
 
+template <int P>
 double WholeBodyProblem::feasibilityLm(JointVector<double>& torso_pose, double margin, int iterations) {
-  constexpr int P = kMaxBodyParameters;
   constexpr double kStep = 1e-7;  // forward differences, radians
   const int n = structure_.num_torso;
   FeasibilityRows r, trial;
@@ -83,8 +83,10 @@ double WholeBodyProblem::feasibilityLm(JointVector<double>& torso_pose, double m
       feasibilityResiduals(q, margin, trial);
       J.col(i) = (trial - r) / kStep;
     }
-    Eigen::Matrix<double, P, P> A = J.transpose() * J;
-    const Eigen::Matrix<double, P, 1> g = J.transpose() * r;
+    // Coefficient-based products: the blocked GEMM's packing costs more than
+    // these products at this size.
+    Eigen::Matrix<double, P, P> A = J.transpose().lazyProduct(J);
+    const Eigen::Matrix<double, P, 1> g = J.transpose().lazyProduct(r);
     for (int i = n; i < P; ++i) A(i, i) = 1.0;  // columns of no variable
     bool accepted = false;
     for (int tries = 0; tries < 6 && !accepted; ++tries) {
@@ -106,8 +108,16 @@ double WholeBodyProblem::feasibilityLm(JointVector<double>& torso_pose, double m
   return cost;
 }
 
+double WholeBodyProblem::feasibilityLm(JointVector<double>& torso_pose, double margin, int iterations) {
+  // A small torso (Justin's three joints) at its own size: the 8 x 8
+  // factorisation was most of this phase's time.
+  return structure_.num_torso <= kSmallTorso ? feasibilityLm<kSmallTorso>(torso_pose, margin, iterations)
+                                             : feasibilityLm<kMaxBodyParameters>(torso_pose, margin, iterations);
+}
+
 bool WholeBodyProblem::feasibleTorso(JointVector<double>& torso_pose, int iterations) {
   FeasibilityRows r;
+  if (feasibilityResiduals(torso_pose, kMargin, r) == 0.0) return true;  // already inside: keep the draw
   if (feasibilityLm(torso_pose, kAim, iterations) == 0.0 || feasibilityResiduals(torso_pose, kMargin, r) == 0.0)
     return true;
   return feasibilityLm(torso_pose, kMargin, iterations) == 0.0;  // a set thinner than the aim
