@@ -26,8 +26,10 @@ add_executable(hrik_tests
   test_tiny_solver_contract.cpp
   test_tracking.cpp
   test_criteria.cpp
+  test_options_file.cpp
 )
-target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads Ceres::ceres GTest::gtest_main)
+target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_tools_common Ceres::ceres
+                      GTest::gtest_main)
 target_compile_definitions(hrik_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_tests DISCOVERY_TIMEOUT 60)
 

@@ -55,6 +55,7 @@ for c in "${cases[@]}"; do
   if [ -n "${tool[hrikd]:-}" ]; then
     expect "hrikd --model" "$c" "${tool[hrikd]}" --model "$f" --no-mlock --duration 0.1
     expect "hrikd --config" "$c" "${tool[hrikd]}" --config "$f" --no-mlock --duration 0.1
+    expect "hrikd --options-file" "$c" "${tool[hrikd]}" --options-file "$f" --no-mlock --duration 0.1
   fi
   [ -n "${tool[hrik_target_sender]:-}" ] && {
     expect "hrik_target_sender --model" "$c" "${tool[hrik_target_sender]}" --model "$f" --count 1

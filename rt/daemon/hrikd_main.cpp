@@ -71,6 +71,8 @@ struct Options {
 std::string usage() {
   return std::string(
              "usage: hrikd [options]\n"
+             "  --options-file FILE   these options from FILE, one a line as `name = value` (or `name` for a\n"
+             "                        flag), without the dashes; the command line overrides it (docs/deployment.md)\n"
              "  --model FILE          robot sidecar YAML (default: the shipped justin)\n"
              "  --lcm-url URL         LCM provider (default ") +
          kDefaultLcmUrl +
@@ -119,6 +121,7 @@ void parse(int argc, char** argv, Options& o) {
       return true;
     });
   };
+  p.optionsFile("--options-file");
   p.text("--model", &o.model);
   p.text("--lcm-url", &o.url);
   p.flag("--demo", &o.demo);

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
+
+#include "hrik/loader/text_file.h"
 
 namespace hrik::tools {
 
@@ -104,12 +107,81 @@ void Options::custom(const char* name, std::function<bool(const std::string& val
   add(name, true, std::move(read));
 }
 
+void Options::optionsFile(const char* name) {
+  options_file_ = name;
+  add(name, true, [](const std::string&, std::string*) { return true; });  // read before the command line
+}
+
+Options::Option* Options::find(const std::string& name) {
+  for (Option& c : options_)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+const char* Options::optionsFilePath(int argc, char** argv) {
+  const char* path = nullptr;
+  // Walks the command line as parse() does, so an option's value is never
+  // taken for an option; stops where parse() will fail.
+  for (int i = 1; i < argc; ++i) {
+    const Option* o = find(argv[i]);
+    if (o == nullptr) break;
+    if (!o->takes_value) continue;
+    if (i + 1 >= argc) break;
+    if (o->name == options_file_) path = argv[i + 1];
+    ++i;
+  }
+  return path;
+}
+
+void Options::applyOptionsFile(const std::string& path) {
+  std::string text;
+  LoadError error;
+  if (!loader::readTextFile(path, "options file", &text, &error)) fail(error.what());
+  const std::string shown = loader::printablePath(path);
+  std::vector<std::pair<std::string, int>> seen;  // option, line
+  const auto trim = [](const std::string& s) {
+    const std::size_t b = s.find_first_not_of(" \t\r");
+    if (b == std::string::npos) return std::string();
+    return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+  };
+  int line_number = 0;
+  for (std::size_t start = 0; start < text.size();) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = trim(text.substr(start, end - start));
+    start = end + 1;
+    ++line_number;
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t eq = line.find('=');
+    const std::string name = trim(line.substr(0, eq));
+    const bool has_value = eq != std::string::npos;
+    const std::string value = has_value ? trim(line.substr(eq + 1)) : std::string();
+    const auto failHere = [&](const std::string& what) {
+      LoadError e{shown, "line " + std::to_string(line_number) + " (" + (name.empty() ? "no name" : name) + ")", what};
+      fail(e.what());
+    };
+    Option* o = name.empty() || name[0] == '-' ? nullptr : find("--" + name);
+    if (o == nullptr || o->name == options_file_)
+      failHere("not an option of " + tool_ + " (one option a line: name = value, without the dashes)");
+    for (const auto& s : seen)
+      if (s.first == name) failHere("given twice, first on line " + std::to_string(s.second));
+    seen.emplace_back(name, line_number);
+    if (o->takes_value && !has_value) failHere("needs a value (" + name + " = value)");
+    if (!o->takes_value && has_value) failHere("a flag: takes no value (the name alone sets it)");
+    std::string expected;
+    if (!o->read(value, &expected)) failHere("'" + value + "' is not " + expected);
+    o->given = true;
+  }
+}
+
 void Options::fail(const std::string& message) const {
   std::fprintf(stderr, "%s: %s\n(%s --help lists the options)\n", tool_.c_str(), message.c_str(), tool_.c_str());
   std::exit(2);
 }
 
 void Options::parse(int argc, char** argv) {
+  if (!options_file_.empty())
+    if (const char* path = optionsFilePath(argc, argv)) applyOptionsFile(path);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {

@@ -4,7 +4,8 @@
 // error (an unknown option, a missing value, a value that is not a number
 // in range, or not a whole number) is a message naming the option and its
 // value, and exit code 2; --help (or -h) prints the tool's usage and exits 0.
-// Start-up only (it allocates); no exceptions.
+// An options file (optionsFile) gives the same options from a file, for a
+// service's configuration. Start-up only (it allocates); no exceptions.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -26,6 +27,14 @@ class Options {
   void unsignedInteger(const char* name, std::uint64_t* out);
   // Anything else: `read` returns false and sets *error to say why.
   void custom(const char* name, std::function<bool(const std::string& value, std::string* error)> read);
+  // `name FILE`: a file of these same options, one a line, without the dashes:
+  // `name = value`, or `name` alone for a flag; blank lines and lines starting
+  // with '#' are skipped. The file is applied before the command line wherever
+  // `name` stands on it, so the command line overrides the file. The file
+  // passes the start-up file checks (hrik/loader/text_file.h); an error in it
+  // names the file, the line and the option, exit code 2. An option given
+  // twice in the file is an error.
+  void optionsFile(const char* name);
 
   // Parses argv[1..argc); on an error prints it and exits 2.
   void parse(int argc, char** argv);
@@ -44,8 +53,13 @@ class Options {
     bool given = false;
   };
   Option& add(const char* name, bool takes_value, std::function<bool(const std::string&, std::string*)> read);
+  Option* find(const std::string& name);
+  // The options file named on the command line, if any (the last one given).
+  const char* optionsFilePath(int argc, char** argv);
+  void applyOptionsFile(const std::string& path);
 
   std::string tool_, usage_;
+  std::string options_file_;  // the option that names an options file; empty: none
   std::vector<Option> options_;
 };
 
