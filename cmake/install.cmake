@@ -1,8 +1,9 @@
 # What `cmake --install <build> --prefix P` puts under P (docs/deployment.md):
 # the libraries and their public headers, the generated LCM headers and the
 # .lcm files, hrikd and the tools, the shipped models with the default solver
-# configuration, and the CMake package (hrikConfig.cmake: hrik::core,
-# hrik::loader, hrik::rt, hrik::lcmtypes).
+# configuration, the CMake package (hrikConfig.cmake: hrik::core,
+# hrik::loader, hrik::rt, hrik::lcmtypes), and hrikd's service (the systemd
+# unit and its options file).
 include(CMakePackageConfigHelpers)
 
 set(HRIK_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hrik)
@@ -42,3 +43,12 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/hrikConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/hrikConfig.cmake ${PROJECT_BINARY_DIR}/hrikConfigVersion.cmake
               ${PROJECT_SOURCE_DIR}/cmake/FindLCM.cmake
         DESTINATION ${HRIK_INSTALL_CMAKEDIR})
+
+# hrikd.service and /etc/hrik/hrikd.conf (or <prefix>/etc/...): their paths
+# are the prefix's, known only at install time.
+install(CODE "set(HRIK_DAEMON_DIR \"${PROJECT_SOURCE_DIR}/rt/daemon\")
+              set(HRIK_STAGING_DIR \"${PROJECT_BINARY_DIR}/service\")
+              set(HRIK_BINDIR \"${CMAKE_INSTALL_BINDIR}\")
+              set(HRIK_MODELDIR \"${HRIK_INSTALL_MODELDIR}\")
+              set(HRIK_UNITDIR \"lib/systemd/system\")")
+install(SCRIPT ${PROJECT_SOURCE_DIR}/cmake/install_service.cmake)

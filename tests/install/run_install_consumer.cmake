@@ -21,7 +21,8 @@ run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
 foreach(f bin/hrikd bin/hrik_batch bin/hrik_selfmotion bin/hrik_target_sender
           include/hrik/solve/solver.h include/hrik/loader/model_loader.h include/hrik_rt/runtime.h
           include/hrik_lcm/joint_command_t.hpp share/hrik/lcmtypes/tcp_targets_t.lcm
-          share/hrik/models/justin.yaml share/hrik/models/justin.urdf share/hrik/models/solver.yaml)
+          share/hrik/models/justin.yaml share/hrik/models/justin.urdf share/hrik/models/solver.yaml
+          etc/hrik/hrikd.conf lib/systemd/system/hrikd.service)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${f}")
   endif()
@@ -43,6 +44,18 @@ foreach(f IN LISTS package_files)
     endif()
   endforeach()
 endforeach()
+
+# The service's files name the prefix's hrikd, options file and models.
+file(READ ${prefix}/lib/systemd/system/hrikd.service unit)
+string(FIND "${unit}" "ExecStart=${prefix}/bin/hrikd --options-file ${prefix}/etc/hrik/hrikd.conf\n" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "hrikd.service does not start the prefix's hrikd on its options file:\n${unit}")
+endif()
+file(READ ${prefix}/etc/hrik/hrikd.conf conf)
+string(FIND "${conf}" "\nmodel = ${prefix}/share/hrik/models/justin.yaml\n" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "hrikd.conf does not name the prefix's model:\n${conf}")
+endif()
 
 # The consumer: configured against the prefix only.
 set(flags_args)
