@@ -67,6 +67,7 @@ if(HRIK_BUILD_PYTHON)
   add_subdirectory(tools/python)
 endif()
 include(cmake/install.cmake)
+include(cmake/package.cmake)
 
 if(HRIK_BUILD_TESTS)
   enable_testing()
