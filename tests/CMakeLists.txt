@@ -180,3 +180,17 @@ if(HRIK_BUILD_PYTHON)
   set_tests_properties(python_module_pytest PROPERTIES
                        ENVIRONMENT "PYTHONPATH=${HRIK_PYTHON_MODULE_DIR};HRIK_MODEL_DIR=${HRIK_MODEL_DIR};HRIK_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data" TIMEOUT 120)
 endif()
+
+# The Debian package: built by cpack, installed with apt into a fresh Debian 12
+# that the test makes (mmdebstrap, root), the unit verified, the installed
+# hrikd run on its options file and stopped by SIGTERM (docs/deployment.md).
+# Most of its time goes to making the Debian (docs/deployment.md); label
+# `package`, -DHRIK_TEST_PACKAGE=OFF leaves it out. The package is the release build's:
+# not in the sanitized build.
+option(HRIK_TEST_PACKAGE "Test the Debian package in a fresh Debian 12 (needs root and mmdebstrap)" ON)
+if(HRIK_TEST_PACKAGE AND NOT HRIK_SANITIZE)
+  add_test(NAME debian_package_in_fresh_debian
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_check.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/package_check ${CMAKE_SOURCE_DIR} ${PROJECT_VERSION})
+  set_tests_properties(debian_package_in_fresh_debian PROPERTIES TIMEOUT 900 LABELS package)
+endif()

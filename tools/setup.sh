@@ -13,6 +13,7 @@ DEBIAN_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
   iproute2 util-linux
+  dpkg-dev file mmdebstrap
 )
 
 missing=()
