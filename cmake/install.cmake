@@ -22,12 +22,10 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/include/hrik ${PROJECT_SOURCE_DIR}/
 install(DIRECTORY ${HRIK_LCM_CPP_DIR}/hrik_lcm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # The message definitions, the Python modules lcm-gen made from them, and the
-# jar for lcm-spy when a Java compiler built it.
+# jar for lcm-spy.
 install(FILES ${HRIK_LCM_FILES} DESTINATION ${HRIK_INSTALL_LCMDIR})
 install(DIRECTORY ${HRIK_LCM_PYTHONPATH}/hrik_lcm DESTINATION ${CMAKE_INSTALL_DATADIR}/hrik/python)
-if(TARGET hrik_lcmtypes_jar)
-  install(FILES ${HRIK_LCM_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
-endif()
+install(FILES ${HRIK_LCM_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
 
 # The shipped robots (URDF + sidecar) and the default solver configuration.
 install(DIRECTORY ${HRIK_MODEL_DIR}/ DESTINATION ${HRIK_INSTALL_MODELDIR})

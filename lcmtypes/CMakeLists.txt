@@ -1,6 +1,6 @@
 # Message types, generated at build time by lcm-gen: C++ headers for the
 # daemon and tests, Python modules for the tools, and a jar so lcm-spy can
-# show our messages (when a Java compiler is installed).
+# show our messages (tools/setup.sh installs the JDK).
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_package(LCM REQUIRED)  # cmake/FindLCM.cmake: LCM::lcm
 
@@ -45,17 +45,15 @@ set(HRIK_LCM_FILES ${lcm_files} PARENT_SCOPE)
 set(HRIK_LCM_CPP_DIR ${CMAKE_CURRENT_BINARY_DIR}/cpp PARENT_SCOPE)
 set(HRIK_LCM_JAR ${CMAKE_CURRENT_BINARY_DIR}/hrik_lcmtypes.jar PARENT_SCOPE)
 
-find_package(Java COMPONENTS Development QUIET)
-find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
-if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
-  add_custom_command(
-    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hrik_lcmtypes.jar
-    COMMAND ${LCM_GEN} --java --jpath ${CMAKE_CURRENT_BINARY_DIR}/java ${lcm_files}
-    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -cp ${LCM_JAR} -d ${CMAKE_CURRENT_BINARY_DIR}/classes ${java_sources}
-    COMMAND ${Java_JAR_EXECUTABLE} cf ${CMAKE_CURRENT_BINARY_DIR}/hrik_lcmtypes.jar -C ${CMAKE_CURRENT_BINARY_DIR}/classes .
-    DEPENDS ${lcm_files}
-    COMMENT "lcm-gen + javac: hrik_lcmtypes.jar for lcm-spy")
-  add_custom_target(hrik_lcmtypes_jar ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/hrik_lcmtypes.jar)
-else()
-  message(STATUS "No Java compiler or lcm.jar: hrik_lcmtypes.jar (for lcm-spy) is not built")
-endif()
+find_package(Java COMPONENTS Runtime Development REQUIRED)
+find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH REQUIRED)  # liblcm-java
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hrik_lcmtypes.jar
+  COMMAND ${LCM_GEN} --java --jpath ${CMAKE_CURRENT_BINARY_DIR}/java ${lcm_files}
+  COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -cp ${LCM_JAR} -d ${CMAKE_CURRENT_BINARY_DIR}/classes ${java_sources}
+  COMMAND ${Java_JAR_EXECUTABLE} cf ${CMAKE_CURRENT_BINARY_DIR}/hrik_lcmtypes.jar -C ${CMAKE_CURRENT_BINARY_DIR}/classes .
+  DEPENDS ${lcm_files}
+  COMMENT "lcm-gen + javac: hrik_lcmtypes.jar for lcm-spy")
+add_custom_target(hrik_lcmtypes_jar ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/hrik_lcmtypes.jar)
+# For the Java decoding test (LCM_JAR and Java's executables are cached).
+set(HRIK_LCM_TYPES ${HRIK_LCM_TYPES} PARENT_SCOPE)

@@ -194,3 +194,14 @@ if(HRIK_TEST_PACKAGE AND NOT HRIK_SANITIZE)
                    ${CMAKE_CURRENT_BINARY_DIR}/package_check ${CMAKE_SOURCE_DIR} ${PROJECT_VERSION})
   set_tests_properties(debian_package_in_fresh_debian PROPERTIES TIMEOUT 900 LABELS package)
 endif()
+
+# lcm-spy's view of our messages: one of each type encoded by our C++ code,
+# decoded with Java through hrik_lcmtypes.jar, every value compared.
+add_executable(hrik_encode_messages java/encode_messages.cpp)
+target_link_libraries(hrik_encode_messages PRIVATE hrik_rt hrik_loader)
+add_dependencies(hrik_encode_messages hrik_lcmtypes_jar)
+add_test(NAME lcm_types_decoded_by_java
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/java/run_java_decode.sh $<TARGET_FILE:hrik_encode_messages>
+                 ${HRIK_MODEL_DIR}/justin.yaml ${LCM_JAR} ${HRIK_LCM_JAR} ${Java_JAVAC_EXECUTABLE} ${Java_JAVA_EXECUTABLE}
+                 ${CMAKE_CURRENT_BINARY_DIR}/java_decode ${HRIK_LCM_TYPES})
+set_tests_properties(lcm_types_decoded_by_java PROPERTIES TIMEOUT 120)

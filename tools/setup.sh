@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 DEBIAN_PACKAGES=(
   g++ make cmake ninja-build git pkg-config python3 python3-venv
-  libeigen3-dev libceres-dev liblcm-dev liblcm-bin liblcm-java
+  libeigen3-dev libceres-dev liblcm-dev liblcm-bin liblcm-java default-jdk-headless
   liborocos-kdl-dev liburdfdom-dev libyaml-cpp-dev
   clang-14 libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
