@@ -136,3 +136,89 @@ def test_batch_rejects_bad_shapes(justin):
         hrik.solve_batch(justin, np.zeros((3, 1, 4, 4)), np.zeros(justin.num_joints))
     with pytest.raises(ValueError, match="q_init"):
         hrik.solve_batch(justin, np.zeros((3, 2, 4, 4)), np.zeros((2, justin.num_joints)))
+
+
+def random_inside(model, rng, margin=0.1):
+    lo, hi = model.joint_limits[:, 0], model.joint_limits[:, 1]
+    return rng.uniform(lo + margin, hi - margin)
+
+
+@pytest.mark.parametrize("algorithm", ["arm-angle", "fixed-joint-1", "fixed-joint-3"])
+def test_closed_form_all_branches_reach_the_target_and_contain_q(justin, algorithm):
+    rng = np.random.default_rng(7)
+    right = justin.arm_names.index("right")
+    found = 0
+    for _ in range(200):
+        q = random_inside(justin, rng)
+        target = justin.forward_kinematics(q)[right]
+        value, branch = justin.redundancy_value("right", q, algorithm)
+        r = justin.closed_form("right", target, q, value, algorithm)
+        assert r["q_arm"].shape == (8, 7) and r["q"].shape == (8, justin.num_joints)
+        assert r["branch"].shape == (8, 3) and set(np.abs(r["branch"]).ravel()) == {1}
+        assert len({tuple(b) for b in r["branch"]}) == 8
+        # q's own branch gives back q's arm joints.
+        b = [tuple(x) for x in r["branch"]].index(branch)
+        if r["status"][b] not in ("solved", "near-singular"):
+            continue
+        found += 1
+        arm_joints = [justin.joint_names.index(n) for n in justin.joint_names if n.startswith("right_")]
+        assert np.allclose(np.angle(np.exp(1j * (r["q_arm"][b] - q[arm_joints]))), 0, atol=1e-7)
+        # Every solved branch reaches the target exactly (TCP in the model's root frame).
+        for k in range(8):
+            if r["status"][k] in ("solved", "near-singular"):
+                h = justin.forward_kinematics(r["q"][k])[right]
+                assert np.allclose(h, target, atol=1e-9), (algorithm, k)
+    assert found > 150
+
+
+def test_feasible_intervals_say_where_the_closed_form_is_feasible():
+    lwr = hrik.Model(os.path.join(MODELS, "lwr.yaml"))
+    rng = np.random.default_rng(3)
+    checked_inside = checked_outside = 0
+    for _ in range(100):
+        q = random_inside(lwr, rng)
+        target = lwr.forward_kinematics(q)[0]
+        # The arm angle of an orthogonal shoulder: the whole circle.
+        arcs = lwr.feasible_intervals(0, target, q, elbow=1)
+        assert len(arcs) == 1 and arcs[0][1] - arcs[0][0] >= 2 * np.pi - 1e-12
+        _, branch = lwr.redundancy_value(0, q, "fixed-joint-1")
+        arcs = lwr.feasible_intervals(0, target, q, elbow=branch[1], algorithm="fixed-joint-1")
+        assert 1 <= len(arcs) <= 2  # q itself is a solution: its joint 1 is feasible
+        assert any(inside(q[0], lo, hi) for lo, hi in arcs)
+        for v in rng.uniform(-np.pi, np.pi, 20):
+            r = lwr.closed_form(0, target, q, v, "fixed-joint-1")
+            rows = [k for k in range(8) if r["branch"][k][1] == branch[1]]
+            infeasible = all(r["status"][k] == "fixed-joint-infeasible" for k in rows)
+            margin = min(abs(np.angle(np.exp(1j * (v - e)))) for lo, hi in arcs for e in (lo, hi))
+            if margin < 1e-6:
+                continue  # on a boundary: either answer
+            if any(inside(v, lo, hi) for lo, hi in arcs):
+                assert not infeasible
+                checked_inside += 1
+            else:
+                assert infeasible
+                checked_outside += 1
+    assert checked_inside > 100 and checked_outside > 100
+
+
+def inside(v, lo, hi):
+    return (v - lo) % (2 * np.pi) <= hi - lo
+
+
+def test_closed_form_errors(justin):
+    q = np.zeros(justin.num_joints)
+    target = justin.forward_kinematics(q)[0]
+    with pytest.raises(ValueError, match="arm 'middle'"):
+        justin.closed_form("middle", target, q, 0.0)
+    with pytest.raises(ValueError, match="out of range"):
+        justin.closed_form(5, target, q, 0.0)
+    with pytest.raises(ValueError, match="algorithm 'elbow-angle'"):
+        justin.closed_form(0, target, q, 0.0, "elbow-angle")
+    with pytest.raises(ValueError, match="target"):
+        justin.closed_form(0, target[:3], q, 0.0)
+    with pytest.raises(ValueError, match="elbow"):
+        justin.feasible_intervals(0, target, q, elbow=0)
+    far = target.copy()
+    far[:3, 3] += 10.0
+    assert justin.feasible_intervals(0, far, q) == []
+    assert set(justin.closed_form(0, far, q, 0.0)["status"]) == {"out-of-reach"}

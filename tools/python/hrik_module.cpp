@@ -3,8 +3,9 @@
 // tracking a previous command) and a batch solve over NumPy arrays that
 // releases the GIL and runs one Solver per thread. Poses cross as 4 x 4
 // homogeneous matrices, one per arm in the model's arm order; an arm whose
-// matrix is all NaN is inactive (it holds its joints). Loader errors become
-// hrik.LoadError with the loader's message.
+// matrix is all NaN is inactive (it holds its joints). Per arm: the closed
+// form on all eight branches and the feasible intervals of its redundancy
+// parameter. Loader errors become hrik.LoadError with the loader's message.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -19,6 +20,8 @@
 #include "hrik/loader/solver_config.h"
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/solver.h"
+#include "hrik/srs/analysis.h"
+#include "hrik/srs/closed_form.h"
 #include "parallel_for.h"
 
 namespace py = pybind11;
@@ -82,6 +85,44 @@ void readTargets(const hrik::Model& m, const double* t, Targets* out) {
     }
     out->ptr[a] = &p;
   }
+}
+
+hrik::Pose<double> readPose(const Array& h) {
+  checkShape(h, {4, 4}, "target");
+  hrik::Pose<double> p;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p.R(r, c) = h.at(r, c);
+    p.p[r] = h.at(r, 3);
+  }
+  return p;
+}
+
+// An arm by name or index into arm_names.
+int armIndex(const hrik::Model& m, const py::object& arm) {
+  int a = -1;
+  if (py::isinstance<py::str>(arm)) {
+    a = m.findArm(arm.cast<std::string>());
+    if (a < 0) throw py::value_error("arm '" + arm.cast<std::string>() + "': not an arm of " + std::string(m.name.view()));
+  } else {
+    a = arm.cast<int>();
+    if (a < 0 || a >= m.num_arms) throw py::value_error("arm " + std::to_string(a) + ": out of range");
+  }
+  return a;
+}
+
+hrik::ArmAlgorithm algorithmFromName(const std::string& name) {
+  for (hrik::ArmAlgorithm a : hrik::kAllArmAlgorithms)
+    if (name == hrik::toString(a)) return a;
+  throw py::value_error("algorithm '" + name + "': one of arm-angle, fixed-joint-1, fixed-joint-2, fixed-joint-3");
+}
+
+// The arm's base frame at the configuration q (all joints, as given: like
+// forward_kinematics, no passive coupling applied).
+hrik::Pose<double> armBase(const hrik::Model& m, int arm, const Array& q) {
+  checkShape(q, {m.num_joints}, "q");
+  hrik::LinkFrames<double> frames;
+  hrik::forwardKinematics(m, q.data(), frames.data());
+  return frames[m.arms[arm].base_link];
 }
 
 py::array_t<double> poseMatrix(const hrik::Pose<double>& p) {
@@ -230,7 +271,83 @@ PYBIND11_MODULE(hrik, mod) {
             }
             return out;
           },
-          py::arg("q"), "Every arm's TCP pose (num_arms x 4 x 4) at the joints q (all joints, model order).");
+          py::arg("q"), "Every arm's TCP pose (num_arms x 4 x 4) at the joints q (all joints, model order).")
+      .def(
+          "closed_form",
+          [](const PyModel& pm, const py::object& arm, const Array& target, const Array& q, double value,
+             const std::string& algorithm) {
+            const hrik::Model& m = *pm.model;
+            const int a = armIndex(m, arm);
+            const hrik::Arm& ar = m.arms[a];
+            std::array<hrik::ArmSolution<double>, hrik::kNumArmBranches> sol;
+            hrik::solveArmAllBranches(ar.geometry, armBase(m, a, q), readPose(target), algorithmFromName(algorithm),
+                                      value, sol);
+            py::array_t<double> q_arm({py::ssize_t{hrik::kNumArmBranches}, py::ssize_t{hrik::kArmJoints}});
+            py::array_t<double> q_all({py::ssize_t{hrik::kNumArmBranches}, static_cast<py::ssize_t>(m.num_joints)});
+            py::array_t<int> branch({py::ssize_t{hrik::kNumArmBranches}, py::ssize_t{3}});
+            std::vector<std::string> status;
+            for (int b = 0; b < hrik::kNumArmBranches; ++b) {
+              const hrik::ArmBranch br = hrik::ArmBranch::fromIndex(b);
+              branch.mutable_at(b, 0) = br.shoulder;
+              branch.mutable_at(b, 1) = br.elbow;
+              branch.mutable_at(b, 2) = br.wrist;
+              status.emplace_back(hrik::toString(sol[b].status));
+              for (int j = 0; j < m.num_joints; ++j) q_all.mutable_at(b, j) = q.at(j);
+              for (int k = 0; k < hrik::kArmJoints; ++k) {
+                q_arm.mutable_at(b, k) = sol[b].q[k];
+                q_all.mutable_at(b, ar.joint[k]) = sol[b].q[k];
+              }
+            }
+            py::dict d;
+            d["status"] = status;
+            d["branch"] = branch;
+            d["q_arm"] = q_arm;
+            d["q"] = q_all;
+            return d;
+          },
+          py::arg("arm"), py::arg("target"), py::arg("q"), py::arg("value"), py::arg("algorithm") = "arm-angle",
+          "The arm's closed form on all 8 branches for a TCP target (4 x 4, the model's root frame) with the "
+          "redundancy parameter at `value` (the arm angle, or the fixed joint's angle), the arm's base where the "
+          "joints q put it. A dict: status (8 strings: solved, near-singular, out-of-reach, "
+          "fixed-joint-infeasible, wrist-infeasible), branch (8 x 3 signs: shoulder, elbow, wrist), q_arm (8 x 7) "
+          "and q (8 x num_joints: q with the arm's joints replaced). Joint limits are not applied.")
+      .def(
+          "feasible_intervals",
+          [](const PyModel& pm, const py::object& arm, const Array& target, const Array& q, int elbow,
+             const std::string& algorithm) {
+            const hrik::Model& m = *pm.model;
+            const int a = armIndex(m, arm);
+            if (elbow != 1 && elbow != -1) throw py::value_error("elbow: 1 or -1");
+            const hrik::SrsGeometry& g = m.arms[a].geometry;
+            const hrik::FeasibleSet f = hrik::feasibleSet(
+                g, hrik::prepareArmTarget(g, armBase(m, a, q), readPose(target)), elbow, algorithmFromName(algorithm));
+            std::vector<std::pair<double, double>> out;
+            for (int i = 0; i < f.count; ++i)
+              out.emplace_back(f.interval[i].centre - f.interval[i].half_width,
+                               f.interval[i].centre + f.interval[i].half_width);
+            return out;
+          },
+          py::arg("arm"), py::arg("target"), py::arg("q"), py::arg("elbow") = 1, py::arg("algorithm") = "arm-angle",
+          "Where the redundancy parameter may lie for this target and elbow sign (the shoulder subproblem "
+          "solvable): up to two arcs (lower, upper), radians, upper - lower at most 2 pi (an arc may cross "
+          "+-pi); [] when no value works or the target is out of reach. The arm angle of an orthogonal "
+          "shoulder: the whole circle. Joint limits are not applied.")
+      .def(
+          "redundancy_value",
+          [](const PyModel& pm, const py::object& arm, const Array& q, const std::string& algorithm) {
+            const hrik::Model& m = *pm.model;
+            const int a = armIndex(m, arm);
+            checkShape(q, {m.num_joints}, "q");
+            std::array<double, hrik::kArmJoints> qa{};
+            for (int k = 0; k < hrik::kArmJoints; ++k) qa[k] = q.at(m.arms[a].joint[k]);
+            const hrik::ArmBranch b = hrik::branchOf(m.arms[a].geometry, algorithmFromName(algorithm), qa.data());
+            return py::make_tuple(
+                hrik::redundancyValueOf(m.arms[a].geometry, algorithmFromName(algorithm), qa.data()),
+                py::make_tuple(b.shoulder, b.elbow, b.wrist));
+          },
+          py::arg("arm"), py::arg("q"), py::arg("algorithm") = "arm-angle",
+          "The arm's redundancy parameter at q (the arm angle, or the fixed joint) and the branch (shoulder, "
+          "elbow, wrist signs) q lies on: the closed form at that value returns q's arm joints on that branch.");
 
   py::class_<PySolver>(mod, "Solver")
       .def(py::init<const PyModel&, const std::string&>(), py::arg("model"), py::arg("config") = "",
