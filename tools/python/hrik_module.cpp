@@ -54,12 +54,24 @@ hrik::SolverSettings loadSettings(const hrik::Model& m, const std::string& confi
   return s;
 }
 
-void checkShape(const Array& a, std::vector<py::ssize_t> shape, const char* what) {
+// An argument as a C-contiguous float64 array: itself when it is one already
+// (no NumPy conversion call: most of a single solve's binding cost), else
+// converted as pybind11's forcecast does.
+Array asArray(const py::handle& h) {
+  if (Array::check_(h)) return py::reinterpret_borrow<Array>(h);
+  Array a = Array::ensure(h);
+  if (!a) throw py::error_already_set();
+  return a;
+}
+
+void checkShape(const Array& a, std::initializer_list<py::ssize_t> shape, const char* what) {
   bool ok = a.ndim() == static_cast<py::ssize_t>(shape.size());
-  for (std::size_t i = 0; ok && i < shape.size(); ++i) ok = a.shape(static_cast<py::ssize_t>(i)) == shape[i];
+  py::ssize_t i = 0;
+  for (auto it = shape.begin(); ok && it != shape.end(); ++it, ++i) ok = a.shape(i) == *it;
   if (!ok) {
     std::string s = std::string(what) + ": expected shape (";
-    for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
+    i = 0;
+    for (const py::ssize_t d : shape) s += (i++ ? ", " : "") + std::to_string(d);
     throw py::value_error(s + ")");
   }
 }
@@ -135,20 +147,38 @@ py::array_t<double> poseMatrix(const hrik::Pose<double>& p) {
 
 py::array_t<double> jointArray(const hrik::JointVector<double>& q, int n) {
   py::array_t<double> a(n);
-  for (int j = 0; j < n; ++j) a.mutable_at(j) = q[j];
+  std::copy(q.begin(), q.begin() + n, a.mutable_data());
   return a;
 }
 
+// The result's keys and status strings, made once: building them per call
+// was a third of the binding's cost over the C++ call.
+struct ResultKeys {
+  py::str status{"status"}, q{"q"}, iterations{"iterations"}, restarts{"restarts"}, step{"step"},
+      position_error{"position_error"}, rotation_error{"rotation_error"}, solve_time_us{"solve_time_us"};
+  std::vector<py::str> status_names;
+  ResultKeys() {
+    for (int i = 0; i <= static_cast<int>(hrik::SolveStatus::kInvalidInput); ++i)
+      status_names.emplace_back(hrik::toString(static_cast<hrik::SolveStatus>(i)));
+  }
+};
+const ResultKeys& resultKeys() {
+  static const ResultKeys* keys = new ResultKeys();  // never destroyed: Python objects outlive no interpreter
+  return *keys;
+}
+
 py::dict resultDict(const hrik::SolveResult& r, int n) {
+  const ResultKeys& k = resultKeys();
   py::dict d;
-  d["status"] = hrik::toString(r.status);
-  d["q"] = jointArray(r.q, n);
-  d["iterations"] = r.iterations;
-  d["restarts"] = r.restarts;
-  d["step"] = r.step;
-  d["position_error"] = r.report.position_error;
-  d["rotation_error"] = r.report.rotation_error;
-  d["solve_time_us"] = static_cast<double>(r.solve_time.count()) * 1e-3;
+  const auto s = static_cast<std::size_t>(r.status);
+  d[k.status] = s < k.status_names.size() ? k.status_names[s] : py::str(hrik::toString(r.status));
+  d[k.q] = jointArray(r.q, n);
+  d[k.iterations] = r.iterations;
+  d[k.restarts] = r.restarts;
+  d[k.step] = r.step;
+  d[k.position_error] = r.report.position_error;
+  d[k.rotation_error] = r.report.rotation_error;
+  d[k.solve_time_us] = static_cast<double>(r.solve_time.count()) * 1e-3;
   return d;
 }
 
@@ -159,15 +189,20 @@ class PySolver {
     if (!solver_.valid()) throw py::value_error("no solver covers model '" + std::string(model_.name.view()) + "'");
   }
 
-  py::dict solve(const Array& targets, const Array& q_init, std::optional<Array> q_previous) {
+  py::dict solve(const py::handle& targets_arg, const py::handle& q_init_arg, const py::handle& q_previous_arg) {
     const int n = model_.num_joints;
+    const Array targets = asArray(targets_arg), q_init = asArray(q_init_arg);
     checkShape(targets, {model_.num_arms, 4, 4}, "targets");
     checkShape(q_init, {n}, "q_init");
-    if (q_previous) checkShape(*q_previous, {n}, "q_previous");
+    Array q_previous;
+    if (!q_previous_arg.is_none()) {
+      q_previous = asArray(q_previous_arg);
+      checkShape(q_previous, {n}, "q_previous");
+    }
     Targets t;
     readTargets(model_, targets.data(), &t);
     const hrik::SolveResult& r =
-        solver_.solve(t.ptr.data(), q_init.data(), q_previous ? q_previous->data() : nullptr);
+        solver_.solve(t.ptr.data(), q_init.data(), q_previous_arg.is_none() ? nullptr : q_previous.data());
     return resultDict(r, n);
   }
 
