@@ -180,6 +180,17 @@ if(HRIK_BUILD_PYTHON)
   set_tests_properties(python_module_pytest PROPERTIES
                        ENVIRONMENT "PYTHONPATH=${HRIK_PYTHON_MODULE_DIR};HRIK_MODEL_DIR=${HRIK_MODEL_DIR};HRIK_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data" TIMEOUT 120)
 endif()
+# `pip install .` into a fresh virtual environment, then the same pytest suite
+# against the installed module. Its first run compiles the libraries and the
+# module again (4-5 minutes on 2 shared cores: over CI's budget), so it is
+# opt-in: -DHRIK_TEST_PIP_INSTALL=ON, label pip.
+option(HRIK_TEST_PIP_INSTALL "Test pip install . (scikit-build-core) in a fresh virtual environment" OFF)
+if(HRIK_TEST_PIP_INSTALL AND NOT HRIK_SANITIZE)
+  add_test(NAME python_pip_install
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pip_install.sh ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/pip_install ${HRIK_MODEL_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800 LABELS pip)
+endif()
 
 # The Debian package: built by cpack, installed with apt into a fresh Debian 12
 # that the test makes (mmdebstrap, root), the unit verified, the installed
