@@ -203,7 +203,7 @@ if(HRIK_TEST_PACKAGE AND NOT HRIK_SANITIZE)
   add_test(NAME debian_package_in_fresh_debian
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_check.sh ${CMAKE_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/package_check ${CMAKE_SOURCE_DIR} ${PROJECT_VERSION})
-  set_tests_properties(debian_package_in_fresh_debian PROPERTIES TIMEOUT 900 LABELS package)
+  set_tests_properties(debian_package_in_fresh_debian PROPERTIES TIMEOUT 900 LABELS package SKIP_RETURN_CODE 77)
 endif()
 
 # lcm-spy's view of our messages: one of each type encoded by our C++ code,

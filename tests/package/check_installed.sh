@@ -15,6 +15,11 @@ in_root() { chroot "$root" "$@"; }
 cp "$deb" "$root/tmp/"
 in_root apt-get install -y -q --no-install-recommends "/tmp/$(basename "$deb")" || fail "apt could not install the package"
 echo "check: apt installed $(basename "$deb") with its dependencies"
+for exe in "$root"/usr/bin/hrik*; do
+  missing=$(in_root ldd "/usr/bin/$(basename "$exe")" | grep 'not found' || true)
+  [ -z "$missing" ] || fail "$(basename "$exe") needs libraries the package does not depend on: $missing"
+done
+echo "check: every installed tool finds all its shared libraries ($(ls "$root"/usr/bin/hrik* | wc -l) tools)"
 
 unit=/usr/lib/systemd/system/hrikd.service
 [ -f "$root$unit" ] || fail "no $unit"

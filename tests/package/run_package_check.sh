@@ -4,11 +4,16 @@
 # own from the archive this machine's apt uses (its source lists and Acquire
 # settings, read here at run time), apt installs the package there with its
 # dependencies, and check_installed.sh checks the result inside (the unit,
-# the options file, the installed hrikd). Needs root and mmdebstrap.
+# the options file, the installed hrikd). Needs root (else exit 77: skipped)
+# and mmdebstrap.
 # Usage: run_package_check.sh BUILD_DIR OUT_DIR SOURCE_DIR VERSION
 set -euo pipefail
 build=$1 out=$2 src=$3 version=$4
 here=$(cd "$(dirname "$0")" && pwd)
+if [ "$(id -u)" -ne 0 ]; then
+  echo "skipped: making a Debian with mmdebstrap --mode=root needs root"
+  exit 77
+fi
 rm -rf "$out" && mkdir -p "$out"
 start=$SECONDS
 
