@@ -27,8 +27,10 @@ add_executable(hrik_tests
   test_tiny_solver_contract.cpp
   test_tracking.cpp
   test_criteria.cpp
+  test_options_file.cpp
 )
-target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads Ceres::ceres GTest::gtest_main)
+target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_tools_common Ceres::ceres
+                      GTest::gtest_main)
 target_compile_definitions(hrik_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_tests DISCOVERY_TIMEOUT 60)
 
@@ -187,3 +189,40 @@ foreach(t hrik_tests hrik_rt_tests)  # not the allocation tests: they configure 
   target_precompile_headers(${t} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <ceres/jet.h>
                             <ceres/tiny_solver.h> <algorithm> <array> <cmath> <string> <vector>)
 endforeach()
+
+# `pip install .` into a fresh virtual environment, then the same pytest suite
+# against the installed module. Its first run compiles the libraries and the
+# module again (4-5 minutes on 2 shared cores: over CI's budget), so it is
+# opt-in: -DHRIK_TEST_PIP_INSTALL=ON, label pip.
+option(HRIK_TEST_PIP_INSTALL "Test pip install . (scikit-build-core) in a fresh virtual environment" OFF)
+if(HRIK_TEST_PIP_INSTALL AND NOT HRIK_SANITIZE)
+  add_test(NAME python_pip_install
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pip_install.sh ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/pip_install ${HRIK_MODEL_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800 LABELS pip)
+endif()
+
+# The Debian package: built by cpack, installed with apt into a fresh Debian 12
+# that the test makes (mmdebstrap, root), the unit verified, the installed
+# hrikd run on its options file and stopped by SIGTERM (docs/deployment.md).
+# Most of its time goes to making the Debian (docs/deployment.md); label
+# `package`, -DHRIK_TEST_PACKAGE=OFF leaves it out. The package is the release build's:
+# not in the sanitized build.
+option(HRIK_TEST_PACKAGE "Test the Debian package in a fresh Debian 12 (needs root and mmdebstrap)" ON)
+if(HRIK_TEST_PACKAGE AND NOT HRIK_SANITIZE)
+  add_test(NAME debian_package_in_fresh_debian
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_check.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/package_check ${CMAKE_SOURCE_DIR} ${PROJECT_VERSION})
+  set_tests_properties(debian_package_in_fresh_debian PROPERTIES TIMEOUT 900 LABELS package SKIP_RETURN_CODE 77)
+endif()
+
+# lcm-spy's view of our messages: one of each type encoded by our C++ code,
+# decoded with Java through hrik_lcmtypes.jar, every value compared.
+add_executable(hrik_encode_messages java/encode_messages.cpp)
+target_link_libraries(hrik_encode_messages PRIVATE hrik_rt hrik_loader)
+add_dependencies(hrik_encode_messages hrik_lcmtypes_jar)
+add_test(NAME lcm_types_decoded_by_java
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/java/run_java_decode.sh $<TARGET_FILE:hrik_encode_messages>
+                 ${HRIK_MODEL_DIR}/justin.yaml ${LCM_JAR} ${HRIK_LCM_JAR} ${Java_JAVAC_EXECUTABLE} ${Java_JAVA_EXECUTABLE}
+                 ${CMAKE_CURRENT_BINARY_DIR}/java_decode ${HRIK_LCM_TYPES})
+set_tests_properties(lcm_types_decoded_by_java PROPERTIES TIMEOUT 120)

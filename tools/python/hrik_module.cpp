@@ -3,8 +3,9 @@
 // tracking a previous command) and a batch solve over NumPy arrays that
 // releases the GIL and runs one Solver per thread. Poses cross as 4 x 4
 // homogeneous matrices, one per arm in the model's arm order; an arm whose
-// matrix is all NaN is inactive (it holds its joints). Loader errors become
-// hrik.LoadError with the loader's message.
+// matrix is all NaN is inactive (it holds its joints). Per arm: the closed
+// form on all eight branches and the feasible intervals of its redundancy
+// parameter. Loader errors become hrik.LoadError with the loader's message.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -19,6 +20,8 @@
 #include "hrik/loader/solver_config.h"
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/solver.h"
+#include "hrik/srs/analysis.h"
+#include "hrik/srs/closed_form.h"
 #include "parallel_for.h"
 
 namespace py = pybind11;
@@ -51,12 +54,24 @@ hrik::SolverSettings loadSettings(const hrik::Model& m, const std::string& confi
   return s;
 }
 
-void checkShape(const Array& a, std::vector<py::ssize_t> shape, const char* what) {
+// An argument as a C-contiguous float64 array: itself when it is one already
+// (no NumPy conversion call: most of a single solve's binding cost), else
+// converted as pybind11's forcecast does.
+Array asArray(const py::handle& h) {
+  if (Array::check_(h)) return py::reinterpret_borrow<Array>(h);
+  Array a = Array::ensure(h);
+  if (!a) throw py::error_already_set();
+  return a;
+}
+
+void checkShape(const Array& a, std::initializer_list<py::ssize_t> shape, const char* what) {
   bool ok = a.ndim() == static_cast<py::ssize_t>(shape.size());
-  for (std::size_t i = 0; ok && i < shape.size(); ++i) ok = a.shape(static_cast<py::ssize_t>(i)) == shape[i];
+  py::ssize_t i = 0;
+  for (auto it = shape.begin(); ok && it != shape.end(); ++it, ++i) ok = a.shape(i) == *it;
   if (!ok) {
     std::string s = std::string(what) + ": expected shape (";
-    for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
+    i = 0;
+    for (const py::ssize_t d : shape) s += (i++ ? ", " : "") + std::to_string(d);
     throw py::value_error(s + ")");
   }
 }
@@ -84,6 +99,44 @@ void readTargets(const hrik::Model& m, const double* t, Targets* out) {
   }
 }
 
+hrik::Pose<double> readPose(const Array& h) {
+  checkShape(h, {4, 4}, "target");
+  hrik::Pose<double> p;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p.R(r, c) = h.at(r, c);
+    p.p[r] = h.at(r, 3);
+  }
+  return p;
+}
+
+// An arm by name or index into arm_names.
+int armIndex(const hrik::Model& m, const py::object& arm) {
+  int a = -1;
+  if (py::isinstance<py::str>(arm)) {
+    a = m.findArm(arm.cast<std::string>());
+    if (a < 0) throw py::value_error("arm '" + arm.cast<std::string>() + "': not an arm of " + std::string(m.name.view()));
+  } else {
+    a = arm.cast<int>();
+    if (a < 0 || a >= m.num_arms) throw py::value_error("arm " + std::to_string(a) + ": out of range");
+  }
+  return a;
+}
+
+hrik::ArmAlgorithm algorithmFromName(const std::string& name) {
+  for (hrik::ArmAlgorithm a : hrik::kAllArmAlgorithms)
+    if (name == hrik::toString(a)) return a;
+  throw py::value_error("algorithm '" + name + "': one of arm-angle, fixed-joint-1, fixed-joint-2, fixed-joint-3");
+}
+
+// The arm's base frame at the configuration q (all joints, as given: like
+// forward_kinematics, no passive coupling applied).
+hrik::Pose<double> armBase(const hrik::Model& m, int arm, const Array& q) {
+  checkShape(q, {m.num_joints}, "q");
+  hrik::LinkFrames<double> frames;
+  hrik::forwardKinematics(m, q.data(), frames.data());
+  return frames[m.arms[arm].base_link];
+}
+
 py::array_t<double> poseMatrix(const hrik::Pose<double>& p) {
   py::array_t<double> h({4, 4});
   auto v = h.mutable_unchecked<2>();
@@ -94,21 +147,40 @@ py::array_t<double> poseMatrix(const hrik::Pose<double>& p) {
 
 py::array_t<double> jointArray(const hrik::JointVector<double>& q, int n) {
   py::array_t<double> a(n);
-  for (int j = 0; j < n; ++j) a.mutable_at(j) = q[j];
+  std::copy(q.begin(), q.begin() + n, a.mutable_data());
   return a;
 }
 
+// The result's keys and status strings, made once: building them per call
+// was a third of the binding's cost over the C++ call.
+struct ResultKeys {
+  py::str status{"status"}, q{"q"}, iterations{"iterations"}, restarts{"restarts"},
+      restarts_allowed{"restarts_allowed"}, step{"step"},
+      position_error{"position_error"}, rotation_error{"rotation_error"}, solve_time_us{"solve_time_us"};
+  std::vector<py::str> status_names;
+  ResultKeys() {
+    for (int i = 0; i <= static_cast<int>(hrik::SolveStatus::kInvalidInput); ++i)
+      status_names.emplace_back(hrik::toString(static_cast<hrik::SolveStatus>(i)));
+  }
+};
+const ResultKeys& resultKeys() {
+  static const ResultKeys* keys = new ResultKeys();  // never destroyed: Python objects outlive no interpreter
+  return *keys;
+}
+
 py::dict resultDict(const hrik::SolveResult& r, int n) {
+  const ResultKeys& k = resultKeys();
   py::dict d;
-  d["status"] = hrik::toString(r.status);
-  d["q"] = jointArray(r.q, n);
-  d["iterations"] = r.iterations;
-  d["restarts"] = r.restarts;
-  d["restarts_allowed"] = r.restarts_allowed;
-  d["step"] = r.step;
-  d["position_error"] = r.report.position_error;
-  d["rotation_error"] = r.report.rotation_error;
-  d["solve_time_us"] = static_cast<double>(r.solve_time.count()) * 1e-3;
+  const auto s = static_cast<std::size_t>(r.status);
+  d[k.status] = s < k.status_names.size() ? k.status_names[s] : py::str(hrik::toString(r.status));
+  d[k.q] = jointArray(r.q, n);
+  d[k.iterations] = r.iterations;
+  d[k.restarts] = r.restarts;
+  d[k.restarts_allowed] = r.restarts_allowed;
+  d[k.step] = r.step;
+  d[k.position_error] = r.report.position_error;
+  d[k.rotation_error] = r.report.rotation_error;
+  d[k.solve_time_us] = static_cast<double>(r.solve_time.count()) * 1e-3;
   return d;
 }
 
@@ -119,15 +191,20 @@ class PySolver {
     if (!solver_.valid()) throw py::value_error("no solver covers model '" + std::string(model_.name.view()) + "'");
   }
 
-  py::dict solve(const Array& targets, const Array& q_init, std::optional<Array> q_previous) {
+  py::dict solve(const py::handle& targets_arg, const py::handle& q_init_arg, const py::handle& q_previous_arg) {
     const int n = model_.num_joints;
+    const Array targets = asArray(targets_arg), q_init = asArray(q_init_arg);
     checkShape(targets, {model_.num_arms, 4, 4}, "targets");
     checkShape(q_init, {n}, "q_init");
-    if (q_previous) checkShape(*q_previous, {n}, "q_previous");
+    Array q_previous;
+    if (!q_previous_arg.is_none()) {
+      q_previous = asArray(q_previous_arg);
+      checkShape(q_previous, {n}, "q_previous");
+    }
     Targets t;
     readTargets(model_, targets.data(), &t);
     const hrik::SolveResult& r =
-        solver_.solve(t.ptr.data(), q_init.data(), q_previous ? q_previous->data() : nullptr);
+        solver_.solve(t.ptr.data(), q_init.data(), q_previous_arg.is_none() ? nullptr : q_previous.data());
     return resultDict(r, n);
   }
 
@@ -231,7 +308,83 @@ PYBIND11_MODULE(hrik, mod) {
             }
             return out;
           },
-          py::arg("q"), "Every arm's TCP pose (num_arms x 4 x 4) at the joints q (all joints, model order).");
+          py::arg("q"), "Every arm's TCP pose (num_arms x 4 x 4) at the joints q (all joints, model order).")
+      .def(
+          "closed_form",
+          [](const PyModel& pm, const py::object& arm, const Array& target, const Array& q, double value,
+             const std::string& algorithm) {
+            const hrik::Model& m = *pm.model;
+            const int a = armIndex(m, arm);
+            const hrik::Arm& ar = m.arms[a];
+            std::array<hrik::ArmSolution<double>, hrik::kNumArmBranches> sol;
+            hrik::solveArmAllBranches(ar.geometry, armBase(m, a, q), readPose(target), algorithmFromName(algorithm),
+                                      value, sol);
+            py::array_t<double> q_arm({py::ssize_t{hrik::kNumArmBranches}, py::ssize_t{hrik::kArmJoints}});
+            py::array_t<double> q_all({py::ssize_t{hrik::kNumArmBranches}, static_cast<py::ssize_t>(m.num_joints)});
+            py::array_t<int> branch({py::ssize_t{hrik::kNumArmBranches}, py::ssize_t{3}});
+            std::vector<std::string> status;
+            for (int b = 0; b < hrik::kNumArmBranches; ++b) {
+              const hrik::ArmBranch br = hrik::ArmBranch::fromIndex(b);
+              branch.mutable_at(b, 0) = br.shoulder;
+              branch.mutable_at(b, 1) = br.elbow;
+              branch.mutable_at(b, 2) = br.wrist;
+              status.emplace_back(hrik::toString(sol[b].status));
+              for (int j = 0; j < m.num_joints; ++j) q_all.mutable_at(b, j) = q.at(j);
+              for (int k = 0; k < hrik::kArmJoints; ++k) {
+                q_arm.mutable_at(b, k) = sol[b].q[k];
+                q_all.mutable_at(b, ar.joint[k]) = sol[b].q[k];
+              }
+            }
+            py::dict d;
+            d["status"] = status;
+            d["branch"] = branch;
+            d["q_arm"] = q_arm;
+            d["q"] = q_all;
+            return d;
+          },
+          py::arg("arm"), py::arg("target"), py::arg("q"), py::arg("value"), py::arg("algorithm") = "arm-angle",
+          "The arm's closed form on all 8 branches for a TCP target (4 x 4, the model's root frame) with the "
+          "redundancy parameter at `value` (the arm angle, or the fixed joint's angle), the arm's base where the "
+          "joints q put it. A dict: status (8 strings: solved, near-singular, out-of-reach, "
+          "fixed-joint-infeasible, wrist-infeasible), branch (8 x 3 signs: shoulder, elbow, wrist), q_arm (8 x 7) "
+          "and q (8 x num_joints: q with the arm's joints replaced). Joint limits are not applied.")
+      .def(
+          "feasible_intervals",
+          [](const PyModel& pm, const py::object& arm, const Array& target, const Array& q, int elbow,
+             const std::string& algorithm) {
+            const hrik::Model& m = *pm.model;
+            const int a = armIndex(m, arm);
+            if (elbow != 1 && elbow != -1) throw py::value_error("elbow: 1 or -1");
+            const hrik::SrsGeometry& g = m.arms[a].geometry;
+            const hrik::FeasibleSet f = hrik::feasibleSet(
+                g, hrik::prepareArmTarget(g, armBase(m, a, q), readPose(target)), elbow, algorithmFromName(algorithm));
+            std::vector<std::pair<double, double>> out;
+            for (int i = 0; i < f.count; ++i)
+              out.emplace_back(f.interval[i].centre - f.interval[i].half_width,
+                               f.interval[i].centre + f.interval[i].half_width);
+            return out;
+          },
+          py::arg("arm"), py::arg("target"), py::arg("q"), py::arg("elbow") = 1, py::arg("algorithm") = "arm-angle",
+          "Where the redundancy parameter may lie for this target and elbow sign (the shoulder subproblem "
+          "solvable): up to two arcs (lower, upper), radians, upper - lower at most 2 pi (an arc may cross "
+          "+-pi); [] when no value works or the target is out of reach. The arm angle of an orthogonal "
+          "shoulder: the whole circle. Joint limits are not applied.")
+      .def(
+          "redundancy_value",
+          [](const PyModel& pm, const py::object& arm, const Array& q, const std::string& algorithm) {
+            const hrik::Model& m = *pm.model;
+            const int a = armIndex(m, arm);
+            checkShape(q, {m.num_joints}, "q");
+            std::array<double, hrik::kArmJoints> qa{};
+            for (int k = 0; k < hrik::kArmJoints; ++k) qa[k] = q.at(m.arms[a].joint[k]);
+            const hrik::ArmBranch b = hrik::branchOf(m.arms[a].geometry, algorithmFromName(algorithm), qa.data());
+            return py::make_tuple(
+                hrik::redundancyValueOf(m.arms[a].geometry, algorithmFromName(algorithm), qa.data()),
+                py::make_tuple(b.shoulder, b.elbow, b.wrist));
+          },
+          py::arg("arm"), py::arg("q"), py::arg("algorithm") = "arm-angle",
+          "The arm's redundancy parameter at q (the arm angle, or the fixed joint) and the branch (shoulder, "
+          "elbow, wrist signs) q lies on: the closed form at that value returns q's arm joints on that branch.");
 
   py::class_<PySolver>(mod, "Solver")
       .def(py::init<const PyModel&, const std::string&>(), py::arg("model"), py::arg("config") = "",
