@@ -138,7 +138,9 @@ target_compile_definitions(hrik_integration_tests PRIVATE HRIK_MODEL_DIR="${HRIK
 add_dependencies(hrik_integration_tests hrikd hrik_target_sender)
 add_test(NAME daemon_over_lcm_in_private_network
          COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_integration_tests>)
-set_tests_properties(daemon_over_lcm_in_private_network PROPERTIES TIMEOUT 300)
+# The daemon's tests follow its 1 kHz loop in real time: they must not share
+# the machine with the package test's Debian install.
+set_tests_properties(daemon_over_lcm_in_private_network PROPERTIES TIMEOUT 300 RESOURCE_LOCK whole_machine)
 
 # The soak and fault test: hostile packets, sender and daemon killed and
 # restarted, CLOCK_REALTIME stepped; every command checked (2 minutes, 1 in
@@ -152,7 +154,7 @@ add_dependencies(hrik_soak hrikd hrik_target_sender)
 add_test(NAME soak_and_faults_in_private_network
          COMMAND ${CMAKE_SOURCE_DIR}/tools/in_private_network.sh $<TARGET_FILE:hrik_soak> --seconds $<IF:$<BOOL:${HRIK_SANITIZE}>,30,60>
                  --dir ${CMAKE_CURRENT_BINARY_DIR}/soak)
-set_tests_properties(soak_and_faults_in_private_network PROPERTIES TIMEOUT 400)
+set_tests_properties(soak_and_faults_in_private_network PROPERTIES TIMEOUT 400 RESOURCE_LOCK whole_machine)
 
 # The Python tools (monitor, log plotter) against a running daemon, with
 # lcm-logger in between; same private network namespace.
@@ -213,7 +215,8 @@ if(HRIK_TEST_PACKAGE AND NOT HRIK_SANITIZE)
   add_test(NAME debian_package_in_fresh_debian
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_check.sh ${CMAKE_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/package_check ${CMAKE_SOURCE_DIR} ${PROJECT_VERSION})
-  set_tests_properties(debian_package_in_fresh_debian PROPERTIES TIMEOUT 900 LABELS package SKIP_RETURN_CODE 77)
+  set_tests_properties(debian_package_in_fresh_debian PROPERTIES TIMEOUT 900 LABELS package SKIP_RETURN_CODE 77
+                       RESOURCE_LOCK whole_machine)
 endif()
 
 # lcm-spy's view of our messages: one of each type encoded by our C++ code,
