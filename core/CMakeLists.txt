@@ -34,6 +34,8 @@ target_link_libraries(hrik_core PUBLIC Eigen3::Eigen Ceres::ceres)
 # parsed once (the build from scratch is most of CI's time).
 target_precompile_headers(hrik_core PRIVATE <Eigen/Core> <Eigen/Geometry> <ceres/jet.h> <ceres/tiny_solver.h>
                           <algorithm> <array> <cmath>)
+# This file sets an Eigen product threshold before its first Eigen include.
+set_source_files_properties(src/solve/whole_body/solver.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 # hrik_loader: start-up only. Reads a URDF plus its sidecar YAML into a Model
 # and reports every problem with the file and element at fault.

@@ -1,7 +1,11 @@
 // TinySolver forms J^T J (Justin: 5 x 5 over 48 rows) with Eigen's blocked
 // GEMM, whose packing costs more than the product at this size; the
 // coefficient-based product is far cheaper (docs/architecture.md). Must
-// precede every Eigen include; TinySolver is instantiated in this file only.
+// precede every Eigen include (so this file skips the precompiled header);
+// TinySolver is instantiated in this file only.
+#ifdef EIGEN_CORE_H
+#error "Eigen was included before EIGEN_GEMM_TO_COEFFBASED_THRESHOLD: the threshold would not apply"
+#endif
 #define EIGEN_GEMM_TO_COEFFBASED_THRESHOLD 128
 #include "hrik/solve/whole_body_solver.h"
 
