@@ -117,7 +117,17 @@ bool WholeBodyProblem::armRateColumns(int a, JointRates& rates, const JacobianVi
 void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const JacobianView& J) const {
   const whole_body::Structure& st = structure_;
   const ArmSolution<double>& s = point_.arm[a];
-  const Penalty<double> singular = singularRow(a, s);
+  // While tracking the row is the sum of the two tilts (singularRow), each
+  // differenced on its own; otherwise c5 of the smallest measure.
+  const ArmSingularity tilts[2] = {ArmSingularity::kShoulder, ArmSingularity::kWrist};
+  Penalty<double> tilt[2];
+  Penalty<double> singular;
+  if (data_.tracking) {
+    for (int i = 0; i < 2; ++i) tilt[i] = tiltOf(a, tilts[i], s.cos_q.data(), s.sin_q.data());
+    singular.active = tilt[0].active || tilt[1].active;
+  } else {
+    singular = singularRow(a, s);
+  }
   if (!singular.active) return;
   const Arm& arm = st.model->arms[a];
   const SrsGeometry& g = arm.geometry;
@@ -126,12 +136,8 @@ void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const 
   const double* cq = s.cos_q.data();
   const double* sq = s.sin_q.data();
   // Only the smallest measure is differenced: the minimum's slope is its.
-  // While tracking, each active tilt on its own (the row is their sum).
-  ArmSingularity nearest;
-  const double sigma = armAngleSingularityDistance(g, cq, sq, branch, &nearest);
-  const ArmSingularity tilts[2] = {ArmSingularity::kShoulder, ArmSingularity::kWrist};
-  Penalty<double> tilt[2];
-  for (int i = 0; i < 2 && data_.tracking; ++i) tilt[i] = tiltOf(a, tilts[i], cq, sq);
+  ArmSingularity nearest = ArmSingularity::kElbow;
+  const double sigma = data_.tracking ? 0.0 : armAngleSingularityDistance(g, cq, sq, branch, &nearest);
   const int num_columns = st.variables();
   for (int c = 0; c < num_columns; ++c) {
     // cos and sin of q + delta by the addition formulas: delta <= 1e-6
