@@ -7,7 +7,11 @@
 
 #include <cmath>
 
+#include <random>
+
 #include "hrik/solve/solver.h"
+#include "hrik/srs/analysis.h"
+#include "hrik/srs/closed_form.h"
 #include "hrik/workloads/tracking_paths.h"
 #include "test_support.h"
 
@@ -77,6 +81,102 @@ JointVector<double> bentMiddle(const Model& m) {
   return q;
 }
 
+// armAngleNearestElbow: for a moved target, the arm angle whose elbow is the
+// point of the new elbow circle nearest the old elbow (checked against a
+// scan), and q's own arm angle when the target has not moved.
+Pose<double> movedSlightly(const Pose<double>& tcp, std::mt19937_64& rng) {  // by about 2 mm and 1 mrad
+  std::normal_distribution<double> noise(0.0, 1.0);
+  Pose<double> moved = tcp;
+  moved.p += 1e-3 * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  const Eigen::Vector3d axis = Eigen::Vector3d(noise(rng), noise(rng), noise(rng)).normalized();
+  moved.R = Eigen::AngleAxisd(1e-3 * std::abs(noise(rng)), axis) * moved.R;
+  return moved;
+}
+
+double armReferenceMeasure(const SrsGeometry& g, const std::array<double, kArmJoints>& q) {
+  double c[kArmJoints], s[kArmJoints];
+  for (int k = 0; k < kArmJoints; ++k) c[k] = std::cos(q[k]), s[k] = std::sin(q[k]);
+  return armAngleSingularityMeasure(g, c, s, branchOf(g, ArmAlgorithm::kArmAngle, q.data()), ArmSingularity::kReference);
+}
+
+// The largest joint motion from q to the closed form at psi for `target`, on q's branch.
+double jointStepTo(const SrsGeometry& g, const std::array<double, kArmJoints>& q, const Pose<double>& target,
+                   double psi) {
+  const ArmSolution<double> s =
+      solveArm(g, Pose<double>(), target, ArmAlgorithm::kArmAngle, psi, branchOf(g, ArmAlgorithm::kArmAngle, q.data()));
+  double worst = 0.0;
+  for (int k = 0; k < kArmJoints; ++k) worst = std::max(worst, std::abs(wrapAngle(s.q[k] - q[k])));
+  return worst;
+}
+
+TEST(ArmAngleNearestElbow, IsTheNearestElbowOnTheNewCircle) {
+  for (const char* name : {"lwr", "iiwa14"}) {
+    SCOPED_TRACE(name);
+    auto m = test::loadShipped(name);
+    const Arm& arm = m->arms[0];
+    const SrsGeometry& g = arm.geometry;
+    std::mt19937_64 rng(31);
+    for (int n = 0; n < 1000; ++n) {
+      const std::array<double, kArmJoints> q = test::armJoints(arm, test::randomConfiguration(*m, rng));
+      const Pose<double> tcp = armForwardKinematics(g, q.data());
+      const ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, q.data());
+      ASSERT_NEAR(wrapAngle(armAngleNearestElbow(g, Pose<double>(), tcp, q.data()) - armAngleOf(g, q.data())), 0.0,
+                  1e-9);
+      const Pose<double> moved = movedSlightly(tcp, rng);
+      const double psi = armAngleNearestElbow(g, Pose<double>(), moved, q.data());
+      if (!reachesTarget(solveArm(g, Pose<double>(), moved, ArmAlgorithm::kArmAngle, psi, branch).status)) continue;
+      const Eigen::Vector3d elbow = armPosture(g, q.data()).shoulder_rotation * g.e;
+      auto elbowDistance = [&](double at) {
+        const ArmSolution<double> s = solveArm(g, Pose<double>(), moved, ArmAlgorithm::kArmAngle, at, branch);
+        return (armPosture(g, s.q.data()).shoulder_rotation * g.e - elbow).norm();
+      };
+      const double distance = elbowDistance(psi);
+      for (int i = 0; i < 720; ++i) ASSERT_LE(distance, elbowDistance(-kPi + i * (kPi / 360)) + 1e-12) << n;
+    }
+  }
+}
+
+// Near the arm angle's reference singularity (the wrist centre close to
+// joint 1's line, the elbow bent) a small target motion turns the reference
+// plane by much: the same arm angle swings the arm, the nearest elbow holds it.
+TEST(ArmAngleNearestElbow, HoldsTheArmWhereTheReferencePlaneTurns) {
+  for (const char* name : {"lwr", "iiwa14"}) {
+    SCOPED_TRACE(name);
+    auto m = test::loadShipped(name);
+    const Arm& arm = m->arms[0];
+    const SrsGeometry& g = arm.geometry;
+    std::mt19937_64 rng(32);
+    std::uniform_real_distribution<double> bend(0.6, 1.5), small(-0.05, 0.05);
+    int samples = 0, same_swings = 0, held_more = 0;
+    double max_held = 0.0;
+    for (int n = 0; n < 300; ++n) {
+      std::array<double, kArmJoints> q = test::armJoints(arm, test::randomConfiguration(*m, rng));
+      q[2] = small(rng);
+      q[3] = bend(rng);
+      // Joint 2 where the wrist centre comes closest to joint 1's line.
+      double best = HUGE_VAL, best_q2 = 0.0;
+      for (double q2 = -1.5; q2 <= 0.0; q2 += 0.001) {
+        q[1] = q2;
+        const double d = armReferenceMeasure(g, q);
+        if (d < best) best = d, best_q2 = q2;
+      }
+      q[1] = best_q2;
+      if (best > 0.02) continue;
+      ++samples;
+      const Pose<double> moved = movedSlightly(armForwardKinematics(g, q.data()), rng);
+      const double held = jointStepTo(g, q, moved, armAngleNearestElbow(g, Pose<double>(), moved, q.data()));
+      const double same = jointStepTo(g, q, moved, armAngleOf(g, q.data()));
+      max_held = std::max(max_held, held);
+      held_more += held > 0.05;
+      same_swings += same > 0.05;
+    }
+    EXPECT_GT(samples, 100);
+    // (The few left move a wrist joint: some samples also sit near a wrist singularity.)
+    EXPECT_GT(same_swings, samples / 2) << "the case is not near the reference singularity";
+    EXPECT_LE(held_more, samples / 20) << "of " << samples << ", largest " << max_held;
+  }
+}
+
 class Tracking : public ::testing::TestWithParam<const char*> {};
 // The single-arm solver's tracking criteria (c5 of the tilts) keep it off
 // the crossings; the whole body has no tilt criterion yet and may still
@@ -95,15 +195,40 @@ TEST_P(ArmTracking, SingleSingularCrossingsAndALimitApproachNeedNoReconfiguratio
     double from, to;
   };
   const double j1_upper = m->joints[arm.joint[0]].upper;
+  // Joint 4 at 0.9: with joint 2 near -0.45 the wrist centre lies on joint
+  // 1's axis, where the arm angle's reference plane turns over.
   const Case cases[] = {
       {"shoulder: joint 2 through 0", arm.joint[1], 0.4, -0.4},
       {"wrist: joint 6 through 0", arm.joint[5], 0.5, -0.5},
       {"joint 1 to 0.01 rad of its limit", arm.joint[0], 0.0, j1_upper - 0.01},
+      {"wrist centre across joint 1's axis", arm.joint[1], -0.7, -0.2},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
     // 0.3 rad/s: well inside every velocity limit.
     const Sweep sweep{m.get(), q0, c.joint, c.from, c.to, std::abs(c.to - c.from) / 0.3};
+    const TrackingRun run = track(*m, solver, sweep, sweep.duration + 0.5);
+    EXPECT_EQ(run.invalid, 0);
+    EXPECT_EQ(run.reconfigurations, 0);
+    EXPECT_EQ(run.solved, run.solves);
+  }
+}
+
+// The whole body, each arm in turn: its wrist centre swept across joint 1's
+// axis (joint 4 at 0.9, joint 2 through about -0.45) while the other arm
+// and the torso hold. The arm angle's reference plane turns over there: a
+// warm start at the same arm angle would swing joints 1 and 7.
+TEST(WholeBodyTracking, WristCentreAcrossJoint1AxisNeedsNoReconfiguration) {
+  auto m = test::loadShipped("justin");
+  Solver solver(*m);
+  ASSERT_TRUE(solver.valid());
+  const JointVector<double> q0 = bentMiddle(*m);
+  for (int a = 0; a < m->num_arms; ++a) {
+    SCOPED_TRACE(a);
+    const int j = m->arms[a].joint[1];
+    const double from = std::max(-0.7, m->joints[j].lower + 0.05), to = std::min(-0.2, m->joints[j].upper - 0.05);
+    ASSERT_LT(from, to);
+    const Sweep sweep{m.get(), q0, j, from, to, (to - from) / 0.3};
     const TrackingRun run = track(*m, solver, sweep, sweep.duration + 0.5);
     EXPECT_EQ(run.invalid, 0);
     EXPECT_EQ(run.reconfigurations, 0);
@@ -123,8 +248,10 @@ TEST_P(Tracking, EveryStepOfRandomPathsIsWithinTheBoundOrFlagged) {
     const workloads::JointPath path(*m, o);
     const TrackingRun run = track(*m, solver, [&](double t) { return path.at(t); }, o.duration_s);
     EXPECT_EQ(run.solves, 800);
-    // Most steps continue: a reconfiguration is the exception it is flagged as.
-    EXPECT_GT(run.solved, run.solves / 2);
+    // A reconfiguration is the exception it is flagged as. (Solves that find
+    // no valid solution at all, which this loop does not reacquire as the
+    // daemon does, are the restart search's business: test_hard_targets.)
+    EXPECT_GT(run.solved, run.reconfigurations);
   }
 }
 

@@ -139,6 +139,30 @@ TEST(GoalChange, AcquisitionMovesFlaggedTrackingFollowsReconfigurationByPolicy) 
   EXPECT_FALSE(reconfigurationPolicyFromName("jump", &parsed));
 }
 
+// The built-in demo's stream, as the IK task solves it (every 10 ms, warm
+// from the last solution): two laps, each solve a continuation within the
+// step bound. Both arms' wrist centres sit close to their joint 1 axes
+// here, where the arm angle's reference plane turns fast with the targets.
+TEST(TrayDemo, TwoLapsAreTrackedWithoutAReconfiguration) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  Solver solver(*model);
+  ASSERT_TRUE(solver.valid());
+  JointVector<double> q = demo.home();
+  std::array<Pose<double>, kMaxArms> previous, now;
+  const double period = solver.settings().continuity.period;
+  demo.targetsAt(0.0, previous.data());
+  const int steps = int(std::lround(2.0 * TrayDemoOptions().lap_seconds / period));
+  for (int i = 1; i <= steps; ++i) {
+    demo.targetsAt(i * period, now.data());
+    const Pose<double>* t[2] = {&now[0], &now[1]};
+    const Pose<double>* p[2] = {&previous[0], &previous[1]};
+    const SolveResult& r = solver.solve(t, q.data(), q.data(), p);
+    ASSERT_EQ(r.status, SolveStatus::kSolved) << "step " << i << ", largest step " << r.step << " of the bound";
+    q = r.q, previous = now;
+  }
+}
+
 // At start the command holds the start configuration until a target is
 // acquired (not while the first targets are unreachable); the first
 // reachable target, far from the start, is answered by the first IK cycle

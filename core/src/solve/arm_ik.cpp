@@ -130,7 +130,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   criteria_.tracking = tracking && targetMotion(now, previous_target ? before : nullptr, 1) != 0.0;
   const double* seed = tracking ? criteria_.reference.data() : qa;
   ArmBranch own = branchOf(g, ArmAlgorithm::kArmAngle, seed);
-  double psi = armAngleOf(g, seed);
+  double psi = tracking ? armAngleNearestElbow(g, criteria_.base, target, seed) : armAngleOf(g, seed);
   if (tracking) seedNearReference(g, criteria_.base, target, continuation(), psi, own);
   criteria_.branch = own;
   ArmSolution<double> best = refine(psi);

@@ -85,6 +85,17 @@ double armAngleOf(const SrsGeometry& g, const double* q) {
   return fastAtan2(f.z.dot(es), f.y.dot(es));
 }
 
+double armAngleNearestElbow(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                            const double* q) {
+  Eigen::Vector3d es = g.e;  // q's elbow relative to the shoulder
+  for (int k = 2; k >= 0; --k) {
+    const SinCos v = fastSinCos(q[k]);
+    es = rotateVector<double>(g.axis[k], v.cos, v.sin, es);
+  }
+  const ArmAngleFrame<double> f = armAngleFrame(g, prepareArmTarget(g, base, target).d);
+  return fastAtan2(f.z.dot(es), f.y.dot(es));
+}
+
 double redundancyValueOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q) {
   const int j = fixedJointIndex(algorithm);
   return j >= 0 ? q[j] : armAngleOf(g, q);

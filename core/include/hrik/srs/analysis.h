@@ -102,6 +102,13 @@ T armAngleSingularityDistance(const SrsGeometry& g, const T* q, ArmBranch b) {
 // Arm angle psi of a configuration, as solveShoulder(kArmAngle) defines it.
 double armAngleOf(const SrsGeometry& g, const double* q);
 
+// The arm angle for a new target (base, target: as solveArm takes them)
+// whose elbow lies nearest the elbow of q: where the wrist centre is near
+// axis 1's line, a small target motion turns the arm angle's reference plane
+// by much, and q's own arm angle would swing joints 1 and 7 with it.
+double armAngleNearestElbow(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                            const double* q);
+
 // The redundancy parameter of q for an algorithm: q_i or the arm angle.
 double redundancyValueOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q);
 

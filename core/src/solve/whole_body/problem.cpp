@@ -4,6 +4,7 @@
 
 #include "hrik/criteria/motion.h"
 #include "hrik/srs/analysis.h"
+#include "hrik/srs/arm_continuation.h"
 #include "jacobian_view.h"
 
 namespace hrik {
@@ -65,15 +66,28 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
     d.branch[a] = branchOf(m.arms[a].geometry, ArmAlgorithm::kArmAngle, qa);
     x[structure_.armAngleIndex(a)] = armAngleOf(m.arms[a].geometry, qa);
   }
-  bool torso_frames = false;  // the arm bases at x0, for the arcs of mapped arms
+  bool torso_frames = false;  // the arm bases at x0: for the crossings and the arcs of mapped arms
   for (int a = 0; a < m.num_arms; ++a) {
-    if (!structure_.mapped[a] || d.target[a] == nullptr) continue;
+    if (d.target[a] == nullptr || !(structure_.mapped[a] || d.tracking)) continue;
     if (!torso_frames)
       forwardKinematicsOf(m, d.held.data(), structure_.torso_links.data(), structure_.num_torso_links,
                           scratch_.frames.data());
     torso_frames = true;
-    x[structure_.armAngleIndex(a)] =
-        armVariableFor(a, x[structure_.armAngleIndex(a)], scratch_.frames[m.arms[a].base_link]);
+    const Arm& arm = m.arms[a];
+    const Pose<double>& base = scratch_.frames[arm.base_link];
+    double& psi = x[structure_.armAngleIndex(a)];
+    if (d.tracking) {  // the elbow held, the branch continued through a crossing next to the last command
+      double qa[kArmJoints];
+      for (int k = 0; k < kArmJoints; ++k) qa[k] = d.held[arm.joint[k]];
+      psi = armAngleNearestElbow(arm.geometry, base, *d.target[a], qa);
+      ArmContinuation c;
+      for (int k = 0; k < kArmJoints; ++k) {
+        c.reference[k] = d.reference[arm.joint[k]];
+        c.inv_step_bound[k] = structure_.inv_step_bound[arm.joint[k]];
+      }
+      seedNearReference(arm.geometry, base, *d.target[a], c, psi, d.branch[a]);
+    }
+    if (structure_.mapped[a]) psi = armVariableFor(a, psi, base);
   }
   best_ = whole_body::BestPoint();
 }
