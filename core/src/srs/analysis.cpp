@@ -72,6 +72,17 @@ ArmPosture armPosture(const SrsGeometry& g, const double* q) {
   return p;
 }
 
+namespace {
+
+// The arm angle of the elbow direction es (from the shoulder) about the
+// shoulder-wrist vector d, as solveShoulder(kArmAngle) measures it.
+double armAngleAbout(const SrsGeometry& g, const Eigen::Vector3d& d, const Eigen::Vector3d& es) {
+  const ArmAngleFrame<double> f = armAngleFrame(g, d);
+  return fastAtan2(f.z.dot(es), f.y.dot(es));
+}
+
+}  // namespace
+
 double armAngleOf(const SrsGeometry& g, const double* q) {
   // Elbow and wrist centre relative to the shoulder, turned by R1 R2 R3 one
   // axis at a time (the whole-body solver asks at every solve).
@@ -81,8 +92,7 @@ double armAngleOf(const SrsGeometry& g, const double* q) {
     es = rotateVector<double>(g.axis[k], v.cos, v.sin, es);
     d = rotateVector<double>(g.axis[k], v.cos, v.sin, d);
   }
-  const ArmAngleFrame<double> f = armAngleFrame(g, d);
-  return fastAtan2(f.z.dot(es), f.y.dot(es));
+  return armAngleAbout(g, d, es);
 }
 
 double armAngleNearestElbow(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
@@ -92,8 +102,7 @@ double armAngleNearestElbow(const SrsGeometry& g, const Pose<double>& base, cons
     const SinCos v = fastSinCos(q[k]);
     es = rotateVector<double>(g.axis[k], v.cos, v.sin, es);
   }
-  const ArmAngleFrame<double> f = armAngleFrame(g, prepareArmTarget(g, base, target).d);
-  return fastAtan2(f.z.dot(es), f.y.dot(es));
+  return armAngleAbout(g, prepareArmTarget(g, base, target).d, es);
 }
 
 double redundancyValueOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q) {

@@ -64,7 +64,8 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
     double qa[kArmJoints];
     for (int k = 0; k < kArmJoints; ++k) qa[k] = d.held[m.arms[a].joint[k]];
     d.branch[a] = branchOf(m.arms[a].geometry, ArmAlgorithm::kArmAngle, qa);
-    x[structure_.armAngleIndex(a)] = armAngleOf(m.arms[a].geometry, qa);
+    // A tracked arm's angle is the nearest elbow's, below.
+    if (!d.tracking || targets[a] == nullptr) x[structure_.armAngleIndex(a)] = armAngleOf(m.arms[a].geometry, qa);
   }
   bool torso_frames = false;  // the arm bases at x0: for the crossings and the arcs of mapped arms
   for (int a = 0; a < m.num_arms; ++a) {
