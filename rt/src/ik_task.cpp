@@ -37,16 +37,21 @@ bool reconfigurationPolicyFromName(const char* name, ReconfigurationPolicy* out)
   return false;
 }
 
-GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p) {
+GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p, bool near_miss) {
   if (!isValid(s)) return GoalChange::kNone;          // unreachable: the last goal stays
   if (acquiring) return GoalChange::kMove;            // from wherever the command is: off the path
   if (s == SolveStatus::kSolved) return GoalChange::kFollow;
+  if (near_miss) return GoalChange::kFollowFlagged;   // a little beyond the bound: lag, not stop or leave
   return p == ReconfigurationPolicy::kMove ? GoalChange::kMove : GoalChange::kNone;  // a reconfiguration
 }
 
 IkTask::IkTask(const Model& model, const SolverSettings& settings, const double* q_start,
-               ReconfigurationPolicy policy, std::int64_t hold_ns)
-    : model_(model), solver_(model, settings), policy_(policy), hold_ns_(std::max<std::int64_t>(0, hold_ns)) {
+               ReconfigurationPolicy policy, std::int64_t hold_ns, double follow_steps)
+    : model_(model),
+      solver_(model, settings),
+      policy_(policy),
+      hold_ns_(std::max<std::int64_t>(0, hold_ns)),
+      follow_steps_(std::isfinite(follow_steps) ? std::max(1.0, follow_steps) : 1.0) {
   for (int j = 0; j < model_.num_joints; ++j) last_[j] = q_start[j];
   applyPassiveCouplings(model_, last_.data());
 }
@@ -79,32 +84,73 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
                                  : &solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
   SolveStatus status = r->status;
   int iterations = r->iterations, restarts = r->restarts;
+  // A reconfiguration within follow_steps_ of the last goal: followed,
+  // flagged, whatever the policy and the hold.
+  const auto nearMiss = [&](const SolveResult& x, SolveStatus s) {
+    return !acquire && s == SolveStatus::kReconfiguration &&
+           largestStep(model_, x.q.data(), last_.data(), solver_.settings().continuity) <= follow_steps_;
+  };
+  bool near_miss = nearMiss(*r, status);
   bool reacquired = false;
-  if (!acquire && (!isValid(status) || (hold_over && status == SolveStatus::kReconfiguration))) {
-    // Nothing valid within reach of the last goal (the real-time variant
-    // does not restart while tracking), or nothing in step with a goal held
-    // too long: search from anywhere, as an acquisition would, within what
-    // is left of the deadline. What it finds beyond one step is a
+  if (!acquire && status != SolveStatus::kSolved && !near_miss && (held_ || !isValid(status) || hold_over)) {
+    // Not followed, and a hold goes on, or nothing valid was found within
+    // reach of the last goal, or a hold is over (at once, with a hold time
+    // of 0). The candidates: the tracking solve's reconfiguration; while a
+    // hold lasts, the hold's own continuation (each held target solved from
+    // the one before's solution, so it follows the path while the command
+    // stands); a cold search (as an acquisition would, within what is left
+    // of the deadline) only if neither is valid. The one nearest the last
+    // goal is taken: a hold ends in the shortest move the task knows of,
+    // not wherever a cold search lands. What it is beyond one step is a
     // reconfiguration, for the policy (moved to once the hold is over); the
-    // robot program sees the jump either way. If the cold search finds
-    // nothing, the tracking solve's reconfiguration stands.
-    const bool tracking_valid = isValid(status);
-    if (tracking_valid) tracking_result_ = *r;  // r is the solver's, overwritten by the next solve
-    SolveBudget cold = budget;
-    cold.acquire = true;
-    solver_.setBudget(cold);
-    r = &solver_.solve(targets, q_init);
-    iterations += r->iterations, restarts += r->restarts;
-    if (isValid(r->status)) {
-      status = withinStepBound(largestStep(model_, r->q.data(), last_.data(), solver_.settings().continuity))
-                   ? SolveStatus::kSolved
-                   : SolveStatus::kReconfiguration;
-    } else if (tracking_valid) {
-      r = &tracking_result_;
+    // robot program sees the jump either way.
+    const double* nearest = nullptr;
+    double nearest_step = INFINITY;
+    const auto consider = [&](const SolveResult& x) {
+      if (!isValid(x.status)) return false;
+      const double step = largestStep(model_, x.q.data(), last_.data(), solver_.settings().continuity);
+      if (step >= nearest_step) return false;
+      nearest_step = step;
+      return true;
+    };
+    const SolveResult* best = nullptr;
+    if (consider(*r)) {
+      tracking_result_ = *r;  // r is the solver's, overwritten by the next solve
+      best = &tracking_result_;
+    }
+    if (held_) {
+      const Pose<double>* continued[kMaxArms] = {};
+      bool continued_known = true;
+      for (int a = 0; a < model_.num_arms; ++a) {
+        continued[a] = held_active_[a] ? &held_targets_[a] : nullptr;
+        if (target.active[a] != held_active_[a]) continued_known = false;
+      }
+      const SolveResult& h =
+          solver_.solve(targets, held_continuation_.data(), held_continuation_.data(), continued_known ? continued : nullptr);
+      iterations += h.iterations, restarts += h.restarts;
+      if (isValid(h.status)) {
+        held_continuation_ = h.q;
+        for (int a = 0; a < model_.num_arms; ++a) held_active_[a] = target.active[a], held_targets_[a] = target.pose[a];
+      }
+      if (consider(h)) best = &h;
+    }
+    if (!best) {
+      SolveBudget cold = budget;
+      cold.acquire = true;
+      solver_.setBudget(cold);
+      const SolveResult& c = solver_.solve(targets, q_init);
+      iterations += c.iterations, restarts += c.restarts;
+      if (consider(c)) best = &c;
+      else r = &c;  // nothing valid: its status is the answer
+    }
+    if (best) {
+      r = best;
+      status = withinStepBound(nearest_step) ? SolveStatus::kSolved : SolveStatus::kReconfiguration;
     } else {
       status = r->status;
     }
-    reacquired = hold_over && status == SolveStatus::kReconfiguration;
+    near_miss = nearMiss(*r, status);
+    reacquired = hold_over && status == SolveStatus::kReconfiguration && !near_miss;
   }
   const std::int64_t t1 = monotonicNs();
 
@@ -120,14 +166,19 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   out.acquired = acquire && out.valid;
   out.status = targetStatusOf(status);
   out.reacquired_after_hold = reacquired;
+  out.near_miss_followed = near_miss;
   // A hold that is over moves to what it found, flagged.
-  out.goal = goalChangeOf(acquire, status, hold_over ? ReconfigurationPolicy::kMove : policy_);
+  out.goal = goalChangeOf(acquire, status, hold_over ? ReconfigurationPolicy::kMove : policy_, near_miss);
   // Valid: track on from the goal (a held reconfiguration's too). Not: the
   // next reachable target is acquired.
   tracking_ = out.valid;
   // A reconfiguration held starts a hold or goes on with it; anything else ends it.
   const bool held = status == SolveStatus::kReconfiguration && out.goal == GoalChange::kNone;
-  if (held && !held_) held_since_ns_ = target.arrival_ns;
+  if (held && !held_) {
+    held_since_ns_ = target.arrival_ns;
+    held_continuation_ = r->q;  // the hold's continuation starts at its first reconfiguration
+    for (int a = 0; a < model_.num_arms; ++a) held_active_[a] = target.active[a], held_targets_[a] = target.pose[a];
+  }
   held_ = held;
   if (out.goal != GoalChange::kNone) {
     // A solution that differs from the last one only by rounding (a target

@@ -42,7 +42,8 @@ Runtime::Runtime(const Model& model, const SolverSettings& solver, const Runtime
                                                ik_period_ns_ - warmupNs(options, ik_period_ns_))),
       continuity_(withPeriod(solver, ik_period_ns_).continuity),
       stats_(loop_period_ns_, ik_period_ns_),
-      ik_(model, withPeriod(solver, ik_period_ns_), q_start, options.on_reconfiguration, options.hold_ns),
+      ik_(model, withPeriod(solver, ik_period_ns_), q_start, options.on_reconfiguration, options.hold_ns,
+          options.follow_steps),
       interpolator_(model, options.interpolator) {
   start_valid_ = interpolator_.reset(ik_.lastSolution().data());
   answered_.q = interpolator_.position();
@@ -134,6 +135,7 @@ void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
                        : out.status == TargetStatus::kReconfiguration ? Counter::kReconfigurations
                                                                       : Counter::kSolved);
   if (out.reacquired_after_hold) stats_.counters.bump(Counter::kHoldReacquisitions);
+  if (out.near_miss_followed) stats_.counters.bump(Counter::kNearMissesFollowed);
   ik_output_.publish();
 }
 
@@ -254,14 +256,18 @@ void Runtime::takeGoal(const IkOutput& out) {
   switch (out.goal) {
     case GoalChange::kNone: return;  // the last goal stays
     case GoalChange::kFollow:
+    case GoalChange::kFollowFlagged:
       // In step, or merging onto the path near the end of a flagged move
       // (flagged until in step). Further away, or after a watchdog stop,
       // the flagged move goes on to the new goal: a segment from afar
       // would demand more than the acceleration limits give, and the
-      // command would swing about the path for seconds.
+      // command would swing about the path for seconds. A near miss is
+      // followed too (its segment slowed to the velocity limits), flagged
+      // until the command is in step again.
       if (!stopped_ && (!reconfiguring_ || largestStep(model_, interpolator_.position().data(), out.q.data(),
                                                        continuity_) <= kMergeSteps)) {
         interpolator_.followGoal(out.q.data(), ik_period_ns_ * 1e-9);
+        if (out.goal == GoalChange::kFollowFlagged) reconfiguring_ = true, in_step_ticks_ = 0;
         return;
       }
       [[fallthrough]];

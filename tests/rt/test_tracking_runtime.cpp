@@ -133,6 +133,13 @@ TEST(GoalChange, AcquisitionMovesFlaggedTrackingFollowsReconfigurationByPolicy) 
   }
   EXPECT_EQ(goalChangeOf(false, SolveStatus::kReconfiguration, P::kHold), GoalChange::kNone);
   EXPECT_EQ(goalChangeOf(false, SolveStatus::kReconfiguration, P::kMove), GoalChange::kMove);
+  for (P p : {P::kHold, P::kMove}) {
+    // A near miss is followed, flagged, whatever the policy; only a reconfiguration can be one.
+    EXPECT_EQ(goalChangeOf(false, SolveStatus::kReconfiguration, p, true), GoalChange::kFollowFlagged);
+    EXPECT_EQ(goalChangeOf(true, SolveStatus::kReconfiguration, p, true), GoalChange::kMove);
+    EXPECT_EQ(goalChangeOf(false, SolveStatus::kSolved, p, true), GoalChange::kFollow);
+    EXPECT_EQ(goalChangeOf(false, SolveStatus::kNoValidSolution, p, true), GoalChange::kNone);
+  }
   ReconfigurationPolicy parsed;
   EXPECT_TRUE(reconfigurationPolicyFromName("hold", &parsed) && parsed == P::kHold);
   EXPECT_TRUE(reconfigurationPolicyFromName("move", &parsed) && parsed == P::kMove);
@@ -580,6 +587,121 @@ TEST(TrackingRuntime, MovePolicyMovesFlaggedAndTracksOnFromTheNewGoal) {
   for (; i < d.commands.size(); ++i) ASSERT_FALSE(d.commands[i].reconfiguring) << "flagged again";
   EXPECT_EQ(d.commands.back().status, TargetStatus::kSolved);
   EXPECT_LT(d.tcpError(d.commands.back(), run.far), 1e-6);
+}
+
+// lwr's configuration q with the elbow moved by `bounds` step bounds: its
+// TCP is a target every solution of which moves the elbow by at least that
+// much from q (the TCP fixes the shoulder-wrist distance on a fixed base,
+// and with it the elbow angle up to its sign), and q itself moved is one.
+JointVector<double> elbowMovedBy(const Model& m, const JointVector<double>& q, double bounds) {
+  JointVector<double> moved = q;
+  const int elbow = m.arms[0].joint[3];
+  moved[elbow] += std::copysign(bounds * stepBound(m, elbow, SolverSettings().continuity), q[elbow]);
+  return moved;
+}
+
+// A near miss (a reconfiguration within follow_steps step bounds) is
+// followed, flagged, under either policy, and does not start a hold; a
+// larger one is held or moved to by the policy; with a follow limit of 1
+// the near miss is an ordinary reconfiguration.
+TEST(IkTask, ANearMissIsFollowedFlaggedWhateverThePolicyALargerStepIsNot) {
+  const auto model = test::loadShipped("lwr");
+  const TrayDemo demo(*model);
+  const int elbow = model->arms[0].joint[3];
+  for (double follow : {kDefaultFollowSteps, 1.0})
+    for (ReconfigurationPolicy p : {ReconfigurationPolicy::kHold, ReconfigurationPolicy::kMove}) {
+      SCOPED_TRACE(std::string(toString(p)) + ", follow " + std::to_string(follow));
+      IkTask task(*model, SolverSettings(), demo.home().data(), p, kDefaultHoldNs, follow);
+      TargetFrame t;
+      t.active[0] = true;
+      IkOutput out;
+      t.pose[0] = posesAt(*model, demo.home())[0];
+      t.seq = 1, t.arrival_ns = 1000 * kMs;
+      task.run(t, nullptr, NeverDeadline(), out);
+      ASSERT_TRUE(out.acquired);
+      const JointVector<double> q0 = out.q;
+      ASSERT_GT(std::abs(q0[elbow]), 0.3) << "the test needs a bent elbow";
+
+      t.pose[0] = posesAt(*model, elbowMovedBy(*model, q0, 1.5))[0];
+      t.seq = 2, t.arrival_ns += 10 * kMs;
+      task.run(t, nullptr, NeverDeadline(), out);
+      ASSERT_EQ(out.status, TargetStatus::kReconfiguration);
+      const double step = largestStep(*model, out.q.data(), q0.data(), Continuity());
+      const bool followed = follow > 1.0;
+      if (followed) {
+        EXPECT_EQ(out.goal, GoalChange::kFollowFlagged);
+        EXPECT_GT(step, 1.0);
+        EXPECT_LE(step, follow);
+        EXPECT_FALSE(task.holding());
+      } else {
+        EXPECT_EQ(out.goal, p == ReconfigurationPolicy::kHold ? GoalChange::kNone : GoalChange::kMove);
+        EXPECT_EQ(task.holding(), p == ReconfigurationPolicy::kHold);
+      }
+      EXPECT_EQ(out.near_miss_followed, followed);
+      EXPECT_FALSE(out.reacquired_after_hold);
+      if (!followed) continue;
+
+      const JointVector<double> q1 = out.q;
+      t.pose[0] = posesAt(*model, elbowMovedBy(*model, q1, 2.0 * kDefaultFollowSteps))[0];
+      t.seq = 3, t.arrival_ns += 10 * kMs;
+      task.run(t, nullptr, NeverDeadline(), out);
+      ASSERT_EQ(out.status, TargetStatus::kReconfiguration);
+      EXPECT_FALSE(out.near_miss_followed);
+      if (p == ReconfigurationPolicy::kHold) {
+        EXPECT_EQ(out.goal, GoalChange::kNone);
+        EXPECT_EQ(out.q, q1);
+        EXPECT_TRUE(task.holding());
+      } else {
+        EXPECT_EQ(out.goal, GoalChange::kMove);
+        EXPECT_GT(largestStep(*model, out.q.data(), q1.data(), Continuity()), follow);
+      }
+    }
+}
+
+// Under the default policy (hold), a near miss moves the command at once:
+// the elbow follows the new goal, slowed to its velocity limit, flagged
+// from the answer until the command is in step, within every limit, then
+// tracked unflagged; nothing is held, one near miss is counted.
+TEST(TrackingRuntime, ANearMissIsFollowedFlaggedUntilInStepNotHeld) {
+  const auto model = test::loadShipped("lwr");
+  const TrayDemo demo(*model);
+  Driven d(*model, demo.home(), fakeClockOptions(ReconfigurationPolicy::kHold));
+  d.stream(posesAt(*model, demo.home()), 2000);
+  ASSERT_FALSE(d.commands.back().reconfiguring);
+  const JointVector<double> q0 = d.runtime.ikTask().lastSolution();
+  const int elbow = model->arms[0].joint[3];
+  ASSERT_GT(std::abs(q0[elbow]), 0.3) << "the test needs a bent elbow";
+  const auto moved = posesAt(*model, elbowMovedBy(*model, q0, 1.5));
+  while (d.tick % 10 != 5) d.step();
+  d.send(moved);
+  const std::int64_t miss = d.seq;
+  d.step();
+  d.stream(moved, 1000);
+  const CommandFrame* answer = firstAnswer(d, miss);
+  ASSERT_NE(answer, nullptr);
+  EXPECT_EQ(answer->status, TargetStatus::kReconfiguration);
+  EXPECT_TRUE(answer->reconfiguring);
+  std::size_t i = answer - d.commands.data();
+  EXPECT_NE(d.goals[i], q0) << "held";
+  const std::size_t from = i;
+  for (; i < d.commands.size() && d.commands[i].reconfiguring; ++i) {
+  }
+  ASSERT_LT(i, d.commands.size()) << "still flagged after 1 s";
+  // From rest, the elbow's 1.5 step bounds take 2 sqrt(d / a) at the
+  // acceleration limit a (ticks of 1 ms); flagged until then, not much longer.
+  const double d_elbow = std::abs(d.goals[from][elbow] - q0[elbow]);
+  const double ticks = 2.0 * std::sqrt(d_elbow / d.acceleration) * 1e3;
+  EXPECT_GE(i - from, static_cast<std::size_t>(ticks / 2));
+  EXPECT_LE(i - from, static_cast<std::size_t>(2 * ticks)) << "a near miss is followed, not held";
+  for (; i < d.commands.size(); ++i) {
+    ASSERT_FALSE(d.commands[i].reconfiguring) << "flagged again at tick " << d.commands[i].tick;
+    ASSERT_EQ(d.commands[i].status, TargetStatus::kSolved) << "tick " << d.commands[i].tick;
+  }
+  EXPECT_LT(d.tcpError(d.commands.back(), moved), 1e-6);
+  EXPECT_FALSE(d.runtime.ikTask().holding());
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kReconfigurations), 1);
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kNearMissesFollowed), 1);
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kHoldReacquisitions), 0);
 }
 
 // A jump the tracking solve finds nothing for (the real-time variant does not

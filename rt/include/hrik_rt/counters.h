@@ -14,6 +14,7 @@ enum class Counter : int {
   kUnreachable,          // IK found none: last valid command held
   kReconfigurations,     // IK found a valid solution only beyond one period's step: held or moved to, flagged
   kHoldReacquisitions,   // a hold ran its time: the current target acquired and moved to, flagged
+  kNearMissesFollowed,   // a reconfiguration within the follow limit: followed, flagged, not held
   kInvalidNumber,        // NaN or infinite values
   kInvalidQuaternion,    // quaternion norm off by more than the tolerance
   kUnknownArm,           // arm name not in the model, listed twice, or too many arms

@@ -12,14 +12,24 @@
 //   within its step bound (hrik/solve/continuity.h). A solution in step is
 //   followed (kFollow). A reconfiguration (valid, but only beyond the bound)
 //   is held or moved to, by the policy; either way it is reported and
-//   counted. When the tracking solve finds nothing valid, a cold search
+//   counted. A near miss (a reconfiguration within `follow_steps` step
+//   bounds of the last goal) is neither: it is followed along the path,
+//   flagged (kFollowFlagged), whatever the policy: the interpolator slows
+//   that segment to the velocity limits, so the command lags the path for a
+//   few periods rather than stopping on it (a hold) or leaving it. When the tracking solve finds nothing valid, a cold search
 //   (as in acquiring) follows in the same cycle: what it finds is a
 //   reconfiguration (or, within one step, solved). A target neither finds
 //   is unreachable: the last goal stays and the next target is acquired.
-// - A hold ends: a target in step with the held goal is followed at once; a
-//   reconfiguration that arrives `hold` or more after the first held one
-//   is acquired (the cold search, after the tracking solve) and moved to,
-//   flagged, whatever the policy, and the task tracks on from there.
+// - While a hold lasts, each target is also solved along the hold's own
+//   continuation (from the last held target's solution), so the task keeps
+//   following the path while the command stands.
+// - A hold ends: a target in step with the held goal is followed at once,
+//   and one within `follow_steps` of it (the tracking solve's or the
+//   continuation's) is followed flagged; a reconfiguration that arrives
+//   `hold` or more after the first held one is moved to, flagged, whatever
+//   the policy: the nearest the held goal of the tracking solve's, the
+//   continuation's and (if neither is valid) the cold search's solutions.
+//   The task tracks on from there.
 #include "hrik/solve/solver.h"
 #include "hrik_rt/messages.h"
 
@@ -39,9 +49,15 @@ const char* toString(ReconfigurationPolicy p);
 bool reconfigurationPolicyFromName(const char* name, ReconfigurationPolicy* out);
 
 // How a solve's outcome moves the goal: acquiring (a cold solve), any valid
-// solution is a flagged move; tracking, a solution in step is followed and a
-// reconfiguration is moved to or held by the policy; nothing valid, nothing.
-GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p);
+// solution is a flagged move; tracking, a solution in step is followed, a
+// near miss is followed flagged and any other reconfiguration is moved to or
+// held by the policy; nothing valid, nothing.
+GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p, bool near_miss = false);
+
+// A reconfiguration within this many step bounds of the last goal is a near
+// miss, followed flagged rather than held or moved to (hrikd --follow-steps;
+// 1: none is).
+constexpr double kDefaultFollowSteps = 3.0;
 
 // How long a held reconfiguration lasts, in the targets' arrival time,
 // before the current target is acquired and moved to (hrikd --hold-seconds).
@@ -58,8 +74,10 @@ class IkTask {
  public:
   // q_start: the configuration before the first target (e.g. the robot's home).
   // hold_ns: how long kHold holds a reconfiguration (0: not at all, it is acquired at once).
+  // follow_steps: a reconfiguration within this many step bounds is a near miss, followed.
   IkTask(const Model& model, const SolverSettings& settings, const double* q_start,
-         ReconfigurationPolicy policy = ReconfigurationPolicy::kHold, std::int64_t hold_ns = kDefaultHoldNs);
+         ReconfigurationPolicy policy = ReconfigurationPolicy::kHold, std::int64_t hold_ns = kDefaultHoldNs,
+         double follow_steps = kDefaultFollowSteps);
   bool valid() const { return solver_.valid(); }
 
   // Solves `target`; `measured` (or null) is the initial configuration.
@@ -93,9 +111,15 @@ class IkTask {
   SolveResult tracking_result_{};  // kept across a cold search that may find nothing
   ReconfigurationPolicy policy_;
   std::int64_t hold_ns_;
+  double follow_steps_;
   bool tracking_ = false;
   bool held_ = false;                           // the last goal is held against a reconfiguration
   std::int64_t held_since_ns_ = 0;              // the arrival of the first target held
+  // While holding: the hold's own continuation (the last held target's
+  // solution, solved from the one before) and the targets it solved.
+  JointVector<double> held_continuation_{};
+  std::array<Pose<double>, kMaxArms> held_targets_{};
+  std::array<bool, kMaxArms> held_active_{};
   JointVector<double> last_{};                  // the goal commanded last
   std::array<Pose<double>, kMaxArms> last_targets_{};
   std::array<bool, kMaxArms> last_active_{};

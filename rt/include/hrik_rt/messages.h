@@ -51,6 +51,9 @@ struct JointStateFrame {
 enum class GoalChange : std::int8_t {
   kNone,    // q is the goal already commanded (unreachable, or a reconfiguration held)
   kFollow,  // q continues the last goal within one period's step: followed in step along the path
+  kFollowFlagged,  // a near miss: q continues the last goal a little beyond one period's step
+                   // (a reconfiguration within the follow limit): followed along the path, the
+                   // segment slowed to the velocity limits, flagged until the command is in step
   kMove,    // q is off the path (an acquisition, or a reconfiguration moved to): a flagged move
 };
 
@@ -63,6 +66,7 @@ struct IkOutput {
   bool valid = false;           // the solve found a valid solution (solved or a reconfiguration)
   bool acquired = false;        // a cold solve (no previous command to continue) that found one
   bool reacquired_after_hold = false;  // a hold ran out: this target was acquired and is moved to
+  bool near_miss_followed = false;     // a reconfiguration within the follow limit: followed, flagged
   GoalChange goal = GoalChange::kNone;
   JointVector<double> q{};      // the goal to command: the last one commanded unless goal says otherwise
   int iterations = 0, restarts = 0;

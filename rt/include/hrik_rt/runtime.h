@@ -36,6 +36,9 @@ struct RuntimeOptions {
   ReconfigurationPolicy on_reconfiguration = ReconfigurationPolicy::kHold;
   // kHold: a reconfiguration held this long (targets' arrival time) is acquired and moved to, flagged.
   std::int64_t hold_ns = kDefaultHoldNs;
+  // A reconfiguration within this many step bounds of the last goal is followed, flagged, not
+  // held or moved to (1: none is).
+  double follow_steps = kDefaultFollowSteps;
   ThreadSetup loop_thread{80, -1, 200000};
   ThreadSetup ik_thread{70, -1, 200000};
   bool lock_memory = true;
