@@ -72,6 +72,11 @@ if(HRIK_BUILD_BENCHMARKS)
   target_include_directories(hrik_bench_tracking PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench ${CMAKE_CURRENT_SOURCE_DIR}/tracking)
   target_link_libraries(hrik_bench_tracking PRIVATE hrik_workloads hrik_loader hrik_rt hrik_kdl_bridge hrik_tools_common)
   target_compile_definitions(hrik_bench_tracking PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
+  # The daemon's IK task along the same paths, offline: what each policy hands the interpolator.
+  add_executable(hrik_bench_reconfiguration_policy tracking/bench_reconfiguration_policy.cpp)
+  target_include_directories(hrik_bench_reconfiguration_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+  target_link_libraries(hrik_bench_reconfiguration_policy PRIVATE hrik_workloads hrik_loader hrik_rt hrik_tools_common)
+  target_compile_definitions(hrik_bench_reconfiguration_policy PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 # A user's program tracking a path through hrikd over LCM: streams targets,

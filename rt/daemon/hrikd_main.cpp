@@ -93,7 +93,7 @@ std::string usage() {
          "                        (default 0.5; 0: at once) the current target is acquired and moved to, flagged\n"
          "  --follow-steps N      a reconfiguration within N step bounds of the last goal is a near miss:\n"
          "                        followed (slowed to the velocity limits), flagged, not held or moved to\n"
-         "                        (default 3; 1: none is)\n"
+         "                        (default 2; 1: none is)\n"
          "  --watchdog-ms MS      brake to rest and hold after MS without targets (default 200)\n"
          "  --stale-ms MS         reject targets older than MS (sender utime, default 100)\n"
          "  --loop-priority P     SCHED_FIFO priority of the loop (default 80, 0: normal)\n"

@@ -57,7 +57,7 @@ GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p, 
 // A reconfiguration within this many step bounds of the last goal is a near
 // miss, followed flagged rather than held or moved to (hrikd --follow-steps;
 // 1: none is).
-constexpr double kDefaultFollowSteps = 3.0;
+constexpr double kDefaultFollowSteps = 2.0;
 
 // How long a held reconfiguration lasts, in the targets' arrival time,
 // before the current target is acquired and moved to (hrikd --hold-seconds).

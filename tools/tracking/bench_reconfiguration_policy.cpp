@@ -1,0 +1,189 @@
+// The daemon's IK task (hrik_rt/ik_task.h) along tracking paths, offline and
+// deterministic: one target every 10 ms, a deadline that never passes, the
+// task starting where hrikd starts (the model's home) and acquiring the
+// first target, as the daemon does. What it reports is what the task hands
+// the interpolator, per policy and follow limit: answers followed in step,
+// near misses followed flagged, reconfigurations held (the command standing
+// still while the path moves on), flagged moves and how far they go (in step
+// bounds, summed and largest), and unreachable answers. Over LCM the same
+// sequence depends on when each answer arrives; this one does not, so it is
+// the figure to compare policies by (docs/tracking.md).
+//
+//   hrik_bench_reconfiguration_policy [--model FILE.yaml]... [--kinds tame,full-range,singular]
+//       [--paths N] [--duration S] [--policy hold|move] [--hold-seconds S]
+//       [--follow-steps N[,N...]] [--markdown FILE]
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hrik/loader/model_loader.h"
+#include "hrik/solve/continuity.h"
+#include "hrik/workloads/tracking_paths.h"
+#include "hrik_rt/demo_targets.h"
+#include "hrik_rt/ik_task.h"
+#include "main_guard.h"
+#include "options.h"
+
+namespace {
+
+using namespace hrik;
+using namespace hrik::workloads;
+
+struct Options {
+  std::vector<std::string> models;
+  std::vector<PathKind> kinds{PathKind::kTame, PathKind::kFullRange};
+  int paths = 12;
+  double duration = 20;
+  rt::ReconfigurationPolicy policy = rt::ReconfigurationPolicy::kHold;
+  std::int64_t hold_ns = rt::kDefaultHoldNs;
+  std::vector<double> follow_steps{1.0, rt::kDefaultFollowSteps};
+  std::string markdown;
+};
+
+constexpr const char* kUsage =
+    "usage: hrik_bench_reconfiguration_policy [--model FILE.yaml]... [--kinds tame,full-range,singular]\n"
+    "         [--paths N] [--duration S] [--policy hold|move] [--hold-seconds S]\n"
+    "         [--follow-steps N[,N...]] [--markdown FILE]\n";
+
+Options parse(int argc, char** argv) {
+  Options o;
+  tools::Options cli("hrik_bench_reconfiguration_policy", kUsage);
+  cli.custom("--model", [&](const std::string& v, std::string*) {
+    o.models.push_back(v);
+    return true;
+  });
+  cli.custom("--kinds", [&](const std::string& v, std::string* error) {
+    o.kinds.clear();
+    std::stringstream list(v);
+    for (std::string k; std::getline(list, k, ',');) {
+      PathKind kind;
+      if (!pathKindFromName(k, &kind)) return *error = "'" + k + "' is not tame, full-range or singular", false;
+      o.kinds.push_back(kind);
+    }
+    return !o.kinds.empty() || (*error = "no kind", false);
+  });
+  cli.integer("--paths", &o.paths, 1, 100000);
+  cli.number("--duration", &o.duration, 1.0, 1e6);
+  cli.custom("--policy", [&](const std::string& v, std::string* error) {
+    return rt::reconfigurationPolicyFromName(v.c_str(), &o.policy) || (*error = "hold or move", false);
+  });
+  cli.custom("--hold-seconds", [&](const std::string& v, std::string* error) {
+    double s;
+    if (!tools::parseNumber(v, &s) || !(s >= 0 && s <= 1e6)) return *error = "a number in [0, 1000000]", false;
+    o.hold_ns = static_cast<std::int64_t>(s * 1e9);
+    return true;
+  });
+  cli.custom("--follow-steps", [&](const std::string& v, std::string* error) {
+    o.follow_steps.clear();
+    std::stringstream list(v);
+    for (std::string f; std::getline(list, f, ',');) {
+      double x;
+      if (!tools::parseNumber(f, &x) || !(x >= 1 && x <= 1e6)) return *error = "numbers in [1, 1000000]", false;
+      o.follow_steps.push_back(x);
+    }
+    return !o.follow_steps.empty() || (*error = "no number", false);
+  });
+  cli.text("--markdown", &o.markdown);
+  cli.parse(argc, argv);
+  if (o.models.empty())
+    for (const char* m : {"justin", "lwr", "iiwa14"}) o.models.push_back(std::string(HRIK_MODEL_DIR) + "/" + m + ".yaml");
+  return o;
+}
+
+// What the task handed the interpolator over some paths.
+struct Tally {
+  long answers = 0, followed = 0, near_misses = 0, held = 0, moves = 0, unreachable = 0, holds = 0;
+  double move_steps = 0, largest_move = 0;  // flagged moves after the first acquisition, in step bounds
+};
+
+void runPath(const Model& m, const JointPath& path, const Options& o, double follow, Tally* t) {
+  const rt::TrayDemo demo(m);
+  rt::IkTask task(m, SolverSettings(), demo.home().data(), o.policy, o.hold_ns, follow);
+  const rt::NeverDeadline never;
+  rt::TargetFrame target;
+  rt::IkOutput out;
+  JointVector<double> goal = demo.home();
+  bool acquired = false, was_holding = false;
+  for (int k = 0; k < path.numSamples(); ++k) {
+    const auto poses = tcpPoses(m, path.sample(k));
+    for (int a = 0; a < m.num_arms; ++a) target.active[a] = true, target.pose[a] = poses[a];
+    target.seq = k + 1;
+    target.arrival_ns = 1000000000LL + k * 10000000LL;  // 100 Hz
+    task.run(target, nullptr, never, out);
+    ++t->answers;
+    const double step = largestStep(m, out.q.data(), goal.data(), Continuity());
+    if (!out.valid) ++t->unreachable;
+    switch (out.goal) {
+      case rt::GoalChange::kNone:
+        if (out.status == rt::TargetStatus::kReconfiguration) ++t->held;
+        break;
+      case rt::GoalChange::kFollow: ++t->followed; break;
+      case rt::GoalChange::kFollowFlagged: ++t->near_misses; break;
+      case rt::GoalChange::kMove:
+        if (acquired) {
+          ++t->moves;
+          t->move_steps += step;
+          t->largest_move = std::max(t->largest_move, step);
+        }
+        break;
+    }
+    acquired = acquired || out.valid;
+    if (task.holding() && !was_holding) ++t->holds;
+    was_holding = task.holding();
+    goal = out.q;
+  }
+}
+
+int run(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  std::string report =
+      "| model | kind | paths x s | follow steps | followed in step | near misses followed | held answers (holds) "
+      "| flagged moves: count / summed / largest (step bounds) | unreachable |\n"
+      "|---|---|---|---:|---:|---:|---:|---|---:|\n";
+  for (const std::string& file : o.models) {
+    LoadError err;
+    const std::unique_ptr<Model> model = loadModel(file, &err);
+    if (!model) {
+      std::fprintf(stderr, "error: %s\n", err.what().c_str());
+      return 2;
+    }
+    for (PathKind kind : o.kinds)
+      for (double follow : o.follow_steps) {
+        Tally t;
+        for (int p = 1; p <= o.paths; ++p) {
+          PathOptions po;
+          po.kind = kind;
+          po.duration_s = o.duration;
+          po.seed = p;
+          runPath(*model, JointPath(*model, po), o, follow, &t);
+        }
+        char row[512];
+        const double n = static_cast<double>(t.answers);
+        std::snprintf(row, sizeof row,
+                      "| %s | %s | %d x %.0f | %.1f | %.2f %% | %.2f %% | %.2f %% (%ld) | %ld / %.0f / %.0f | %.2f %% |\n",
+                      model->name.c_str(), toString(kind), o.paths, o.duration, follow, 100 * t.followed / n,
+                      100 * t.near_misses / n, 100 * t.held / n, t.holds, t.moves, t.move_steps, t.largest_move,
+                      100 * t.unreachable / n);
+        report += row;
+        std::fputs(row, stdout);
+        std::fflush(stdout);
+      }
+  }
+  std::printf("\n%s", report.c_str());
+  if (!o.markdown.empty()) {
+    std::ofstream out(o.markdown, std::ios::app);
+    out << "\n" << report;
+    if (!out) {
+      std::fprintf(stderr, "error: %s: could not write\n", o.markdown.c_str());
+      return 2;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return tools::guardedMain("hrik_bench_reconfiguration_policy", argc, argv, run); }
