@@ -53,6 +53,8 @@ endif()
 if(HRIK_BUILD_BENCHMARKS)
   add_test(NAME bench_whole_body_quick COMMAND hrik_bench_whole_body --targets 10)
   add_test(NAME bench_hard_targets_quick COMMAND hrik_bench_hard_targets --targets 10)
+  add_test(NAME bench_reconfiguration_policy_quick
+           COMMAND hrik_bench_reconfiguration_policy --model ${HRIK_MODEL_DIR}/lwr.yaml --paths 1 --duration 2)
 endif()
 # The reachability experiment, quick: the tree (KDL's tree solver) and one arm
 # (KDL's LMA, the parametrisation searches).
