@@ -90,10 +90,10 @@ std::string usage() {
          "  --on-reconfiguration hold|move   no solution within one IK period's step of the last goal:\n"
          "                        hold the last goal (default) or move to the new one, flagged\n"
          "  --hold-seconds S      hold: a target in step with the held goal resumes tracking; after S\n"
-         "                        (default 0.5; 0: at once) the current target is acquired and moved to, flagged\n"
+         "                        (default 0.5; 0: at once) the nearest solution found is moved to, flagged\n"
          "  --follow-steps N      a reconfiguration within N step bounds of the last goal is a near miss:\n"
          "                        followed (slowed to the velocity limits), flagged, not held or moved to\n"
-         "                        (default 2; 1: none is)\n"
+         "                        (1 to 2, default 2; 1: none is)\n"
          "  --watchdog-ms MS      brake to rest and hold after MS without targets (default 200)\n"
          "  --stale-ms MS         reject targets older than MS (sender utime, default 100)\n"
          "  --loop-priority P     SCHED_FIFO priority of the loop (default 80, 0: normal)\n"
@@ -142,7 +142,7 @@ void parse(int argc, char** argv, Options& o) {
     return false;
   });
   duration("--hold-seconds", &o.runtime.hold_ns, 1e9, 0, 1e6);
-  p.number("--follow-steps", &o.runtime.follow_steps, 1, 1e6);
+  p.number("--follow-steps", &o.runtime.follow_steps, 1, hrik::rt::kMaxFollowSteps);
   duration("--watchdog-ms", &o.runtime.watchdog_ns, 1e6, 1, 1e6);
   p.custom("--stale-ms", [&o](const std::string& v, std::string* error) {
     double d;

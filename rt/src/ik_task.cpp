@@ -51,7 +51,7 @@ IkTask::IkTask(const Model& model, const SolverSettings& settings, const double*
       solver_(model, settings),
       policy_(policy),
       hold_ns_(std::max<std::int64_t>(0, hold_ns)),
-      follow_steps_(std::isfinite(follow_steps) ? std::max(1.0, follow_steps) : 1.0) {
+      follow_steps_(std::isfinite(follow_steps) ? std::clamp(follow_steps, 1.0, kMaxFollowSteps) : 1.0) {
   for (int j = 0; j < model_.num_joints; ++j) last_[j] = q_start[j];
   applyPassiveCouplings(model_, last_.data());
 }
@@ -104,7 +104,6 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     // not wherever a cold search lands. What it is beyond one step is a
     // reconfiguration, for the policy (moved to once the hold is over); the
     // robot program sees the jump either way.
-    const double* nearest = nullptr;
     double nearest_step = INFINITY;
     const auto consider = [&](const SolveResult& x) {
       if (!isValid(x.status)) return false;
@@ -118,15 +117,16 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
       tracking_result_ = *r;  // r is the solver's, overwritten by the next solve
       best = &tracking_result_;
     }
-    if (held_) {
-      const Pose<double>* continued[kMaxArms] = {};
-      bool continued_known = true;
-      for (int a = 0; a < model_.num_arms; ++a) {
-        continued[a] = held_active_[a] ? &held_targets_[a] : nullptr;
-        if (target.active[a] != held_active_[a]) continued_known = false;
-      }
-      const SolveResult& h =
-          solver_.solve(targets, held_continuation_.data(), held_continuation_.data(), continued_known ? continued : nullptr);
+    // The continuation holds an arm without a target where it holds it, not
+    // at the held goal: it is used only while the same arms have targets.
+    bool same_arms = held_;
+    const Pose<double>* continued[kMaxArms] = {};
+    for (int a = 0; a < model_.num_arms; ++a) {
+      continued[a] = held_active_[a] ? &held_targets_[a] : nullptr;
+      if (target.active[a] != held_active_[a]) same_arms = false;
+    }
+    if (same_arms && !deadline.passed()) {
+      const SolveResult& h = solver_.solve(targets, held_continuation_.data(), held_continuation_.data(), continued);
       iterations += h.iterations, restarts += h.restarts;
       if (isValid(h.status)) {
         held_continuation_ = h.q;

@@ -193,7 +193,7 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
     stats_.counters.bump(Counter::kWatchdogTrips);
     interpolator_.brake();
     rest_reported_ = false;
-    reconfiguring_ = false;  // braking, not moving to a goal
+    reconfiguring_ = near_miss_ = false;  // braking, not moving to a goal
     stopped_ = true;
     watchdog_stops_.fetch_add(1, std::memory_order_release);
   }
@@ -205,10 +205,10 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   // approach the goal point to point, are not counted).
   if (reconfiguring_) {
     if (interpolator_.position() == interpolator_.goal()) {
-      reconfiguring_ = false;
+      reconfiguring_ = near_miss_ = false;
     } else if (interpolator_.following()) {
       in_step_ticks_ = inStep() ? in_step_ticks_ + 1 : 0;
-      if (in_step_ticks_ >= std::max(1, options_.ik_divider)) reconfiguring_ = false;
+      if (in_step_ticks_ >= std::max(1, options_.ik_divider)) reconfiguring_ = near_miss_ = false;
     }
   }
   if (interpolator_.braking() && interpolator_.atRest() && !rest_reported_) {
@@ -264,9 +264,12 @@ void Runtime::takeGoal(const IkOutput& out) {
       // command would swing about the path for seconds. A near miss is
       // followed too (its segment slowed to the velocity limits), flagged
       // until the command is in step again.
-      if (!stopped_ && (!reconfiguring_ || largestStep(model_, interpolator_.position().data(), out.q.data(),
-                                                       continuity_) <= kMergeSteps)) {
+      // While a near miss's flag lasts, the goals after it are followed
+      // too: the command is on the path, behind it by the near miss's lag.
+      if (!stopped_ && (!reconfiguring_ || near_miss_ ||
+                        largestStep(model_, interpolator_.position().data(), out.q.data(), continuity_) <= kMergeSteps)) {
         interpolator_.followGoal(out.q.data(), ik_period_ns_ * 1e-9);
+        if (out.goal == GoalChange::kFollowFlagged && !reconfiguring_) near_miss_ = true;
         if (out.goal == GoalChange::kFollowFlagged) reconfiguring_ = true, in_step_ticks_ = 0;
         return;
       }
@@ -274,6 +277,7 @@ void Runtime::takeGoal(const IkOutput& out) {
     case GoalChange::kMove:
       interpolator_.setGoal(out.q.data());
       reconfiguring_ = true;
+      near_miss_ = false;
       in_step_ticks_ = 0;
       stopped_ = false;
       return;

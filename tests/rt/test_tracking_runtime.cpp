@@ -474,8 +474,8 @@ std::int64_t streamTargets(Driven& d, const std::array<Pose<double>, kMaxArms>& 
 // Checks a hold that starts at target `first`: every command answering a
 // target that arrived less than hold_ns after it stays on the held goal,
 // unflagged, a reconfiguration; the first one at or after hold_ns is
-// acquired and moved to, flagged, still a reconfiguration (a jump), and
-// counted once. Returns the index of that command.
+// moved to, flagged, still a reconfiguration (a jump), and counted once.
+// Returns the index of that command.
 std::size_t expectHoldThenReacquisition(const Driven& d, std::int64_t first, std::int64_t hold_ns,
                                         const JointVector<double>& held) {
   const std::int64_t reacquired = first + hold_ns / (10 * kMs);  // one target per 10 ms
@@ -497,10 +497,10 @@ std::size_t expectHoldThenReacquisition(const Driven& d, std::int64_t first, std
   return i;
 }
 
-// Hold, for the hold time (the default and a shorter one): then the current
-// target is acquired and moved to, flagged until in step, reached within
+// Hold, for the hold time (the default and a shorter one): then a solution
+// of the current target is moved to, flagged until in step, reached within
 // every limit, and tracked on from there; one reacquisition is counted.
-TEST(TrackingRuntime, HoldPolicyReacquiresTheTargetAfterTheHoldTimeFlagged) {
+TEST(TrackingRuntime, HoldPolicyMovesToTheTargetAfterTheHoldTimeFlagged) {
   const auto model = test::loadShipped("justin");
   for (std::int64_t hold_ns : {kDefaultHoldNs, 200 * kMs}) {
     SCOPED_TRACE("hold " + std::to_string(hold_ns / kMs) + " ms");
@@ -675,7 +675,9 @@ TEST(TrackingRuntime, ANearMissIsFollowedFlaggedUntilInStepNotHeld) {
   while (d.tick % 10 != 5) d.step();
   d.send(moved);
   const std::int64_t miss = d.seq;
-  d.step();
+  while (d.step().target_seq < miss) {
+  }
+  EXPECT_TRUE(d.runtime.interpolator().following()) << "moved to point to point, not followed";
   d.stream(moved, 1000);
   const CommandFrame* answer = firstAnswer(d, miss);
   ASSERT_NE(answer, nullptr);
@@ -702,6 +704,49 @@ TEST(TrackingRuntime, ANearMissIsFollowedFlaggedUntilInStepNotHeld) {
   EXPECT_EQ(d.runtime.stats().counters.get(Counter::kReconfigurations), 1);
   EXPECT_EQ(d.runtime.stats().counters.get(Counter::kNearMissesFollowed), 1);
   EXPECT_EQ(d.runtime.stats().counters.get(Counter::kHoldReacquisitions), 0);
+}
+
+// A hold while the path goes on (lwr's elbow 4 step bounds away, then on by
+// 0.2 bounds a target): the command stands on the held goal for the hold
+// time; then it moves, flagged, to the nearest solution of the current
+// target the task knows of, here the elbow just that far from the held goal
+// with every other joint where it was (no solution is nearer: the TCP fixes
+// the elbow angle).
+TEST(IkTask, AHoldEndsOnTheNearestSolutionOfTheCurrentTarget) {
+  const auto model = test::loadShipped("lwr");
+  const TrayDemo demo(*model);
+  const int elbow = model->arms[0].joint[3];
+  const double bound = stepBound(*model, elbow, Continuity());
+  IkTask task(*model, SolverSettings(), demo.home().data(), ReconfigurationPolicy::kHold);
+  TargetFrame t;
+  t.active[0] = true;
+  IkOutput out;
+  t.pose[0] = posesAt(*model, demo.home())[0];
+  t.seq = 1, t.arrival_ns = 1000 * kMs;
+  task.run(t, nullptr, NeverDeadline(), out);
+  ASSERT_TRUE(out.acquired);
+  const JointVector<double> q0 = out.q;
+  ASSERT_GT(std::abs(q0[elbow]), 0.3) << "the test needs a bent elbow";
+  const int held_targets = static_cast<int>(kDefaultHoldNs / (10 * kMs));
+  for (int i = 0; i <= held_targets; ++i) {
+    SCOPED_TRACE("target " + std::to_string(i));
+    const double offset = 2.0 * kMaxFollowSteps + 0.2 * i;  // step bounds
+    t.pose[0] = posesAt(*model, elbowMovedBy(*model, q0, offset))[0];
+    ++t.seq, t.arrival_ns += 10 * kMs;
+    task.run(t, nullptr, NeverDeadline(), out);
+    ASSERT_EQ(out.status, TargetStatus::kReconfiguration);
+    if (i < held_targets) {
+      ASSERT_EQ(out.goal, GoalChange::kNone);
+      ASSERT_EQ(out.q, q0);
+      ASSERT_TRUE(task.holding());
+      continue;
+    }
+    EXPECT_EQ(out.goal, GoalChange::kMove);
+    EXPECT_TRUE(out.reacquired_after_hold);
+    EXPECT_FALSE(task.holding());
+    EXPECT_NEAR(std::abs(out.q[elbow] - q0[elbow]) / bound, offset, 1e-6);
+    EXPECT_NEAR(largestStep(*model, out.q.data(), q0.data(), Continuity()), offset, 0.05);
+  }
 }
 
 // A jump the tracking solve finds nothing for (the real-time variant does not

@@ -5,13 +5,22 @@
 // the interpolator, per policy and follow limit: answers followed in step,
 // near misses followed flagged, reconfigurations held (the command standing
 // still while the path moves on), flagged moves and how far they go (in step
-// bounds, summed and largest), and unreachable answers. Over LCM the same
-// sequence depends on when each answer arrives; this one does not, so it is
-// the figure to compare policies by (docs/tracking.md).
+// bounds, summed and largest), and unreachable answers. Then the whole
+// runtime (IK task, interpolator, 1 kHz loop) on a clock of its own
+// (Runtime::runCycle, targets between IK cycles), for what the robot gets:
+// the share of commands flagged `reconfiguring`, the share answering a held
+// reconfiguration, and the commanded TCPs' distance from the path, lag
+// excluded (the nearest of the last 0.5 s of path samples, every arm at the
+// same sample). Over LCM the same sequence depends on when each answer
+// arrives; this one does not, so it is the figure to compare policies by
+// (docs/tracking.md).
 //
 //   hrik_bench_reconfiguration_policy [--model FILE.yaml]... [--kinds tame,full-range,singular]
 //       [--paths N] [--duration S] [--policy hold|move] [--hold-seconds S]
 //       [--follow-steps N[,N...]] [--markdown FILE]
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -24,6 +33,7 @@
 #include "hrik/workloads/tracking_paths.h"
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/ik_task.h"
+#include "hrik_rt/runtime.h"
 #include "main_guard.h"
 #include "options.h"
 
@@ -81,7 +91,7 @@ Options parse(int argc, char** argv) {
     std::stringstream list(v);
     for (std::string f; std::getline(list, f, ',');) {
       double x;
-      if (!tools::parseNumber(f, &x) || !(x >= 1 && x <= 1e6)) return *error = "numbers in [1, 1000000]", false;
+      if (!tools::parseNumber(f, &x) || !(x >= 1 && x <= rt::kMaxFollowSteps)) return *error = "numbers in [1, 2]", false;
       o.follow_steps.push_back(x);
     }
     return !o.follow_steps.empty() || (*error = "no number", false);
@@ -97,7 +107,67 @@ Options parse(int argc, char** argv) {
 struct Tally {
   long answers = 0, followed = 0, near_misses = 0, held = 0, moves = 0, unreachable = 0, holds = 0;
   double move_steps = 0, largest_move = 0;  // flagged moves after the first acquisition, in step bounds
+  long commands = 0, flagged_commands = 0, held_commands = 0;
+  std::vector<double> tcp_mm;  // every command after the first solved answer: distance from the path
 };
+
+// The whole runtime along the path: 10 loop ticks of 1 ms per target, each
+// target sent between IK cycles, as the daemon's LCM thread would.
+void runRuntime(const Model& m, const JointPath& path, const Options& o, double follow, Tally* t) {
+  const rt::TrayDemo demo(m);
+  rt::RuntimeOptions ro;
+  ro.lock_memory = false;
+  ro.on_reconfiguration = o.policy;
+  ro.hold_ns = o.hold_ns;
+  ro.follow_steps = follow;
+  const auto runtime = std::make_unique<rt::Runtime>(m, SolverSettings(), ro, demo.home().data());
+  const rt::NeverDeadline never;
+  std::vector<std::array<Eigen::Vector3d, kMaxArms>> tcp(path.numSamples());
+  for (int k = 0; k < path.numSamples(); ++k) {
+    const auto poses = tcpPoses(m, path.sample(k));
+    for (int a = 0; a < m.num_arms; ++a) tcp[k][a] = poses[a].p;
+  }
+  const int window = static_cast<int>(0.5 * path.options().rate_hz);
+  constexpr std::int64_t kMs = 1000000, kT0 = 1000000 * kMs;
+  LinkFrames<double> frames;
+  bool answered = false;
+  int sent = -1;
+  for (std::int64_t tick = 0; tick < 10LL * path.numSamples() + 10; ++tick) {
+    if (tick % 10 == 5 && sent + 1 < path.numSamples()) {
+      ++sent;
+      const auto poses = tcpPoses(m, path.sample(sent));
+      rt::TargetFrame& f = runtime->targetInput().writeSlot();
+      f = rt::TargetFrame();
+      f.seq = sent + 1;
+      f.arrival_ns = kT0 + tick * kMs;
+      for (int a = 0; a < m.num_arms; ++a) f.active[a] = true, f.pose[a] = poses[a];
+      runtime->targetInput().publish();
+    }
+    runtime->runCycle(tick, kT0 + tick * kMs, never);
+    rt::CommandFrame c;
+    if (!runtime->popCommand(c)) continue;
+    answered = answered || c.status == rt::TargetStatus::kSolved;
+    if (!answered || sent < 0) continue;  // the start and the first acquisition are not tracking
+    ++t->commands;
+    if (c.reconfiguring) ++t->flagged_commands;
+    else if (c.status == rt::TargetStatus::kReconfiguration) ++t->held_commands;
+    forwardKinematics(m, c.q.data(), frames.data());
+    double nearest = INFINITY;
+    for (int k = std::max(0, sent - window); k <= sent; ++k) {
+      double worst = 0;
+      for (int a = 0; a < m.num_arms; ++a)
+        worst = std::max(worst, (frames[m.arms[a].tcp_link].p - tcp[k][a]).norm());
+      nearest = std::min(nearest, worst);
+    }
+    t->tcp_mm.push_back(1e3 * nearest);
+  }
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
+}
 
 void runPath(const Model& m, const JointPath& path, const Options& o, double follow, Tally* t) {
   const rt::TrayDemo demo(m);
@@ -141,8 +211,9 @@ int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
   std::string report =
       "| model | kind | paths x s | follow steps | followed in step | near misses followed | held answers (holds) "
-      "| flagged moves: count / summed / largest (step bounds) | unreachable |\n"
-      "|---|---|---|---:|---:|---:|---:|---|---:|\n";
+      "| flagged moves: count / summed / largest (step bounds) | unreachable | commands flagged / held "
+      "| commanded TCP to path (mm): median / p99 / within 1 mm |\n"
+      "|---|---|---|---:|---:|---:|---:|---|---:|---|---|\n";
   for (const std::string& file : o.models) {
     LoadError err;
     const std::unique_ptr<Model> model = loadModel(file, &err);
@@ -158,15 +229,21 @@ int run(int argc, char** argv) {
           po.kind = kind;
           po.duration_s = o.duration;
           po.seed = p;
-          runPath(*model, JointPath(*model, po), o, follow, &t);
+          const JointPath path(*model, po);
+          runPath(*model, path, o, follow, &t);
+          runRuntime(*model, path, o, follow, &t);
         }
-        char row[512];
-        const double n = static_cast<double>(t.answers);
+        char row[768];
+        const double n = static_cast<double>(t.answers), nc = static_cast<double>(std::max(1L, t.commands));
+        const double within = static_cast<double>(std::count_if(t.tcp_mm.begin(), t.tcp_mm.end(),
+                                                                [](double d) { return d <= 1.0; }));
         std::snprintf(row, sizeof row,
-                      "| %s | %s | %d x %.0f | %.1f | %.2f %% | %.2f %% | %.2f %% (%ld) | %ld / %.0f / %.0f | %.2f %% |\n",
+                      "| %s | %s | %d x %.0f | %.1f | %.2f %% | %.2f %% | %.2f %% (%ld) | %ld / %.0f / %.0f | %.2f %% "
+                      "| %.1f %% / %.1f %% | %.3f / %.0f / %.1f %% |\n",
                       model->name.c_str(), toString(kind), o.paths, o.duration, follow, 100 * t.followed / n,
                       100 * t.near_misses / n, 100 * t.held / n, t.holds, t.moves, t.move_steps, t.largest_move,
-                      100 * t.unreachable / n);
+                      100 * t.unreachable / n, 100 * t.flagged_commands / nc, 100 * t.held_commands / nc,
+                      quantile(t.tcp_mm, 0.5), quantile(t.tcp_mm, 0.99), 100 * within / nc);
         report += row;
         std::fputs(row, stdout);
         std::fflush(stdout);

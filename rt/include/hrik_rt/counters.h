@@ -12,8 +12,9 @@ enum class Counter : int {
   kTargetsAccepted,      // passed every check, handed to the IK task
   kSolved,               // IK found a valid solution
   kUnreachable,          // IK found none: last valid command held
-  kReconfigurations,     // IK found a valid solution only beyond one period's step: held or moved to, flagged
-  kHoldReacquisitions,   // a hold ran its time: the current target acquired and moved to, flagged
+  kReconfigurations,     // IK found a valid solution only beyond one period's step: followed (a near
+                         // miss), held or moved to, flagged
+  kHoldReacquisitions,   // a hold ran its time (at once with a hold time of 0): the nearest solution moved to, flagged
   kNearMissesFollowed,   // a reconfiguration within the follow limit: followed, flagged, not held
   kInvalidNumber,        // NaN or infinite values
   kInvalidQuaternion,    // quaternion norm off by more than the tolerance

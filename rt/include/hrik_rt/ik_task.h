@@ -16,13 +16,18 @@
 //   bounds of the last goal) is neither: it is followed along the path,
 //   flagged (kFollowFlagged), whatever the policy: the interpolator slows
 //   that segment to the velocity limits, so the command lags the path for a
-//   few periods rather than stopping on it (a hold) or leaving it. When the tracking solve finds nothing valid, a cold search
-//   (as in acquiring) follows in the same cycle: what it finds is a
-//   reconfiguration (or, within one step, solved). A target neither finds
-//   is unreachable: the last goal stays and the next target is acquired.
+//   few periods rather than stopping on it (a hold) or leaving it. When
+//   the tracking solve finds nothing valid (and, in a hold, neither does
+//   the hold's continuation), a cold search (as in acquiring) follows in
+//   the same cycle: what it finds is a reconfiguration (or, within one step,
+//   solved). A target none finds is unreachable: the last goal stays and
+//   the next target is acquired.
 // - While a hold lasts, each target is also solved along the hold's own
-//   continuation (from the last held target's solution), so the task keeps
-//   following the path while the command stands.
+//   continuation (from the last held target's solution, while the same
+//   arms have targets and the deadline has not passed), so the task keeps
+//   following the path while the command stands. The continuation takes
+//   what the solver gives, a reconfiguration of its own included: it is
+//   what the move policy would have commanded.
 // - A hold ends: a target in step with the held goal is followed at once,
 //   and one within `follow_steps` of it (the tracking solve's or the
 //   continuation's) is followed flagged; a reconfiguration that arrives
@@ -56,11 +61,14 @@ GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p, 
 
 // A reconfiguration within this many step bounds of the last goal is a near
 // miss, followed flagged rather than held or moved to (hrikd --follow-steps;
-// 1: none is).
-constexpr double kDefaultFollowSteps = 2.0;
+// 1: none is). At most kMaxFollowSteps: the loop follows a goal that far
+// from the command (further, a segment would ask more than the acceleration
+// limits give, and it moves there point to point: runtime.h, kMergeSteps).
+constexpr double kMaxFollowSteps = 2.0;
+constexpr double kDefaultFollowSteps = kMaxFollowSteps;
 
 // How long a held reconfiguration lasts, in the targets' arrival time,
-// before the current target is acquired and moved to (hrikd --hold-seconds).
+// before the nearest solution found is moved to (hrikd --hold-seconds).
 constexpr std::int64_t kDefaultHoldNs = 500000000;
 
 // A deadline that never passes: every solve runs its whole budget (tests,
@@ -73,8 +81,9 @@ class NeverDeadline final : public Deadline {
 class IkTask {
  public:
   // q_start: the configuration before the first target (e.g. the robot's home).
-  // hold_ns: how long kHold holds a reconfiguration (0: not at all, it is acquired at once).
-  // follow_steps: a reconfiguration within this many step bounds is a near miss, followed.
+  // hold_ns: how long kHold holds a reconfiguration (0: not at all, it is moved to at once).
+  // follow_steps: a reconfiguration within this many step bounds is a near miss, followed
+  // (clamped to [1, kMaxFollowSteps]).
   IkTask(const Model& model, const SolverSettings& settings, const double* q_start,
          ReconfigurationPolicy policy = ReconfigurationPolicy::kHold, std::int64_t hold_ns = kDefaultHoldNs,
          double follow_steps = kDefaultFollowSteps);
@@ -108,7 +117,7 @@ class IkTask {
  private:
   const Model& model_;
   Solver solver_;
-  SolveResult tracking_result_{};  // kept across a cold search that may find nothing
+  SolveResult tracking_result_{};  // the tracking solve's, kept while the continuation or a cold search runs
   ReconfigurationPolicy policy_;
   std::int64_t hold_ns_;
   double follow_steps_;

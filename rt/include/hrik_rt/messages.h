@@ -65,7 +65,7 @@ struct IkOutput {
   TargetStatus status = TargetStatus::kNoTarget;
   bool valid = false;           // the solve found a valid solution (solved or a reconfiguration)
   bool acquired = false;        // a cold solve (no previous command to continue) that found one
-  bool reacquired_after_hold = false;  // a hold ran out: this target was acquired and is moved to
+  bool reacquired_after_hold = false;  // a hold ran out: the nearest solution found is moved to
   bool near_miss_followed = false;     // a reconfiguration within the follow limit: followed, flagged
   GoalChange goal = GoalChange::kNone;
   JointVector<double> q{};      // the goal to command: the last one commanded unless goal says otherwise

@@ -34,10 +34,11 @@ struct RuntimeOptions {
   // cycle's start; at most the IK period minus the warm-up (clamped).
   std::int64_t ik_deadline_ns = 2000000;
   ReconfigurationPolicy on_reconfiguration = ReconfigurationPolicy::kHold;
-  // kHold: a reconfiguration held this long (targets' arrival time) is acquired and moved to, flagged.
+  // kHold: after a reconfiguration held this long (targets' arrival time), the nearest solution
+  // found is moved to, flagged.
   std::int64_t hold_ns = kDefaultHoldNs;
   // A reconfiguration within this many step bounds of the last goal is followed, flagged, not
-  // held or moved to (1: none is).
+  // held or moved to (1: none is; at most kMaxFollowSteps).
   double follow_steps = kDefaultFollowSteps;
   ThreadSetup loop_thread{80, -1, 200000};
   ThreadSetup ik_thread{70, -1, 200000};
@@ -55,6 +56,7 @@ constexpr double kInStepFraction = 0.02;
 // A flagged move goes on to each new goal (setGoal) until the command is
 // this many steps from it; from there the goals are followed (followGoal).
 constexpr double kMergeSteps = 2.0;
+static_assert(kMergeSteps >= kMaxFollowSteps, "a near miss is a goal the loop follows");
 
 class Runtime {
  public:
@@ -128,6 +130,7 @@ class Runtime {
   bool any_target_ = false;
   bool rest_reported_ = false;        // the rest after the last watchdog stop went to the IK task
   bool reconfiguring_ = false;        // a flagged move: off the path, until in step with the goals
+  bool near_miss_ = false;            // that flag is a near miss's: the goals are followed, not moved to
   int in_step_ticks_ = 0;             // loop ticks in step since
   bool stopped_ = false;              // the watchdog stopped the command; no goal since
   bool manual_ = false;               // runCycle: the caller's clock
