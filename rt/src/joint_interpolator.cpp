@@ -208,7 +208,14 @@ void JointInterpolator::step(double dt) {
     for (int j = 0; j < m.num_joints; ++j) {
       if (m.joints[j].passive) continue;
       const Joint& jt = m.joints[j];
-      double wanted = std::clamp((sp_[j] - q_[j]) / dt, -vmax_[j], vmax_[j]);
+      // The setpoint's velocity, plus the approach to what is left of the
+      // gap after it: at most the speed from which the gap can still close
+      // without passing the setpoint (relative to it), so a command behind a
+      // moving setpoint catches up instead of swinging about it; on the
+      // setpoint (a gap that one tick closes) this is reaching it next tick.
+      const double gap = sp_[j] - q_[j] - sv_[j] * dt;
+      const double approach = std::min(std::abs(gap) / dt, approachSpeed(std::abs(gap), amax_[j], dt));
+      double wanted = std::clamp(sv_[j] + std::copysign(approach, gap), -vmax_[j], vmax_[j]);
       wanted = std::min(wanted, approachSpeed(jt.upper - q_[j], amax_[j], dt));
       wanted = std::max(wanted, -approachSpeed(q_[j] - jt.lower, amax_[j], dt));
       const double dv = amax_[j] * dt;
