@@ -252,6 +252,21 @@ bool Runtime::inStep() const {
   return withinStepBound(largestStep(model_, q.data(), i.goal().data(), continuity_));
 }
 
+bool Runtime::canMerge(const JointVector<double>& goal) const {
+  // Near the goal, and moving with the goals: a joint whose speed differs
+  // from theirs by dv overshoots by dv^2 / 2a when it matches it, and more
+  // than a step of that would take it out of step again at once.
+  const JointInterpolator& i = interpolator_;
+  if (largestStep(model_, i.position().data(), goal.data(), continuity_) > kMergeSteps) return false;
+  const double period = ik_period_ns_ * 1e-9;
+  for (int j = 0; j < model_.num_joints; ++j) {
+    if (model_.joints[j].passive) continue;
+    const double dv = i.velocity()[j] - (goal[j] - i.goal()[j]) / period;
+    if (dv * dv / (2.0 * i.accelerationLimit(j)) > stepBound(model_, j, continuity_)) return false;
+  }
+  return true;
+}
+
 void Runtime::takeGoal(const IkOutput& out) {
   switch (out.goal) {
     case GoalChange::kNone: return;  // the last goal stays
@@ -266,8 +281,7 @@ void Runtime::takeGoal(const IkOutput& out) {
       // until the command is in step again.
       // While a near miss's flag lasts, the goals after it are followed
       // too: the command is on the path, behind it by the near miss's lag.
-      if (!stopped_ && (!reconfiguring_ || near_miss_ ||
-                        largestStep(model_, interpolator_.position().data(), out.q.data(), continuity_) <= kMergeSteps)) {
+      if (!stopped_ && (!reconfiguring_ || near_miss_ || canMerge(out.q))) {
         interpolator_.followGoal(out.q.data(), ik_period_ns_ * 1e-9);
         if (out.goal == GoalChange::kFollowFlagged && !reconfiguring_) near_miss_ = true;
         if (out.goal == GoalChange::kFollowFlagged) reconfiguring_ = true, in_step_ticks_ = 0;

@@ -108,6 +108,8 @@ class Runtime {
   void ikCycle(std::int64_t woke_ns, const Deadline& deadline);
   // The loop takes an IK result's goal (GoalChange).
   void takeGoal(const IkOutput& out);
+  // Whether a flagged move can end in following `goal` (runtime.cpp).
+  bool canMerge(const JointVector<double>& goal) const;
   // During a flagged move, while a segment plays: whether the command is in step with it.
   bool inStep() const;
 
