@@ -199,7 +199,11 @@ void JointInterpolator::step(double dt) {
 
   if (following_) {
     segment_.t += dt;
-    if (segment_.t >= segment_.duration) following_ = false;  // arrived: approach the goal as setGoal does
+    // Arrived: approach the goal as setGoal does. Not on the tick it
+    // arrives (rounding decides which tick that is): the next goal, due
+    // then, continues from the setpoint at its velocity, not from the
+    // command, which may lag it.
+    if (segment_.t >= segment_.duration + 0.5 * dt) following_ = false;
   }
   if (braking_) {
     v_next = brake_v;

@@ -377,6 +377,60 @@ TEST_P(Interpolator, FollowsAPathOfGoalsInStepAndWithinEveryLimit) {
   }
 }
 
+// Goals that move off at a steady speed from where the command rests (every
+// arm joint at half its velocity limit): the command falls behind while it
+// accelerates, then catches up without passing them and swinging back,
+// every tick within every limit, and follows them.
+TEST_P(Interpolator, CatchesUpWithMovingGoalsWithoutSwingingAboutThem) {
+  const auto m = test::loadShipped(GetParam());
+  const InterpolatorOptions o;
+  const double period = 0.01;
+  std::mt19937_64 rng(11);
+  const JointVector<double> start = validConfiguration(*m, rng);
+  JointInterpolator ip(*m, o);
+  ASSERT_TRUE(ip.reset(start.data()));
+  TickChecker check(*m, ip, o);
+  // Every arm joint (none is coupled to another) away from its nearer
+  // limit; the line stays within the limits for the test's second.
+  JointVector<double> speed{};
+  for (int a = 0; a < m->num_arms; ++a)
+    for (int k = 0; k < kArmJoints; ++k) {
+      const int j = m->arms[a].joint[k];
+      const bool up = start[j] < 0.5 * (m->joints[j].lower + m->joints[j].upper);
+      speed[j] = (up ? 0.5 : -0.5) * ip.velocityLimit(j);
+    }
+  const auto goalAt = [&](double t) {
+    JointVector<double> g = start;
+    for (int j = 0; j < m->num_joints; ++j) g[j] += speed[j] * t;
+    return g;
+  };
+  JointVector<double> ahead_most{}, behind_most{};  // beyond and behind the goals' line (rad)
+  long tick = 0;
+  for (int k = 1; k <= 100; ++k) {
+    ASSERT_TRUE(ip.followGoal(goalAt(k * period).data(), period));
+    for (int i = 0; i < 10; ++i, ++tick) {
+      ip.step(kDt);
+      check.check(tick);
+      if (HasFatalFailure()) return;
+      const JointVector<double> line = goalAt((tick + 1) * kDt);
+      for (int j = 0; j < m->num_joints; ++j) {
+        if (speed[j] == 0.0) continue;
+        const double ahead = std::copysign(1.0, speed[j]) * (ip.position()[j] - line[j]);
+        ahead_most[j] = std::max(ahead_most[j], ahead);
+        behind_most[j] = std::max(behind_most[j], -ahead);
+      }
+    }
+  }
+  const JointVector<double> last = goalAt(100 * period);
+  for (int j = 0; j < m->num_joints; ++j) {
+    if (speed[j] == 0.0) continue;
+    const double step = ip.velocityLimit(j) * period;
+    EXPECT_GT(behind_most[j], step) << "joint " << j << ": the test needs the command to fall behind";
+    EXPECT_LT(ahead_most[j], 0.01 * step) << "joint " << j << " passed the goals";
+    EXPECT_LT(std::abs(ip.position()[j] - last[j]), 0.01 * step) << "joint " << j;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, Interpolator, ::testing::Values("justin", "lwr", "iiwa14"));
 
 }  // namespace

@@ -32,7 +32,11 @@
 //   from where it is, at its velocity, to the goal at the segment's mean
 //   velocity (a cubic), over the IK period, or longer where a joint's
 //   velocity limit needs it (every joint slowed together, so the path is
-//   kept). Each active joint aims at the setpoint's next position; the limits
+//   kept). Each active joint moves at the setpoint's velocity plus the
+//   approach to the rest of the gap that can still close at its
+//   acceleration limit without passing the setpoint (on the setpoint: its
+//   next position, reached in one tick), so a command behind a moving
+//   setpoint catches up instead of swinging about it; the limits
 //   above still apply. Once the setpoint has arrived and no new goal came,
 //   the goal is approached as by setGoal and reached exactly.
 // Allocation-free, bounded work per tick.

@@ -54,7 +54,8 @@ struct RuntimeOptions {
 // (hrik/solve/continuity.h), one step from the goal, for a whole IK period.
 constexpr double kInStepFraction = 0.02;
 // A flagged move goes on to each new goal (setGoal) until the command is
-// this many steps from it; from there the goals are followed (followGoal).
+// this many steps from it, every joint moving with the goals (Runtime::
+// canMerge); from there the goals are followed (followGoal).
 constexpr double kMergeSteps = 2.0;
 static_assert(kMergeSteps >= kMaxFollowSteps, "a near miss is a goal the loop follows");
 
