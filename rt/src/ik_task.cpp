@@ -128,10 +128,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     if (same_arms && !deadline.passed()) {
       const SolveResult& h = solver_.solve(targets, held_continuation_.data(), held_continuation_.data(), continued);
       iterations += h.iterations, restarts += h.restarts;
-      if (isValid(h.status)) {
-        held_continuation_ = h.q;
-        for (int a = 0; a < model_.num_arms; ++a) held_active_[a] = target.active[a], held_targets_[a] = target.pose[a];
-      }
+      if (isValid(h.status)) continueHold(h.q, target);
       if (consider(h)) best = &h;
     }
     if (!best) {
@@ -176,8 +173,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   const bool held = status == SolveStatus::kReconfiguration && out.goal == GoalChange::kNone;
   if (held && !held_) {
     held_since_ns_ = target.arrival_ns;
-    held_continuation_ = r->q;  // the hold's continuation starts at its first reconfiguration
-    for (int a = 0; a < model_.num_arms; ++a) held_active_[a] = target.active[a], held_targets_[a] = target.pose[a];
+    continueHold(r->q, target);  // the hold's continuation starts at its first reconfiguration
   }
   held_ = held;
   if (out.goal != GoalChange::kNone) {
@@ -194,6 +190,11 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     have_last_targets_ = true;
   }
   out.q = last_;  // the goal the loop commands
+}
+
+void IkTask::continueHold(const JointVector<double>& q, const TargetFrame& target) {
+  held_continuation_ = q;
+  for (int a = 0; a < model_.num_arms; ++a) held_active_[a] = target.active[a], held_targets_[a] = target.pose[a];
 }
 
 void IkTask::restartFrom(const double* q) {

@@ -278,13 +278,14 @@ void Runtime::takeGoal(const IkOutput& out) {
       // would demand more than the acceleration limits give, and the
       // command would swing about the path for seconds. A near miss is
       // followed too (its segment slowed to the velocity limits), flagged
-      // until the command is in step again.
-      // While a near miss's flag lasts, the goals after it are followed
-      // too: the command is on the path, behind it by the near miss's lag.
+      // until the command is in step again, and so are the goals after it
+      // while that flag lasts: the command is on the path, a little behind.
       if (!stopped_ && (!reconfiguring_ || near_miss_ || canMerge(out.q))) {
         interpolator_.followGoal(out.q.data(), ik_period_ns_ * 1e-9);
-        if (out.goal == GoalChange::kFollowFlagged && !reconfiguring_) near_miss_ = true;
-        if (out.goal == GoalChange::kFollowFlagged) reconfiguring_ = true, in_step_ticks_ = 0;
+        if (out.goal == GoalChange::kFollowFlagged) {
+          if (!reconfiguring_) near_miss_ = true;
+          reconfiguring_ = true, in_step_ticks_ = 0;
+        }
         return;
       }
       [[fallthrough]];

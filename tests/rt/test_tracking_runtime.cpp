@@ -600,6 +600,20 @@ JointVector<double> elbowMovedBy(const Model& m, const JointVector<double>& q, d
   return moved;
 }
 
+// The task acquires lwr's home TCP (target 1, arriving at 1 s) with a bent
+// elbow; t is set up to go on from there. Returns the goal.
+JointVector<double> acquireLwrHome(const Model& m, IkTask& task, TargetFrame& t) {
+  t = TargetFrame();
+  t.active[0] = true;
+  t.pose[0] = posesAt(m, TrayDemo(m).home())[0];
+  t.seq = 1, t.arrival_ns = 1000 * kMs;
+  IkOutput out;
+  task.run(t, nullptr, NeverDeadline(), out);
+  EXPECT_TRUE(out.acquired);
+  EXPECT_GT(std::abs(out.q[m.arms[0].joint[3]]), 0.3) << "the tests need a bent elbow";
+  return out.q;
+}
+
 // A near miss (a reconfiguration within follow_steps step bounds) is
 // followed, flagged, under either policy, and does not start a hold; a
 // larger one is held or moved to by the policy; with a follow limit of 1
@@ -607,20 +621,14 @@ JointVector<double> elbowMovedBy(const Model& m, const JointVector<double>& q, d
 TEST(IkTask, ANearMissIsFollowedFlaggedWhateverThePolicyALargerStepIsNot) {
   const auto model = test::loadShipped("lwr");
   const TrayDemo demo(*model);
-  const int elbow = model->arms[0].joint[3];
   for (double follow : {kDefaultFollowSteps, 1.0})
     for (ReconfigurationPolicy p : {ReconfigurationPolicy::kHold, ReconfigurationPolicy::kMove}) {
       SCOPED_TRACE(std::string(toString(p)) + ", follow " + std::to_string(follow));
       IkTask task(*model, SolverSettings(), demo.home().data(), p, kDefaultHoldNs, follow);
       TargetFrame t;
-      t.active[0] = true;
+      const JointVector<double> q0 = acquireLwrHome(*model, task, t);
+      ASSERT_FALSE(HasFailure());
       IkOutput out;
-      t.pose[0] = posesAt(*model, demo.home())[0];
-      t.seq = 1, t.arrival_ns = 1000 * kMs;
-      task.run(t, nullptr, NeverDeadline(), out);
-      ASSERT_TRUE(out.acquired);
-      const JointVector<double> q0 = out.q;
-      ASSERT_GT(std::abs(q0[elbow]), 0.3) << "the test needs a bent elbow";
 
       t.pose[0] = posesAt(*model, elbowMovedBy(*model, q0, 1.5))[0];
       t.seq = 2, t.arrival_ns += 10 * kMs;
@@ -719,14 +727,9 @@ TEST(IkTask, AHoldEndsOnTheNearestSolutionOfTheCurrentTarget) {
   const double bound = stepBound(*model, elbow, Continuity());
   IkTask task(*model, SolverSettings(), demo.home().data(), ReconfigurationPolicy::kHold);
   TargetFrame t;
-  t.active[0] = true;
+  const JointVector<double> q0 = acquireLwrHome(*model, task, t);
+  ASSERT_FALSE(HasFailure());
   IkOutput out;
-  t.pose[0] = posesAt(*model, demo.home())[0];
-  t.seq = 1, t.arrival_ns = 1000 * kMs;
-  task.run(t, nullptr, NeverDeadline(), out);
-  ASSERT_TRUE(out.acquired);
-  const JointVector<double> q0 = out.q;
-  ASSERT_GT(std::abs(q0[elbow]), 0.3) << "the test needs a bent elbow";
   const int held_targets = static_cast<int>(kDefaultHoldNs / (10 * kMs));
   for (int i = 0; i <= held_targets; ++i) {
     SCOPED_TRACE("target " + std::to_string(i));

@@ -115,6 +115,9 @@ class IkTask {
   bool holding() const { return held_; }
 
  private:
+  // The hold's continuation reached q, solving target.
+  void continueHold(const JointVector<double>& q, const TargetFrame& target);
+
   const Model& model_;
   Solver solver_;
   SolveResult tracking_result_{};  // the tracking solve's, kept while the continuation or a cold search runs
