@@ -201,6 +201,47 @@ TEST(ClosedFormEdges, SkewedShoulderArmAngleGapsMatchTheFeasibleSet) {
   EXPECT_GT(gaps, 1000);
 }
 
+// The elbow straight, to the last bit and nearly: every branch at every arm
+// angle reaches the target (the bend direction there is rounding, and a
+// frame built on it was not orthonormal: 0.25 mm off at the lwr's zero
+// configuration), and the direction taken there is the limit of the bend's
+// on the elbow's side.
+TEST(ClosedFormEdges, AStraightElbowReachesItsTargetOnEveryBranch) {
+  for (const char* name : {"lwr", "iiwa14", "justin"}) {
+    SCOPED_TRACE(name);
+    auto m = test::loadShipped(name);
+    std::mt19937_64 rng(7);
+    for (int a = 0; a < m->num_arms; ++a) {
+      const SrsGeometry& g = m->arms[a].geometry;
+      for (int i = 0; i < 200; ++i) {
+        ArmSample s = randomArmSample(*m, m->arms[a], rng);
+        const double offset = i % 4 == 0 ? 0.0 : (i % 2 ? 1.0 : -1.0) * std::pow(10.0, -4.0 - i % 10);
+        s.q[3] = g.reach_phase + offset;
+        s.tcp = armForwardKinematics(g, s.q.data());
+        for (int b = 0; b < kNumArmBranches; ++b)
+          for (double psi = -3.0; psi < 3.2; psi += 0.5) {
+            const ArmSolution<double> sol =
+                solveArm(g, Pose<double>(), s.tcp, ArmAlgorithm::kArmAngle, psi, ArmBranch::fromIndex(b));
+            ASSERT_TRUE(allFinite(sol));
+            if (!reachesTarget(sol.status)) continue;
+            const Pose<double> reached = armForwardKinematics(g, sol.q.data());
+            EXPECT_LT((reached.p - s.tcp.p).norm(), 1e-9) << "offset " << offset << " branch " << b;
+            EXPECT_LT(rotationDistance(reached.R, s.tcp.R), 1e-9) << "offset " << offset << " branch " << b;
+          }
+        // Just outside the straight zone, the bend's own direction against the limit taken inside it.
+        for (double side : {-1.0, 1.0}) {
+          const double q4 = g.reach_phase + side * 1e-5;
+          const Eigen::Vector3d v = g.e + rotationAbout<double>(g.axis[3], std::cos(q4), std::sin(q4)) * g.u;
+          const Eigen::Vector3d vh = v.normalized();
+          const Eigen::Vector3d ep = g.e - vh * vh.dot(g.e);
+          const Eigen::Vector3d limit = bendDirection<double>(g, vh, ep, 0.0, q4);
+          EXPECT_GT(ep.normalized().dot(limit), 1.0 - 1e-6) << side;
+        }
+      }
+    }
+  }
+}
+
 TEST(ClosedFormEdges, FullFeasibleSetHasNoBoundary) {
   FeasibleSet full;
   full.count = 1, full.interval[0] = {0.0, kPi};

@@ -90,6 +90,22 @@ ArmAngleFrame<T> armAngleFrame(const SrsGeometry& g, const Vec3<T>& d) {
   return f;
 }
 
+// The elbow's bend direction: the unit normal of v (unit vh) towards e,
+// ep = e - vh (vh . e) of norm epn. Near straight, ep is a difference of
+// nearly equal vectors and its direction is rounding, so the frame built on
+// it stops being orthonormal and the wrist misses its target; there the
+// direction's limit for the elbow's side of straight is taken instead,
+// (vh x axis 4) signed like q4 - reach_phase (any normal of v reaches the
+// target when the arm is straight).
+template <class T>
+HRIK_INLINE Vec3<T> bendDirection(const SrsGeometry& g, const Vec3<T>& vh, const Vec3<T>& ep, const T& epn,
+                                  const T& q4) {
+  if (valueOf(epn) > 1e-7 * g.e.norm()) return ep * T(1.0 / epn);
+  const double side = wrapAngle(valueOf(q4) - g.reach_phase) < 0.0 ? -1.0 : 1.0;
+  const Vec3<T> n = vh.cross(g.axis[3].cast<T>());
+  return n * T(side / finiteSqrt(T(n.squaredNorm())));
+}
+
 template <class T>
 HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget<T>& t, const ElbowStage<T>& el,
                                ArmAlgorithm algorithm, const T& value, int sign) {
@@ -147,7 +163,7 @@ HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget
       const Vec3<T> vh = el.v * T(1.0 / finiteSqrt(T(el.v.squaredNorm())));
       const Vec3<T> ep = e - vh * vh.dot(e);
       const T epn = finiteSqrt(T(ep.squaredNorm()));
-      const Vec3<T> nl = ep * T(1.0 / epn);
+      const Vec3<T> nl = bendDirection(g, vh, ep, epn, el.q4);
       Mat3<T> Fw, Fl;
       Fw << f.dh, m, f.dh.cross(m);
       Fl << vh, nl, vh.cross(nl);
