@@ -20,7 +20,15 @@ namespace {
 
 struct TrackingRun {
   int solves = 0, solved = 0, reconfigurations = 0, invalid = 0;
+  std::array<int, kMaxArms> elbow_flips{};  // changes of each arm's elbow sign from one command to the next
+  JointVector<double> last_command{};
 };
+
+int elbowSign(const Model& m, int a, const JointVector<double>& q) {
+  double qa[kArmJoints];
+  for (int k = 0; k < kArmJoints; ++k) qa[k] = q[m.arms[a].joint[k]];
+  return branchOf(m.arms[a].geometry, ArmAlgorithm::kArmAngle, qa).elbow;
+}
 
 // Tracks the TCPs of q(t), t in [0, duration], from q(0), every 10 ms, and
 // checks the step contract at every solve.
@@ -30,11 +38,15 @@ TrackingRun track(const Model& m, Solver& solver, Path&& q_of, double duration) 
   JointVector<double> command = q_of(0.0);
   std::array<Pose<double>, kMaxArms> previous = workloads::tcpPoses(m, command);
   TrackingRun run;
+  JointVector<double> last_step{};
   for (int k = 1; k * c.period <= duration + 1e-12; ++k) {
     const std::array<Pose<double>, kMaxArms> now = workloads::tcpPoses(m, q_of(k * c.period));
     std::array<const Pose<double>*, kMaxArms> t{}, p{};
     for (int a = 0; a < m.num_arms; ++a) t[a] = &now[a], p[a] = &previous[a];
-    const SolveResult& r = solver.solve(t.data(), command.data(), command.data(), p.data());
+    // The solve starts from the last step continued (as the daemon's IK task does).
+    JointVector<double> predicted = command;
+    for (int j = 0; j < m.num_joints; ++j) predicted[j] += last_step[j];
+    const SolveResult& r = solver.solve(t.data(), predicted.data(), command.data(), p.data());
     ++run.solves;
     const double step = largestStep(m, r.q.data(), command.data(), c);
     EXPECT_NEAR(r.step, step, 1e-12);
@@ -48,8 +60,12 @@ TrackingRun track(const Model& m, Solver& solver, Path&& q_of, double duration) 
     } else {
       ++run.invalid;
     }
-    if (isValid(r.status)) command = r.q, previous = now;
+    if (!isValid(r.status)) continue;
+    for (int a = 0; a < m.num_arms; ++a) run.elbow_flips[a] += elbowSign(m, a, r.q) != elbowSign(m, a, command);
+    for (int j = 0; j < m.num_joints; ++j) last_step[j] = r.status == SolveStatus::kSolved ? r.q[j] - command[j] : 0.0;
+    command = r.q, previous = now;
   }
+  run.last_command = command;
   return run;
 }
 
@@ -211,6 +227,30 @@ TEST_P(ArmTracking, SingleSingularCrossingsAndALimitApproachNeedNoReconfiguratio
     EXPECT_EQ(run.invalid, 0);
     EXPECT_EQ(run.reconfigurations, 0);
     EXPECT_EQ(run.solved, run.solves);
+  }
+}
+
+// The elbow through straight (joint 4 through 0, other joints bent off
+// their singularities): the arm crosses with the path, once. Near straight
+// the elbow's angle about the shoulder-wrist line swings with any target
+// motion; an arm angle seeded from it flipped the elbow back and forth and
+// left on the branch the path had left.
+TEST_P(ArmTracking, TheElbowCrossesStraightWithThePathOnce) {
+  auto m = test::loadShipped(GetParam());
+  Solver solver(*m);
+  ASSERT_TRUE(solver.valid());
+  const Arm& arm = m->arms[0];
+  const int j = arm.joint[3];
+  JointVector<double> q0 = bentMiddle(*m);
+  q0[arm.joint[2]] = 0.4, q0[arm.joint[4]] = -0.3;  // out of the plane of joints 2, 4, 6
+  for (double to : {-0.3, 0.3}) {
+    SCOPED_TRACE(to);
+    const Sweep sweep{m.get(), q0, j, -to, to, 2.0 * std::abs(to) / 0.1};
+    const TrackingRun run = track(*m, solver, sweep, sweep.duration + 0.5);
+    EXPECT_EQ(run.invalid, 0);
+    EXPECT_EQ(run.reconfigurations, 0);
+    EXPECT_EQ(run.elbow_flips[0], 1);
+    EXPECT_NEAR(run.last_command[j], to, 1e-6);
   }
 }
 

@@ -80,8 +80,15 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   solver_.setBudget(budget);
   const std::int64_t t0 = monotonicNs();
   // Acquiring: a cold solve, nothing to continue. Tracking: continue the last goal.
+  // Tracking starts where the last goal's motion continued leads, while the
+  // targets move (a target sent again is answered from the last goal, so
+  // the command stays still).
+  JointVector<double> predicted = last_;
+  if (have_last_step_ && previous_known && targetMotion(targets, previous, model_.num_arms) > 0.0)
+    for (int j = 0; j < model_.num_joints; ++j) predicted[j] += last_step_[j];
   const SolveResult* r = acquire ? &solver_.solve(targets, q_init)
-                                 : &solver_.solve(targets, q_init, last_.data(), previous_known ? previous : nullptr);
+                                 : &solver_.solve(targets, predicted.data(), last_.data(),
+                                                  previous_known ? previous : nullptr);
   SolveStatus status = r->status;
   int iterations = r->iterations, restarts = r->restarts;
   // A reconfiguration within follow_steps_ of the last goal: followed,
@@ -176,11 +183,14 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     continueHold(r->q, target);  // the hold's continuation starts at its first reconfiguration
   }
   held_ = held;
+  if (out.goal == GoalChange::kNone) have_last_step_ = false;  // the command stands: no motion to continue
   if (out.goal != GoalChange::kNone) {
     // A solution that differs from the last one only by rounding (a target
     // sent again) keeps the last one bit for bit: the command stays still.
     double change = 0.0;
     for (int j = 0; j < model_.num_joints; ++j) change = std::max(change, std::abs(r->q[j] - last_[j]));
+    have_last_step_ = out.goal == GoalChange::kFollow && change > kStillTolerance;
+    for (int j = 0; j < model_.num_joints; ++j) last_step_[j] = have_last_step_ ? r->q[j] - last_[j] : 0.0;
     if (change > kStillTolerance) last_ = r->q;
     else if (out.goal == GoalChange::kFollow) out.goal = GoalChange::kNone;
     for (int a = 0; a < model_.num_arms; ++a) {
@@ -202,6 +212,7 @@ void IkTask::restartFrom(const double* q) {
   applyPassiveCouplings(model_, last_.data());
   last_active_.fill(false);
   have_last_targets_ = false;
+  have_last_step_ = false;
   tracking_ = false;
   held_ = false;
 }

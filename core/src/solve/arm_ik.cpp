@@ -130,8 +130,8 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   criteria_.tracking = tracking && targetMotion(now, previous_target ? before : nullptr, 1) != 0.0;
   const double* seed = tracking ? criteria_.reference.data() : qa;
   ArmBranch own = branchOf(g, ArmAlgorithm::kArmAngle, seed);
-  double psi = tracking ? armAngleNearestElbow(g, criteria_.base, target, seed) : armAngleOf(g, seed);
-  if (tracking) seedNearReference(g, criteria_.base, target, continuation(), psi, own);
+  double psi = tracking ? armAngleNearestShoulder(g, criteria_.base, target, seed) : armAngleOf(g, seed);
+  if (tracking) seedNearReference(g, criteria_.base, target, continuation(), psi, own, qa);
   criteria_.branch = own;
   ArmSolution<double> best = refine(psi);
   bool found = withinLimits(best) && (!tracking || withinStepBound(armStep(best, continuation())));

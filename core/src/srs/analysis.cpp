@@ -105,6 +105,29 @@ double armAngleNearestElbow(const SrsGeometry& g, const Pose<double>& base, cons
   return armAngleAbout(g, prepareArmTarget(g, base, target).d, es);
 }
 
+namespace {
+// The sine of the elbow's bend below which its angle about the
+// shoulder-wrist line is too ill-conditioned to seed the arm angle with.
+constexpr double kStretchedZone = 0.25;
+}  // namespace
+
+double armAngleNearestShoulder(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                               const double* q) {
+  const Eigen::Vector3d v = g.e + rotateBy(g, 3, q[3], g.u);  // wrist minus shoulder at q1 = q2 = q3 = 0
+  const Eigen::Vector3d vh = v.normalized();
+  const Eigen::Vector3d ep = g.e - vh * vh.dot(g.e);
+  const double epn = ep.norm();
+  // Away from the stretched elbow the two agree to first order; the elbow
+  // is the one the arm's other callers measure.
+  if (epn > kStretchedZone * g.e.norm()) return armAngleNearestElbow(g, base, target, q);
+  Eigen::Vector3d bend = bendDirection(g, vh, ep, epn, q[3]);
+  for (int k = 2; k >= 0; --k) {
+    const SinCos c = fastSinCos(q[k]);
+    bend = rotateVector<double>(g.axis[k], c.cos, c.sin, bend);
+  }
+  return armAngleAbout(g, prepareArmTarget(g, base, target).d, bend);
+}
+
 double redundancyValueOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q) {
   const int j = fixedJointIndex(algorithm);
   return j >= 0 ? q[j] : armAngleOf(g, q);

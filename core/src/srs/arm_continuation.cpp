@@ -36,7 +36,9 @@ BranchMargins branchMargins(const SrsGeometry& g, const double* q) {
 }  // namespace
 
 void seedNearReference(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
-                       const ArmContinuation& c, double& psi, ArmBranch& branch) {
+                       const ArmContinuation& c, double& psi, ArmBranch& branch, const double* predicted) {
+  ArmContinuation expected = c;
+  if (predicted) std::copy(predicted, predicted + kArmJoints, expected.reference.begin());
   const BranchMargins m = branchMargins(g, c.reference.data());
   const bool flip_s = std::abs(m.shoulder) < kFlipZone, flip_e = std::abs(m.elbow) < kFlipZone,
              flip_w = std::abs(m.wrist) < kFlipZone;
@@ -53,7 +55,7 @@ void seedNearReference(const SrsGeometry& g, const Pose<double>& base, const Pos
           const double p = wrapAngle(psi0 + half_turn * kPi);
           const ArmSolution<double> s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, p, b);
           if (!reachesTarget(s.status)) continue;
-          const double d = armStep(s, c);
+          const double d = armStep(s, expected);
           if (d < best) best = d, psi = p, branch = b;
         }
 }

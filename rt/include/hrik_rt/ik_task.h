@@ -133,6 +133,11 @@ class IkTask {
   std::array<Pose<double>, kMaxArms> held_targets_{};
   std::array<bool, kMaxArms> held_active_{};
   JointVector<double> last_{};                  // the goal commanded last
+  // The last goal's step from the one before, when it was followed in step:
+  // the tracking solve starts from last_ plus it, the motion continued,
+  // which is what tells a singular crossing from a bounce back.
+  JointVector<double> last_step_{};
+  bool have_last_step_ = false;
   std::array<Pose<double>, kMaxArms> last_targets_{};
   std::array<bool, kMaxArms> last_active_{};
   bool have_last_targets_ = false;

@@ -109,6 +109,17 @@ double armAngleOf(const SrsGeometry& g, const double* q);
 double armAngleNearestElbow(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                             const double* q);
 
+// The arm angle for a new target whose shoulder rotation R1 R2 R3 is nearest
+// q's: the angle about the new shoulder-wrist line of q's bend direction (the
+// upper arm's part normal to q's own shoulder-wrist line). It is
+// armAngleNearestElbow away from the stretched elbow; near it, where the elbow
+// lies almost on the shoulder-wrist line and its angle about that line swings
+// with any target motion, the bend direction stays well defined (it only
+// turns by pi where the elbow passes through straight), so the arm keeps its
+// shoulder, and the branch choice sees the crossing.
+double armAngleNearestShoulder(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                               const double* q);
+
 // The redundancy parameter of q for an algorithm: q_i or the arm angle.
 double redundancyValueOf(const SrsGeometry& g, ArmAlgorithm algorithm, const double* q);
 

@@ -24,9 +24,14 @@ double armStep(const ArmSolution<double>& s, const ArmContinuation& c);
 // psi and branch: the reference's own on entry. Among that branch and the
 // ones a singular crossing next to the reference may continue on, at psi
 // (and psi + pi where the elbow may flip): the one whose closed form is
-// nearest the reference. Unchanged when the reference is near no crossing.
+// nearest `predicted` (the arm's joints where the caller expects them, e.g.
+// its last motion continued), or the reference if predicted is null. At a
+// crossing both continuations are about one step from the reference; only
+// the motion tells the path's from the bounce back. Unchanged when the
+// reference is near no crossing.
 void seedNearReference(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
-                       const ArmContinuation& c, double& psi, ArmBranch& branch);
+                       const ArmContinuation& c, double& psi, ArmBranch& branch,
+                       const double* predicted = nullptr);
 
 struct ArmLocalSearch {
   int samples = 24;      // arm angles per side of each centre

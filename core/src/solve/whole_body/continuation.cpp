@@ -43,7 +43,7 @@ bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const 
       limits.lower[k] = range.lower;
       limits.upper[k] = range.upper;
     }
-    double psi = armAngleNearestElbow(g, frames[arm.base_link], *targets[a], c.reference.data());
+    double psi = armAngleNearestShoulder(g, frames[arm.base_link], *targets[a], c.reference.data());
     ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, c.reference.data());
     // The previous arm angle and branch (continued through a crossing) first:
     // one closed form, and enough while the targets move slowly; else the scan.

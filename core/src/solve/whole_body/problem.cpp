@@ -80,13 +80,13 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
     if (d.tracking) {  // the elbow held, the branch continued through a crossing next to the last command
       double qa[kArmJoints];
       for (int k = 0; k < kArmJoints; ++k) qa[k] = d.held[arm.joint[k]];
-      psi = armAngleNearestElbow(arm.geometry, base, *d.target[a], qa);
+      psi = armAngleNearestShoulder(arm.geometry, base, *d.target[a], qa);
       ArmContinuation c;
       for (int k = 0; k < kArmJoints; ++k) {
         c.reference[k] = d.reference[arm.joint[k]];
         c.inv_step_bound[k] = structure_.inv_step_bound[arm.joint[k]];
       }
-      seedNearReference(arm.geometry, base, *d.target[a], c, psi, d.branch[a]);
+      seedNearReference(arm.geometry, base, *d.target[a], c, psi, d.branch[a], qa);
     }
     if (structure_.mapped[a]) psi = armVariableFor(a, psi, base);
   }
