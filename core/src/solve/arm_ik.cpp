@@ -123,7 +123,8 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   }
 
   // Warm start: the initial configuration's own branch and arm angle; when
-  // tracking, the previous command's, continued through a singular crossing.
+  // tracking, the previous command's, continued through a singular crossing
+  // the way the initial configuration (the caller's prediction) lies.
   const bool tracking = q_previous != nullptr;
   const Pose<double>* now[1] = {&target};
   const Pose<double>* before[1] = {previous_target};

@@ -83,7 +83,11 @@ class Solver {
   // the targets that command answered (c4; none if null). Given q_previous,
   // the solve tracks it: every joint within its step bound of q_previous
   // (settings.continuity), or kReconfiguration if no valid solution within
-  // the bound was found. Without it, a cold solve: nothing bounds the step.
+  // the bound was found; q_init is then where the caller expects the
+  // solution (q_previous plus its last step, say, as the daemon's IK task
+  // passes): at a singular crossing, where the path's continuation and the
+  // bounce back are both about a step away, the branch nearer q_init is
+  // taken. Without q_previous, a cold solve: nothing bounds the step.
   const SolveResult& solve(const Pose<double>* const* targets, const double* q_init,
                            const double* q_previous = nullptr,
                            const Pose<double>* const* previous_targets = nullptr);
