@@ -116,5 +116,14 @@ TEST(OptionsFile, OnlyCommentsSetNothing) {
   EXPECT_EQ(p.priority, 80);
 }
 
+TEST(OptionValues, ANumberListIsEveryItemANumber) {
+  std::vector<double> x;
+  ASSERT_TRUE(parseNumberList("1,2.5,-3e-1", &x));
+  EXPECT_EQ(x, (std::vector<double>{1.0, 2.5, -0.3}));
+  ASSERT_TRUE(parseNumberList("7", &x));
+  EXPECT_EQ(x, std::vector<double>{7.0});
+  for (const char* bad : {"", ",", "1,", ",1", "1,,2", "1,x", "1 ,2", "nan", "1,inf"}) EXPECT_FALSE(parseNumberList(bad, &x)) << bad;
+}
+
 }  // namespace
 }  // namespace hrik::tools

@@ -276,6 +276,18 @@ TEST(WholeBodyTracking, WristCentreAcrossJoint1AxisNeedsNoReconfiguration) {
   }
 }
 
+TEST(TrackingPaths, AKindListNamesEveryKindInOrder) {
+  std::vector<workloads::PathKind> kinds;
+  std::string error;
+  ASSERT_TRUE(workloads::pathKindsFromList("full-range,tame,singular,tame", &kinds, &error));
+  EXPECT_EQ(kinds, (std::vector<workloads::PathKind>{workloads::PathKind::kFullRange, workloads::PathKind::kTame,
+                                                     workloads::PathKind::kSingular, workloads::PathKind::kTame}));
+  for (const char* bad : {"", "tame,", ",tame", "tame,,singular", "tame,wild"}) {
+    EXPECT_FALSE(workloads::pathKindsFromList(bad, &kinds, &error)) << bad;
+    EXPECT_NE(error.find("is not tame, full-range or singular"), std::string::npos) << error;
+  }
+}
+
 TEST_P(Tracking, EveryStepOfRandomPathsIsWithinTheBoundOrFlagged) {
   auto m = test::loadShipped(GetParam());
   Solver solver(*m);

@@ -19,6 +19,19 @@ bool parseNumber(const std::string& s, double* out) {
   return true;
 }
 
+bool parseNumberList(const std::string& s, std::vector<double>* out) {
+  out->clear();
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = s.find(',', begin);
+    double v;
+    if (!parseNumber(s.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin), &v)) return false;
+    out->push_back(v);
+    if (comma == std::string::npos) return true;
+    begin = comma + 1;
+  }
+}
+
 bool parseInteger(const std::string& s, std::int64_t* out) {
   if (s.empty()) return false;
   char* end = nullptr;

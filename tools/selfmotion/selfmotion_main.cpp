@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -82,13 +81,7 @@ Options parseOptions(int argc, char** argv) {
 
 std::vector<double> parseNumbers(const std::string& text) {
   std::vector<double> x;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    double v;
-    if (!tools::parseNumber(item, &v)) badInput("--config: '" + item + "' is not a number");
-    x.push_back(v);
-  }
+  if (!tools::parseNumberList(text, &x)) badInput("--config: '" + text + "' is not a comma-separated list of numbers");
   return x;
 }
 

@@ -24,7 +24,6 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -66,14 +65,8 @@ Options parse(int argc, char** argv) {
     return true;
   });
   cli.custom("--kinds", [&](const std::string& v, std::string* error) {
-    o.kinds.clear();
-    std::stringstream list(v);
-    for (std::string k; std::getline(list, k, ',');) {
-      PathKind kind;
-      if (!pathKindFromName(k, &kind)) return *error = "'" + k + "' is not tame, full-range or singular", false;
-      o.kinds.push_back(kind);
-    }
-    return !o.kinds.empty() || (*error = "no kind", false);
+    std::string why;
+    return pathKindsFromList(v, &o.kinds, &why) || (*error = "a list of path kinds (" + why + ")", false);
   });
   cli.integer("--paths", &o.paths, 1, 100000);
   cli.number("--duration", &o.duration, 1.0, 1e6);
@@ -87,14 +80,10 @@ Options parse(int argc, char** argv) {
     return true;
   });
   cli.custom("--follow-steps", [&](const std::string& v, std::string* error) {
-    o.follow_steps.clear();
-    std::stringstream list(v);
-    for (std::string f; std::getline(list, f, ',');) {
-      double x;
-      if (!tools::parseNumber(f, &x) || !(x >= 1 && x <= rt::kMaxFollowSteps)) return *error = "numbers in [1, 2]", false;
-      o.follow_steps.push_back(x);
-    }
-    return !o.follow_steps.empty() || (*error = "no number", false);
+    const bool in_range = tools::parseNumberList(v, &o.follow_steps) &&
+                          std::all_of(o.follow_steps.begin(), o.follow_steps.end(),
+                                      [](double x) { return x >= 1 && x <= rt::kMaxFollowSteps; });
+    return in_range || (*error = "comma-separated numbers in [1, 2]", false);
   });
   cli.text("--markdown", &o.markdown);
   cli.parse(argc, argv);

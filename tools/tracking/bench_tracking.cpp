@@ -20,7 +20,6 @@
 #include <fstream>
 #include <functional>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -77,15 +76,8 @@ Options parse(int argc, char** argv) {
   cli.parse(argc, argv);
   o.kdl = !no_kdl;
   if (quick) o.paths = 1, o.duration = 5;
-  if (cli.given("--kinds")) {
-    o.kinds.clear();
-    std::stringstream s(kinds);
-    for (std::string k; std::getline(s, k, ',');) {
-      PathKind kind;
-      if (!pathKindFromName(k, &kind)) cli.fail("--kinds: '" + k + "' is not tame, full-range or singular");
-      o.kinds.push_back(kind);
-    }
-  }
+  std::string error;
+  if (cli.given("--kinds") && !pathKindsFromList(kinds, &o.kinds, &error)) cli.fail("--kinds: " + error);
   if (o.models.empty())
     for (const char* m : {"justin", "lwr", "iiwa14"}) o.models.push_back(std::string(HRIK_MODEL_DIR) + "/" + m + ".yaml");
   return o;

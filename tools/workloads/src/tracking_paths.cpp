@@ -51,6 +51,22 @@ bool pathKindFromName(std::string_view name, PathKind* out) {
   return false;
 }
 
+bool pathKindsFromList(std::string_view list, std::vector<PathKind>* out, std::string* error) {
+  out->clear();
+  for (;;) {
+    const std::size_t comma = list.find(',');
+    const std::string_view name = list.substr(0, comma);
+    PathKind kind;
+    if (!pathKindFromName(name, &kind)) {
+      *error = "'" + std::string(name) + "' is not tame, full-range or singular";
+      return false;
+    }
+    out->push_back(kind);
+    if (comma == std::string_view::npos) return true;
+    list.remove_prefix(comma + 1);
+  }
+}
+
 double JointPath::Wave::value(double tau) const {
   double s = 0;
   for (int i = 0; i < kTerms; ++i) s += amplitude[i] * std::sin(frequency[i] * tau + phase[i]);

@@ -23,6 +23,9 @@ namespace hrik::workloads {
 enum class PathKind : std::uint8_t { kTame, kFullRange, kSingular };
 const char* toString(PathKind k);
 bool pathKindFromName(std::string_view name, PathKind* out);
+// A comma-separated list of kinds ("tame,full-range"), in order, into out.
+// False, with what is wrong in error, for an unknown or empty kind or list.
+bool pathKindsFromList(std::string_view list, std::vector<PathKind>* out, std::string* error);
 inline constexpr PathKind kPathKinds[] = {PathKind::kTame, PathKind::kFullRange, PathKind::kSingular};
 
 struct PathOptions {
