@@ -83,9 +83,14 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   // Tracking starts where the last goal's motion continued leads, while the
   // targets move (a target sent again is answered from the last goal, so
   // the command stays still).
+  // An arm without a target is held where the last goal has it.
   JointVector<double> predicted = last_;
-  if (have_last_step_ && previous_known && targetMotion(targets, previous, model_.num_arms) > 0.0)
+  if (have_last_step_ && previous_known && targetMotion(targets, previous, model_.num_arms) > 0.0) {
     for (int j = 0; j < model_.num_joints; ++j) predicted[j] += last_step_[j];
+    for (int a = 0; a < model_.num_arms; ++a)
+      if (!target.active[a])
+        for (int k = 0; k < kArmJoints; ++k) predicted[model_.arms[a].joint[k]] = last_[model_.arms[a].joint[k]];
+  }
   const SolveResult* r = acquire ? &solver_.solve(targets, q_init)
                                  : &solver_.solve(targets, predicted.data(), last_.data(),
                                                   previous_known ? previous : nullptr);

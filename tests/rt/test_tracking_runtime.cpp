@@ -752,6 +752,42 @@ TEST(IkTask, AHoldEndsOnTheNearestSolutionOfTheCurrentTarget) {
   }
 }
 
+// Tracking starts from the last goal's motion continued; an arm whose target
+// stops coming is held exactly where the last goal has it, not carried on by
+// its last step, while the other arm's target goes on moving.
+TEST(IkTask, AnArmWithoutATargetStaysOnTheLastGoalWhileTheOtherMoves) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  IkTask task(*model, SolverSettings(), demo.home().data(), ReconfigurationPolicy::kHold);
+  const auto along = [&](int i) {  // both elbows bending at 0.3 rad/s
+    JointVector<double> q = demo.home();
+    for (int a = 0; a < model->num_arms; ++a) q[model->arms[a].joint[3]] += 0.003 * i;
+    applyPassiveCouplings(*model, q.data());
+    return q;
+  };
+  TargetFrame t;
+  for (int a = 0; a < model->num_arms; ++a) t.active[a] = true;
+  IkOutput out;
+  for (int i = 0; i < 10; ++i) {
+    t.pose = posesAt(*model, along(i));
+    ++t.seq, t.arrival_ns += 10 * kMs;
+    task.run(t, nullptr, NeverDeadline(), out);
+    ASSERT_EQ(out.status, TargetStatus::kSolved) << "target " << i;
+  }
+  const JointVector<double> last = out.q;
+  const Arm& left = model->arms[1];
+  ASSERT_GT(std::abs(last[left.joint[3]] - along(8)[left.joint[3]]), 0.002) << "the left elbow must be moving";
+  t.active[1] = false;
+  for (int i = 10; i < 40; ++i) {
+    SCOPED_TRACE("target " + std::to_string(i));
+    t.pose[0] = posesAt(*model, along(i))[0];
+    ++t.seq, t.arrival_ns += 10 * kMs;
+    task.run(t, nullptr, NeverDeadline(), out);
+    ASSERT_EQ(out.status, TargetStatus::kSolved);
+    for (int k = 0; k < kArmJoints; ++k) ASSERT_EQ(out.q[left.joint[k]], last[left.joint[k]]) << "joint " << k;
+  }
+}
+
 // A jump the tracking solve finds nothing for (the real-time variant does not
 // restart while tracking): the cold search in the same cycle finds it, and
 // it is a reconfiguration, held or moved to by the policy, rather than an
