@@ -79,11 +79,10 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   const SolveBudget budget{target.max_iterations, target.restarts, &deadline, acquire};
   solver_.setBudget(budget);
   const std::int64_t t0 = monotonicNs();
-  // Acquiring: a cold solve, nothing to continue. Tracking: continue the last goal.
-  // Tracking starts where the last goal's motion continued leads, while the
-  // targets move (a target sent again is answered from the last goal, so
-  // the command stays still).
-  // An arm without a target is held where the last goal has it.
+  // Acquiring: a cold solve, nothing to continue. Tracking: continue the last
+  // goal, starting from where its motion continued leads while the targets
+  // move (a target sent again is answered from the last goal, so the command
+  // stays still); an arm without a target stays where the last goal has it.
   JointVector<double> predicted = last_;
   if (have_last_step_ && previous_known && targetMotion(targets, previous, model_.num_arms) > 0.0) {
     for (int j = 0; j < model_.num_joints; ++j) predicted[j] += last_step_[j];
