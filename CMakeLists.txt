@@ -21,7 +21,12 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # sqrt inlines to one instruction without the errno path; no other math changes.
 add_compile_options(-fno-math-errno)
 if(HRIK_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # UBSan without its null and alignment checks: they instrument every reference binding and
+  # member access, which doubles the compile time of Eigen-heavy code; a null dereference still
+  # faults and ASan reports it with its stack, as does a misaligned vectorised Eigen access.
+  set(hrik_ubsan_skipped -fno-sanitize=null,alignment)
+  add_compile_options(-fsanitize=address,undefined ${hrik_ubsan_skipped} -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
