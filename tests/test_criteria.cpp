@@ -14,6 +14,8 @@
 #include "hrik/criteria/motion.h"
 #include "hrik/criteria/reach.h"
 #include "hrik/criteria/singularity.h"
+#include "hrik/criteria/tilt.h"
+#include "test_support.h"
 
 namespace hrik {
 namespace {
@@ -72,6 +74,32 @@ TEST(Criteria, EachActsWhereItSays) {
   c.weight_singular = 0.0;
   EXPECT_FALSE(singularityPenalty(0.1, c).active);
   EXPECT_EQ(singularityPenalty(0.1, c).value, 0.0);
+}
+
+// c5 while tracking acts below the last command's tilt (or the margin, the
+// lesser) with the margin's slope: never above it, so it does not push an
+// arm away from a singularity, only resists moving nearer.
+TEST(Criteria, ATiltActsOnlyBelowTheLastCommandsOwn) {
+  const Criteria c;
+  for (double floor : {c.tilt_margin, 0.2, 0.01}) {
+    expectSlopeMatches(
+        "c5 tilt", [&](double s) { return tiltPenalty(s, floor, c, TiltWeight::kArm); }, 0.0, 1.0, {floor});
+    EXPECT_FALSE(tiltPenalty(floor, floor, c, TiltWeight::kArm).active) << floor;
+    EXPECT_FALSE(tiltPenalty(floor + 0.1, floor, c, TiltWeight::kArm).active) << floor;
+    const Penalty<double> below = tiltPenalty(floor - 0.005, floor, c, TiltWeight::kWholeBody);
+    EXPECT_TRUE(below.active) << floor;
+    EXPECT_NEAR(below.value, c.weight_tilt_body * 0.005 / c.tilt_margin, 1e-12) << floor;
+  }
+  // The floors of a configuration: its own tilts where they are below the
+  // margin (joint 2 near 0 tilts the shoulder, joint 6 the wrist).
+  const auto model = test::loadShipped("lwr");
+  const SrsGeometry& g = model->arms[0].geometry;
+  const double bent[kArmJoints] = {0.3, 1.0, -0.2, 1.1, 0.4, 0.9, 0.1};
+  EXPECT_EQ(tiltFloors(g, bent, c), (TiltFloors{c.tilt_margin, c.tilt_margin}));
+  const double near_singular[kArmJoints] = {0.3, 0.02, -0.2, 1.1, 0.4, -0.05, 0.1};
+  const TiltFloors f = tiltFloors(g, near_singular, c);
+  EXPECT_NEAR(f[0], std::sin(0.02), 1e-9);
+  EXPECT_NEAR(f[1], std::sin(0.05), 1e-9);
 }
 
 TEST(Criteria, TheMotionWeightRisesWhileTheTargetsStandStill) {

@@ -129,6 +129,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   const Pose<double>* now[1] = {&target};
   const Pose<double>* before[1] = {previous_target};
   criteria_.tracking = tracking && targetMotion(now, previous_target ? before : nullptr, 1) != 0.0;
+  if (criteria_.tracking) criteria_.tilt_floor = tiltFloors(g, criteria_.reference.data(), weights_);
   const double* seed = tracking ? criteria_.reference.data() : qa;
   ArmBranch own = branchOf(g, ArmAlgorithm::kArmAngle, seed);
   double psi = tracking ? armAngleNearestShoulder(g, criteria_.base, target, seed) : armAngleOf(g, seed);

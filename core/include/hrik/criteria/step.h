@@ -7,10 +7,7 @@
 //                      with a small bound (a slow joint) is moved least;
 //   c6 step            linear in the step beyond step_margin of the bound:
 //                      LM pulls a step back before it leaves the bound;
-//   c5 while tracking  the arm's shoulder and wrist tilts (the two the arm
-//                      angle can change), each below tilt_margin on its own,
-//                      so a path is kept off the singularities where the
-//                      branch would have to flip (tilt.h callers).
+//   c5 while tracking  the arm's shoulder and wrist tilts (tilt.h).
 // The step is measured as the chord 2 sin(d/2) of the motion d, like c3, so
 // it is smooth and periodic.
 #include "hrik/criteria/criteria.h"
@@ -53,17 +50,6 @@ HRIK_INLINE Penalty<T> trackingMotionPenalty(const T& q, double reference, doubl
     p.value += negative ? T(-step.value) : step.value;
     p.slope += negative ? T(-step.slope) : step.slope;
   }
-  return p;
-}
-
-// c5 while tracking, of one tilt measure (a sine): linear below tilt_margin,
-// weight_tilt in the single arm, weight_tilt_body in the whole body.
-enum class TiltWeight : bool { kArm, kWholeBody };
-template <class T>
-HRIK_INLINE Penalty<T> tiltPenalty(const T& measure, const Criteria& c, TiltWeight which = TiltWeight::kArm) {
-  const double w = which == TiltWeight::kArm ? c.weight_tilt : c.weight_tilt_body;
-  Penalty<T> p = belowMargin(measure, c.tilt_margin, w);
-  p.active = p.active && w > 0.0;
   return p;
 }
 

@@ -25,6 +25,7 @@
 #include "hrik/criteria/motion.h"
 #include "hrik/criteria/singularity.h"
 #include "hrik/criteria/step.h"
+#include "hrik/criteria/tilt.h"
 #include "hrik/model/validity.h"
 #include "hrik/solve/budget.h"
 #include "hrik/solve/continuity.h"
@@ -79,6 +80,7 @@ struct ArmAngleCriteria {
   ArmLimits limits;
   std::array<double, kArmJoints> reference{};
   std::array<double, kArmJoints> inv_step_bound{};  // tracking: 1 / each joint's step bound
+  TiltFloors tilt_floor{};                           // tracking: the reference's (tilt.h)
   bool tracking = false;
 
   static constexpr int kResiduals = ArmLayout::size();
@@ -103,11 +105,10 @@ struct ArmAngleCriteria {
       r[ArmLayout::step(k)] = tracking ? stepPenalty(s.q[k], reference[k], inv_step_bound[k], c).value : T(0.0);
     }
     if (tracking) {
-      // The two tilts the arm angle moves, each on its own, so the elbow's
-      // (fixed by the target) cannot mask them.
       T tilt = T(0.0);
-      for (ArmSingularity which : {ArmSingularity::kShoulder, ArmSingularity::kWrist})
-        tilt += tiltPenalty(armAngleSingularityMeasure(*geometry, s.cos_q.data(), s.sin_q.data(), branch, which), c)
+      for (std::size_t i = 0; i < kTilts.size(); ++i)
+        tilt += tiltPenalty(armAngleSingularityMeasure(*geometry, s.cos_q.data(), s.sin_q.data(), branch, kTilts[i]),
+                            tilt_floor[i], c, TiltWeight::kArm)
                     .value;
       r[ArmLayout::singular()] = tilt;
     } else {

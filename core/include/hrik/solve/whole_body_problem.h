@@ -94,12 +94,12 @@ class WholeBodyProblem {
                     double* r) const;
   // c2 and c3/c4 of joint j at qv; false if it is beyond its limits.
   bool jointResiduals(int j, const JointVector<double>& qv, double* r) const;
-  // The rows whose function changes while tracking (criteria/step.h): a
-  // joint's c3 (+ c6), an arm's c5 (its singularity distance, or its
-  // shoulder and wrist tilts), and one tilt's penalty at cos/sin of the joints.
+  // The rows whose function changes while tracking (criteria/step.h,
+  // tilt.h): a joint's c3 (+ c6), an arm's c5 (its singularity distance, or
+  // its shoulder and wrist tilts), and tilt i's penalty at cos/sin of the joints.
   Penalty<double> motionRow(int j, double q) const;
   Penalty<double> singularRow(int a, const ArmSolution<double>& s) const;
-  Penalty<double> tiltOf(int a, ArmSingularity which, const double* cq, const double* sq) const;
+  Penalty<double> tiltOf(int a, int i, const double* cq, const double* sq) const;
   // Arm a's closed form at base for its LM variable u.
   ArmSolution<double> solveArmAt(int a, double u, const Pose<double>& base) const;
 

@@ -9,6 +9,7 @@
 #include "hrik/criteria/reach.h"
 #include "hrik/criteria/singularity.h"
 #include "hrik/criteria/step.h"
+#include "hrik/criteria/tilt.h"
 #include "hrik/solve/whole_body_problem.h"
 #include "hrik/srs/analysis.h"
 
@@ -20,17 +21,17 @@ Penalty<double> WholeBodyProblem::motionRow(int j, double q) const {
                         : motionPenalty(q, data_.reference[j], data_.motion_weight);
 }
 
-Penalty<double> WholeBodyProblem::tiltOf(int a, ArmSingularity which, const double* cq, const double* sq) const {
+Penalty<double> WholeBodyProblem::tiltOf(int a, int i, const double* cq, const double* sq) const {
   const Arm& arm = structure_.model->arms[a];
-  return tiltPenalty(armAngleSingularityMeasure(arm.geometry, cq, sq, data_.branch[a], which), structure_.criteria,
-                     TiltWeight::kWholeBody);
+  return tiltPenalty(armAngleSingularityMeasure(arm.geometry, cq, sq, data_.branch[a], kTilts[i]),
+                     data_.tilt_floor[a][i], structure_.criteria, TiltWeight::kWholeBody);
 }
 
 Penalty<double> WholeBodyProblem::singularRow(int a, const ArmSolution<double>& s) const {
   if (!data_.tracking) return singularityPenalty(s.singularity_distance, structure_.criteria);
   Penalty<double> sum;
-  for (ArmSingularity which : {ArmSingularity::kShoulder, ArmSingularity::kWrist}) {
-    const Penalty<double> p = tiltOf(a, which, s.cos_q.data(), s.sin_q.data());
+  for (std::size_t i = 0; i < kTilts.size(); ++i) {
+    const Penalty<double> p = tiltOf(a, int(i), s.cos_q.data(), s.sin_q.data());
     sum.value += p.value;
     sum.active = sum.active || p.active;
   }

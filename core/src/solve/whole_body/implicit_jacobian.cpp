@@ -119,11 +119,10 @@ void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const 
   const ArmSolution<double>& s = point_.arm[a];
   // While tracking the row is the sum of the two tilts (singularRow), each
   // differenced on its own; otherwise c5 of the smallest measure.
-  const ArmSingularity tilts[2] = {ArmSingularity::kShoulder, ArmSingularity::kWrist};
-  Penalty<double> tilt[2];
+  Penalty<double> tilt[kTilts.size()];
   Penalty<double> singular;
   if (data_.tracking) {
-    for (int i = 0; i < 2; ++i) tilt[i] = tiltOf(a, tilts[i], s.cos_q.data(), s.sin_q.data());
+    for (int i = 0; i < int(kTilts.size()); ++i) tilt[i] = tiltOf(a, i, s.cos_q.data(), s.sin_q.data());
     singular.active = tilt[0].active || tilt[1].active;
   } else {
     singular = singularRow(a, s);
@@ -154,8 +153,8 @@ void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const 
     if (!moves) continue;
     if (data_.tracking) {
       double slope = 0.0;
-      for (int i = 0; i < 2; ++i)
-        if (tilt[i].active) slope += (tiltOf(a, tilts[i], cp, sp).value - tilt[i].value) / h;
+      for (int i = 0; i < int(kTilts.size()); ++i)
+        if (tilt[i].active) slope += (tiltOf(a, i, cp, sp).value - tilt[i].value) / h;
       J(st.layout.singular(a), c) = slope;
       continue;
     }
