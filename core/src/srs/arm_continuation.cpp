@@ -66,31 +66,73 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   const double psi0 = psi;
   double best = 1e300;
   out.status = ArmStatus::kOutOfReach;  // until a sample is kept
+  // The best sample of each branch, over the whole scan and next to psi0.
+  struct BranchBest {
+    double psi = 0.0, step = 1e300;
+  };
+  std::array<BranchBest, kNumArmBranches> anywhere, near_start;
+  const auto keep = [&](double p, int b, const ArmSolution<double>& s, double d, bool near) {
+    if (d < best) best = d, psi = p, branch = ArmBranch::fromIndex(b), out = s;
+    if (d < anywhere[b].step) anywhere[b] = {p, d};
+    if (near && d < near_start[b].step) near_start[b] = {p, d};
+  };
   std::array<ArmSolution<double>, kNumArmBranches> all;
-  // Per branch, the best coarse sample; each is then rescanned finer (the
-  // step changes fast near singularities).
-  std::array<double, kNumArmBranches> coarse_psi{}, coarse_step;
-  coarse_step.fill(1e300);
-  const int n = std::max(1, search.samples);
-  const double h = search.window / n;
-  auto scan = [&](double centre, int count, double spacing, int only_branch) {
+  auto scan = [&](double centre, int count, double spacing, int only_branch, bool near) {
     for (int i = -count; i <= count; ++i) {
       const double p = wrapAngle(centre + spacing * i);
       solveArmAllBranches(g, base, target, ArmAlgorithm::kArmAngle, p, all);
       for (int b = 0; b < kNumArmBranches; ++b) {
         if (only_branch >= 0 && b != only_branch) continue;
         ArmSolution<double>& s = all[b];
-        if (!fitArmToLimits(s, limits)) continue;
-        const double d = armStep(s, c);
-        if (d < best) best = d, psi = p, branch = ArmBranch::fromIndex(b), out = s;
-        if (only_branch < 0 && d < coarse_step[b]) coarse_step[b] = d, coarse_psi[b] = p;
+        if (fitArmToLimits(s, limits)) keep(p, b, s, armStep(s, c), near);
       }
     }
   };
-  for (int half_turn = 0; half_turn < 2; ++half_turn) scan(psi0 + half_turn * kPi, n, h, -1);
-  const int fine = std::max(1, search.fine_samples);
+  const int n = std::max(1, search.samples), fine = std::max(1, search.fine_samples);
+  const double h = search.window / n, hf = h / fine;
+  for (int half_turn = 0; half_turn < 2; ++half_turn) scan(psi0 + half_turn * kPi, n, h, -1, false);
+  // Finer: next to psi0 on every branch (where a crossing continues), and
+  // around each promising branch's best.
+  scan(psi0, fine, hf, -1, true);
+  std::array<BranchBest, kNumArmBranches> coarse = anywhere;
   for (int b = 0; b < kNumArmBranches; ++b)
-    if (coarse_step[b] < 4.0 * std::max(best, 0.25)) scan(coarse_psi[b], fine, h / fine, b);
+    if (coarse[b].step < 4.0 * std::max(best, 0.25)) scan(coarse[b].psi, fine, hf, b, false);
+  // Next to a shoulder or wrist singularity a joint turns by up to pi over an
+  // arm-angle interval as narrow as the tilt, far below the fine spacing:
+  // golden-section searches within one fine spacing of those samples find
+  // where each branch's step is least.
+  // The search minimises the step with the joints' differences wrapped, so
+  // that a joint beyond its limits or a whole turn away does not hide the
+  // way down; each point is kept by its step within the limits.
+  const auto wrappedStepAt = [&](double p, int b) {
+    ArmSolution<double> s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, wrapAngle(p), ArmBranch::fromIndex(b));
+    if (!reachesTarget(s.status)) return 1e300;
+    double worst = 0.0;
+    for (int k = 0; k < kArmJoints; ++k)
+      worst = std::max(worst, std::abs(wrapAngle(s.q[k] - c.reference[k])) * c.inv_step_bound[k]);
+    if (fitArmToLimits(s, limits)) keep(wrapAngle(p), b, s, armStep(s, c), false);
+    return worst;
+  };
+  constexpr double kInvPhi = 0.6180339887498949;
+  const auto polish = [&](int b, double centre) {
+    double lo = centre - hf, hi = centre + hf;
+    double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+    double f1 = wrappedStepAt(x1, b), f2 = wrappedStepAt(x2, b);
+    for (int i = 0; i < search.polish_iterations; ++i) {
+      if (f1 <= f2) {
+        hi = x2, x2 = x1, f2 = f1;
+        x1 = hi - kInvPhi * (hi - lo), f1 = wrappedStepAt(x1, b);
+      } else {
+        lo = x1, x1 = x2, f1 = f2;
+        x2 = lo + kInvPhi * (hi - lo), f2 = wrappedStepAt(x2, b);
+      }
+    }
+  };
+  if (search.polish_iterations > 0)
+    for (int b = 0; b < kNumArmBranches; ++b) {
+      if (near_start[b].step < 1e300 && best > 0.0) polish(b, near_start[b].psi);
+      if (coarse[b].step < 4.0 * std::max(best, 0.25) && best > 0.0) polish(b, anywhere[b].psi);
+    }
   return best;
 }
 
