@@ -100,12 +100,13 @@ class WholeBodySolver {
   void restart(SolveResult& r);  // restarts.cpp
   // Tracking: the torso moved toward q_lm's within its step bound, or held
   // at q_previous's, each active arm at its closed form nearest q_previous's
-  // (continuation.cpp). True, with q, if every arm has one within the bound
-  // and q is valid.
-  bool continueLocally(const Pose<double>* const* targets, const double* q_previous, const double* q_lm,
-                       JointVector<double>& q) const;
+  // on the branch q_init's arm continues to (continuation.cpp). True, with q,
+  // if every arm has one within the bound and q is valid.
+  bool continueLocally(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+                       const double* q_lm, JointVector<double>& q) const;
   // q's torso given: each arm's nearest solution within the bound into q.
-  bool armsWithinBound(const Pose<double>* const* targets, const double* q_previous, JointVector<double>& q) const;
+  bool armsWithinBound(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
+                       JointVector<double>& q) const;
   // One LM run from x (counted into r.iterations). forget: the problem changed
   // since the last run (a new solve, other branches).
   void runLm(Variables& x, bool forget, SolveResult& r);

@@ -1,8 +1,9 @@
 // The whole body's local search while tracking: when LM's result leaves the
 // step bound (or is not valid), move the torso toward LM's torso by at most
 // its step bound (or hold it where the last command had it) and give each
-// arm the closed form nearest its last joints. Every joint then moves within
-// its bound, or the search says no.
+// arm the closed form nearest its last joints, on the branch q_init (the
+// motion continued) crosses to. Every joint then moves within its bound, or
+// the search says no.
 #include "hrik/solve/whole_body_solver.h"
 #include <algorithm>
 
@@ -10,21 +11,21 @@
 
 namespace hrik {
 
-bool WholeBodySolver::continueLocally(const Pose<double>* const* targets, const double* q_previous,
-                                      const double* q_lm, JointVector<double>& q) const {
+bool WholeBodySolver::continueLocally(const Pose<double>* const* targets, const double* q_init,
+                                      const double* q_previous, const double* q_lm, JointVector<double>& q) const {
   // The torso toward LM's first (it follows the targets' motion), then held.
   for (int held = 0; held < 2; ++held) {
     for (int j = 0; j < model_.num_joints; ++j) {
       const double b = stepBound(model_, j, continuity_);
       q[j] = held ? q_previous[j] : std::clamp(q_lm[j], q_previous[j] - b, q_previous[j] + b);
     }
-    if (armsWithinBound(targets, q_previous, q)) return true;
+    if (armsWithinBound(targets, q_init, q_previous, q)) return true;
   }
   return false;
 }
 
-bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const double* q_previous,
-                                      JointVector<double>& q) const {
+bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const double* q_init,
+                                      const double* q_previous, JointVector<double>& q) const {
   applyPassiveCouplings(model_, q.data());
   if (limitViolation(model_, q.data()) > 0.0) return false;
   LinkFrames<double> frames;
@@ -35,19 +36,21 @@ bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const 
     const SrsGeometry& g = arm.geometry;
     ArmContinuation c;
     ArmLimits limits;
+    double predicted[kArmJoints];
     for (int k = 0; k < kArmJoints; ++k) {
       const int j = arm.joint[k];
       c.reference[k] = q_previous[j];
+      predicted[k] = q_init[j];
       c.inv_step_bound[k] = 1.0 / stepBound(model_, j, continuity_);
       const JointRange range = jointLimits(model_, j, q.data());
       limits.lower[k] = range.lower;
       limits.upper[k] = range.upper;
     }
-    double psi = armAngleNearestShoulder(g, frames[arm.base_link], *targets[a], c.reference.data());
-    ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, c.reference.data());
-    // The previous arm angle and branch (continued through a crossing) first:
+    double psi = armAngleNearestShoulder(g, frames[arm.base_link], *targets[a], predicted);
+    ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, predicted);
+    // The predicted arm angle and branch (continued through a crossing) first:
     // one closed form, and enough while the targets move slowly; else the scan.
-    seedNearReference(g, frames[arm.base_link], *targets[a], c, psi, branch);
+    seedNearReference(g, frames[arm.base_link], *targets[a], c, psi, branch, predicted);
     ArmSolution<double> s = solveArm(g, frames[arm.base_link], *targets[a], ArmAlgorithm::kArmAngle, psi, branch);
     const bool seed_ok = reachesTarget(s.status) && fitArmToLimits(s, limits) && withinStepBound(armStep(s, c));
     if (!seed_ok &&

@@ -110,7 +110,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   if (q_previous != nullptr && (!best.valid() || !withinStepBound(largestStep(model_, r.q.data(), q_previous, continuity_))) &&
       !pastDeadline()) {
     JointVector<double> local{};  // zeros beyond num_joints, as every result
-    if (continueLocally(targets, q_previous, r.q.data(), local)) r.q = local, continued = true;  // 3. near the last command
+    if (continueLocally(targets, q_init, q_previous, r.q.data(), local)) r.q = local, continued = true;  // 3. near the last command
     if (!continued && !best.valid()) {  // 4. reach first: LM again without the tracking criteria
       problem_.stopTracking();
       x = x0;
