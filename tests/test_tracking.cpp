@@ -44,8 +44,8 @@ TrackingRun track(const Model& m, Solver& solver, Path&& q_of, double duration) 
     std::array<const Pose<double>*, kMaxArms> t{}, p{};
     for (int a = 0; a < m.num_arms; ++a) t[a] = &now[a], p[a] = &previous[a];
     // The solve starts from the last step continued (as the daemon's IK task does).
-    JointVector<double> predicted = command;
-    for (int j = 0; j < m.num_joints; ++j) predicted[j] += last_step[j];
+    JointVector<double> predicted{};
+    continueMotion(m, command.data(), last_step.data(), t.data(), predicted.data());
     const SolveResult& r = solver.solve(t.data(), predicted.data(), command.data(), p.data());
     ++run.solves;
     const double step = largestStep(m, r.q.data(), command.data(), c);

@@ -84,12 +84,8 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   // move (a target sent again is answered from the last goal, so the command
   // stays still); an arm without a target stays where the last goal has it.
   JointVector<double> predicted = last_;
-  if (have_last_step_ && previous_known && targetMotion(targets, previous, model_.num_arms) > 0.0) {
-    for (int j = 0; j < model_.num_joints; ++j) predicted[j] += last_step_[j];
-    for (int a = 0; a < model_.num_arms; ++a)
-      if (!target.active[a])
-        for (int k = 0; k < kArmJoints; ++k) predicted[model_.arms[a].joint[k]] = last_[model_.arms[a].joint[k]];
-  }
+  if (have_last_step_ && previous_known && targetMotion(targets, previous, model_.num_arms) > 0.0)
+    continueMotion(model_, last_.data(), last_step_.data(), targets, predicted.data());
   const SolveResult* r = acquire ? &solver_.solve(targets, q_init)
                                  : &solver_.solve(targets, predicted.data(), last_.data(),
                                                   previous_known ? previous : nullptr);

@@ -40,4 +40,17 @@ inline double largestStep(const Model& m, const double* q, const double* q_previ
 // joint moved exactly to its bound (a clamp) must not count as a jump.
 inline bool withinStepBound(double step) { return step <= 1.0 + 1e-9; }
 
+// Where a solve that tracks moving targets starts (its q_init): the last
+// solution moved on by its last step. At a singular crossing both
+// continuations are about one step from the last solution; the motion
+// continued tells the path's from the bounce back. An arm without a target
+// (targets[a] null) stays where the last solution has it.
+inline void continueMotion(const Model& m, const double* last, const double* last_step,
+                           const Pose<double>* const* targets, double* q_init) {
+  for (int j = 0; j < m.num_joints; ++j) q_init[j] = last[j] + last_step[j];
+  for (int a = 0; a < m.num_arms; ++a)
+    if (targets[a] == nullptr)
+      for (int k = 0; k < kArmJoints; ++k) q_init[m.arms[a].joint[k]] = last[m.arms[a].joint[k]];
+}
+
 }  // namespace hrik
