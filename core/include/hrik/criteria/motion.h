@@ -21,10 +21,6 @@ HRIK_INLINE Penalty<T> motionPenalty(const T& q, double reference, double weight
   return {(2.0 * weight) * sin_half, weight * cos_half, true};
 }
 
-// c3 + c4 for one solve: weight_motion, plus weight_motion_still scaled down
-// by how far the active targets moved since the previous ones (the largest
-// of position plus rotation over the arms). Only c3 without previous targets
-// (null, or null for an active arm).
 // How far the active targets moved since the previous ones: the largest of
 // position plus rotation over the arms; negative if unknown (no previous
 // targets, or none for an active arm).
@@ -41,6 +37,9 @@ inline double targetMotion(const Pose<double>* const* targets, const Pose<double
   return tcp_motion;
 }
 
+// c3 + c4 for one solve: weight_motion, plus weight_motion_still scaled down
+// by targetMotion. Only c3 without previous targets (null, or null for an
+// active arm).
 inline double motionWeight(const Criteria& c, const Pose<double>* const* targets,
                            const Pose<double>* const* previous_targets, int num_arms) {
   const double tcp_motion = targetMotion(targets, previous_targets, num_arms);
