@@ -2,13 +2,14 @@
 // c5 while tracking: the arm's shoulder and wrist tilts (sines: the two
 // singularity measures the arm angle changes), each on its own, so the
 // elbow's (fixed by the target) cannot mask them. Each acts below its floor,
-// the lesser of tilt_margin and the last command's own tilt, linear with
-// slope weight / tilt_margin. A solve so resists taking an arm nearer a
-// shoulder or wrist singularity than the last command was, where the
-// branch would have to flip, and never pushes it away from one: next to a
-// singularity the joints beside it turn fast for a small change of arm
-// angle, so pushing away takes a self-motion that leaves the step bound,
-// while the path itself may pass close by at its own, slow joint speeds.
+// linear with slope weight / tilt_margin. In the single arm the floor is
+// the lesser of tilt_margin and the last command's own tilt (tiltFloors): a
+// solve so resists taking the arm nearer a shoulder or wrist singularity
+// than the last command was, where the branch would have to flip, and never
+// pushes it away from one: next to a singularity the joints beside it turn
+// fast for a small change of arm angle, so pushing away takes a self-motion
+// that leaves the step bound, while the path itself may pass close by at
+// its own, slow joint speeds. The whole body keeps the margin (marginFloors).
 #include <array>
 #include <cmath>
 
@@ -31,6 +32,9 @@ inline TiltFloors tiltFloors(const SrsGeometry& g, const double* q, const Criter
     f[i] = std::min(c.tilt_margin, armAngleSingularityMeasure(g, cq, sq, b, kTilts[i]));
   return f;
 }
+
+// Floors at the margin itself, whatever the last command's tilts.
+inline TiltFloors marginFloors(const Criteria& c) { return {c.tilt_margin, c.tilt_margin}; }
 
 // One tilt's penalty below its floor: weight_tilt in the single arm,
 // weight_tilt_body in the whole body.

@@ -50,7 +50,7 @@ struct SolveData {
   std::array<bool, kMaxJoints> solved_by_arm{};        // joint written by an active arm's closed form
   double motion_weight = 0;                            // c3 + c4 for this solve
   bool tracking = false;                               // q_previous given: c3 per step bound, c6, c5 of the tilts
-  std::array<TiltFloors, kMaxArms> tilt_floor{};       // tracking: each arm's in the previous command (tilt.h)
+  std::array<TiltFloors, kMaxArms> tilt_floor{};       // tracking: each arm's tilt floors (tilt.h)
   std::array<double, kMaxArms> arc_centre{};           // a mapped arm's arc, by its centre where it was chosen
   std::array<Eigen::Vector3d, kMaxArms> wrist{};       // each active target's wrist centre, root frame
 };
