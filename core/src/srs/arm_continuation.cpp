@@ -100,10 +100,10 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   // Next to a shoulder or wrist singularity a joint turns by up to pi over an
   // arm-angle interval as narrow as the tilt, far below the fine spacing:
   // golden-section searches within one fine spacing of those samples find
-  // where each branch's step is least.
-  // The search minimises the step with the joints' differences wrapped, so
-  // that a joint beyond its limits or a whole turn away does not hide the
-  // way down; each point is kept by its step within the limits.
+  // where each branch's step is least. They minimise the step with the
+  // joints' differences wrapped, so that a joint beyond its limits or a
+  // whole turn away does not hide the way down; each point is kept by its
+  // step within the limits.
   const auto wrappedStepAt = [&](double p, int b) {
     ArmSolution<double> s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, wrapAngle(p), ArmBranch::fromIndex(b));
     if (!reachesTarget(s.status)) return 1e300;

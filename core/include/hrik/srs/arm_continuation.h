@@ -40,13 +40,14 @@ struct ArmLocalSearch {
   int polish_iterations = 30;  // golden-section steps within one fine spacing of the best sample
 };
 
-// Arm angles within window of psi and of psi + pi, every branch, then a
-// finer scan around each branch's best: the solution within the limits
-// nearest the reference, each rescanned branch's arm angle polished, into
-// psi, branch and out. Returns its armStep (> 1: none within the bound;
-// 1e300 and out.status kOutOfReach: none within the limits at all).
-// Bounded: at most 2 (2 samples + 1) + 8 (2 fine_samples + 1) closed forms
-// of all branches, then 8 (polish_iterations + 2) of one branch.
+// Arm angles within window of psi and of psi + pi, every branch, then finer
+// scans next to psi and around each promising branch's best, then a
+// golden-section polish of each branch's best next to psi and of each
+// promising branch's best: the solution within the limits nearest the
+// reference, into psi, branch and out. Returns its armStep (> 1: none within
+// the bound; 1e300 and out.status kOutOfReach: none within the limits at
+// all). Bounded: at most 2 (2 samples + 1) + 9 (2 fine_samples + 1) closed
+// forms of all branches, then 16 (polish_iterations + 2) of one branch.
 double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                           const ArmLimits& limits, const ArmContinuation& c, const ArmLocalSearch& search,
                           double& psi, ArmBranch& branch, ArmSolution<double>& out);
