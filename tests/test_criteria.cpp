@@ -96,7 +96,6 @@ TEST(Criteria, ATiltActsOnlyBelowTheLastCommandsOwn) {
   const SrsGeometry& g = model->arms[0].geometry;
   const double bent[kArmJoints] = {0.3, 1.0, -0.2, 1.1, 0.4, 0.9, 0.1};
   EXPECT_EQ(tiltFloors(g, bent, c), (TiltFloors{c.tilt_margin, c.tilt_margin}));
-  EXPECT_EQ(marginFloors(c), (TiltFloors{c.tilt_margin, c.tilt_margin}));
   const double near_singular[kArmJoints] = {0.3, 0.02, -0.2, 1.1, 0.4, -0.05, 0.1};
   const TiltFloors f = tiltFloors(g, near_singular, c);
   EXPECT_NEAR(f[0], std::sin(0.02), 1e-9);

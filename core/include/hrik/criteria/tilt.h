@@ -9,7 +9,7 @@
 // pushes it away from one: next to a singularity the joints beside it turn
 // fast for a small change of arm angle, so pushing away takes a self-motion
 // that leaves the step bound, while the path itself may pass close by at
-// its own, slow joint speeds. The whole body keeps the margin (marginFloors).
+// its own, slow joint speeds. The whole body's floor is the margin itself.
 #include <array>
 #include <cmath>
 
@@ -32,9 +32,6 @@ inline TiltFloors tiltFloors(const SrsGeometry& g, const double* q, const Criter
     f[i] = std::min(c.tilt_margin, armAngleSingularityMeasure(g, cq, sq, b, kTilts[i]));
   return f;
 }
-
-// Floors at the margin itself, whatever the last command's tilts.
-inline TiltFloors marginFloors(const Criteria& c) { return {c.tilt_margin, c.tilt_margin}; }
 
 // One tilt's penalty below its floor: weight_tilt in the single arm,
 // weight_tilt_body in the whole body.

@@ -6,7 +6,6 @@
 #include <array>
 
 #include "hrik/criteria/criteria.h"
-#include "hrik/criteria/tilt.h"
 #include "hrik/model/reach_bound.h"
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/derivatives.h"
@@ -50,7 +49,6 @@ struct SolveData {
   std::array<bool, kMaxJoints> solved_by_arm{};        // joint written by an active arm's closed form
   double motion_weight = 0;                            // c3 + c4 for this solve
   bool tracking = false;                               // q_previous given: c3 per step bound, c6, c5 of the tilts
-  std::array<TiltFloors, kMaxArms> tilt_floor{};       // tracking: each arm's tilt floors (tilt.h)
   std::array<double, kMaxArms> arc_centre{};           // a mapped arm's arc, by its centre where it was chosen
   std::array<Eigen::Vector3d, kMaxArms> wrist{};       // each active target's wrist centre, root frame
 };

@@ -23,8 +23,11 @@ Penalty<double> WholeBodyProblem::motionRow(int j, double q) const {
 
 Penalty<double> WholeBodyProblem::tiltOf(int a, int i, const double* cq, const double* sq) const {
   const Arm& arm = structure_.model->arms[a];
+  // Below the margin itself, not the last command's tilts (tilt.h): the
+  // whole body's tilts also move its torso, and with those floors its
+  // flagged solves doubled on tame paths (docs/tracking.md).
   return tiltPenalty(armAngleSingularityMeasure(arm.geometry, cq, sq, data_.branch[a], kTilts[i]),
-                     data_.tilt_floor[a][i], structure_.criteria, TiltWeight::kWholeBody);
+                     structure_.criteria.tilt_margin, structure_.criteria, TiltWeight::kWholeBody);
 }
 
 Penalty<double> WholeBodyProblem::singularRow(int a, const ArmSolution<double>& s) const {

@@ -18,6 +18,7 @@
 #include "hrik/criteria/motion.h"
 #include "hrik/criteria/reach.h"
 #include "hrik/criteria/singularity.h"
+#include "hrik/criteria/tilt.h"
 #include "hrik/srs/analysis.h"
 #include "hrik/srs/arm_rates.h"
 #include "jacobian_view.h"

@@ -55,10 +55,6 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
   // is the previous solution); with them the tilts would creep the null
   // space while nothing moves.
   d.tracking = q_previous != nullptr && targetMotion(targets, previous_targets, m.num_arms) != 0.0;
-  // The whole body's tilts act below the margin itself: they also move the
-  // torso, and with the last command's tilts as floors its flagged solves
-  // doubled on tame paths (docs/tracking.md).
-  d.tilt_floor.fill(marginFloors(structure_.criteria));
   std::fill(x, x + kMaxBodyParameters, 0.0);
   for (int i = 0; i < structure_.num_torso; ++i) x[i] = d.held[structure_.torso_joint[i]];
   for (int a = 0; a < m.num_arms; ++a) {
