@@ -4,10 +4,13 @@
 // search must still find the continuation within the step bound.
 #include <gtest/gtest.h>
 
+#include "hrik/solve/arm_ik.h"
 #include "hrik/solve/continuity.h"
+#include "hrik/model/kinematics.h"
 #include "hrik/srs/analysis.h"
 #include "hrik/srs/arm_continuation.h"
 #include "hrik/srs/arm_search.h"
+#include "hrik/workloads/tracking_paths.h"
 #include "test_support.h"
 
 namespace hrik {
@@ -16,17 +19,57 @@ namespace {
 // Tilts of at most this (radians of joint 2 or 6): the arm-angle interval
 // in which joints 1 and 3 (or 5 and 7) turn is about as narrow.
 constexpr double kTilt = 3e-4;
+// Elbow angles within this of straight: where the seed may flip the elbow.
+constexpr double kStraight = 0.2;
 
 struct NearSingularResult {
   int cases = 0, within_bound = 0;
 };
 
-// From a random configuration with joint 2 (shoulder) or 6 (wrist) within
-// kTilt of 0, the arm moves each joint by up to 0.3 of its step bound (the
-// tilt joint stays within kTilt). Its new TCP has a continuation within the
-// bound (the moved joints themselves); the search starts, as the solvers'
-// does, at the arm angle nearest the last joints' shoulder.
-NearSingularResult searchNextToSingularities(const char* model_name, const ArmLocalSearch& search) {
+// Which singularity a case sits next to.
+enum class Next { kShoulderOrWrist, kShoulder, kElbowAndShoulderOrWrist };
+
+// One case: the arm's last joints q, next to a shoulder (joint 2) or wrist
+// (joint 6) singularity, and its next joints: each moved by up to 0.3 of its
+// step bound, the tilt joint still within kTilt of 0. The next TCP has a
+// continuation within the bound (the moved joints themselves).
+struct NearSingularCase {
+  std::array<double, kArmJoints> q, next;
+};
+
+// Calls visit(case) for each of 1000 random draws with both q and next
+// within the limits.
+template <class Visit>
+void forEachCaseNextToASingularity(const Model& m, Next which, Visit&& visit) {
+  const Arm& arm = m.arms[0];
+  const Continuity continuity;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int n = 0; n < 1000; ++n) {
+    const int tilt_joint = which == Next::kShoulder || n % 2 == 0 ? 1 : 5;
+    // The elbow straight (its reach phase) too, where asked.
+    const bool straight = which == Next::kElbowAndShoulderOrWrist;
+    const double phase = arm.geometry.reach_phase;
+    NearSingularCase c;
+    c.q = test::armJoints(arm, test::randomConfiguration(m, rng));
+    c.q[tilt_joint] = kTilt * unit(rng);
+    if (straight) c.q[3] = phase + kStraight * unit(rng);
+    c.next = c.q;
+    for (int k = 0; k < kArmJoints; ++k) c.next[k] += 0.3 * unit(rng) * stepBound(m, arm.joint[k], continuity);
+    c.next[tilt_joint] = kTilt * unit(rng);
+    bool inside = true;
+    for (int k = 0; k < kArmJoints; ++k) {
+      const Joint& j = m.joints[arm.joint[k]];
+      inside = inside && c.next[k] >= j.lower && c.next[k] <= j.upper && c.q[k] >= j.lower && c.q[k] <= j.upper;
+    }
+    if (inside) visit(c);
+  }
+}
+
+// The local search from the arm angle nearest the last joints' shoulder (as
+// the solvers' starts), moved by start_offset radians either way.
+NearSingularResult searchNextToSingularities(const char* model_name, Next which, const ArmLocalSearch& search,
+                                             double start_offset = 0.0) {
   const auto model = test::loadShipped(model_name);
   const Model& m = *model;
   const Arm& arm = m.arms[0];
@@ -39,37 +82,25 @@ NearSingularResult searchNextToSingularities(const char* model_name, const ArmLo
     limits.upper[k] = m.joints[arm.joint[k]].upper;
     c.inv_step_bound[k] = 1.0 / stepBound(m, arm.joint[k], continuity);
   }
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   NearSingularResult out;
-  for (int n = 0; n < 1000; ++n) {
-    const int tilt_joint = n % 2 == 0 ? 1 : 5;
-    auto q = test::armJoints(arm, test::randomConfiguration(m, rng));
-    q[tilt_joint] = kTilt * unit(rng);
-    std::array<double, kArmJoints> next = q;
-    for (int k = 0; k < kArmJoints; ++k) next[k] += 0.3 * unit(rng) / c.inv_step_bound[k];
-    next[tilt_joint] = kTilt * unit(rng);
-    bool inside = true;
-    for (int k = 0; k < kArmJoints; ++k)
-      inside = inside && next[k] >= limits.lower[k] && next[k] <= limits.upper[k] && q[k] >= limits.lower[k] &&
-               q[k] <= limits.upper[k];
-    if (!inside) continue;
-    c.reference = q;
+  forEachCaseNextToASingularity(m, which, [&](const NearSingularCase& k) {
+    c.reference = k.q;
     const Pose<double> base = Pose<double>::Identity();
-    const Pose<double> target = armForwardKinematics(g, next.data());
-    double psi = armAngleNearestShoulder(g, base, target, q.data());
-    ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, q.data());
+    const Pose<double> target = armForwardKinematics(g, k.next.data());
+    const double side = out.cases % 2 == 0 ? 1.0 : -1.0;
+    double psi = armAngleNearestShoulder(g, base, target, k.q.data()) + side * start_offset;
+    ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, k.q.data());
     ArmSolution<double> s;
     const double step = nearestArmSolution(g, base, target, limits, c, search, psi, branch, s);
     ++out.cases;
     out.within_bound += withinStepBound(step);
-  }
+  });
   return out;
 }
 
 TEST(ArmLocalSearch, FindsTheContinuationNextToAShoulderOrWristSingularity) {
   for (const char* model : {"lwr", "iiwa14"}) {
-    const NearSingularResult r = searchNextToSingularities(model, ArmLocalSearch());
+    const NearSingularResult r = searchNextToSingularities(model, Next::kShoulderOrWrist, ArmLocalSearch());
     ASSERT_GT(r.cases, 500) << model;
     // Measured: 96 % on both arms (the rest within 1e-4 of a shoulder
     // singularity at an arm angle near 0); 9-12 % without the golden-section
@@ -77,6 +108,104 @@ TEST(ArmLocalSearch, FindsTheContinuationNextToAShoulderOrWristSingularity) {
     EXPECT_GE(r.within_bound, 0.9 * r.cases) << model;
     std::printf("%s: %d of %d continuations next to a singularity found within the bound\n", model,
                 r.within_bound, r.cases);
+  }
+}
+
+// Next to a shoulder singularity the arm angle nearest the last shoulder
+// moves by more than the target does (the elbow is almost on axis 1's line,
+// where a small motion turns the plane the arm angle is measured in): a
+// start 0.02 off, beyond the fine scan next to it, must still find the
+// crossing, which lies next to arm angle 0 or pi whatever the start.
+TEST(ArmLocalSearch, FindsTheShoulderCrossingFromAStartOffIt) {
+  for (const char* model : {"lwr", "iiwa14"}) {
+    const NearSingularResult r = searchNextToSingularities(model, Next::kShoulder, ArmLocalSearch(), 0.02);
+    ASSERT_GT(r.cases, 500) << model;
+    // Measured: 95-96 % on both arms; 47-50 % without the fine scans next to
+    // arm angles 0 and pi.
+    EXPECT_GE(r.within_bound, 0.9 * r.cases) << model;
+    std::printf("%s: %d of %d shoulder crossings found from a start 0.02 off\n", model, r.within_bound, r.cases);
+  }
+}
+
+// Next to a straight elbow the seed may take the elbow's flip, which turns
+// the arm angle by pi: from the seed's start, the search must still find a
+// shoulder or wrist crossing's narrow continuation on the other side.
+TEST(ArmLocalSearch, FindsTheCrossingNextToAStraightElbowFromTheSeedsStart) {
+  for (const char* model_name : {"lwr", "iiwa14"}) {
+    const auto model = test::loadShipped(model_name);
+    const Model& m = *model;
+    const Arm& arm = m.arms[0];
+    const SrsGeometry& g = arm.geometry;
+    const Continuity continuity;
+    ArmLimits limits;
+    ArmContinuation c;
+    for (int k = 0; k < kArmJoints; ++k) {
+      limits.lower[k] = m.joints[arm.joint[k]].lower;
+      limits.upper[k] = m.joints[arm.joint[k]].upper;
+      c.inv_step_bound[k] = 1.0 / stepBound(m, arm.joint[k], continuity);
+    }
+    NearSingularResult r;
+    forEachCaseNextToASingularity(m, Next::kElbowAndShoulderOrWrist, [&](const NearSingularCase& k) {
+      c.reference = k.q;
+      const Pose<double> base = Pose<double>::Identity();
+      const Pose<double> target = armForwardKinematics(g, k.next.data());
+      double psi = armAngleNearestShoulder(g, base, target, k.q.data());
+      ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, k.q.data());
+      seedNearReference(g, base, target, c, psi, branch, k.q.data());
+      ArmSolution<double> s;
+      ++r.cases;
+      r.within_bound += withinStepBound(nearestArmSolution(g, base, target, limits, c, ArmLocalSearch(), psi, branch, s));
+    });
+    ASSERT_GT(r.cases, 500) << model_name;
+    // Measured: 99 % on both arms; 91-92 % without the fine scan next to
+    // the start plus pi.
+    EXPECT_GE(r.within_bound, 0.97 * r.cases) << model_name;
+    std::printf("%s: %d of %d crossings next to a straight elbow found from the seed's start\n", model_name, r.within_bound, r.cases);
+  }
+}
+
+// The whole single-arm solve, warm-started from the last joints, continues
+// wherever its local search alone (from the same start) finds a
+// continuation: the warm start's LM trades the criteria and may carry the
+// arm angle far off, so the local search must start where the warm start
+// began, not where LM left it.
+TEST(ArmLocalSearch, TheArmSolverContinuesWhereverItsLocalSearchDoes) {
+  for (const char* model_name : {"lwr", "iiwa14"}) {
+    const auto model = test::loadShipped(model_name);
+    const Model& m = *model;
+    const Arm& arm = m.arms[0];
+    const SrsGeometry& g = arm.geometry;
+    const Continuity continuity;
+    ArmLimits limits;
+    ArmContinuation c;
+    for (int k = 0; k < kArmJoints; ++k) {
+      limits.lower[k] = m.joints[arm.joint[k]].lower;
+      limits.upper[k] = m.joints[arm.joint[k]].upper;
+      c.inv_step_bound[k] = 1.0 / stepBound(m, arm.joint[k], continuity);
+    }
+    ArmIkSolver solver(m, 0);
+    int found = 0, missed = 0;
+    forEachCaseNextToASingularity(m, Next::kShoulderOrWrist, [&](const NearSingularCase& k) {
+      JointVector<double> q{}, next{};
+      for (int i = 0; i < kArmJoints; ++i) q[arm.joint[i]] = k.q[i], next[arm.joint[i]] = k.next[i];
+      const Pose<double> last_target = workloads::tcpPoses(m, q)[0], target = workloads::tcpPoses(m, next)[0];
+      Pose<double> frames[kMaxLinks];
+      forwardKinematics(m, q.data(), frames);
+      const Pose<double>& base = frames[arm.base_link];
+      c.reference = k.q;
+      double psi = armAngleNearestShoulder(g, base, target, k.q.data());
+      ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, k.q.data());
+      seedNearReference(g, base, target, c, psi, branch, k.q.data());
+      ArmSolution<double> s;
+      if (!withinStepBound(nearestArmSolution(g, base, target, limits, c, ArmLocalSearch(), psi, branch, s))) return;
+      ++found;
+      missed += solver.solve(target, q.data(), q.data(), &last_target).status != SolveStatus::kSolved;
+    });
+    ASSERT_GT(found, 500) << model_name;
+    // Measured: none on both arms; 3-4 % with the local search started
+    // where the warm start's LM left the arm angle.
+    EXPECT_LE(missed, 0.01 * found) << model_name;
+    std::printf("%s: the solver missed %d of the %d continuations its local search finds\n", model_name, missed, found);
   }
 }
 

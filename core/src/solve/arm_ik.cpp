@@ -135,9 +135,17 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   double psi = tracking ? armAngleNearestShoulder(g, criteria_.base, target, seed) : armAngleOf(g, seed);
   if (tracking) seedNearReference(g, criteria_.base, target, continuation(), psi, own, qa);
   criteria_.branch = own;
+  const double psi_start = psi;
   ArmSolution<double> best = refine(psi);
   bool found = withinLimits(best) && (!tracking || withinStepBound(armStep(best, continuation())));
-  if (!found && tracking) found = continueLocally(psi, best);
+  if (!found && tracking) {
+    // From where the warm start began, next to the previous command: LM
+    // trades the criteria and may have carried the arm angle far from the
+    // narrow interval in which a crossing continues.
+    criteria_.branch = own;
+    psi = psi_start;
+    found = continueLocally(psi, best);
+  }
 
   // Complete search, coarse to fine from the initial arm angle, the initial
   // branch first; the first valid sample is polished by LM, kept if the

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hrik/math/fast_sincos.h"
+#include "hrik/solve/continuity.h"
 #include "hrik/srs/analysis.h"
 
 namespace hrik {
@@ -66,18 +67,20 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   const double psi0 = psi;
   double best = 1e300;
   out.status = ArmStatus::kOutOfReach;  // until a sample is kept
-  // The best sample of each branch, over the whole scan and next to psi0.
+  // The best sample of each branch, over the whole scan and next to each
+  // place where a crossing continues.
   struct BranchBest {
     double psi = 0.0, step = 1e300;
   };
-  std::array<BranchBest, kNumArmBranches> anywhere, near_start;
-  const auto keep = [&](double p, int b, const ArmSolution<double>& s, double d, bool near) {
+  using BranchBests = std::array<BranchBest, kNumArmBranches>;
+  BranchBests anywhere;
+  const auto keep = [&](double p, int b, const ArmSolution<double>& s, double d, BranchBests* near) {
     if (d < best) best = d, psi = p, branch = ArmBranch::fromIndex(b), out = s;
     if (d < anywhere[b].step) anywhere[b] = {p, d};
-    if (near && d < near_start[b].step) near_start[b] = {p, d};
+    if (near && d < (*near)[b].step) (*near)[b] = {p, d};
   };
   std::array<ArmSolution<double>, kNumArmBranches> all;
-  auto scan = [&](double centre, int count, double spacing, int only_branch, bool near) {
+  auto scan = [&](double centre, int count, double spacing, int only_branch, BranchBests* near) {
     for (int i = -count; i <= count; ++i) {
       const double p = wrapAngle(centre + spacing * i);
       solveArmAllBranches(g, base, target, ArmAlgorithm::kArmAngle, p, all);
@@ -90,27 +93,35 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   };
   const int n = std::max(1, search.samples), fine = std::max(1, search.fine_samples);
   const double h = search.window / n, hf = h / fine;
-  for (int half_turn = 0; half_turn < 2; ++half_turn) scan(psi0 + half_turn * kPi, n, h, -1, false);
-  // Finer: next to psi0 on every branch (where a crossing continues), and
+  for (int half_turn = 0; half_turn < 2; ++half_turn) scan(psi0 + half_turn * kPi, n, h, -1, nullptr);
+  // Finer, on every branch, next to where a crossing continues: psi0 and
+  // psi0 + pi (an elbow crossing turns the arm angle by pi) and, next to a
+  // shoulder singularity, arm angles 0 and pi (where the elbow meets axis
+  // 1's line, so where the shoulder's crossing lies whatever psi0 is); then
   // around each promising branch's best.
-  scan(psi0, fine, hf, -1, true);
-  std::array<BranchBest, kNumArmBranches> coarse = anywhere;
+  constexpr int kMaxCrossings = 4;
+  std::array<double, kMaxCrossings> crossing{psi0, psi0 + kPi, 0.0, kPi};
+  const int num_crossings = std::abs(branchMargins(g, c.reference.data()).shoulder) < kFlipZone ? 4 : 2;
+  std::array<BranchBests, kMaxCrossings> near;
+  for (int i = 0; i < num_crossings; ++i) scan(crossing[i], fine, hf, -1, &near[i]);
+  const BranchBests coarse = anywhere;
   for (int b = 0; b < kNumArmBranches; ++b)
-    if (coarse[b].step < 4.0 * std::max(best, 0.25)) scan(coarse[b].psi, fine, hf, b, false);
-  // Next to a shoulder or wrist singularity a joint turns by up to pi over an
-  // arm-angle interval as narrow as the tilt, far below the fine spacing:
-  // golden-section searches within one fine spacing of those samples find
-  // where each branch's step is least. They minimise the step with the
-  // joints' differences wrapped, so that a joint beyond its limits or a
-  // whole turn away does not hide the way down; each point is kept by its
-  // step within the limits.
+    if (coarse[b].step < 4.0 * std::max(best, 0.25)) scan(coarse[b].psi, fine, hf, b, nullptr);
+  if (withinStepBound(best) || search.polish_iterations <= 0) return best;
+  // None within the bound yet. Next to a shoulder or wrist singularity a
+  // joint turns by up to pi over an arm-angle interval as narrow as the
+  // tilt, far below the fine spacing: golden-section searches within one
+  // fine spacing of those samples find where each branch's step is least.
+  // They minimise the step with the joints' differences wrapped, so that a
+  // joint beyond its limits or a whole turn away does not hide the way down;
+  // each point is kept by its step within the limits.
   const auto wrappedStepAt = [&](double p, int b) {
     ArmSolution<double> s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, wrapAngle(p), ArmBranch::fromIndex(b));
     if (!reachesTarget(s.status)) return 1e300;
     double worst = 0.0;
     for (int k = 0; k < kArmJoints; ++k)
       worst = std::max(worst, std::abs(wrapAngle(s.q[k] - c.reference[k])) * c.inv_step_bound[k]);
-    if (fitArmToLimits(s, limits)) keep(wrapAngle(p), b, s, armStep(s, c), false);
+    if (fitArmToLimits(s, limits)) keep(wrapAngle(p), b, s, armStep(s, c), nullptr);
     return worst;
   };
   constexpr double kInvPhi = 0.6180339887498949;
@@ -128,11 +139,11 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
       }
     }
   };
-  if (search.polish_iterations > 0)
-    for (int b = 0; b < kNumArmBranches; ++b) {
-      if (near_start[b].step < 1e300 && best > 0.0) polish(b, near_start[b].psi);
-      if (coarse[b].step < 4.0 * std::max(best, 0.25) && best > 0.0) polish(b, anywhere[b].psi);
-    }
+  for (int b = 0; b < kNumArmBranches; ++b) {
+    for (int i = 0; i < num_crossings; ++i)
+      if (near[i][b].step < 1e300) polish(b, near[i][b].psi);
+    if (coarse[b].step < 4.0 * std::max(best, 0.25)) polish(b, anywhere[b].psi);
+  }
   return best;
 }
 

@@ -37,17 +37,19 @@ struct ArmLocalSearch {
   int samples = 24;      // arm angles per side of each centre
   double window = 0.3;   // radians of arm angle per side
   int fine_samples = 12;  // per side of each branch's best coarse sample, one coarse spacing wide
-  int polish_iterations = 30;  // golden-section steps within one fine spacing of the best sample
+  int polish_iterations = 20;  // golden-section steps within one fine spacing of the best sample
 };
 
 // Arm angles within window of psi and of psi + pi, every branch, then finer
-// scans next to psi and around each promising branch's best, then a
-// golden-section polish of each branch's best next to psi and of each
-// promising branch's best: the solution within the limits nearest the
-// reference, into psi, branch and out. Returns its armStep (> 1: none within
-// the bound; 1e300 and out.status kOutOfReach: none within the limits at
-// all). Bounded: at most 2 (2 samples + 1) + 9 (2 fine_samples + 1) closed
-// forms of all branches, then 16 (polish_iterations + 2) of one branch.
+// scans next to psi and psi + pi (and, next to a shoulder singularity, next
+// to arm angles 0 and pi, where the elbow meets axis 1's line) and around
+// each promising branch's best; only if none is within the bound, a
+// golden-section polish of each branch's best next to each of those places
+// and of each promising branch's best: the solution within the limits
+// nearest the reference, into psi, branch and out. Returns its armStep (> 1:
+// none within the bound; 1e300 and out.status kOutOfReach: none within the
+// limits at all). Bounded: at most 2 (2 samples + 1) + 12 (2 fine_samples + 1)
+// closed forms of all branches, then 40 (polish_iterations + 2) of one branch.
 double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                           const ArmLimits& limits, const ArmContinuation& c, const ArmLocalSearch& search,
                           double& psi, ArmBranch& branch, ArmSolution<double>& out);
