@@ -21,6 +21,7 @@ namespace {
 struct TrackingRun {
   int solves = 0, solved = 0, reconfigurations = 0, invalid = 0;
   std::array<int, kMaxArms> elbow_flips{};  // changes of each arm's elbow sign from one command to the next
+  std::array<double, kMaxArms> least_elbow_bend{};  // over the commands, |joint 4 - its straight angle|
   JointVector<double> last_command{};
 };
 
@@ -38,6 +39,7 @@ TrackingRun track(const Model& m, Solver& solver, Path&& q_of, double duration) 
   JointVector<double> command = q_of(0.0);
   std::array<Pose<double>, kMaxArms> previous = workloads::tcpPoses(m, command);
   TrackingRun run;
+  run.least_elbow_bend.fill(kPi);
   JointVector<double> last_step{};
   for (int k = 1; k * c.period <= duration + 1e-12; ++k) {
     const std::array<Pose<double>, kMaxArms> now = workloads::tcpPoses(m, q_of(k * c.period));
@@ -61,7 +63,12 @@ TrackingRun track(const Model& m, Solver& solver, Path&& q_of, double duration) 
       ++run.invalid;
     }
     if (!isValid(r.status)) continue;
-    for (int a = 0; a < m.num_arms; ++a) run.elbow_flips[a] += elbowSign(m, a, r.q) != elbowSign(m, a, command);
+    for (int a = 0; a < m.num_arms; ++a) {
+      run.elbow_flips[a] += elbowSign(m, a, r.q) != elbowSign(m, a, command);
+      const Arm& arm = m.arms[a];
+      run.least_elbow_bend[a] =
+          std::min(run.least_elbow_bend[a], std::abs(wrapAngle(r.q[arm.joint[3]] - arm.geometry.reach_phase)));
+    }
     for (int j = 0; j < m.num_joints; ++j) last_step[j] = r.status == SolveStatus::kSolved ? r.q[j] - command[j] : 0.0;
     command = r.q, previous = now;
   }
@@ -195,7 +202,7 @@ TEST(ArmAngleNearestElbow, HoldsTheArmWhereTheReferencePlaneTurns) {
 
 class Tracking : public ::testing::TestWithParam<const char*> {};
 // The single-arm solver's tracking criteria (c5 of the tilts) keep it off
-// the crossings; the whole body has no tilt criterion yet and may still
+// the crossings; the whole body's tilts move its torso too, and it may still
 // flag one (docs/tracking.md), so only the arm models are held to zero here.
 class ArmTracking : public ::testing::TestWithParam<const char*> {};
 
@@ -273,6 +280,29 @@ TEST(WholeBodyTracking, WristCentreAcrossJoint1AxisNeedsNoReconfiguration) {
     EXPECT_EQ(run.invalid, 0);
     EXPECT_EQ(run.reconfigurations, 0);
     EXPECT_EQ(run.solved, run.solves);
+  }
+}
+
+// The whole body, each arm in turn: a path that straightens its elbow
+// (joint 4 from 0.9 to 0.05 rad of straight) while the torso could keep it
+// bent. Driven straight, an elbow must bounce back, its angle turning like
+// the square root of the reach left, or flip: while tracking, the whole
+// body's c5 keeps it bent and moves the torso instead.
+TEST(WholeBodyTracking, KeepsAnElbowThePathStraightensBent) {
+  auto m = test::loadShipped("justin");
+  Solver solver(*m);
+  ASSERT_TRUE(solver.valid());
+  const JointVector<double> q0 = bentMiddle(*m);
+  for (int a = 0; a < m->num_arms; ++a) {
+    SCOPED_TRACE(a);
+    const Arm& arm = m->arms[a];
+    const double straight = arm.geometry.reach_phase;
+    const Sweep sweep{m.get(), q0, arm.joint[3], straight + 0.9, straight + 0.05, 0.85 / 0.3};
+    const TrackingRun run = track(*m, solver, sweep, sweep.duration + 0.5);
+    EXPECT_EQ(run.invalid, 0);
+    EXPECT_EQ(run.reconfigurations, 0);
+    // Measured: 0.37 rad on both arms; 0.27 without the elbow's c5.
+    EXPECT_GT(run.least_elbow_bend[a], 0.33);
   }
 }
 

@@ -9,7 +9,8 @@
 // pushes it away from one: next to a singularity the joints beside it turn
 // fast for a small change of arm angle, so pushing away takes a self-motion
 // that leaves the step bound, while the path itself may pass close by at
-// its own, slow joint speeds. The whole body's floor is the margin itself.
+// its own, slow joint speeds. The whole body's floor is the margin itself,
+// and it adds the elbow's bend (kBodyTilts).
 #include <array>
 #include <cmath>
 
@@ -21,6 +22,14 @@ namespace hrik {
 
 constexpr std::array<ArmSingularity, 2> kTilts = {ArmSingularity::kShoulder, ArmSingularity::kWrist};
 using TiltFloors = std::array<double, kTilts.size()>;
+
+// The whole body's tilts add the elbow's bend from straight (its sine): there
+// the torso moves the shoulder against the wrist, so it can keep the elbow
+// bent, and an elbow driven straight must bounce back (its angle turns like
+// the square root of the reach left) or flip. In the single arm the target
+// fixes the elbow, and no arm angle changes it.
+constexpr std::array<ArmSingularity, 3> kBodyTilts = {ArmSingularity::kShoulder, ArmSingularity::kWrist,
+                                                      ArmSingularity::kElbow};
 
 // The floors of an arm whose last command had the joints q (kArmJoints).
 inline TiltFloors tiltFloors(const SrsGeometry& g, const double* q, const Criteria& c) {

@@ -96,7 +96,7 @@ class WholeBodyProblem {
   bool jointResiduals(int j, const JointVector<double>& qv, double* r) const;
   // The rows whose function changes while tracking (criteria/step.h,
   // tilt.h): a joint's c3 (+ c6), an arm's c5 (its singularity distance, or
-  // its shoulder and wrist tilts), and tilt i's penalty at cos/sin of the joints.
+  // its shoulder, wrist and elbow tilts), and tilt i's penalty at cos/sin of the joints.
   Penalty<double> motionRow(int j, double q) const;
   Penalty<double> singularRow(int a, const ArmSolution<double>& s) const;
   Penalty<double> tiltOf(int a, int i, const double* cq, const double* sq) const;

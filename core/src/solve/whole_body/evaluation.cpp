@@ -26,14 +26,14 @@ Penalty<double> WholeBodyProblem::tiltOf(int a, int i, const double* cq, const d
   // Below the margin itself, not the last command's tilts (tilt.h): the
   // whole body's tilts also move its torso, and with those floors its
   // flagged solves doubled on tame paths (docs/tracking.md).
-  return tiltPenalty(armAngleSingularityMeasure(arm.geometry, cq, sq, data_.branch[a], kTilts[i]),
+  return tiltPenalty(armAngleSingularityMeasure(arm.geometry, cq, sq, data_.branch[a], kBodyTilts[i]),
                      structure_.criteria.tilt_margin, structure_.criteria, TiltWeight::kWholeBody);
 }
 
 Penalty<double> WholeBodyProblem::singularRow(int a, const ArmSolution<double>& s) const {
   if (!data_.tracking) return singularityPenalty(s.singularity_distance, structure_.criteria);
   Penalty<double> sum;
-  for (std::size_t i = 0; i < kTilts.size(); ++i) {
+  for (std::size_t i = 0; i < kBodyTilts.size(); ++i) {
     const Penalty<double> p = tiltOf(a, int(i), s.cos_q.data(), s.sin_q.data());
     sum.value += p.value;
     sum.active = sum.active || p.active;

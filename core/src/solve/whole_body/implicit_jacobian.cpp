@@ -118,13 +118,15 @@ bool WholeBodyProblem::armRateColumns(int a, JointRates& rates, const JacobianVi
 void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const JacobianView& J) const {
   const whole_body::Structure& st = structure_;
   const ArmSolution<double>& s = point_.arm[a];
-  // While tracking the row is the sum of the two tilts (singularRow), each
+  // While tracking the row is the sum of the tilts (singularRow), each
   // differenced on its own; otherwise c5 of the smallest measure.
-  Penalty<double> tilt[kTilts.size()];
+  Penalty<double> tilt[kBodyTilts.size()];
   Penalty<double> singular;
   if (data_.tracking) {
-    for (int i = 0; i < int(kTilts.size()); ++i) tilt[i] = tiltOf(a, i, s.cos_q.data(), s.sin_q.data());
-    singular.active = tilt[0].active || tilt[1].active;
+    for (int i = 0; i < int(kBodyTilts.size()); ++i) {
+      tilt[i] = tiltOf(a, i, s.cos_q.data(), s.sin_q.data());
+      singular.active = singular.active || tilt[i].active;
+    }
   } else {
     singular = singularRow(a, s);
   }
@@ -154,7 +156,7 @@ void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const 
     if (!moves) continue;
     if (data_.tracking) {
       double slope = 0.0;
-      for (int i = 0; i < int(kTilts.size()); ++i)
+      for (int i = 0; i < int(kBodyTilts.size()); ++i)
         if (tilt[i].active) slope += (tiltOf(a, i, cp, sp).value - tilt[i].value) / h;
       J(st.layout.singular(a), c) = slope;
       continue;
