@@ -442,6 +442,13 @@ TEST_F(ForwardKinematicsLimits, LimitViolation) {
   q[m.findJoint("left_arm_joint_2")] = 2.2;
   q[m.findJoint("right_arm_joint_7")] = -3.0;
   EXPECT_NEAR(limitViolation(m, q.data()), 2.2 - 120.0 * kPi / 180.0, 1e-9);
+  // Skipped joints do not count (the whole body's local search skips the
+  // arm joints its closed forms rewrite).
+  std::array<bool, kMaxJoints> skip{};
+  skip[m.findJoint("left_arm_joint_2")] = true;
+  EXPECT_NEAR(limitViolation(m, q.data(), skip.data()), 3.0 - 170.0 * kPi / 180.0, 1e-9);
+  skip[m.findJoint("right_arm_joint_7")] = true;
+  EXPECT_EQ(limitViolation(m, q.data(), skip.data()), 0.0);
 }
 
 }  // namespace

@@ -153,10 +153,12 @@ inline JointRangeSlopes jointLimitSlopes(const Model& m, int j, const double* q)
   return r;
 }
 
-// Largest violation of any joint limit (0 if all are respected), radians.
-inline double limitViolation(const Model& m, const double* q) {
+// Largest violation of any joint limit (0 if all are respected), radians;
+// skipping joint j where skip[j] (skip: null, or num_joints flags).
+inline double limitViolation(const Model& m, const double* q, const bool* skip = nullptr) {
   double worst = 0.0;
   for (int j = 0; j < m.num_joints; ++j) {
+    if (skip != nullptr && skip[j]) continue;
     const JointRange r = jointLimits(m, j, q);
     worst = std::max({worst, r.lower - q[j], q[j] - r.upper});
   }

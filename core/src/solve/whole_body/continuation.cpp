@@ -27,7 +27,14 @@ bool WholeBodySolver::continueLocally(const Pose<double>* const* targets, const 
 bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const double* q_init,
                                       const double* q_previous, JointVector<double>& q) const {
   applyPassiveCouplings(model_, q.data());
-  if (limitViolation(model_, q.data()) > 0.0) return false;
+  // The joints the arms' closed forms do not write (torso, passive, held
+  // arms) first: the others still hold LM's values, which the closed forms
+  // replace, so a limit LM overstepped there says nothing yet.
+  std::array<bool, kMaxJoints> by_arm{};
+  for (int a = 0; a < model_.num_arms; ++a)
+    if (targets[a] != nullptr)
+      for (int k = 0; k < kArmJoints; ++k) by_arm[model_.arms[a].joint[k]] = true;
+  if (limitViolation(model_, q.data(), by_arm.data()) > 0.0) return false;
   LinkFrames<double> frames;
   forwardKinematics(model_, q.data(), frames.data());
   for (int a = 0; a < model_.num_arms; ++a) {
