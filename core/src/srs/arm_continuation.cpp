@@ -80,12 +80,18 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
     if (near && d < (*near)[b].step) (*near)[b] = {p, d};
   };
   std::array<ArmSolution<double>, kNumArmBranches> all;
+  // Every branch (the closed forms share their stages), or only_branch's.
   auto scan = [&](double centre, int count, double spacing, int only_branch, BranchBests* near) {
     for (int i = -count; i <= count; ++i) {
       const double p = wrapAngle(centre + spacing * i);
+      if (only_branch >= 0) {
+        ArmSolution<double> s =
+            solveArm(g, base, target, ArmAlgorithm::kArmAngle, p, ArmBranch::fromIndex(only_branch));
+        if (fitArmToLimits(s, limits)) keep(p, only_branch, s, armStep(s, c), near);
+        continue;
+      }
       solveArmAllBranches(g, base, target, ArmAlgorithm::kArmAngle, p, all);
       for (int b = 0; b < kNumArmBranches; ++b) {
-        if (only_branch >= 0 && b != only_branch) continue;
         ArmSolution<double>& s = all[b];
         if (fitArmToLimits(s, limits)) keep(p, b, s, armStep(s, c), near);
       }
