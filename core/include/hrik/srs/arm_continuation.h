@@ -48,8 +48,9 @@ struct ArmLocalSearch {
 // and of each promising branch's best: the solution within the limits
 // nearest the reference, into psi, branch and out. Returns its armStep (> 1:
 // none within the bound; 1e300 and out.status kOutOfReach: none within the
-// limits at all). Bounded: at most 2 (2 samples + 1) + 12 (2 fine_samples + 1)
-// closed forms of all branches, then 40 (polish_iterations + 2) of one branch.
+// limits at all). Bounded: at most 2 (2 samples + 1) + 4 (2 fine_samples + 1)
+// closed forms of all branches, then 8 (2 fine_samples + 1) + 40
+// (polish_iterations + 2) of one branch.
 double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                           const ArmLimits& limits, const ArmContinuation& c, const ArmLocalSearch& search,
                           double& psi, ArmBranch& branch, ArmSolution<double>& out);
