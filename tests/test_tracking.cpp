@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include <random>
 
@@ -22,6 +23,7 @@ struct TrackingRun {
   int solves = 0, solved = 0, reconfigurations = 0, invalid = 0;
   std::array<int, kMaxArms> elbow_flips{};  // changes of each arm's elbow sign from one command to the next
   std::array<double, kMaxArms> least_elbow_bend{};  // over the commands, |joint 4 - its straight angle|
+  JointVector<double> least_limit_gap{};             // over the commands, each joint's to its nearer limit
   JointVector<double> last_command{};
 };
 
@@ -40,6 +42,7 @@ TrackingRun track(const Model& m, Solver& solver, Path&& q_of, double duration) 
   std::array<Pose<double>, kMaxArms> previous = workloads::tcpPoses(m, command);
   TrackingRun run;
   run.least_elbow_bend.fill(kPi);
+  run.least_limit_gap.fill(std::numeric_limits<double>::infinity());
   JointVector<double> last_step{};
   for (int k = 1; k * c.period <= duration + 1e-12; ++k) {
     const std::array<Pose<double>, kMaxArms> now = workloads::tcpPoses(m, q_of(k * c.period));
@@ -68,6 +71,10 @@ TrackingRun track(const Model& m, Solver& solver, Path&& q_of, double duration) 
       const Arm& arm = m.arms[a];
       run.least_elbow_bend[a] =
           std::min(run.least_elbow_bend[a], std::abs(wrapAngle(r.q[arm.joint[3]] - arm.geometry.reach_phase)));
+    }
+    for (int j = 0; j < m.num_joints; ++j) {
+      const JointRange lim = jointLimits(m, j, r.q.data());
+      run.least_limit_gap[j] = std::min(run.least_limit_gap[j], std::min(r.q[j] - lim.lower, lim.upper - r.q[j]));
     }
     for (int j = 0; j < m.num_joints; ++j) last_step[j] = r.status == SolveStatus::kSolved ? r.q[j] - command[j] : 0.0;
     command = r.q, previous = now;
@@ -303,6 +310,30 @@ TEST(WholeBodyTracking, KeepsAnElbowThePathStraightensBent) {
     EXPECT_EQ(run.reconfigurations, 0);
     // Measured: 0.37 rad on both arms; 0.27 without the elbow's c5.
     EXPECT_GT(run.least_elbow_bend[a], 0.33);
+  }
+}
+
+// The whole body, each arm in turn: a path that drives its wrist joint 6
+// to 0.02 rad of its upper limit while the torso and the arm angle could keep
+// it further off. There the path would need a self-motion faster than the
+// step bound next: while tracking, the whole body's c2 weighs the limits
+// more and keeps the joint off.
+TEST(WholeBodyTracking, KeepsAJointThePathDrivesOntoItsLimitOff) {
+  auto m = test::loadShipped("justin");
+  Solver solver(*m);
+  ASSERT_TRUE(solver.valid());
+  const JointVector<double> q0 = bentMiddle(*m);
+  for (int a = 0; a < m->num_arms; ++a) {
+    SCOPED_TRACE(a);
+    const int j = m->arms[a].joint[5];
+    const double to = m->joints[j].upper - 0.02;
+    const Sweep sweep{m.get(), q0, j, q0[j], to, (to - q0[j]) / 0.3};
+    const TrackingRun run = track(*m, solver, sweep, sweep.duration + 0.5);
+    EXPECT_EQ(run.invalid, 0);
+    EXPECT_EQ(run.reconfigurations, 0);
+    // Measured: 0.068 rad on both arms; 0.035 with the whole body's c2
+    // weighted as outside tracking.
+    EXPECT_GT(run.least_limit_gap[j], 0.05);
   }
 }
 

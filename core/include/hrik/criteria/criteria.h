@@ -53,6 +53,8 @@ struct Criteria {
   double weight_tilt = 30.0;                 // c5 while tracking (single arm), per tilt measure below the margin
   double weight_tilt_body = 3.0;             // the same in the whole body, where the tilts also pull the
                                              // torso (30 there doubles the reconfigurations: docs/tracking.md)
+  double weight_tracking_limits_body = 4.0;  // c2 while tracking, whole body: the torso lets arm joints drift
+                                             // onto their limits, where the path then cannot be followed
   // c1 targets by arm, root frame, metres (Eigen leaves a default vector uninitialised).
   std::array<Eigen::Vector3d, kMaxArms> elbow_points{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                                      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
@@ -89,6 +91,7 @@ inline constexpr CriteriaKey kCriteriaKeys[] = {
     {true, "c6_step", &Criteria::weight_step, 0.0, true, kNoUpperBound, false},
     {true, "c5_tracking_tilt", &Criteria::weight_tilt, 0.0, true, kNoUpperBound, false},
     {true, "c5_tracking_tilt_whole_body", &Criteria::weight_tilt_body, 0.0, true, kNoUpperBound, false},
+    {true, "c2_tracking_limits_whole_body", &Criteria::weight_tracking_limits_body, 0.0, true, kNoUpperBound, false},
 };
 
 // The criteria at a returned solution, each as the sum of its squared

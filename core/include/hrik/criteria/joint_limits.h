@@ -15,14 +15,27 @@ namespace hrik {
 // solver, whose complete search (not its LM) keeps results within the limits.
 enum class BeyondLimit : bool { kFlat, kSteep };
 
+// weight: c2's within the margin (weight_limits, or the whole body's while
+// tracking: limitWeight).
 template <class T>
-HRIK_INLINE Penalty<T> limitPenalty(const T& gap, const Criteria& c, BeyondLimit beyond = BeyondLimit::kSteep) {
-  Penalty<T> p = belowMargin(gap, c.limit_margin, c.weight_limits);
+HRIK_INLINE Penalty<T> limitPenalty(const T& gap, const Criteria& c, BeyondLimit beyond, double weight) {
+  Penalty<T> p = belowMargin(gap, c.limit_margin, weight);
   if (beyond == BeyondLimit::kSteep && gap < 0.0) {
     p.value += -c.weight_beyond_limit * gap;
-    p.slope = T(-(c.weight_limits / c.limit_margin + c.weight_beyond_limit));
+    p.slope = T(-(weight / c.limit_margin + c.weight_beyond_limit));
   }
   return p;
+}
+template <class T>
+HRIK_INLINE Penalty<T> limitPenalty(const T& gap, const Criteria& c, BeyondLimit beyond = BeyondLimit::kSteep) {
+  return limitPenalty(gap, c, beyond, c.weight_limits);
+}
+
+// c2's weight in the whole body: stronger while tracking, where the torso's
+// freedom lets an arm joint drift onto its limit and the path then needs a
+// self-motion faster than the step bound.
+inline double limitWeight(const Criteria& c, bool tracking) {
+  return tracking ? c.weight_tracking_limits_body : c.weight_limits;
 }
 
 // The gap of q to the nearer of fixed limits.

@@ -51,7 +51,8 @@ inline bool WholeBodyProblem::jointResiduals(int j, const JointVector<double>& q
   const WholeBodyLayout& L = structure_.layout;
   const JointRange lim = jointLimits(*structure_.model, j, qv.data());
   const double gap = limitGap(qv[j], lim.lower, lim.upper);
-  r[L.limit(j)] = limitPenalty(gap, structure_.criteria).value;
+  r[L.limit(j)] =
+      limitPenalty(gap, structure_.criteria, BeyondLimit::kSteep, limitWeight(structure_.criteria, data_.tracking)).value;
   if (!structure_.model->joints[j].passive)
     r[L.motion(j)] = motionRow(j, qv[j]).value;
   return gap >= 0.0;

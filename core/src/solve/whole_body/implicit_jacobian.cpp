@@ -212,7 +212,8 @@ void WholeBodyProblem::jointCriteriaColumns(const JointRates& rates, const Jacob
   const int num_columns = st.variables();
   for (int j = 0; j < m.num_joints; ++j) {
     const LimitGap gap = limitGapOf(m, j, q.data());
-    const Penalty<double> limit = limitPenalty(gap.gap, st.criteria);
+    const Penalty<double> limit =
+        limitPenalty(gap.gap, st.criteria, BeyondLimit::kSteep, limitWeight(st.criteria, data_.tracking));
     if (limit.active) {
       Eigen::Matrix<double, 1, kMaxBodyParameters> d_gap = gap.own * rates.row(j);
       if (gap.source >= 0) d_gap += gap.source_slope * rates.row(gap.source);
