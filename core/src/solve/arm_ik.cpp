@@ -138,13 +138,14 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   const double psi_start = psi;
   ArmSolution<double> best = refine(psi);
   bool found = withinLimits(best) && (!tracking || withinStepBound(armStep(best, continuation())));
+  // Later searches start where the warm start began when tracking, next to
+  // the previous command: LM trades the criteria and may have carried the
+  // arm angle far from the narrow interval in which a crossing continues.
+  const double search_start = tracking ? psi_start : psi;
   if (!found && tracking) {
-    // From where the warm start began, next to the previous command: LM
-    // trades the criteria and may have carried the arm angle far from the
-    // narrow interval in which a crossing continues.
-    criteria_.branch = own;
-    psi = psi_start;
-    found = continueLocally(psi, best);
+    double local_psi = search_start;
+    found = continueLocally(local_psi, best);
+    if (found) psi = local_psi;  // else best and psi stay LM's
   }
 
   // Complete search, coarse to fine from the initial arm angle, the initial
@@ -152,7 +153,8 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   // polish stays within the limits.
   if (!found) {
     r.searched = true;
-    const ArmSearchResult sr = searchArmAngle(g, criteria_.base, target, criteria_.limits, psi, own, options_.search_levels);
+    const ArmSearchResult sr = searchArmAngle(g, criteria_.base, target, criteria_.limits, search_start, own,
+                                             options_.search_levels);
     r.evaluations = sr.samples;
     if (sr.found) {
       found = true;
