@@ -27,7 +27,7 @@ criteria:
     c3_tracking_motion: 1   # c3 while tracking, per step bound of motion
     c6_step: 30             # tracking: per step bound beyond the margin
     c5_tracking_tilt: 30    # c5 while tracking (single arm): shoulder and wrist tilts
-    c5_tracking_tilt_whole_body: 3  # the same in the whole body
+    c5_tracking_tilt_whole_body: 3  # the same in the whole body, and the elbow's bend
     c2_tracking_limits_whole_body: 4  # c2 while tracking, whole body
   # c1 targets per arm name, root frame, metres, e.g.
   #   right: [0.3, -0.5, 0.8]

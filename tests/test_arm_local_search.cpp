@@ -66,6 +66,25 @@ void forEachCaseNextToASingularity(const Model& m, Next which, Visit&& visit) {
   }
 }
 
+// The arm's fixed limits and step bounds, as the solvers pass them to the
+// local search (each case sets the reference).
+struct SearchBounds {
+  ArmLimits limits;
+  ArmContinuation c;
+};
+
+SearchBounds searchBoundsOf(const Model& m) {
+  const Arm& arm = m.arms[0];
+  const Continuity continuity;
+  SearchBounds b;
+  for (int k = 0; k < kArmJoints; ++k) {
+    b.limits.lower[k] = m.joints[arm.joint[k]].lower;
+    b.limits.upper[k] = m.joints[arm.joint[k]].upper;
+    b.c.inv_step_bound[k] = 1.0 / stepBound(m, arm.joint[k], continuity);
+  }
+  return b;
+}
+
 // The local search from the arm angle nearest the last joints' shoulder (as
 // the solvers' starts), moved by start_offset radians either way.
 NearSingularResult searchNextToSingularities(const char* model_name, Next which, const ArmLocalSearch& search,
@@ -74,14 +93,9 @@ NearSingularResult searchNextToSingularities(const char* model_name, Next which,
   const Model& m = *model;
   const Arm& arm = m.arms[0];
   const SrsGeometry& g = arm.geometry;
-  const Continuity continuity;
-  ArmLimits limits;
-  ArmContinuation c;
-  for (int k = 0; k < kArmJoints; ++k) {
-    limits.lower[k] = m.joints[arm.joint[k]].lower;
-    limits.upper[k] = m.joints[arm.joint[k]].upper;
-    c.inv_step_bound[k] = 1.0 / stepBound(m, arm.joint[k], continuity);
-  }
+  SearchBounds bounds = searchBoundsOf(m);
+  const ArmLimits& limits = bounds.limits;
+  ArmContinuation& c = bounds.c;
   NearSingularResult out;
   forEachCaseNextToASingularity(m, which, [&](const NearSingularCase& k) {
     c.reference = k.q;
@@ -102,8 +116,7 @@ TEST(ArmLocalSearch, FindsTheContinuationNextToAShoulderOrWristSingularity) {
   for (const char* model : {"lwr", "iiwa14"}) {
     const NearSingularResult r = searchNextToSingularities(model, Next::kShoulderOrWrist, ArmLocalSearch());
     ASSERT_GT(r.cases, 500) << model;
-    // Measured: 96 % on both arms (the rest within 1e-4 of a shoulder
-    // singularity at an arm angle near 0); 9-12 % without the golden-section
+    // Measured: 96 % on both arms; 10-11 % without the golden-section
     // polish, which the 0.001 fine spacing cannot replace.
     EXPECT_GE(r.within_bound, 0.9 * r.cases) << model;
     std::printf("%s: %d of %d continuations next to a singularity found within the bound\n", model,
@@ -136,14 +149,9 @@ TEST(ArmLocalSearch, FindsTheCrossingNextToAStraightElbowFromTheSeedsStart) {
     const Model& m = *model;
     const Arm& arm = m.arms[0];
     const SrsGeometry& g = arm.geometry;
-    const Continuity continuity;
-    ArmLimits limits;
-    ArmContinuation c;
-    for (int k = 0; k < kArmJoints; ++k) {
-      limits.lower[k] = m.joints[arm.joint[k]].lower;
-      limits.upper[k] = m.joints[arm.joint[k]].upper;
-      c.inv_step_bound[k] = 1.0 / stepBound(m, arm.joint[k], continuity);
-    }
+    SearchBounds bounds = searchBoundsOf(m);
+    const ArmLimits& limits = bounds.limits;
+    ArmContinuation& c = bounds.c;
     NearSingularResult r;
     forEachCaseNextToASingularity(m, Next::kElbowAndShoulderOrWrist, [&](const NearSingularCase& k) {
       c.reference = k.q;
@@ -175,14 +183,9 @@ TEST(ArmLocalSearch, TheArmSolverContinuesWhereverItsLocalSearchDoes) {
     const Model& m = *model;
     const Arm& arm = m.arms[0];
     const SrsGeometry& g = arm.geometry;
-    const Continuity continuity;
-    ArmLimits limits;
-    ArmContinuation c;
-    for (int k = 0; k < kArmJoints; ++k) {
-      limits.lower[k] = m.joints[arm.joint[k]].lower;
-      limits.upper[k] = m.joints[arm.joint[k]].upper;
-      c.inv_step_bound[k] = 1.0 / stepBound(m, arm.joint[k], continuity);
-    }
+    SearchBounds bounds = searchBoundsOf(m);
+    const ArmLimits& limits = bounds.limits;
+    ArmContinuation& c = bounds.c;
     ArmIkSolver solver(m, 0);
     int found = 0, missed = 0;
     forEachCaseNextToASingularity(m, Next::kShoulderOrWrist, [&](const NearSingularCase& k) {

@@ -268,73 +268,81 @@ TEST_P(ArmTracking, TheElbowCrossesStraightWithThePathOnce) {
   }
 }
 
-// The whole body, each arm in turn: its wrist centre swept across joint 1's
-// axis (joint 4 at 0.9, joint 2 through about -0.45) while the other arm
-// and the torso hold. The arm angle's reference plane turns over there: a
+// One joint of an arm swept from `from` to `to`.
+struct ArmSweep {
+  int joint;
+  double from, to;
+};
+
+// The whole body, each of Justin's arms in turn from bentMiddle: the joint
+// sweep_of(model, arm, q0) names swept at 0.3 rad/s while the other arm and
+// the torso's path hold, then held for 0.5 s. Every solve must be valid and
+// none a reconfiguration; check(arm index, sweep, run) checks the rest.
+template <class SweepOf, class Check>
+void sweepEachArmOfJustin(SweepOf&& sweep_of, Check&& check) {
+  auto m = test::loadShipped("justin");
+  Solver solver(*m);
+  ASSERT_TRUE(solver.valid());
+  const JointVector<double> q0 = bentMiddle(*m);
+  for (int a = 0; a < m->num_arms; ++a) {
+    SCOPED_TRACE(a);
+    const ArmSweep s = sweep_of(*m, m->arms[a], q0);
+    const Sweep sweep{m.get(), q0, s.joint, s.from, s.to, std::abs(s.to - s.from) / 0.3};
+    const TrackingRun run = track(*m, solver, sweep, sweep.duration + 0.5);
+    EXPECT_EQ(run.invalid, 0);
+    EXPECT_EQ(run.reconfigurations, 0);
+    check(a, s, run);
+  }
+}
+
+// Its wrist centre swept across joint 1's axis (joint 4 at 0.9, joint 2
+// through about -0.45). The arm angle's reference plane turns over there: a
 // warm start at the same arm angle would swing joints 1 and 7.
 TEST(WholeBodyTracking, WristCentreAcrossJoint1AxisNeedsNoReconfiguration) {
-  auto m = test::loadShipped("justin");
-  Solver solver(*m);
-  ASSERT_TRUE(solver.valid());
-  const JointVector<double> q0 = bentMiddle(*m);
-  for (int a = 0; a < m->num_arms; ++a) {
-    SCOPED_TRACE(a);
-    const int j = m->arms[a].joint[1];
-    const double from = std::max(-0.7, m->joints[j].lower + 0.05), to = std::min(-0.2, m->joints[j].upper - 0.05);
-    ASSERT_LT(from, to);
-    const Sweep sweep{m.get(), q0, j, from, to, (to - from) / 0.3};
-    const TrackingRun run = track(*m, solver, sweep, sweep.duration + 0.5);
-    EXPECT_EQ(run.invalid, 0);
-    EXPECT_EQ(run.reconfigurations, 0);
-    EXPECT_EQ(run.solved, run.solves);
-  }
+  sweepEachArmOfJustin(
+      [](const Model& m, const Arm& arm, const JointVector<double>&) {
+        const int j = arm.joint[1];
+        return ArmSweep{j, std::max(-0.7, m.joints[j].lower + 0.05), std::min(-0.2, m.joints[j].upper - 0.05)};
+      },
+      [](int, const ArmSweep& s, const TrackingRun& run) {
+        EXPECT_LT(s.from, s.to);
+        EXPECT_EQ(run.solved, run.solves);
+      });
 }
 
-// The whole body, each arm in turn: a path that straightens its elbow
-// (joint 4 from 0.9 to 0.05 rad of straight) while the torso could keep it
-// bent. Driven straight, an elbow must bounce back, its angle turning like
-// the square root of the reach left, or flip: while tracking, the whole
-// body's c5 keeps it bent and moves the torso instead.
+// A path that straightens its elbow (joint 4 from 0.9 to 0.05 rad of
+// straight) while the torso could keep it bent. Driven straight, an elbow
+// must bounce back, its angle turning like the square root of the reach
+// left, or flip: while tracking, the whole body's c5 keeps it bent and
+// moves the torso instead.
 TEST(WholeBodyTracking, KeepsAnElbowThePathStraightensBent) {
-  auto m = test::loadShipped("justin");
-  Solver solver(*m);
-  ASSERT_TRUE(solver.valid());
-  const JointVector<double> q0 = bentMiddle(*m);
-  for (int a = 0; a < m->num_arms; ++a) {
-    SCOPED_TRACE(a);
-    const Arm& arm = m->arms[a];
-    const double straight = arm.geometry.reach_phase;
-    const Sweep sweep{m.get(), q0, arm.joint[3], straight + 0.9, straight + 0.05, 0.85 / 0.3};
-    const TrackingRun run = track(*m, solver, sweep, sweep.duration + 0.5);
-    EXPECT_EQ(run.invalid, 0);
-    EXPECT_EQ(run.reconfigurations, 0);
-    // Measured: 0.37 rad on both arms; 0.27 without the elbow's c5.
-    EXPECT_GT(run.least_elbow_bend[a], 0.33);
-  }
+  sweepEachArmOfJustin(
+      [](const Model&, const Arm& arm, const JointVector<double>&) {
+        const double straight = arm.geometry.reach_phase;
+        return ArmSweep{arm.joint[3], straight + 0.9, straight + 0.05};
+      },
+      [](int a, const ArmSweep&, const TrackingRun& run) {
+        // Measured: 0.37 rad on both arms; 0.27 without the elbow's c5.
+        EXPECT_GT(run.least_elbow_bend[a], 0.33);
+      });
 }
 
-// The whole body, each arm in turn: a path that drives its wrist joint 6
-// to 0.02 rad of its upper limit while the torso and the arm angle could keep
-// it further off. There the path would need a self-motion faster than the
-// step bound next: while tracking, the whole body's c2 weighs the limits
-// more and keeps the joint off.
+// A path that drives its wrist joint 6 to 0.02 rad of its upper limit
+// while the torso and the arm angle could keep it further off. There the
+// path would next need a self-motion faster than the step bound: while
+// tracking, the whole body's c2 weighs the limits more and keeps the joint
+// off.
 TEST(WholeBodyTracking, KeepsAJointThePathDrivesOntoItsLimitOff) {
-  auto m = test::loadShipped("justin");
-  Solver solver(*m);
-  ASSERT_TRUE(solver.valid());
-  const JointVector<double> q0 = bentMiddle(*m);
-  for (int a = 0; a < m->num_arms; ++a) {
-    SCOPED_TRACE(a);
-    const int j = m->arms[a].joint[5];
-    const double to = m->joints[j].upper - 0.02;
-    const Sweep sweep{m.get(), q0, j, q0[j], to, (to - q0[j]) / 0.3};
-    const TrackingRun run = track(*m, solver, sweep, sweep.duration + 0.5);
-    EXPECT_EQ(run.invalid, 0);
-    EXPECT_EQ(run.reconfigurations, 0);
-    // Measured: 0.068 rad on both arms; 0.035 with the whole body's c2
-    // weighted as outside tracking.
-    EXPECT_GT(run.least_limit_gap[j], 0.05);
-  }
+  sweepEachArmOfJustin(
+      [](const Model& m, const Arm& arm, const JointVector<double>& q0) {
+        const int j = arm.joint[5];
+        return ArmSweep{j, q0[j], m.joints[j].upper - 0.02};
+      },
+      [](int, const ArmSweep& s, const TrackingRun& run) {
+        // Measured: 0.068 rad on both arms; 0.035 with the whole body's c2
+        // weighted as outside tracking.
+        EXPECT_GT(run.least_limit_gap[s.joint], 0.05);
+      });
 }
 
 TEST(TrackingPaths, AKindListNamesEveryKindInOrder) {

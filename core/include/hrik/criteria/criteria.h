@@ -39,7 +39,8 @@ struct Criteria {
                                              // can hold an iterate just outside
   double still_scale = 0.01;                 // c4: TCP motion (m + rad) at which its extra weight halves
   double step_margin = 0.7;                  // c6 acts beyond this fraction of a joint's step bound
-  double tilt_margin = 0.5;                  // c5 while tracking: acts below this shoulder or wrist tilt (a sine)
+  double tilt_margin = 0.5;                  // c5 while tracking: acts below this shoulder or wrist tilt (a sine;
+                                             // whole body: and the elbow's bend)
   // Weights (0: the criterion is off).
   double weight_reach = 1e4;                 // per metre beyond the reach margin
   double weight_beyond_limit = 100.0;        // c2, per radian beyond a limit (steep: LM walks back)

@@ -1,6 +1,7 @@
 #pragma once
 // c2, joint limits: a joint `gap` radians from its nearer limit (negative
-// beyond it) costs weight_limits * (margin - gap) / margin within the margin
+// beyond it) costs weight_limits (while tracking in the whole body
+// weight_tracking_limits_body) * (margin - gap) / margin within the margin
 // and, for the solvers whose LM must walk back from beyond a limit, another
 // weight_beyond_limit per radian beyond it. Variable limits are evaluated at
 // the configuration at hand, so the gap also moves with the joint a limit

@@ -36,8 +36,9 @@ void seedNearReference(const SrsGeometry& g, const Pose<double>& base, const Pos
 struct ArmLocalSearch {
   int samples = 24;      // arm angles per side of each centre
   double window = 0.3;   // radians of arm angle per side
-  int fine_samples = 12;  // per side of each branch's best coarse sample, one coarse spacing wide
-  int polish_iterations = 20;  // golden-section steps within one fine spacing of the best sample
+  int fine_samples = 12;  // per side of each fine scan's centre (a crossing's place or a branch's
+                          // best coarse sample), one coarse spacing wide
+  int polish_iterations = 20;  // golden-section steps within one fine spacing of a fine scan's best
 };
 
 // Arm angles within window of psi and of psi + pi, every branch, then finer
@@ -45,8 +46,9 @@ struct ArmLocalSearch {
 // to arm angles 0 and pi, where the elbow meets axis 1's line) and around
 // each promising branch's best; only if none is within the bound, a
 // golden-section polish of each branch's best next to each of those places
-// and of each promising branch's best: the solution within the limits
-// nearest the reference, into psi, branch and out. Returns its armStep (> 1:
+// and of each promising branch's best. Into psi, branch and out: the first
+// sample found within the bound, else the one within the limits nearest the
+// reference of all the samples and polishes. Returns its armStep (> 1:
 // none within the bound; 1e300 and out.status kOutOfReach: none within the
 // limits at all). Bounded: at most 2 (2 samples + 1) + 4 (2 fine_samples + 1)
 // closed forms of all branches, then 8 (2 fine_samples + 1) + 40
