@@ -116,6 +116,13 @@ TEST(OptionsFile, OnlyCommentsSetNothing) {
   EXPECT_EQ(p.priority, 80);
 }
 
+TEST(OptionValues, AListSplitsAtEveryComma) {
+  EXPECT_EQ(splitList("a,bc,d"), (std::vector<std::string>{"a", "bc", "d"}));
+  EXPECT_EQ(splitList(""), std::vector<std::string>{""});
+  EXPECT_EQ(splitList("1,"), (std::vector<std::string>{"1", ""}));
+  EXPECT_EQ(splitList(",,"), (std::vector<std::string>{"", "", ""}));
+}
+
 TEST(OptionValues, ANumberListIsEveryItemANumber) {
   std::vector<double> x;
   ASSERT_TRUE(parseNumberList("1,2.5,-3e-1", &x));

@@ -19,17 +19,25 @@ bool parseNumber(const std::string& s, double* out) {
   return true;
 }
 
-bool parseNumberList(const std::string& s, std::vector<double>* out) {
-  out->clear();
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> items;
   std::size_t begin = 0;
   for (;;) {
     const std::size_t comma = s.find(',', begin);
-    double v;
-    if (!parseNumber(s.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin), &v)) return false;
-    out->push_back(v);
-    if (comma == std::string::npos) return true;
+    items.push_back(s.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
+    if (comma == std::string::npos) return items;
     begin = comma + 1;
   }
+}
+
+bool parseNumberList(const std::string& s, std::vector<double>* out) {
+  out->clear();
+  for (const std::string& item : splitList(s)) {
+    double v;
+    if (!parseNumber(item, &v)) return false;
+    out->push_back(v);
+  }
+  return true;
 }
 
 bool parseInteger(const std::string& s, std::int64_t* out) {

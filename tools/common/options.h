@@ -67,6 +67,9 @@ class Options {
 bool parseNumber(const std::string& s, double* out);
 // The whole number in `s` (all of it, in range), decimal.
 bool parseInteger(const std::string& s, std::int64_t* out);
+// The items of the comma-separated list `s`, empty ones included ("" is one
+// empty item, "1," two): the one list syntax of every option that takes one.
+std::vector<std::string> splitList(const std::string& s);
 // The comma-separated numbers in `s` ("0.5,1,2"), each as parseNumber reads
 // it, into out; false for an empty list or item, or one that is no number.
 bool parseNumberList(const std::string& s, std::vector<double>* out);

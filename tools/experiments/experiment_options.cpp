@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
 #include <type_traits>
 
 #include "hrik/workloads/hard_targets.h"
@@ -26,9 +25,7 @@ const char* kUsage =
 template <class T>
 bool parseList(const std::string& s, std::vector<T>* out, std::string* error, bool allow_none = false) {
   std::vector<T> v;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
+  for (const std::string& item : tools::splitList(s)) {
     if (allow_none && item == "none") {
       v.push_back(static_cast<T>(kNoGuess));
       continue;
@@ -42,7 +39,6 @@ bool parseList(const std::string& s, std::vector<T>* out, std::string* error, bo
     }
     v.push_back(static_cast<T>(d));
   }
-  if (v.empty()) return *error = "a non-empty list", false;
   *out = v;
   return true;
 }
