@@ -85,6 +85,16 @@ SearchBounds searchBoundsOf(const Model& m) {
   return b;
 }
 
+// Where the solvers' local search starts while tracking toward `target`
+// from the last joints c.reference: the arm angle nearest their shoulder
+// and their branch, continued through a crossing as the seed does.
+void trackingStart(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                   const ArmContinuation& c, double* psi, ArmBranch* branch) {
+  *psi = armAngleNearestShoulder(g, base, target, c.reference.data());
+  *branch = branchOf(g, ArmAlgorithm::kArmAngle, c.reference.data());
+  seedNearReference(g, base, target, c, *psi, *branch, c.reference.data());
+}
+
 // The local search from the arm angle nearest the last joints' shoulder (as
 // the solvers' starts), moved by start_offset radians either way.
 NearSingularResult searchNextToSingularities(const char* model_name, Next which, const ArmLocalSearch& search,
@@ -157,9 +167,9 @@ TEST(ArmLocalSearch, FindsTheCrossingNextToAStraightElbowFromTheSeedsStart) {
       c.reference = k.q;
       const Pose<double> base = Pose<double>::Identity();
       const Pose<double> target = armForwardKinematics(g, k.next.data());
-      double psi = armAngleNearestShoulder(g, base, target, k.q.data());
-      ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, k.q.data());
-      seedNearReference(g, base, target, c, psi, branch, k.q.data());
+      double psi;
+      ArmBranch branch;
+      trackingStart(g, base, target, c, &psi, &branch);
       ArmSolution<double> s;
       ++r.cases;
       r.within_bound += withinStepBound(nearestArmSolution(g, base, target, limits, c, ArmLocalSearch(), psi, branch, s));
@@ -196,9 +206,9 @@ TEST(ArmLocalSearch, TheArmSolverContinuesWhereverItsLocalSearchDoes) {
       forwardKinematics(m, q.data(), frames);
       const Pose<double>& base = frames[arm.base_link];
       c.reference = k.q;
-      double psi = armAngleNearestShoulder(g, base, target, k.q.data());
-      ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, k.q.data());
-      seedNearReference(g, base, target, c, psi, branch, k.q.data());
+      double psi;
+      ArmBranch branch;
+      trackingStart(g, base, target, c, &psi, &branch);
       ArmSolution<double> s;
       if (!withinStepBound(nearestArmSolution(g, base, target, limits, c, ArmLocalSearch(), psi, branch, s))) return;
       ++found;
