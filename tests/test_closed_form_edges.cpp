@@ -2,6 +2,9 @@
 // values, the closed-form feasible set against a sampled k, never NaN.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "hrik/srs/analysis.h"
 #include "test_support.h"
 
@@ -255,6 +258,32 @@ TEST(ClosedFormEdges, ZeroVectorInTheTwoAxisSubproblemStaysFinite) {
   const TwoAngles<double> r = twoAngles<double>(wa, wb, zero, zero, 1);
   EXPECT_TRUE(std::isfinite(r.a.angle) && std::isfinite(r.b.angle) && std::isfinite(r.k));
   EXPECT_TRUE(std::isfinite(r.b.axis_distance) && std::isfinite(r.singular_distance));
+}
+
+// The singularity measures' distance-only subproblem is the full one's
+// singular_distance to the bit, on random axes and on nearly degenerate ones
+// (wa nearly parallel to wb, p nearly on wb, q where the branches merge).
+TEST(ClosedFormEdges, TheTwoAxisDistanceAloneIsTheFullSubproblemsOwn) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto unit = [&] { return Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized(); };
+  std::uniform_real_distribution<double> scale(-12.0, 0.0);
+  int compared = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double tiny = std::pow(10.0, scale(rng));
+    const Vec3<double> wa = unit();
+    const Vec3<double> wb = i % 4 == 1 ? Vec3<double>((wa + tiny * unit()).normalized()) : unit();
+    const Vec3<double> p = i % 4 == 2 ? Vec3<double>(wb + tiny * unit()) : Vec3<double>(unit() * 0.4);
+    // On the circle of p about wb (the subproblem's solvable case) or off it.
+    const Vec3<double> q = i % 4 == 3 ? Vec3<double>(Eigen::AngleAxisd(n(rng), wa) * Eigen::AngleAxisd(n(rng), wb) * p)
+                                      : Vec3<double>(unit() * p.norm());
+    const int sign = i % 2 ? 1 : -1;
+    const TwoAnglesCircle<double> circle = twoAnglesCircle(wa, wb, p);
+    const double full = twoAngles<double>(wa, wb, p, q, sign).singular_distance;
+    ASSERT_EQ(twoAnglesSingularDistance(circle, wa, q, sign), full) << i;
+    compared += full > 0.0 && full < 1e-3;
+  }
+  EXPECT_GT(compared, 1000);  // the nearly degenerate cases were reached
 }
 
 }  // namespace

@@ -33,6 +33,8 @@ void completeSrsGeometry(SrsGeometry& g) {
   g.normal7 = anyNormal(g.axis[6]);
   g.axis7_in_tcp = g.tcp0.R.transpose() * g.axis[6];
   g.normal7_in_tcp = g.tcp0.R.transpose() * g.normal7;
+  g.shoulder_circle = twoAnglesCircle<double>(g.axis[0], g.axis[1], g.axis[2]);
+  g.wrist_circle = twoAnglesCircle<double>(g.axis[4], g.axis[5], g.axis[6]);
 }
 
 LineMeeting meetingPoint(const Eigen::Vector3d* points, const Eigen::Vector3d* dirs, int n) {

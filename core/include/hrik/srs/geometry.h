@@ -5,6 +5,7 @@
 
 #include "hrik/model/capacity.h"
 #include "hrik/math/pose.h"
+#include "hrik/srs/subproblems.h"
 
 namespace hrik {
 
@@ -31,10 +32,13 @@ struct SrsGeometry {
   Eigen::Vector3d normal7_in_tcp = Eigen::Vector3d::Zero();
   // Elbow and wrist centre in the frame of the link after joint 4 (for FK).
   Eigen::Vector3d elbow_in_link4 = Eigen::Vector3d::Zero(), wrist_in_link4 = Eigen::Vector3d::Zero();
+  // twoAngles' circles of the arm-angle shoulder (axis 3 about axis 2, seen
+  // along axis 1) and of the wrist (axis 7 about axis 6, along axis 5).
+  TwoAnglesCircle<double> shoulder_circle, wrist_circle;
 };
 
-// Fills the derived members (e, u, reach constants, wrist_in_tcp) from axis,
-// shoulder, elbow, wrist and tcp0.
+// Fills the derived members (e, u, reach constants, wrist_in_tcp, the
+// circles) from axis, shoulder, elbow, wrist and tcp0.
 void completeSrsGeometry(SrsGeometry& g);
 
 // Least-squares meeting point of n lines and the largest distance of any line
