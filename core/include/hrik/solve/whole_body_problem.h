@@ -88,17 +88,18 @@ class WholeBodyProblem {
     bool reached, within;
   };
   Outcome evaluate(const double* x, double* r, whole_body::Evaluation& e) const;
-  // Arm a's residuals from its solution s at base; writes its joints into qv.
-  // False if one of them is beyond its limits.
+  // Arm a's residuals from its solution s at base; writes its joints into qv
+  // (and, given slopes, its rows' slopes). False if one of them is beyond its limits.
   bool armResiduals(int a, const ArmSolution<double>& s, const Pose<double>& base, JointVector<double>& qv,
-                    double* r) const;
+                    double* r, whole_body::RowSlopes* slopes = nullptr) const;
   // c2 and c3/c4 of joint j at qv; false if it is beyond its limits.
-  bool jointResiduals(int j, const JointVector<double>& qv, double* r) const;
+  bool jointResiduals(int j, const JointVector<double>& qv, double* r, whole_body::RowSlopes* slopes) const;
   // The rows whose function changes while tracking (criteria/step.h,
   // tilt.h): a joint's c3 (+ c6), an arm's c5 (its singularity distance, or
   // its shoulder, wrist and elbow tilts), and tilt i's penalty at cos/sin of the joints.
   Penalty<double> motionRow(int j, double q) const;
-  Penalty<double> singularRow(int a, const ArmSolution<double>& s) const;
+  // (tilts, if given: each tilt's penalty while tracking.)
+  Penalty<double> singularRow(int a, const ArmSolution<double>& s, Penalty<double>* tilts = nullptr) const;
   Penalty<double> tiltOf(int a, int i, const double* cq, const double* sq) const;
   // Arm a's closed form at base for its LM variable u.
   ArmSolution<double> solveArmAt(int a, double u, const Pose<double>& base) const;

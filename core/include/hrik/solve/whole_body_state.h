@@ -6,6 +6,7 @@
 #include <array>
 
 #include "hrik/criteria/criteria.h"
+#include "hrik/criteria/penalty.h"
 #include "hrik/model/reach_bound.h"
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/derivatives.h"
@@ -53,11 +54,22 @@ struct SolveData {
   std::array<Eigen::Vector3d, kMaxArms> wrist{};       // each active target's wrist centre, root frame
 };
 
-// One evaluated point: its joints, the torso frames and each arm's solution.
+// Slopes of rows an evaluation has at hand, for the Jacobian at the same
+// point: each joint's motion row (c3, with c6 while tracking) and, while
+// tracking, each arm's tilts (kBodyTilts' order).
+constexpr int kNumBodyTilts = 3;
+struct RowSlopes {
+  JointVector<double> motion{};
+  std::array<std::array<Penalty<double>, kNumBodyTilts>, kMaxArms> tilt{};
+};
+
+// One evaluated point: its joints, the torso frames, each arm's solution
+// and the slopes its rows had.
 struct Evaluation {
   JointVector<double> q{};
   LinkFrames<double> frames;
   std::array<ArmSolution<double>, kMaxArms> arm{};
+  RowSlopes slopes;
 };
 
 // The best point evaluated in a solve, by (every active TCP reached, every

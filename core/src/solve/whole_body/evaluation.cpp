@@ -30,11 +30,13 @@ Penalty<double> WholeBodyProblem::tiltOf(int a, int i, const double* cq, const d
                      structure_.criteria.tilt_margin, structure_.criteria, TiltWeight::kWholeBody);
 }
 
-Penalty<double> WholeBodyProblem::singularRow(int a, const ArmSolution<double>& s) const {
+Penalty<double> WholeBodyProblem::singularRow(int a, const ArmSolution<double>& s, Penalty<double>* tilts) const {
   if (!data_.tracking) return singularityPenalty(s.singularity_distance, structure_.criteria);
+  static_assert(kBodyTilts.size() == whole_body::kNumBodyTilts);
   Penalty<double> sum;
   for (std::size_t i = 0; i < kBodyTilts.size(); ++i) {
     const Penalty<double> p = tiltOf(a, int(i), s.cos_q.data(), s.sin_q.data());
+    if (tilts != nullptr) tilts[i] = p;
     sum.value += p.value;
     sum.active = sum.active || p.active;
   }
@@ -47,27 +49,31 @@ ArmSolution<double> WholeBodyProblem::solveArmAt(int a, double u, const Pose<dou
                   data_.branch[a]);
 }
 
-inline bool WholeBodyProblem::jointResiduals(int j, const JointVector<double>& qv, double* r) const {
+inline bool WholeBodyProblem::jointResiduals(int j, const JointVector<double>& qv, double* r,
+                                             whole_body::RowSlopes* slopes) const {
   const WholeBodyLayout& L = structure_.layout;
   const JointRange lim = jointLimits(*structure_.model, j, qv.data());
   const double gap = limitGap(qv[j], lim.lower, lim.upper);
   r[L.limit(j)] =
       limitPenalty(gap, structure_.criteria, BeyondLimit::kSteep, limitWeight(structure_.criteria, data_.tracking)).value;
-  if (!structure_.model->joints[j].passive)
-    r[L.motion(j)] = motionRow(j, qv[j]).value;
+  if (!structure_.model->joints[j].passive) {
+    const Penalty<double> motion = motionRow(j, qv[j]);
+    r[L.motion(j)] = motion.value;
+    if (slopes != nullptr) slopes->motion[j] = motion.slope;
+  }
   return gap >= 0.0;
 }
 
 bool WholeBodyProblem::armResiduals(int a, const ArmSolution<double>& s, const Pose<double>& base,
-                                    JointVector<double>& qv, double* r) const {
+                                    JointVector<double>& qv, double* r, whole_body::RowSlopes* slopes) const {
   const Criteria& c = structure_.criteria;
   const WholeBodyLayout& L = structure_.layout;
   const Arm& arm = structure_.model->arms[a];
   for (int k = 0; k < kArmJoints; ++k) qv[arm.joint[k]] = s.q[k];
   r[L.reach(a)] = reachPenalty(s.reach_excess, c).value;
-  r[L.singular(a)] = singularRow(a, s).value;
+  r[L.singular(a)] = singularRow(a, s, slopes != nullptr ? slopes->tilt[a].data() : nullptr).value;
   bool within = true;
-  for (int k = 0; k < kArmJoints; ++k) within = jointResiduals(arm.joint[k], qv, r) && within;
+  for (int k = 0; k < kArmJoints; ++k) within = jointResiduals(arm.joint[k], qv, r, slopes) && within;
   if (elbowActs(c)) {
     const ArmPosture p = armPosture(arm.geometry, s.q.data());
     const Eigen::Vector3d elbow = base * (arm.geometry.shoulder + p.shoulder_rotation * arm.geometry.e);
@@ -92,11 +98,11 @@ WholeBodyProblem::Outcome WholeBodyProblem::evaluate(const double* x, double* r,
     const Pose<double>& base = e.frames[m.arms[a].base_link];
     const ArmSolution<double>& arm = e.arm[a] = solveArmAt(a, x[s.armAngleIndex(a)], base);
     reached = reached && reachesTarget(arm.status);
-    within = armResiduals(a, arm, base, qv, r) && within;
+    within = armResiduals(a, arm, base, qv, r, &e.slopes) && within;
   }
   // The joints no arm solve wrote: torso, passive, held arms.
   for (int j = 0; j < m.num_joints; ++j)
-    if (!data_.solved_by_arm[j]) within = jointResiduals(j, qv, r) && within;
+    if (!data_.solved_by_arm[j]) within = jointResiduals(j, qv, r, &e.slopes) && within;
   return {reached, within};
 }
 

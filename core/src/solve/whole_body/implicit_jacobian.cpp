@@ -124,7 +124,7 @@ void WholeBodyProblem::singularityColumns(int a, const JointRates& rates, const 
   Penalty<double> singular;
   if (data_.tracking) {
     for (int i = 0; i < int(kBodyTilts.size()); ++i) {
-      tilt[i] = tiltOf(a, i, s.cos_q.data(), s.sin_q.data());
+      tilt[i] = point_.slopes.tilt[a][i];  // evaluate()'s, at this point
       singular.active = singular.active || tilt[i].active;
     }
   } else {
@@ -220,7 +220,7 @@ void WholeBodyProblem::jointCriteriaColumns(const JointRates& rates, const Jacob
       for (int c = 0; c < num_columns; ++c) J(L.limit(j), c) = limit.slope * d_gap(c);
     }
     if (m.joints[j].passive) continue;
-    const double slope = motionRow(j, q[j]).slope;
+    const double slope = point_.slopes.motion[j];  // evaluate()'s, at this point
     for (int c = 0; c < num_columns; ++c) J(L.motion(j), c) = slope * rates(j, c);
   }
 }
