@@ -7,6 +7,7 @@
 
 #include "hrik/criteria/criteria.h"
 #include "hrik/criteria/penalty.h"
+#include "hrik/criteria/tilt.h"
 #include "hrik/model/reach_bound.h"
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/derivatives.h"
@@ -57,10 +58,9 @@ struct SolveData {
 // Slopes of rows an evaluation has at hand, for the Jacobian at the same
 // point: each joint's motion row (c3, with c6 while tracking) and, while
 // tracking, each arm's tilts (kBodyTilts' order).
-constexpr int kNumBodyTilts = 3;
 struct RowSlopes {
   JointVector<double> motion{};
-  std::array<std::array<Penalty<double>, kNumBodyTilts>, kMaxArms> tilt{};
+  std::array<std::array<Penalty<double>, kBodyTilts.size()>, kMaxArms> tilt{};
 };
 
 // One evaluated point: its joints, the torso frames, each arm's solution

@@ -92,8 +92,10 @@ TwoAnglesCircle<T> twoAnglesCircle(const Vec3<T>& wa, const Vec3<T>& wb, const V
   const T A1 = wa.dot(c.radial), A2 = wa.dot(c.tangent);
   c.AA = A1 * A1 + A2 * A2;
   c.degenerate = c.rr <= 1e-20 * c.pp || c.AA <= 1e-20 * c.rr;  // <=: p = 0 lands here too
-  c.axis_distance = finiteSqrt(T(c.rr / atLeast(c.pp, 1e-300)));
-  if (c.degenerate) return c;
+  if (c.degenerate) {
+    c.axis_distance = finiteSqrt(T(c.rr / atLeast(c.pp, 1e-300)));
+    return c;
+  }
   c.inv = 1.0 / finiteSqrt(c.AA);
   c.cphi = A1 * c.inv, c.sphi = A2 * c.inv;
   c.wa_centre = wa.dot(c.centre);

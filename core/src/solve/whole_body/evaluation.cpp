@@ -32,7 +32,6 @@ Penalty<double> WholeBodyProblem::tiltOf(int a, int i, const double* cq, const d
 
 Penalty<double> WholeBodyProblem::singularRow(int a, const ArmSolution<double>& s, Penalty<double>* tilts) const {
   if (!data_.tracking) return singularityPenalty(s.singularity_distance, structure_.criteria);
-  static_assert(kBodyTilts.size() == whole_body::kNumBodyTilts);
   Penalty<double> sum;
   for (std::size_t i = 0; i < kBodyTilts.size(); ++i) {
     const Penalty<double> p = tiltOf(a, int(i), s.cos_q.data(), s.sin_q.data());
