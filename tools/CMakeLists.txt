@@ -5,11 +5,11 @@ add_subdirectory(common)
 
 # Workloads: random and valid configurations, nearby guesses, smooth paths,
 # tracking paths, target sets. Used by the tests, the benchmarks, the
-# experiment and the tools; hrik_core only.
+# experiment and the tools; hrik_core, and the tools' one list syntax.
 add_library(hrik_workloads STATIC workloads/src/configurations.cpp workloads/src/targets.cpp workloads/src/paths.cpp
             workloads/src/tracking_paths.cpp workloads/src/hard_targets.cpp)
 target_include_directories(hrik_workloads PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/workloads/include)
-target_link_libraries(hrik_workloads PUBLIC hrik_core)
+target_link_libraries(hrik_workloads PUBLIC hrik_core PRIVATE hrik_tools_common)  # its list syntax
 
 # Builds Orocos KDL chains and trees from our Model: the independent
 # implementation that tests and benchmarks compare against.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "options.h"
+
 namespace hrik::workloads {
 
 namespace {
@@ -53,18 +55,15 @@ bool pathKindFromName(std::string_view name, PathKind* out) {
 
 bool pathKindsFromList(std::string_view list, std::vector<PathKind>* out, std::string* error) {
   out->clear();
-  for (;;) {
-    const std::size_t comma = list.find(',');
-    const std::string_view name = list.substr(0, comma);
+  for (const std::string& name : tools::splitList(std::string(list))) {
     PathKind kind;
     if (!pathKindFromName(name, &kind)) {
-      *error = "'" + std::string(name) + "' is not tame, full-range or singular";
+      *error = "'" + name + "' is not tame, full-range or singular";
       return false;
     }
     out->push_back(kind);
-    if (comma == std::string_view::npos) return true;
-    list.remove_prefix(comma + 1);
   }
+  return true;
 }
 
 double JointPath::Wave::value(double tau) const {
