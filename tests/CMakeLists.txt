@@ -32,6 +32,7 @@ add_executable(hrik_tests
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_tools_common Ceres::ceres
                       GTest::gtest_main)
+target_include_directories(hrik_tests PRIVATE ${CMAKE_SOURCE_DIR}/tools/tracking)  # tracking_metrics.h
 target_compile_definitions(hrik_tests PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 gtest_discover_tests(hrik_tests DISCOVERY_TIMEOUT 60)
 

@@ -15,6 +15,7 @@
 #include "hrik/srs/closed_form.h"
 #include "hrik/workloads/tracking_paths.h"
 #include "test_support.h"
+#include "tracking_metrics.h"
 
 namespace hrik {
 namespace {
@@ -355,6 +356,33 @@ TEST(TrackingPaths, AKindListNamesEveryKindInOrder) {
     EXPECT_FALSE(workloads::pathKindsFromList(bad, &kinds, &error)) << bad;
     EXPECT_NE(error.find("is not tame, full-range or singular"), std::string::npos) << error;
   }
+}
+
+// The commanded TCPs' distance from the path, lag excluded: a command on the
+// path between two targets, or behind the last one within the window, is on
+// it. Taken at the targets' own 10 ms, the same commands count up to half a
+// target's travel as off the path (millimetres on a tame path).
+TEST(TrackingPaths, ACommandOnThePathIsOnItBetweenTargetsAndBehindThem) {
+  auto m = test::loadShipped("lwr");
+  workloads::PathOptions o;
+  o.duration_s = 20.0;
+  const workloads::JointPath path(*m, o);
+  const workloads::PathTcps fine(*m, path), at_targets(*m, path, 0.01);
+  double worst_between = 0, worst_behind = 0, worst_at_targets = 0;
+  for (int k = 100; k < 1900; k += 7) {
+    const double now = path.timeOf(k + 1);
+    const JointVector<double> between = path.at(path.timeOf(k) + 0.005), behind = path.at(now - 0.3);
+    worst_between = std::max(worst_between, fine.distance(between, now, 0.5));
+    worst_behind = std::max(worst_behind, fine.distance(behind, now, 0.5));
+    worst_at_targets = std::max(worst_at_targets, at_targets.distance(between, now, 0.5));
+  }
+  EXPECT_LT(worst_between, 1e-6);
+  EXPECT_LT(worst_behind, 1e-6);
+  EXPECT_GT(worst_at_targets, 1e-3);  // what the 1 ms spacing is for
+  // Beyond the window, or off the path, it is not.
+  JointVector<double> off = path.at(10.0);
+  off[m->arms[0].joint[3]] += 0.01;
+  EXPECT_GT(fine.distance(off, 10.0, 0.5), 1e-3);
 }
 
 TEST_P(Tracking, EveryStepOfRandomPathsIsWithinTheBoundOrFlagged) {

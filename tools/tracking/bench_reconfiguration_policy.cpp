@@ -10,8 +10,9 @@
 // (Runtime::runCycle, targets between IK cycles), for what the robot gets:
 // the share of commands flagged `reconfiguring`, the share answering a held
 // reconfiguration, and the commanded TCPs' distance from the path, lag
-// excluded (the nearest of the last 0.5 s of path samples, every arm at the
-// same sample). Over LCM the same sequence depends on when each answer
+// excluded (workloads::PathTcps: the path every 1 ms over its last 0.5 s,
+// every arm at the same instant), over every command and over the tracking
+// ones (answer solved, not flagged, not held). Over LCM the same sequence depends on when each answer
 // arrives; this one does not, so it is the figure to compare policies by
 // (docs/tracking.md).
 //
@@ -35,6 +36,7 @@
 #include "hrik_rt/runtime.h"
 #include "main_guard.h"
 #include "options.h"
+#include "tracking_metrics.h"
 
 namespace {
 
@@ -98,6 +100,7 @@ struct Tally {
   double move_steps = 0, largest_move = 0;  // flagged moves after the first acquisition, in step bounds
   long commands = 0, flagged_commands = 0, held_commands = 0;
   std::vector<double> tcp_mm;  // every command after the first solved answer: distance from the path
+  std::vector<double> tracking_mm;  // of those, the tracking ones: answer solved, not flagged, not held
 };
 
 // The whole runtime along the path: 10 loop ticks of 1 ms per target, each
@@ -111,14 +114,8 @@ void runRuntime(const Model& m, const JointPath& path, const Options& o, double 
   ro.follow_steps = follow;
   const auto runtime = std::make_unique<rt::Runtime>(m, SolverSettings(), ro, demo.home().data());
   const rt::NeverDeadline never;
-  std::vector<std::array<Eigen::Vector3d, kMaxArms>> tcp(path.numSamples());
-  for (int k = 0; k < path.numSamples(); ++k) {
-    const auto poses = tcpPoses(m, path.sample(k));
-    for (int a = 0; a < m.num_arms; ++a) tcp[k][a] = poses[a].p;
-  }
-  const int window = static_cast<int>(0.5 * path.options().rate_hz);
+  const PathTcps path_tcps(m, path);
   constexpr std::int64_t kMs = 1000000, kT0 = 1000000 * kMs;
-  LinkFrames<double> frames;
   bool answered = false;
   int sent = -1;
   for (std::int64_t tick = 0; tick < 10LL * path.numSamples() + 10; ++tick) {
@@ -140,15 +137,10 @@ void runRuntime(const Model& m, const JointPath& path, const Options& o, double 
     ++t->commands;
     if (c.reconfiguring) ++t->flagged_commands;
     else if (c.status == rt::TargetStatus::kReconfiguration) ++t->held_commands;
-    forwardKinematics(m, c.q.data(), frames.data());
-    double nearest = INFINITY;
-    for (int k = std::max(0, sent - window); k <= sent; ++k) {
-      double worst = 0;
-      for (int a = 0; a < m.num_arms; ++a)
-        worst = std::max(worst, (frames[m.arms[a].tcp_link].p - tcp[k][a]).norm());
-      nearest = std::min(nearest, worst);
-    }
-    t->tcp_mm.push_back(1e3 * nearest);
+    // Against the path up to the last target sent, its last 0.5 s.
+    const double mm = 1e3 * path_tcps.distance(c.q, path.timeOf(sent), 0.5);
+    t->tcp_mm.push_back(mm);
+    if (c.status == rt::TargetStatus::kSolved && !c.reconfiguring && !c.holding) t->tracking_mm.push_back(mm);
   }
 }
 
@@ -201,8 +193,9 @@ int run(int argc, char** argv) {
   std::string report =
       "| model | kind | paths x s | follow steps | followed in step | near misses followed | held answers (holds) "
       "| flagged moves: count / summed / largest (step bounds) | unreachable | commands flagged / held "
-      "| commanded TCP to path (mm): median / p99 / within 1 mm |\n"
-      "|---|---|---|---:|---:|---:|---:|---|---:|---|---|\n";
+      "| commanded TCP to path (mm): median / p99 / within 1 mm "
+      "| tracking commands (solved, not flagged, not held) | their TCP to path (mm): median / p99 / p99.9 / within 1 mm |\n"
+      "|---|---|---|---:|---:|---:|---:|---|---:|---|---|---:|---|\n";
   for (const std::string& file : o.models) {
     LoadError err;
     const std::unique_ptr<Model> model = loadModel(file, &err);
@@ -224,15 +217,19 @@ int run(int argc, char** argv) {
         }
         char row[768];
         const double n = static_cast<double>(t.answers), nc = static_cast<double>(std::max(1L, t.commands));
-        const double within = static_cast<double>(std::count_if(t.tcp_mm.begin(), t.tcp_mm.end(),
-                                                                [](double d) { return d <= 1.0; }));
+        const auto share_within_1mm = [](const std::vector<double>& mm) {
+          const auto k = std::count_if(mm.begin(), mm.end(), [](double d) { return d <= 1.0; });
+          return 100.0 * static_cast<double>(k) / static_cast<double>(std::max<std::size_t>(1, mm.size()));
+        };
         std::snprintf(row, sizeof row,
                       "| %s | %s | %d x %.0f | %.1f | %.2f %% | %.2f %% | %.2f %% (%ld) | %ld / %.0f / %.0f | %.2f %% "
-                      "| %.1f %% / %.1f %% | %.3f / %.0f / %.1f %% |\n",
+                      "| %.1f %% / %.1f %% | %.3f / %.0f / %.1f %% | %.1f %% | %.3f / %.2f / %.1f / %.1f %% |\n",
                       model->name.c_str(), toString(kind), o.paths, o.duration, follow, 100 * t.followed / n,
                       100 * t.near_misses / n, 100 * t.held / n, t.holds, t.moves, t.move_steps, t.largest_move,
                       100 * t.unreachable / n, 100 * t.flagged_commands / nc, 100 * t.held_commands / nc,
-                      quantile(t.tcp_mm, 0.5), quantile(t.tcp_mm, 0.99), 100 * within / nc);
+                      quantile(t.tcp_mm, 0.5), quantile(t.tcp_mm, 0.99), share_within_1mm(t.tcp_mm),
+                      100 * static_cast<double>(t.tracking_mm.size()) / nc, quantile(t.tracking_mm, 0.5),
+                      quantile(t.tracking_mm, 0.99), quantile(t.tracking_mm, 0.999), share_within_1mm(t.tracking_mm));
         report += row;
         std::fputs(row, stdout);
         std::fflush(stdout);

@@ -181,11 +181,7 @@ int run(int argc, char** argv) {
   listener.join();
   const std::vector<Command> commands = recorder.take();
 
-  // The path's TCPs at 1 kHz, for the nearest-point search.
-  const double fine = 1e-3;
-  const int nf = static_cast<int>(o.duration / fine) + 1;
-  std::vector<std::array<Pose<double>, kMaxArms>> tcp(nf);
-  for (int i = 0; i < nf; ++i) tcp[i] = tcpPoses(m, path.at(i * fine));
+  const PathTcps path_tcps(m, path);
 
   // Per target: the status of the last command that answered it.
   using C = hrik_lcm::joint_command_t;
@@ -249,15 +245,7 @@ int run(int argc, char** argv) {
     if (acquired_utime < 0 || c.utime < acquired_utime) continue;
     const double t = (c.utime - sent_utime[0]) * 1e-6;
     if (t > o.duration + o.window) continue;  // the path has ended
-    const auto at = tcpPoses(m, c.q);
-    const int hi = std::min(nf - 1, static_cast<int>(t / fine));
-    const int lo = std::max(0, static_cast<int>((t - o.window) / fine));
-    double best = INFINITY;
-    for (int i = lo; i <= hi; ++i) {
-      double worst = 0;
-      for (int a = 0; a < m.num_arms; ++a) worst = std::max(worst, (at[a].p - tcp[i][a].p).norm());
-      best = std::min(best, worst);
-    }
+    const double best = path_tcps.distance(c.q, t, o.window);
     if (!std::isfinite(best)) continue;
     all_mm.push_back(1e3 * best);
     if (c.reconfiguring) continue;

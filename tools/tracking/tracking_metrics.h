@@ -9,6 +9,7 @@
 
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/continuity.h"
+#include "hrik/workloads/tracking_paths.h"
 
 namespace hrik::workloads {
 
@@ -81,6 +82,42 @@ class SequenceStats {
   int steps_ = 0, acquire_steps_ = 0, solved_ = 0, unsolved_ = 0, stretch_ = 0, jumps_ = 0, flagged_ = 0;
   bool acquired_ = false;
   std::vector<double> largest_step_, reacquire_, solve_us_;
+};
+
+// How far a command's TCPs are from the path it answers, lag excluded: the
+// least, over the path's instants in the last `window` seconds up to `now`,
+// of the largest distance over the arms at that instant (both arms at the
+// same instant). The path's TCPs are taken every `spacing` seconds: at the
+// targets' own 10 ms a command moving along the path between two of them
+// would count up to half a target's travel as off the path.
+class PathTcps {
+ public:
+  PathTcps(const Model& m, const JointPath& path, double spacing = 1e-3)
+      : model_(m), spacing_(spacing), tcp_(static_cast<std::size_t>(path.duration() / spacing) + 1) {
+    for (std::size_t i = 0; i < tcp_.size(); ++i) {
+      const auto poses = tcpPoses(m, path.at(static_cast<double>(i) * spacing));
+      for (int a = 0; a < m.num_arms; ++a) tcp_[i][a] = poses[a].p;
+    }
+  }
+  // Metres; infinite where the window holds no instant of the path.
+  double distance(const JointVector<double>& q, double now, double window) const {
+    const auto at = tcpPoses(model_, q);
+    const long last = static_cast<long>(tcp_.size()) - 1;
+    const long hi = std::min(last, static_cast<long>(now / spacing_ + 1e-9));
+    const long lo = std::max(0L, static_cast<long>((now - window) / spacing_ + 1e-9));
+    double best = INFINITY;
+    for (long i = lo; i <= hi; ++i) {
+      double worst = 0;
+      for (int a = 0; a < model_.num_arms; ++a) worst = std::max(worst, (at[a].p - tcp_[i][a]).norm());
+      best = std::min(best, worst);
+    }
+    return best;
+  }
+
+ private:
+  const Model& model_;
+  double spacing_;
+  std::vector<std::array<Eigen::Vector3d, kMaxArms>> tcp_;
 };
 
 }  // namespace hrik::workloads
