@@ -280,7 +280,7 @@ TEST(ClosedFormEdges, TheTwoAxisDistanceAloneIsTheFullSubproblemsOwn) {
     const int sign = i % 2 ? 1 : -1;
     const TwoAnglesCircle<double> circle = twoAnglesCircle(wa, wb, p);
     const double full = twoAngles<double>(wa, wb, p, q, sign).singular_distance;
-    ASSERT_EQ(twoAnglesSingularDistance(circle, wa, q, sign), full) << i;
+    ASSERT_EQ(twoAnglesSingularDistance(circle, q, sign), full) << i;
     compared += full > 0.0 && full < 1e-3;
   }
   EXPECT_GT(compared, 1000);  // the nearly degenerate cases were reached

@@ -54,8 +54,7 @@ T armAngleSingularityMeasure(const SrsGeometry& g, const T* c, const T* s, ArmBr
     case ArmSingularity::kShoulder: {  // solveShoulder(kArmAngle): R_sh w3 = R1 R2 w3
       const Vec3<T> w3 = g.axis[2].template cast<T>();
       const Vec3<T> target3 = rotateVector<T>(g.axis[0], c[0], s[0], rotateVector<T>(g.axis[1], c[1], s[1], w3));
-      return twoAnglesSingularDistance<T>(circleAs<T>(g.shoulder_circle), g.axis[0].template cast<T>(), target3,
-                                          b.shoulder);
+      return twoAnglesSingularDistance<T>(circleAs<T>(g.shoulder_circle), target3, b.shoulder);
     }
     case ArmSingularity::kReference: {
       Vec3<T> d = rotateVector<T>(g.axis[2], c[2], s[2], v);
@@ -70,7 +69,7 @@ T armAngleSingularityMeasure(const SrsGeometry& g, const T* c, const T* s, ArmBr
     }
     case ArmSingularity::kWrist: {  // solveWrist: axis 7 seen from the frame after joint 4 is R5 R6 w7
       const Vec3<T> z = rotateVector<T>(g.axis[4], c[4], s[4], rotateVector<T>(g.axis[5], c[5], s[5], g.axis[6]));
-      return twoAnglesSingularDistance<T>(circleAs<T>(g.wrist_circle), g.axis[4].template cast<T>(), z, b.wrist);
+      return twoAnglesSingularDistance<T>(circleAs<T>(g.wrist_circle), z, b.wrist);
     }
   }
   return T(0.0);

@@ -169,7 +169,7 @@ HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget
       Fl << vh, nl, vh.cross(nl);
       sh.rotation = Fw * Fl.transpose();
       sh.has_rotation = true;
-      const TwoAngles<T> r = twoAngles<T>(circleAs<T>(g.shoulder_circle), w1, Vec3<T>(sh.rotation * w3), sign);
+      const TwoAngles<T> r = twoAngles<T>(circleAs<T>(g.shoulder_circle), Vec3<T>(sh.rotation * w3), sign);
       take(0, r.a);
       take(1, r.b);
       // q3 from R3 x = (R1 R2)^T R_sh x for a normal x of axis 3.
@@ -213,7 +213,7 @@ void solveWrist(const SrsGeometry& g, const ArmTarget<T>& t, const ElbowStage<T>
   Vec3<T> z = t.R * g.axis7_in_tcp.cast<T>();
   Vec3<T> x = t.R * g.normal7_in_tcp.cast<T>();
   undoShoulderElbow(g, sh, el, z, x);
-  const TwoAngles<T> r = twoAngles<T>(circleAs<T>(g.wrist_circle), w5, z, sign);
+  const TwoAngles<T> r = twoAngles<T>(circleAs<T>(g.wrist_circle), z, sign);
   x = rotateVector<T>(w5, r.a.cos, T(-r.a.sin), x);
   x = rotateVector<T>(w6, r.b.cos, T(-r.b.sin), x);
   const AxisAngle<T> a7 = angleAbout<T, false>(w7, g.normal7.cast<T>(), x);  // both normal to axis 7

@@ -66,14 +66,15 @@ struct TwoAngles {
   T k, singular_distance;
 };
 
-// What twoAngles needs of (wa, wb, p) alone: the circle of p about wb,
+// What twoAngles needs of (wa, wb, p) alone: wa, the circle of p about wb,
 // c(t) = centre + radial cos t + tangent sin t, and its height along wa,
 // wa . c(t) = wa_centre + A1 cos t + A2 sin t. Where wa, wb and p are
 // constants of an arm (its shoulder and wrist), SrsGeometry keeps the
 // circle, and each solve starts from it.
 template <class T>
 struct TwoAnglesCircle {
-  Vec3<T> p = Vec3<T>::Zero(), centre = Vec3<T>::Zero(), radial = Vec3<T>::Zero(), tangent = Vec3<T>::Zero();
+  Vec3<T> wa = Vec3<T>::Zero(), p = Vec3<T>::Zero();
+  Vec3<T> centre = Vec3<T>::Zero(), radial = Vec3<T>::Zero(), tangent = Vec3<T>::Zero();
   T pp = T(0.0), rr = T(0.0), AA = T(0.0);           // |p|^2, |radial|^2, A1^2 + A2^2 = (|radial| sin(wa, wb))^2
   T inv = T(0.0), cphi = T(1.0), sphi = T(0.0);      // 1 / sqrt(AA), (A1, A2) / sqrt(AA)
   T wa_centre = T(0.0);                              // wa . centre
@@ -84,7 +85,7 @@ struct TwoAnglesCircle {
 template <class T>
 TwoAnglesCircle<T> twoAnglesCircle(const Vec3<T>& wa, const Vec3<T>& wb, const Vec3<T>& p) {
   TwoAnglesCircle<T> c;
-  c.p = p;
+  c.wa = wa, c.p = p;
   c.centre = wb * wb.dot(p);
   c.radial = p - c.centre;
   c.tangent = wb.cross(c.radial);
@@ -112,7 +113,7 @@ decltype(auto) circleAs(const TwoAnglesCircle<double>& c) {
     return (c);
   } else {
     TwoAnglesCircle<T> t;
-    t.p = c.p.template cast<T>(), t.centre = c.centre.template cast<T>();
+    t.wa = c.wa.template cast<T>(), t.p = c.p.template cast<T>(), t.centre = c.centre.template cast<T>();
     t.radial = c.radial.template cast<T>(), t.tangent = c.tangent.template cast<T>();
     t.pp = T(c.pp), t.rr = T(c.rr), t.AA = T(c.AA), t.inv = T(c.inv), t.cphi = T(c.cphi), t.sphi = T(c.sphi);
     t.wa_centre = T(c.wa_centre), t.axis_distance = T(c.axis_distance), t.parallel = T(c.parallel);
@@ -130,9 +131,9 @@ struct TwoAnglesPoint {
 };
 
 template <class T>
-TwoAnglesPoint<T> twoAnglesPoint(const TwoAnglesCircle<T>& circle, const Vec3<T>& wa, const Vec3<T>& q, int sign) {
+TwoAnglesPoint<T> twoAnglesPoint(const TwoAnglesCircle<T>& circle, const Vec3<T>& q, int sign) {
   TwoAnglesPoint<T> r;
-  const T cs = (wa.dot(q) - circle.wa_centre) * circle.inv;
+  const T cs = (circle.wa.dot(q) - circle.wa_centre) * circle.inv;
   r.k = (1.0 - cs) * (1.0 + cs);
   // t = atan2(A2, A1) - sign * acos(cs), through the angle-difference formulas.
   const T cb = clampTo(cs, -1.0, 1.0);
@@ -146,7 +147,8 @@ TwoAnglesPoint<T> twoAnglesPoint(const TwoAnglesCircle<T>& circle, const Vec3<T>
 
 // twoAngles on a circle made once (twoAnglesCircle(wa, wb, p)).
 template <class T>
-TwoAngles<T> twoAngles(const TwoAnglesCircle<T>& circle, const Vec3<T>& wa, const Vec3<T>& q, int sign) {
+TwoAngles<T> twoAngles(const TwoAnglesCircle<T>& circle, const Vec3<T>& q, int sign) {
+  const Vec3<T>& wa = circle.wa;
   TwoAngles<T> r;
   if (circle.degenerate) {
     // Take b = 0 and let a do all the work (exact: constants, zero slopes).
@@ -159,7 +161,7 @@ TwoAngles<T> twoAngles(const TwoAnglesCircle<T>& circle, const Vec3<T>& wa, cons
     r.singular_distance = T(0.0);
     return r;
   }
-  const TwoAnglesPoint<T> pt = twoAnglesPoint(circle, wa, q, sign);
+  const TwoAnglesPoint<T> pt = twoAnglesPoint(circle, q, sign);
   r.k = pt.k;
   r.b.cos = pt.cos_b;
   r.b.sin = pt.sin_b;
@@ -175,14 +177,15 @@ TwoAngles<T> twoAngles(const TwoAnglesCircle<T>& circle, const Vec3<T>& wa, cons
 
 template <class T>
 TwoAngles<T> twoAngles(const Vec3<T>& wa, const Vec3<T>& wb, const Vec3<T>& p, const Vec3<T>& q, int sign) {
-  return twoAngles(twoAnglesCircle(wa, wb, p), wa, q, sign);
+  return twoAngles(twoAnglesCircle(wa, wb, p), q, sign);
 }
 
-// twoAngles(circle, wa, q, sign).singular_distance without the angles.
+// twoAngles(circle, q, sign).singular_distance without the angles.
 template <class T>
-T twoAnglesSingularDistance(const TwoAnglesCircle<T>& circle, const Vec3<T>& wa, const Vec3<T>& q, int sign) {
+T twoAnglesSingularDistance(const TwoAnglesCircle<T>& circle, const Vec3<T>& q, int sign) {
   if (circle.degenerate) return T(0.0);
-  const TwoAnglesPoint<T> pt = twoAnglesPoint(circle, wa, q, sign);
+  const Vec3<T>& wa = circle.wa;
+  const TwoAnglesPoint<T> pt = twoAnglesPoint(circle, q, sign);
   const T a_distance = axisDistance(pt.c, q, Vec3<T>(pt.c - wa * wa.dot(pt.c)), Vec3<T>(q - wa * wa.dot(q)));
   T d = pt.merging < a_distance ? pt.merging : a_distance;
   if (circle.axis_distance < d) d = circle.axis_distance;
