@@ -12,9 +12,10 @@
 // reconfiguration, and the commanded TCPs' distance from the path, lag
 // excluded (workloads::PathTcps: the path every 1 ms over its last 0.5 s,
 // every arm at the same instant), over every command and over the tracking
-// ones (answer solved, not flagged, not held). Over LCM the same sequence depends on when each answer
-// arrives; this one does not, so it is the figure to compare policies by
-// (docs/tracking.md).
+// ones (answer solved, not flagged, not held), with the share of those
+// beyond 1 mm whose interpolator setpoint was on the path. Over LCM the same
+// sequence depends on when each answer arrives; this one does not, so it is
+// the figure to compare policies by (docs/tracking.md).
 //
 //   hrik_bench_reconfiguration_policy [--model FILE.yaml]... [--kinds tame,full-range,singular]
 //       [--paths N] [--duration S] [--policy hold|move] [--hold-seconds S]
@@ -101,6 +102,10 @@ struct Tally {
   long commands = 0, flagged_commands = 0, held_commands = 0;
   std::vector<double> tcp_mm;  // every command after the first solved answer: distance from the path
   std::vector<double> tracking_mm;  // of those, the tracking ones: answer solved, not flagged, not held
+  // Tracking commands beyond 1 mm of the path, and those of them whose
+  // interpolator setpoint was on it (within 0.1 mm): the command behind the
+  // setpoint, not the goals or the setpoint off the path.
+  long tracking_off = 0, tracking_off_setpoint_on = 0;
 };
 
 // The whole runtime along the path: 10 loop ticks of 1 ms per target, each
@@ -140,7 +145,13 @@ void runRuntime(const Model& m, const JointPath& path, const Options& o, double 
     // Against the path up to the last target sent, its last 0.5 s.
     const double mm = 1e3 * path_tcps.distance(c.q, path.timeOf(sent), 0.5);
     t->tcp_mm.push_back(mm);
-    if (c.status == rt::TargetStatus::kSolved && !c.reconfiguring && !c.holding) t->tracking_mm.push_back(mm);
+    if (c.status != rt::TargetStatus::kSolved || c.reconfiguring || c.holding) continue;
+    t->tracking_mm.push_back(mm);
+    if (mm <= 1.0) continue;
+    ++t->tracking_off;
+    const rt::JointInterpolator& ip = runtime->interpolator();
+    if (ip.following() && 1e3 * path_tcps.distance(ip.setpoint(), path.timeOf(sent), 0.5) <= 0.1)
+      ++t->tracking_off_setpoint_on;
   }
 }
 
@@ -194,8 +205,9 @@ int run(int argc, char** argv) {
       "| model | kind | paths x s | follow steps | followed in step | near misses followed | held answers (holds) "
       "| flagged moves: count / summed / largest (step bounds) | unreachable | commands flagged / held "
       "| commanded TCP to path (mm): median / p99 / within 1 mm "
-      "| tracking commands (solved, not flagged, not held) | their TCP to path (mm): median / p99 / p99.9 / within 1 mm |\n"
-      "|---|---|---|---:|---:|---:|---:|---|---:|---|---|---:|---|\n";
+      "| tracking commands (solved, not flagged, not held) | their TCP to path (mm): median / p99 / p99.9 / within 1 mm "
+      "| of theirs beyond 1 mm: setpoint on the path |\n"
+      "|---|---|---|---:|---:|---:|---:|---|---:|---|---|---:|---|---:|\n";
   for (const std::string& file : o.models) {
     LoadError err;
     const std::unique_ptr<Model> model = loadModel(file, &err);
@@ -215,7 +227,7 @@ int run(int argc, char** argv) {
           runPath(*model, path, o, follow, &t);
           runRuntime(*model, path, o, follow, &t);
         }
-        char row[768];
+        char row[896];
         const double n = static_cast<double>(t.answers), nc = static_cast<double>(std::max(1L, t.commands));
         const auto share_within_1mm = [](const std::vector<double>& mm) {
           const auto k = std::count_if(mm.begin(), mm.end(), [](double d) { return d <= 1.0; });
@@ -223,13 +235,15 @@ int run(int argc, char** argv) {
         };
         std::snprintf(row, sizeof row,
                       "| %s | %s | %d x %.0f | %.1f | %.2f %% | %.2f %% | %.2f %% (%ld) | %ld / %.0f / %.0f | %.2f %% "
-                      "| %.1f %% / %.1f %% | %.3f / %.0f / %.1f %% | %.1f %% | %.3f / %.2f / %.1f / %.1f %% |\n",
+                      "| %.1f %% / %.1f %% | %.3f / %.0f / %.1f %% | %.1f %% | %.3f / %.2f / %.1f / %.1f %% | %.1f %% |\n",
                       model->name.c_str(), toString(kind), o.paths, o.duration, follow, 100 * t.followed / n,
                       100 * t.near_misses / n, 100 * t.held / n, t.holds, t.moves, t.move_steps, t.largest_move,
                       100 * t.unreachable / n, 100 * t.flagged_commands / nc, 100 * t.held_commands / nc,
                       quantile(t.tcp_mm, 0.5), quantile(t.tcp_mm, 0.99), share_within_1mm(t.tcp_mm),
                       100 * static_cast<double>(t.tracking_mm.size()) / nc, quantile(t.tracking_mm, 0.5),
-                      quantile(t.tracking_mm, 0.99), quantile(t.tracking_mm, 0.999), share_within_1mm(t.tracking_mm));
+                      quantile(t.tracking_mm, 0.99), quantile(t.tracking_mm, 0.999), share_within_1mm(t.tracking_mm),
+                      100.0 * static_cast<double>(t.tracking_off_setpoint_on) /
+                          static_cast<double>(std::max(1L, t.tracking_off)));
         report += row;
         std::fputs(row, stdout);
         std::fflush(stdout);
