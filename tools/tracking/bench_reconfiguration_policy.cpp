@@ -95,6 +95,10 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
+// A command this close to the path (mm) counts as on it; a setpoint within
+// the second, as on it for telling why a command is not.
+constexpr double kOnPathMm = 1.0, kSetpointOnPathMm = 0.1;
+
 // What the task handed the interpolator over some paths.
 struct Tally {
   long answers = 0, followed = 0, near_misses = 0, held = 0, moves = 0, unreachable = 0, holds = 0;
@@ -147,10 +151,10 @@ void runRuntime(const Model& m, const JointPath& path, const Options& o, double 
     t->tcp_mm.push_back(mm);
     if (c.status != rt::TargetStatus::kSolved || c.reconfiguring || c.holding) continue;
     t->tracking_mm.push_back(mm);
-    if (mm <= 1.0) continue;
+    if (mm <= kOnPathMm) continue;
     ++t->tracking_off;
     const rt::JointInterpolator& ip = runtime->interpolator();
-    if (ip.following() && 1e3 * path_tcps.distance(ip.setpoint(), path.timeOf(sent), 0.5) <= 0.1)
+    if (ip.following() && 1e3 * path_tcps.distance(ip.setpoint(), path.timeOf(sent), 0.5) <= kSetpointOnPathMm)
       ++t->tracking_off_setpoint_on;
   }
 }
@@ -230,7 +234,7 @@ int run(int argc, char** argv) {
         char row[896];
         const double n = static_cast<double>(t.answers), nc = static_cast<double>(std::max(1L, t.commands));
         const auto share_within_1mm = [](const std::vector<double>& mm) {
-          const auto k = std::count_if(mm.begin(), mm.end(), [](double d) { return d <= 1.0; });
+          const auto k = std::count_if(mm.begin(), mm.end(), [](double d) { return d <= kOnPathMm; });
           return 100.0 * static_cast<double>(k) / static_cast<double>(std::max<std::size_t>(1, mm.size()));
         };
         std::snprintf(row, sizeof row,
