@@ -1,8 +1,9 @@
 #pragma once
 // What a user sees of a tracking run, step by step: whether each target was
 // solved, how far the command moved (the largest joint step), whether that
-// was a jump, how long unsolved stretches lasted. One definition for the
-// tracking benchmark, the LCM tracking client and the tests.
+// was a jump, how long unsolved stretches lasted; and how far each command's
+// TCPs are from the path (PathTcps). One definition for the tracking
+// benchmarks, the LCM tracking client and the tests.
 #include <algorithm>
 #include <cmath>
 #include <vector>
