@@ -80,6 +80,13 @@ class Listener {
     std::lock_guard<std::mutex> l(m_);
     commands_.clear();
   }
+  // The commands received so far, cleared: quick, so a stream can go on at once.
+  std::vector<hrik_lcm::joint_command_t> takeCommands() {
+    std::lock_guard<std::mutex> l(m_);
+    std::vector<hrik_lcm::joint_command_t> taken;
+    taken.swap(commands_);
+    return taken;
+  }
   // Waits for a stats message newer than now, then returns a counter.
   std::int64_t counterAfterNextStats(const std::string& name) {
     const hrik_lcm::rt_stats_t s = nextStats();
@@ -191,14 +198,18 @@ class DaemonOverLcm : public ::testing::Test {
   // Streams `poses` at 100 Hz for `seconds` (seq counting on); the commands received meanwhile.
   std::vector<hrik_lcm::joint_command_t> streamFor(lcm::LCM& lcm, std::int64_t& seq, const Pose<double>* poses,
                                                    double seconds) {
+    stream(lcm, seq, poses, seconds);
+    usleep(100000);  // the last answers
+    return listener.commands();
+  }
+  // Streams `poses` at 100 Hz for `seconds` and returns as the last one leaves.
+  void stream(lcm::LCM& lcm, std::int64_t& seq, const Pose<double>* poses, double seconds) {
     const std::int64_t start = monotonicNs();
     for (std::int64_t k = 1; monotonicNs() - start < static_cast<std::int64_t>(seconds * 1e9); ++k) {
       auto msg = targets(++seq, poses);
       lcm.publish("HRIK_TCP_TARGETS", &msg);
       rt::sleepUntil(start + k * 10000000);
     }
-    usleep(100000);  // the last answers
-    return listener.commands();
   }
 
   std::unique_ptr<Model> model;
@@ -477,8 +488,14 @@ TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
     if (move) restartDaemon({"--on-reconfiguration", "move"});
     lcm::LCM& lcm = listener.lcm();
     std::int64_t seq = 0;
+    // The jump follows the first stream without a pause (a watchdog stop would
+    // make it an acquisition): both are sent before either is checked.
     listener.clearCommands();
-    auto cs = streamFor(lcm, seq, start, 3.0);
+    stream(lcm, seq, start, 3.0);
+    auto cs = listener.takeCommands();
+    stream(lcm, seq, jump, 4.0);
+    usleep(100000);  // the last answers
+    std::vector<hrik_lcm::joint_command_t> jump_cs = listener.takeCommands();
     expectSafe(cs);
     std::size_t first = 0;
     while (first < cs.size() && cs[first].target_seq < 1) ++first;
@@ -489,8 +506,7 @@ TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
     EXPECT_FALSE(cs.back().holding);
     const hrik_lcm::joint_command_t settled = cs.back();
 
-    listener.clearCommands();  // (no pause: a watchdog stop would make the jump an acquisition)
-    cs = streamFor(lcm, seq, jump, 4.0);
+    cs = std::move(jump_cs);
     expectSafe(cs);
     EXPECT_GT(listener.counterAfterNextStats("reconfigurations"), 0);
     std::size_t answer = 0;
