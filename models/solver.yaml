@@ -60,3 +60,11 @@ tolerances:
   rotation: 1.0e-6   # radians, TCP
   limits: 1.0e-12    # radians a joint may sit beyond a limit (rounding)
   coupling: 1.0e-12  # radians a passive joint may differ from its coupling
+
+# Tracking (a solve given the previous command): how far a joint may move in
+# one solve, min(max_step, velocity_share * velocity limit * IK period); a
+# solve that cannot stay within it is a flagged reconfiguration.
+tracking:
+  max_step: 0.1         # radians
+  velocity_share: 1.0   # of each joint's velocity limit, (0, 1]; below 1 the interpolator
+                        # has speed left to catch up (docs/tracking.md: the trade-off)

@@ -51,6 +51,12 @@ void expectSameTolerances(const ValidityTolerances& a, const ValidityTolerances&
   EXPECT_EQ(a.coupling, b.coupling);
 }
 
+void expectSameTracking(const Continuity& a, const Continuity& b) {
+  EXPECT_EQ(a.period, b.period);
+  EXPECT_EQ(a.max_step, b.max_step);
+  EXPECT_EQ(a.velocity_share, b.velocity_share);
+}
+
 TEST(SolverConfig, TheShippedFileIsTheDefaults) {
   SolverConfig c;
   LoadError err;
@@ -61,6 +67,7 @@ TEST(SolverConfig, TheShippedFileIsTheDefaults) {
   expectSameWholeBody(c.whole_body, d.whole_body);
   expectSameArm(c.arm, d.arm);
   expectSameTolerances(c.tolerances, d.tolerances);
+  expectSameTracking(c.tracking, d.tracking);
   EXPECT_TRUE(c.elbow_points.empty());
   // And the defaults are the solvers' own, but for the restarts the iterative variant needs.
   WholeBodyOptions body;
@@ -69,6 +76,7 @@ TEST(SolverConfig, TheShippedFileIsTheDefaults) {
   expectSameWholeBody(c.whole_body, body);
   expectSameArm(c.arm, ArmIkOptions());
   expectSameTolerances(c.tolerances, ValidityTolerances());
+  expectSameTracking(c.tracking, Continuity());
 }
 
 TEST(SolverConfig, AnEmptyFileKeepsEveryDefault) {
@@ -80,6 +88,7 @@ TEST(SolverConfig, AnEmptyFileKeepsEveryDefault) {
   expectSameCriteria(c.criteria, d.criteria);
   expectSameWholeBody(c.whole_body, d.whole_body);
   expectSameArm(c.arm, d.arm);
+  expectSameTracking(c.tracking, d.tracking);
 }
 
 TEST(SolverConfig, GoodValuesAreRead) {
@@ -100,7 +109,8 @@ TEST(SolverConfig, GoodValuesAreRead) {
                                        "arm:\n"
                                        "  derivatives: automatic\n"
                                        "  search_levels: 0\n"
-                                       "tolerances: {position: 1e-9, limits: 0}\n");
+                                       "tolerances: {position: 1e-9, limits: 0}\n"
+                                       "tracking: {velocity_share: 0.7}\n");
   SolverConfig c;
   LoadError err;
   ASSERT_TRUE(loadSolverConfig(path, &c, &err)) << err.what();
@@ -122,6 +132,8 @@ TEST(SolverConfig, GoodValuesAreRead) {
   EXPECT_EQ(c.tolerances.position, 1e-9);
   EXPECT_EQ(c.tolerances.limits, 0.0);
   EXPECT_EQ(c.tolerances.rotation, ValidityTolerances().rotation);
+  EXPECT_EQ(c.tracking.velocity_share, 0.7);
+  EXPECT_EQ(c.tracking.max_step, Continuity().max_step);
   ASSERT_EQ(c.elbow_points.size(), 2u);
 
   // Resolved against Justin: points by arm index, tolerances in both solvers.
@@ -135,6 +147,7 @@ TEST(SolverConfig, GoodValuesAreRead) {
   EXPECT_EQ(s.whole_body.tolerances.position, 1e-9);
   EXPECT_EQ(s.arm.tolerances.position, 1e-9);
   EXPECT_EQ(s.whole_body.restarts, 7);
+  EXPECT_EQ(s.continuity.velocity_share, 0.7);
 }
 
 TEST(SolverConfig, VariantNamesRoundTrip) {
@@ -202,6 +215,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "must be in (0, 180]"},
         BadCase{"singular_margin", "criteria:\n  singular_margin: 1.5\n", "criteria.singular_margin (line 2)",
                 "must be in (0, 1]"},
+        BadCase{"velocity_share", "tracking:\n  velocity_share: 1.5\n", "tracking.velocity_share (line 2)",
+                "must be in (0, 1]"},
+        BadCase{"max_step_zero", "tracking: {max_step: 0}\n", "tracking.max_step (line 1)", "must be positive"},
         BadCase{"tolerance_zero", "tolerances:\n  rotation: 0\n", "tolerances.rotation (line 2)", "must be positive"},
         BadCase{"negative_seed", "whole_body:\n  seed: -1\n", "whole_body.seed (line 2)",
                 "not a non-negative 64-bit integer"},

@@ -404,6 +404,35 @@ TEST_P(Tracking, EveryStepOfRandomPathsIsWithinTheBoundOrFlagged) {
   }
 }
 
+// With the solves held to a share of the velocity limits, a path that needs
+// more than that share of one joint's limit is flagged (where the whole limit
+// would have tracked it), one within the share is tracked, and every solved
+// step stays within the share (track checks it). (The whole body spreads one
+// joint's motion over its torso: such a path need not need the share there.)
+TEST_P(ArmTracking, AVelocityShareBoundsEveryStep) {
+  auto m = test::loadShipped(GetParam());
+  SolverSettings settings;
+  settings.continuity.velocity_share = 0.5;
+  Solver shared(*m, settings);
+  Solver whole(*m);
+  ASSERT_TRUE(shared.valid() && whole.valid());
+  const JointVector<double> q0 = bentMiddle(*m);
+  const int j = m->arms[0].joint[0];
+  for (const double share_of_limit : {0.4, 0.8}) {
+    SCOPED_TRACE(share_of_limit);
+    const double speed = share_of_limit * m->joints[j].velocity;
+    const Sweep sweep{m.get(), q0, j, q0[j], q0[j] + 0.5, 0.5 / speed};
+    const TrackingRun run = track(*m, shared, sweep, sweep.duration + 0.5);
+    EXPECT_EQ(run.invalid, 0);
+    if (share_of_limit < 0.5) {
+      EXPECT_EQ(run.reconfigurations, 0);
+    } else {
+      EXPECT_GT(run.reconfigurations, 0) << "a step beyond the share was not flagged";
+      EXPECT_EQ(track(*m, whole, sweep, sweep.duration + 0.5).reconfigurations, 0) << "the whole limit flags it too";
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, ArmTracking, ::testing::Values("lwr", "iiwa14"),
                          [](const auto& info) { return std::string(info.param); });
 INSTANTIATE_TEST_SUITE_P(Models, Tracking, ::testing::Values("lwr", "iiwa14", "justin"),

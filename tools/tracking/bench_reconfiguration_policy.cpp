@@ -19,7 +19,7 @@
 //
 //   hrik_bench_reconfiguration_policy [--model FILE.yaml]... [--kinds tame,full-range,singular]
 //       [--paths N] [--duration S] [--policy hold|move] [--hold-seconds S]
-//       [--follow-steps N[,N...]] [--markdown FILE]
+//       [--follow-steps N[,N...]] [--config SOLVER.yaml] [--markdown FILE]
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "hrik/loader/model_loader.h"
+#include "hrik/loader/solver_config.h"
 #include "hrik/solve/continuity.h"
 #include "hrik/workloads/tracking_paths.h"
 #include "hrik_rt/demo_targets.h"
@@ -52,13 +53,14 @@ struct Options {
   rt::ReconfigurationPolicy policy = rt::ReconfigurationPolicy::kHold;
   std::int64_t hold_ns = rt::kDefaultHoldNs;
   std::vector<double> follow_steps{1.0, rt::kDefaultFollowSteps};
+  std::string config;  // solver configuration, as hrikd's --config; empty: the defaults
   std::string markdown;
 };
 
 constexpr const char* kUsage =
     "usage: hrik_bench_reconfiguration_policy [--model FILE.yaml]... [--kinds tame,full-range,singular]\n"
     "         [--paths N] [--duration S] [--policy hold|move] [--hold-seconds S]\n"
-    "         [--follow-steps N[,N...]] [--markdown FILE]\n";
+    "         [--follow-steps N[,N...]] [--config SOLVER.yaml] [--markdown FILE]\n";
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -88,6 +90,7 @@ Options parse(int argc, char** argv) {
                                       [](double x) { return x >= 1 && x <= rt::kMaxFollowSteps; });
     return in_range || (*error = "comma-separated numbers in [1, 2]", false);
   });
+  cli.text("--config", &o.config);
   cli.text("--markdown", &o.markdown);
   cli.parse(argc, argv);
   if (o.models.empty())
@@ -114,14 +117,15 @@ struct Tally {
 
 // The whole runtime along the path: 10 loop ticks of 1 ms per target, each
 // target sent between IK cycles, as the daemon's LCM thread would.
-void runRuntime(const Model& m, const JointPath& path, const Options& o, double follow, Tally* t) {
+void runRuntime(const Model& m, const SolverSettings& settings, const JointPath& path, const Options& o,
+                double follow, Tally* t) {
   const rt::TrayDemo demo(m);
   rt::RuntimeOptions ro;
   ro.lock_memory = false;
   ro.on_reconfiguration = o.policy;
   ro.hold_ns = o.hold_ns;
   ro.follow_steps = follow;
-  const auto runtime = std::make_unique<rt::Runtime>(m, SolverSettings(), ro, demo.home().data());
+  const auto runtime = std::make_unique<rt::Runtime>(m, settings, ro, demo.home().data());
   const rt::NeverDeadline never;
   const PathTcps path_tcps(m, path);
   constexpr std::int64_t kMs = 1000000, kT0 = 1000000 * kMs;
@@ -165,9 +169,10 @@ double quantile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
 }
 
-void runPath(const Model& m, const JointPath& path, const Options& o, double follow, Tally* t) {
+void runPath(const Model& m, const SolverSettings& settings, const JointPath& path, const Options& o, double follow,
+             Tally* t) {
   const rt::TrayDemo demo(m);
-  rt::IkTask task(m, SolverSettings(), demo.home().data(), o.policy, o.hold_ns, follow);
+  rt::IkTask task(m, settings, demo.home().data(), o.policy, o.hold_ns, follow);
   const rt::NeverDeadline never;
   rt::TargetFrame target;
   rt::IkOutput out;
@@ -212,10 +217,21 @@ int run(int argc, char** argv) {
       "| tracking commands (solved, not flagged, not held) | their TCP to path (mm): median / p99 / p99.9 / within 1 mm "
       "| of theirs beyond 1 mm: setpoint on the path |\n"
       "|---|---|---|---:|---:|---:|---:|---|---:|---|---|---:|---|---:|\n";
+  SolverConfig config;
+  LoadError err;
+  if (!o.config.empty() && !loadSolverConfig(o.config, &config, &err)) {
+    std::fprintf(stderr, "error: %s\n", err.what().c_str());
+    return 2;
+  }
   for (const std::string& file : o.models) {
-    LoadError err;
     const std::unique_ptr<Model> model = loadModel(file, &err);
     if (!model) {
+      std::fprintf(stderr, "error: %s\n", err.what().c_str());
+      return 2;
+    }
+    // As hrikd: the solvers' own defaults unless a configuration is given.
+    SolverSettings settings;
+    if (!o.config.empty() && !toSolverSettings(config, *model, &settings, &err)) {
       std::fprintf(stderr, "error: %s\n", err.what().c_str());
       return 2;
     }
@@ -228,8 +244,8 @@ int run(int argc, char** argv) {
           po.duration_s = o.duration;
           po.seed = p;
           const JointPath path(*model, po);
-          runPath(*model, path, o, follow, &t);
-          runRuntime(*model, path, o, follow, &t);
+          runPath(*model, settings, path, o, follow, &t);
+          runRuntime(*model, settings, path, o, follow, &t);
         }
         char row[896];
         const double n = static_cast<double>(t.answers), nc = static_cast<double>(std::max(1L, t.commands));

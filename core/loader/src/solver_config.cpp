@@ -125,6 +125,15 @@ bool readTolerances(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
            r.real(n, e, "limits", t.limits, 0.0, true) && r.real(n, e, "coupling", t.coupling, 0.0, true)));
 }
 
+bool readTracking(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
+  const std::string e = "tracking";
+  Continuity& c = out.tracking;
+  return r.section(n, e, {"max_step", "velocity_share"}) &&
+         (!n || n.IsNull() ||
+          (r.real(n, e, "max_step", c.max_step, 0.0, false) &&
+           r.real(n, e, "velocity_share", c.velocity_share, 0.0, false, 1.0)));
+}
+
 bool readVariant(YamlReader& r, const YAML::Node& root, SolverConfig& out) {
   const YAML::Node v = root["variant"];
   if (!v) return true;
@@ -143,9 +152,10 @@ bool readDocument(const std::string& path, SolverConfig& out, ErrorSink& sink) {
   if (root && !root.IsNull() && !root.IsMap())
     return sink.fail(path, "document", "expected a mapping at the top level");
   if (!root || root.IsNull()) return true;  // an empty file: all defaults
-  if (!r.section(root, "", {"variant", "criteria", "whole_body", "arm", "tolerances"}) || !readVariant(r, root, out) ||
-      !readCriteria(r, root["criteria"], out) || !readWholeBody(r, root["whole_body"], out) ||
-      !readArm(r, root["arm"], out) || !readTolerances(r, root["tolerances"], out))
+  if (!r.section(root, "", {"variant", "criteria", "whole_body", "arm", "tolerances", "tracking"}) ||
+      !readVariant(r, root, out) || !readCriteria(r, root["criteria"], out) ||
+      !readWholeBody(r, root["whole_body"], out) || !readArm(r, root["arm"], out) ||
+      !readTolerances(r, root["tolerances"], out) || !readTracking(r, root["tracking"], out))
     return false;
   // Restarts are what makes the iterative variant; none would make it the plain one.
   if (out.variant == SolverVariant::kSubchainsIterative && out.whole_body.restarts < 1) {
@@ -180,6 +190,7 @@ bool toSolverSettings(const SolverConfig& config, const Model& model, SolverSett
   s.whole_body.tolerances = config.tolerances;
   s.arm.tolerances = config.tolerances;
   s.nonlinear.tolerances = config.tolerances;
+  s.continuity = config.tracking;
   std::array<bool, kMaxArms> has_point{};
   for (const ElbowPointConfig& p : config.elbow_points) {
     const int a = model.findArm(p.arm);

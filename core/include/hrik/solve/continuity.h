@@ -1,10 +1,11 @@
 #pragma once
 // Tracking: how far a joint may move in one solve. A solve given the
 // previous command (q_previous) continues it: every joint within its step
-// bound, min(max_step, velocity limit * period), or the result is a flagged
-// reconfiguration (SolveStatus::kReconfiguration). The benchmarks' "jump" is
-// a step beyond this same bound, so what the solvers promise and what the
-// figures count are one definition.
+// bound, min(max_step, velocity_share * velocity limit * period), or the
+// result is a flagged reconfiguration (SolveStatus::kReconfiguration). The
+// benchmarks' "jump" is a step beyond this same bound at the defaults (the
+// whole velocity limit), so what the solvers promise and what the figures
+// count are one definition.
 #include <algorithm>
 #include <cmath>
 
@@ -16,13 +17,19 @@ namespace hrik {
 struct Continuity {
   double period = 0.01;   // seconds between solves (the IK period)
   double max_step = 0.1;  // radians: no joint moves further in one solve, however fast it may go
+  // The share of each joint's velocity limit the solves may ask for. Below 1,
+  // the interpolator behind them has speed left to catch up with a goal whose
+  // speed jumped (it accelerates within its limit, the goals need not): the
+  // commands stay closer to the path, for more flagged reconfigurations
+  // where the path needs that speed (docs/tracking.md).
+  double velocity_share = 1.0;
 };
 
-// Joint j's step bound (radians): max_step, or less where the velocity limit
-// over one period is less.
+// Joint j's step bound (radians): max_step, or less where the velocity limit's
+// share over one period is less.
 inline double stepBound(const Model& m, int j, const Continuity& c) {
   const double v = m.joints[j].velocity;
-  return std::isfinite(v) && v > 0.0 ? std::min(c.max_step, v * c.period) : c.max_step;
+  return std::isfinite(v) && v > 0.0 ? std::min(c.max_step, c.velocity_share * v * c.period) : c.max_step;
 }
 
 // The largest |q_j - q_previous_j| / stepBound over the active joints

@@ -25,6 +25,7 @@ struct SolverConfig {
   WholeBodyOptions whole_body = defaultWholeBodySettings();  // tolerances: see below
   ArmIkOptions arm;
   ValidityTolerances tolerances;             // for every solver
+  Continuity tracking;                       // the step bound (its period: the IK task's, or 0.01 s)
   std::vector<ElbowPointConfig> elbow_points;  // by arm name
   std::string elbow_weight_element;           // where c1_elbow was set, for toSolverSettings's messages
   std::string file;                          // where it was read from ("" for the defaults)
