@@ -11,7 +11,9 @@
 // Workloads:
 //   tray: the daemon's demo. The base drives a 0.2 m circle (turning with
 //         it) while both hands hold a tray fixed in the world: in the base
-//         frame both TCP targets move; each solver warm-starts from its last result.
+//         frame both TCP targets move; each solver warm-starts from its last result
+//         (and, in the "motion continued" rows, ours as hrikd's IK task does: from the
+//         last result moved on by its last step, continueMotion).
 //   paths: smooth random joint-space paths (their TCPs are the targets), tracked.
 //   (tracking: 100,000 solves each for ours, with the implicit and the
 //   finite-difference Jacobian; the first 1000 for the baseline and KDL)
@@ -36,6 +38,7 @@
 
 #include "bench_common.h"
 #include "main_guard.h"
+#include "hrik/solve/continuity.h"
 #include "hrik/solve/nonlinear_solver.h"
 #include "hrik/solve/solver.h"
 #include "hrik/solve/whole_body_solver.h"
@@ -233,6 +236,38 @@ int run(int argc, char** argv) {
   Outcome path_fd("hrik subchains, finite-difference Jacobian", "smooth joint paths");
   Outcome tray_own("hrik subchains, own time (min of 3 runs of each solve)", "tray (base drives a circle)");
   Outcome path_own("hrik subchains, own time (min of 3 runs of each solve)", "smooth joint paths");
+  Outcome tray_continued("hrik subchains, motion continued (as hrikd)", "tray (base drives a circle)");
+  Outcome path_continued("hrik subchains, motion continued (as hrikd)", "smooth joint paths");
+  Outcome tray_continued_own("hrik subchains, motion continued, own time", "tray (base drives a circle)");
+  Outcome path_continued_own("hrik subchains, motion continued, own time", "smooth joint paths");
+  // As hrikd's IK task: each solve continues the last result (q_previous) from
+  // where its last step, continued, leads (q_init); a step that was not solved
+  // within the bound is not continued.
+  auto trackContinued = [&](const std::vector<Step>& steps, int count, Outcome& o, Outcome& own) {
+    JointVector<double> last{}, last_step{};
+    for (int i = 0; i < count; ++i) {
+      const Step& st = steps[i];
+      if (st.restart) last = st.start, last_step = JointVector<double>{};
+      std::array<const Pose<double>*, kMaxArms> tp{}, pp{};
+      for (int a = 0; a < m.num_arms; ++a) tp[a] = &st.t[a], pp[a] = &st.previous[a];
+      JointVector<double> predicted{};
+      continueMotion(m, last.data(), last_step.data(), tp.data(), predicted.data());
+      double fastest = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 3; ++k) {  // bit-identical results: the first recorded, the fastest kept
+        const auto t0 = Clock::now();
+        const SolveResult& r = ours.solve(tp.data(), predicted.data(), last.data(), pp.data());
+        const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+        fastest = std::min(fastest, us);
+        if (k > 0) continue;
+        record(o, st.t, r.q, us);
+        o.criteria.push_back(r.criteria.total());
+        for (int j = 0; j < m.num_joints; ++j) last_step[j] = r.status == SolveStatus::kSolved ? r.q[j] - last[j] : 0.0;
+        last = r.q;
+      }
+      record(own, st.t, last, fastest);
+      own.criteria.push_back(o.criteria.back());
+    }
+  };
   for (auto [steps, o_ours, o_fd, o_tight, o_own, o_base, o_kdl] :
        {std::make_tuple(&tray, &tray_ours, &tray_fd, &tray_tight, &tray_own, &tray_base, &tray_kdl),
         std::make_tuple(&paths, &path_ours, &path_fd, &path_tight, &path_own, &path_base, &path_kdl)}) {
@@ -254,6 +289,8 @@ int run(int argc, char** argv) {
       return r;
     });
     track(*steps, n_compared, [&](const Step& st, const JointVector<double>& q) { return runBaseline(*o_base, st.t, q); });
+    if (steps == &tray) trackContinued(tray, n_track, tray_continued, tray_continued_own);
+    else trackContinued(paths, n_track, path_continued, path_continued_own);
     track(*steps, n_compared, [&](const Step& st, const JointVector<double>& q) { return runKdl(*o_kdl, st.t, q); });
   }
   for (int i = 0; i < n; ++i) {
@@ -282,8 +319,8 @@ int run(int argc, char** argv) {
   table += "| workload | solver | valid | valid, coupling ignored | median TCP error | criteria, median | median (us) | p99 (us) | p99.9 (us) | max (us) |\n"
            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Outcome* o :
-       {&tray_ours, &tray_own, &tray_fd, &tray_tight, &tray_base, &tray_kdl, &path_ours, &path_own, &path_fd, &path_tight,
-        &path_base, &path_kdl,
+       {&tray_ours, &tray_own, &tray_continued, &tray_continued_own, &tray_fd, &tray_tight, &tray_base, &tray_kdl,
+        &path_ours, &path_own, &path_continued, &path_continued_own, &path_fd, &path_tight, &path_base, &path_kdl,
         &near_ours, &near_iter, &near_base,
         &near_kdl, &cold_ours, &cold_iter, &cold_base, &cold_kdl}) {
     const bench::LatencySummary s = bench::summarize(o->us);
