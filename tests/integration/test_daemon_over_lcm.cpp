@@ -95,6 +95,15 @@ class Listener {
     ADD_FAILURE() << "no counter " << name;
     return -1;
   }
+  // The counter once a stats message shows it at `expected` or more, reading
+  // up to three messages: one published while a packet just sent was still
+  // on its way (or waiting for its IK cycle) shows it too early. Returns
+  // what the last message read says, so a count that overshoots still fails.
+  std::int64_t counterReaching(const std::string& name, std::int64_t expected) {
+    std::int64_t value = -1;
+    for (int i = 0; i < 3 && value < expected; ++i) value = counterAfterNextStats(name);
+    return value;
+  }
   hrik_lcm::rt_stats_t nextStats() {
     int seen;
     {
@@ -337,7 +346,7 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
   for (const Case& c : cases) {
     const std::int64_t before = listener.counterAfterNextStats(c.counter);
     for (const auto& b : c.make()) lcm.publish("HRIK_TCP_TARGETS", b.data(), static_cast<unsigned>(b.size()));
-    EXPECT_EQ(listener.counterAfterNextStats(c.counter), before + 1) << c.counter;
+    EXPECT_EQ(listener.counterReaching(c.counter, before + 1), before + 1) << c.counter;
     good_sent = good_sent || std::string(c.counter) == "out_of_order";
     if (good_sent) continue;
     // Held: every command since the good target is the settled one.
@@ -355,7 +364,7 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
     b[8 + 8 + 2] = 0x80;  // fingerprint, utime, num_joints, then the length
     const std::int64_t before = listener.counterAfterNextStats("joint_states_rejected");
     lcm.publish("HRIK_JOINT_STATE", b.data(), static_cast<unsigned>(b.size()));
-    EXPECT_EQ(listener.counterAfterNextStats("joint_states_rejected"), before + 1);
+    EXPECT_EQ(listener.counterReaching("joint_states_rejected", before + 1), before + 1);
   }
   // A joint state far beyond the limits: not used, counted on its own.
   {
@@ -369,7 +378,7 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
     state.num_joints = static_cast<int16_t>(state.joint_name.size());
     const std::int64_t before = listener.counterAfterNextStats("joint_states_out_of_limits");
     lcm.publish("HRIK_JOINT_STATE", &state);
-    EXPECT_EQ(listener.counterAfterNextStats("joint_states_out_of_limits"), before + 1);
+    EXPECT_EQ(listener.counterReaching("joint_states_out_of_limits", before + 1), before + 1);
   }
   usleep(1500000);
   const hrik_lcm::joint_command_t held = listener.commands().back();
@@ -379,7 +388,7 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
   poses[0].p.x() += 3.0;
   auto far = targets(++seq, poses);
   lcm.publish("HRIK_TCP_TARGETS", &far);
-  EXPECT_EQ(listener.counterAfterNextStats("unreachable"), 1);
+  EXPECT_EQ(listener.counterReaching("unreachable", 1), 1);
   listener.nextStats();  // a whole stats period more: at least a second of commands, however slow the build
   const auto cs = listener.commands();
   ASSERT_GT(cs.size(), 200u);  // the daemon kept running throughout
@@ -485,7 +494,11 @@ TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
   for (int a = 0; a < model->num_arms; ++a) jump[a] = far_targets.pose[a];
   for (const bool move : {false, true}) {
     SCOPED_TRACE(move ? "--on-reconfiguration move" : "the default policy (hold)");
-    if (move) restartDaemon({"--on-reconfiguration", "move"});
+    // A watchdog stop would make the jump an acquisition: a long watchdog,
+    // not what this test is about, keeps a slow machine's pauses out of it.
+    std::vector<std::string> extra = {"--watchdog-ms", "5000"};
+    if (move) extra.insert(extra.end(), {"--on-reconfiguration", "move"});
+    restartDaemon(extra);
     lcm::LCM& lcm = listener.lcm();
     std::int64_t seq = 0;
     // The jump follows the first stream without a pause (a watchdog stop would
@@ -496,6 +509,7 @@ TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
     stream(lcm, seq, jump, 4.0);
     usleep(100000);  // the last answers
     std::vector<hrik_lcm::joint_command_t> jump_cs = listener.takeCommands();
+    EXPECT_EQ(listener.counterAfterNextStats("watchdog_trips"), 0) << "the stream paused: the jump was an acquisition";
     expectSafe(cs);
     std::size_t first = 0;
     while (first < cs.size() && cs[first].target_seq < 1) ++first;
