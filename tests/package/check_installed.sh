@@ -61,9 +61,10 @@ out=$(cat "$root/tmp/hrikd.out")
 printf '%s\n' "$out" | sed 's/^/  /'
 [[ "$out" == *"hrikd: model /usr/share/hrik/models/justin.yaml (18 joints, 2 arms)"* ]] || fail "hrikd did not take the model from the options file"
 [[ "$out" == *"hrik-loop: normal scheduling (priority 0 requested)"* ]] || fail "the command line did not override the priority"
-[[ "$out" == *"t=   2.0s targets="* ]] || fail "hrikd ran no 2 s of the demo"
+# (the status line of second 2: printed on the print period's tick, its uptime may read 2.0-2.9 s)
+[[ "$out" =~ t=\ *2\.[0-9]s\ targets= ]] || fail "hrikd ran no 2 s of the demo"
 [[ "$out" == *"latency over"* && "$out" == *"end_to_end"* ]] || fail "no latency table after SIGTERM"
 [[ "$out" == *"exit 0" ]] || fail "hrikd did not exit 0 on SIGTERM"
-solved=$(printf '%s\n' "$out" | sed -n 's/^t= *2.0s targets=[0-9]* solved=\([0-9]*\).*/\1/p')
+solved=$(printf '%s\n' "$out" | sed -n 's/^t= *2\.[0-9]s targets=[0-9]* solved=\([0-9]*\).*/\1/p' | head -1)
 [ "${solved:-0}" -gt 0 ] || fail "the installed hrikd solved no demo target"
 echo "check: the installed hrikd ran the demo on the installed options file ($solved targets solved in 2 s) and stopped on SIGTERM with exit 0"
