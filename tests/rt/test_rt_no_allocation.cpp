@@ -55,7 +55,7 @@ void runWithoutAllocating(ReconfigurationPolicy policy) {
   auto send = [&](int seq, double pause_ms) {
     Pose<double> poses[kMaxArms];
     demo.targetsAt(seq * 0.01, poses);
-    if (seq == 150) poses[0].p.x() += 3.0;                                     // one unreachable target
+    if (seq >= 150 && seq < 155) poses[0].p.x() += 3.0;  // unreachable for 50 ms (an IK cycle may stall)
     if (seq >= 220 && seq < 240) std::copy(jump.begin(), jump.begin() + model->num_arms, poses);  // a jump
     TargetFrame& f = runtime.targetInput().writeSlot();
     f.seq = seq;
