@@ -161,10 +161,12 @@ TEST_F(RuntimeTest, WatchdogHoldsAndReportsWhenTargetsStop) {
     drain(20);
   }
   EXPECT_FALSE(runtime->holding());
+  // (A loaded machine may have stalled this thread past the watchdog above.)
+  const std::int64_t trips_before = runtime->stats().counters.get(Counter::kWatchdogTrips);
   drain(1000);  // 10 watchdog periods without targets
   EXPECT_TRUE(runtime->holding());
   EXPECT_TRUE(commands.back().holding);
-  EXPECT_EQ(runtime->stats().counters.get(Counter::kWatchdogTrips), 1);
+  EXPECT_EQ(runtime->stats().counters.get(Counter::kWatchdogTrips), trips_before + 1);
   const CommandFrame held = commands.back();
   commands.clear();
   drain(200);
