@@ -41,17 +41,17 @@ TEST(LatestValue, ConcurrentValuesAreNeverTornAndNeverGoBack) {
       v.publish();
     }
   });
-  long last = 0, reads = 0;
+  long last = 0;
   while (last < kValues) {
     if (!v.update()) continue;
     const Big& b = v.read();
     for (long x : b.a) ASSERT_EQ(x, b.a[0]) << "torn value";
     ASSERT_GT(b.a[0], last) << "went back";
     last = b.a[0];
-    ++reads;
   }
   writer.join();
-  EXPECT_GT(reads, 0);
+  EXPECT_FALSE(v.update()) << "a value after the newest";
+  EXPECT_EQ(v.read().a[0], kValues);
 }
 
 TEST(SpscRing, FifoOrderAndFullRefusesInsteadOfBlocking) {
@@ -69,16 +69,19 @@ TEST(SpscRing, FifoOrderAndFullRefusesInsteadOfBlocking) {
 TEST(SpscRing, ConcurrentProducerConsumerLoseNothingThatWasPushed) {
   SpscRing<long, 64> r;
   constexpr long kValues = 200000;
-  long refused = 0;
   std::thread producer([&] {
     for (long i = 0; i < kValues; ++i)
-      while (!r.push(i)) ++refused;
+      while (!r.push(i)) {
+      }
   });
   long expected = 0, x = 0;
-  while (expected < kValues)
-    if (r.pop(x)) ASSERT_EQ(x, expected++);
+  while (expected < kValues) {
+    if (r.pop(x)) {
+      ASSERT_EQ(x, expected++);
+    }
+  }
   producer.join();
-  EXPECT_EQ(expected, kValues);
+  EXPECT_FALSE(r.pop(x)) << "a value nobody pushed";
 }
 
 }  // namespace
