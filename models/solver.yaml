@@ -14,7 +14,8 @@ criteria:
   singular_margin: 0.26     # c5 acts below this singularity distance (a sine: ~ 15 deg)
   reach_margin: 1.0e-4      # metres: aim this far inside an arm's reach
   still_scale: 0.01         # c4: TCP motion (m + rad) at which the extra motion weight halves
-  step_margin: 0.7          # c6 (tracking) acts beyond this fraction of a joint's step bound
+  step_margin: 0.4          # c6 (tracking, single arm) acts beyond this fraction of a joint's step bound
+  step_margin_whole_body: 0.7  # the same in the whole body
   tilt_margin: 0.5          # c5 while tracking: below this shoulder or wrist tilt
   weights:                  # all >= 0
     reach: 1.0e4            # per metre beyond the reach margin

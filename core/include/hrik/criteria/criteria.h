@@ -38,7 +38,8 @@ struct Criteria {
   double reach_margin = 1e-4;                // reach: metres; aim this far inside, so no criterion's pull
                                              // can hold an iterate just outside
   double still_scale = 0.01;                 // c4: TCP motion (m + rad) at which its extra weight halves
-  double step_margin = 0.7;                  // c6 acts beyond this fraction of a joint's step bound
+  double step_margin = 0.4;                  // c6 (single arm) acts beyond this fraction of a joint's step bound
+  double step_margin_body = 0.7;             // the same in the whole body (0.4 there: more holds, docs/tracking.md)
   double tilt_margin = 0.5;                  // c5 while tracking: acts below this shoulder or wrist tilt (a sine;
                                              // whole body: and the elbow's bend)
   // Weights (0: the criterion is off).
@@ -80,6 +81,7 @@ inline constexpr CriteriaKey kCriteriaKeys[] = {
     {false, "reach_margin", &Criteria::reach_margin, 0.0, true, 1.0, false},
     {false, "still_scale", &Criteria::still_scale, 0.0, false, kNoUpperBound, false},
     {false, "step_margin", &Criteria::step_margin, 0.0, true, 1.0, false},
+    {false, "step_margin_whole_body", &Criteria::step_margin_body, 0.0, true, 1.0, false},
     {false, "tilt_margin", &Criteria::tilt_margin, 0.0, false, 1.0, false},
     {true, "reach", &Criteria::weight_reach, 0.0, true, kNoUpperBound, false},
     {true, "beyond_limit", &Criteria::weight_beyond_limit, 0.0, true, kNoUpperBound, false},

@@ -5,7 +5,8 @@
 //   c3 while tracking  the motion weight of joint k grows by
 //                      weight_tracking_motion per step bound, so a joint
 //                      with a small bound (a slow joint) is moved least;
-//   c6 step            linear in the step beyond step_margin of the bound:
+//   c6 step            linear in the step beyond a margin of the bound
+//                      (step_margin, step_margin_body in the whole body):
 //                      LM pulls a step back before it leaves the bound;
 //   c5 while tracking  the arm's shoulder and wrist tilts (tilt.h).
 // The step is measured as the chord 2 sin(d/2) of the motion d, like c3, so
@@ -23,17 +24,18 @@ inline double trackingMotionWeight(const Criteria& c, double motion_weight, doub
   return motion_weight + c.weight_tracking_motion * inv_step_bound;
 }
 
-// c6 of one joint: weight_step * (|chord| / bound - step_margin) beyond the
-// margin; slope over the joint.
+// c6 of one joint: weight_step * (|chord| / bound - margin) beyond the
+// margin (step_margin or step_margin_body); slope over the joint.
 template <class T>
-HRIK_INLINE Penalty<T> stepPenalty(const T& q, double reference, double inv_step_bound, const Criteria& c) {
+HRIK_INLINE Penalty<T> stepPenalty(const T& q, double reference, double inv_step_bound, double margin,
+                                   const Criteria& c) {
   T sin_half, cos_half;
   sinCos(T(0.5 * (q - reference)), sin_half, cos_half);
   const bool negative = sin_half < 0.0;
   const T x = T(2.0 * inv_step_bound) * (negative ? T(-sin_half) : sin_half);
-  if (!(x > c.step_margin) || c.weight_step <= 0.0) return {};
+  if (!(x > margin) || c.weight_step <= 0.0) return {};
   const T slope = T(c.weight_step * inv_step_bound) * (negative ? T(-cos_half) : cos_half);
-  return {T(c.weight_step) * (x - c.step_margin), slope, true};
+  return {T(c.weight_step) * (x - margin), slope, true};
 }
 
 // c3 and c6 of one joint in one residual (the whole body's motion row while
@@ -43,7 +45,7 @@ template <class T>
 HRIK_INLINE Penalty<T> trackingMotionPenalty(const T& q, double reference, double motion_weight, double inv_step_bound,
                                              const Criteria& c) {
   Penalty<T> p = motionPenalty(q, reference, trackingMotionWeight(c, motion_weight, inv_step_bound));
-  const Penalty<T> step = stepPenalty(q, reference, inv_step_bound, c);
+  const Penalty<T> step = stepPenalty(q, reference, inv_step_bound, c.step_margin_body, c);
   if (step.active) {
     // stepPenalty's value is |.|, its slope signed: flip both where q < reference.
     const bool negative = q < reference;

@@ -102,7 +102,7 @@ struct ArmAngleCriteria {
       r[ArmLayout::motion(k)] = motionPenalty(s.q[k], reference[k], motion_weight).value;
       r[ArmLayout::limit(k)] =
           limitPenalty(limitGap(s.q[k], limits.lower[k], limits.upper[k]), c, BeyondLimit::kFlat).value;
-      r[ArmLayout::step(k)] = tracking ? stepPenalty(s.q[k], reference[k], inv_step_bound[k], c).value : T(0.0);
+      r[ArmLayout::step(k)] = tracking ? stepPenalty(s.q[k], reference[k], inv_step_bound[k], c.step_margin, c).value : T(0.0);
     }
     if (tracking) {
       T tilt = T(0.0);
