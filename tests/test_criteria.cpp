@@ -14,7 +14,9 @@
 #include "hrik/criteria/motion.h"
 #include "hrik/criteria/reach.h"
 #include "hrik/criteria/singularity.h"
+#include "hrik/criteria/step.h"
 #include "hrik/criteria/tilt.h"
+#include "hrik/solve/arm_ik.h"
 #include "test_support.h"
 
 namespace hrik {
@@ -100,6 +102,55 @@ TEST(Criteria, ATiltActsOnlyBelowTheLastCommandsOwn) {
   const TiltFloors f = tiltFloors(g, near_singular, c);
   EXPECT_NEAR(f[0], std::sin(0.02), 1e-9);
   EXPECT_NEAR(f[1], std::sin(0.05), 1e-9);
+}
+
+// c6 acts beyond its solver's margin of the step bound, linearly, with the
+// slope of its value: the single arm's step_margin, the whole body's
+// step_margin_body (in its motion rows).
+TEST(Criteria, TheStepCriterionActsBeyondItsSolversMargin) {
+  Criteria c;
+  c.step_margin = 0.2;
+  c.step_margin_body = 0.8;
+  const double bound = 0.02, inv_bound = 1.0 / bound;
+  const double half = 2.0 * std::asin(0.25 * bound);  // a chord of half the bound
+  for (double margin : {c.step_margin, c.step_margin_body}) {
+    const double kink = 2.0 * std::asin(0.5 * margin * bound);
+    expectSlopeMatches(
+        "c6 step", [&](double q) { return stepPenalty(q, 0.1, inv_bound, margin, c); }, 0.1 - 2 * bound,
+        0.1 + 2 * bound, {0.1 - kink, 0.1, 0.1 + kink});
+    const Penalty<double> p = stepPenalty(0.1 + half, 0.1, inv_bound, margin, c);
+    EXPECT_EQ(p.active, margin < 0.5) << margin;
+    if (p.active) EXPECT_NEAR(p.value, c.weight_step * (0.5 - margin), 1e-9);
+  }
+  // The whole body's motion row: c3 alone at half the bound (below its margin), c6 added beyond.
+  const double w = 0.3;
+  EXPECT_NEAR(trackingMotionPenalty(0.1 + half, 0.1, w, inv_bound, c).value,
+              motionPenalty(0.1 + half, 0.1, trackingMotionWeight(c, w, inv_bound)).value, 1e-12);
+  c.step_margin_body = 0.2;
+  EXPECT_GT(trackingMotionPenalty(0.1 + half, 0.1, w, inv_bound, c).value,
+            motionPenalty(0.1 + half, 0.1, trackingMotionWeight(c, w, inv_bound)).value + 1.0);
+  // The single arm's step row, with its own margin.
+  const auto model = test::loadShipped("lwr");
+  c.step_margin = 0.8;
+  ArmAngleCriteria arm;
+  arm.geometry = &model->arms[0].geometry;
+  arm.criteria = &c;
+  arm.tracking = true;
+  arm.tilt_floor = {0.0, 0.0};
+  for (int k = 0; k < kArmJoints; ++k) {
+    arm.reference[k] = 0.1;
+    arm.inv_step_bound[k] = inv_bound;
+    arm.limits.lower[k] = -3.0, arm.limits.upper[k] = 3.0;
+  }
+  ArmSolution<double> s{};
+  s.q.fill(0.1);
+  s.q[2] = 0.1 + half;
+  double r[ArmAngleCriteria::kResiduals];
+  arm.residualsOf(s, r);
+  EXPECT_EQ(r[ArmLayout::step(2)], 0.0) << "the whole body's margin, not the arm's";
+  c.step_margin = 0.2;
+  arm.residualsOf(s, r);
+  EXPECT_NEAR(r[ArmLayout::step(2)], c.weight_step * 0.3, 1e-9);
 }
 
 TEST(Criteria, TheMotionWeightRisesWhileTheTargetsStandStill) {
