@@ -418,9 +418,12 @@ int run(int argc, char** argv) {
     const std::string g = "generation " + std::to_string(generations) + ": ";
     const std::int64_t drops = counter(s, "socket_drops");
     for (int k = 0; k < kKinds; ++k) {
-      const std::int64_t n = counter(s, kKindCounter[k]);
+      std::int64_t n = counter(s, kKindCounter[k]);
       // The sender's own targets can be stale (for one offset-file read after a
       // clock step) or out of order: those two are at least ours; the rest exactly.
+      // A replay that reached the daemon late is rightly stale instead of out
+      // of order: the stale beyond ours count for the replays.
+      if (k == kOutOfOrder) n += std::max<std::int64_t>(0, counter(s, "stale") - hostile[kStale]);
       const bool at_least = k == kStale || k == kOutOfOrder;
       if (drops == 0 ? (at_least ? n < hostile[k] : n != hostile[k]) : n > hostile[k] && !at_least)
         fail(g + kKindCounter[k] + " = " + std::to_string(n) + " for " + std::to_string(hostile[k]) + " sent");
