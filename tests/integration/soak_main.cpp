@@ -21,6 +21,7 @@
 //   tools/in_private_network.sh build/tests/hrik_soak --seconds 600 [--seed S]
 #include <lcm/lcm-cpp.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
