@@ -252,25 +252,31 @@ int run(int argc, char** argv) {
       for (int a = 0; a < m.num_arms; ++a) tp[a] = &st.t[a], pp[a] = &st.previous[a];
       JointVector<double> predicted{};
       continueMotion(m, last.data(), last_step.data(), tp.data(), predicted.data());
-      double fastest = std::numeric_limits<double>::infinity();
-      for (int k = 0; k < 3; ++k) {  // bit-identical results: the first recorded, the fastest kept
+      // Three runs from the same inputs (bit-identical results): the first
+      // is the single-shot row's, the fastest the own time's.
+      JointVector<double> q{};
+      bool solved = false;
+      double criteria = 0, first_us = 0, fastest = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 3; ++k) {
         const auto t0 = Clock::now();
         const SolveResult& r = ours.solve(tp.data(), predicted.data(), last.data(), pp.data());
         const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
         fastest = std::min(fastest, us);
-        if (k > 0) continue;
-        record(o, st.t, r.q, us);
-        o.criteria.push_back(r.criteria.total());
-        for (int j = 0; j < m.num_joints; ++j) last_step[j] = r.status == SolveStatus::kSolved ? r.q[j] - last[j] : 0.0;
-        last = r.q;
+        if (k == 0) q = r.q, solved = r.status == SolveStatus::kSolved, criteria = r.criteria.total(), first_us = us;
       }
-      record(own, st.t, last, fastest);
-      own.criteria.push_back(o.criteria.back());
+      record(o, st.t, q, first_us);
+      record(own, st.t, q, fastest);
+      o.criteria.push_back(criteria);
+      own.criteria.push_back(criteria);
+      for (int j = 0; j < m.num_joints; ++j) last_step[j] = solved ? q[j] - last[j] : 0.0;
+      last = q;
     }
   };
-  for (auto [steps, o_ours, o_fd, o_tight, o_own, o_base, o_kdl] :
-       {std::make_tuple(&tray, &tray_ours, &tray_fd, &tray_tight, &tray_own, &tray_base, &tray_kdl),
-        std::make_tuple(&paths, &path_ours, &path_fd, &path_tight, &path_own, &path_base, &path_kdl)}) {
+  for (auto [steps, o_ours, o_fd, o_tight, o_own, o_continued, o_continued_own, o_base, o_kdl] :
+       {std::make_tuple(&tray, &tray_ours, &tray_fd, &tray_tight, &tray_own, &tray_continued, &tray_continued_own,
+                        &tray_base, &tray_kdl),
+        std::make_tuple(&paths, &path_ours, &path_fd, &path_tight, &path_own, &path_continued, &path_continued_own,
+                        &path_base, &path_kdl)}) {
     track(*steps, n_track, [&](const Step& st, const JointVector<double>& q) { return runOurs(*o_ours, st.t, q, &st.previous); });
     track(*steps, n_track,
           [&](const Step& st, const JointVector<double>& q) { return runOurs(*o_fd, st.t, q, &st.previous, &ours_fd); });
@@ -289,8 +295,7 @@ int run(int argc, char** argv) {
       return r;
     });
     track(*steps, n_compared, [&](const Step& st, const JointVector<double>& q) { return runBaseline(*o_base, st.t, q); });
-    if (steps == &tray) trackContinued(tray, n_track, tray_continued, tray_continued_own);
-    else trackContinued(paths, n_track, path_continued, path_continued_own);
+    trackContinued(*steps, n_track, *o_continued, *o_continued_own);
     track(*steps, n_compared, [&](const Step& st, const JointVector<double>& q) { return runKdl(*o_kdl, st.t, q); });
   }
   for (int i = 0; i < n; ++i) {
