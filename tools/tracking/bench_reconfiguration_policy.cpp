@@ -210,7 +210,7 @@ void runPath(const Model& m, const SolverSettings& settings, const JointPath& pa
 
 int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
-  std::string report =
+  std::string report = "solver configuration: " + (o.config.empty() ? std::string("the defaults") : o.config) + "\n\n" +
       "| model | kind | paths x s | follow steps | followed in step | near misses followed | held answers (holds) "
       "| flagged moves: count / summed / largest (step bounds) | unreachable | commands flagged / held "
       "| commanded TCP to path (mm): median / p99 / within 1 mm "
