@@ -387,20 +387,25 @@ TEST(TrackingPaths, ACommandOnThePathIsOnItBetweenTargetsAndBehindThem) {
 
 TEST_P(Tracking, EveryStepOfRandomPathsIsWithinTheBoundOrFlagged) {
   auto m = test::loadShipped(GetParam());
-  Solver solver(*m);
-  for (workloads::PathKind kind : workloads::kPathKinds) {
-    SCOPED_TRACE(workloads::toString(kind));
-    workloads::PathOptions o;
-    o.kind = kind;
-    o.duration_s = 8.0;
-    o.seed = 5;
-    const workloads::JointPath path(*m, o);
-    const TrackingRun run = track(*m, solver, [&](double t) { return path.at(t); }, o.duration_s);
-    EXPECT_EQ(run.solves, 800);
-    // A reconfiguration is the exception it is flagged as. (Solves that find
-    // no valid solution at all, which this loop does not reacquire as the
-    // daemon does, are the restart search's business: test_hard_targets.)
-    EXPECT_GT(run.solved, run.reconfigurations);
+  // The whole velocity limit, and a share of it (the bound track() checks is the solver's).
+  for (const double share : {1.0, 0.7}) {
+    for (workloads::PathKind kind : workloads::kPathKinds) {
+      SCOPED_TRACE(std::string(workloads::toString(kind)) + ", velocity share " + std::to_string(share));
+      SolverSettings settings;
+      settings.continuity.velocity_share = share;
+      Solver solver(*m, settings);
+      workloads::PathOptions o;
+      o.kind = kind;
+      o.duration_s = 8.0;
+      o.seed = 5;
+      const workloads::JointPath path(*m, o);
+      const TrackingRun run = track(*m, solver, [&](double t) { return path.at(t); }, o.duration_s);
+      EXPECT_EQ(run.solves, 800);
+      // A reconfiguration is the exception it is flagged as. (Solves that find
+      // no valid solution at all, which this loop does not reacquire as the
+      // daemon does, are the restart search's business: test_hard_targets.)
+      EXPECT_GT(run.solved, run.reconfigurations);
+    }
   }
 }
 
