@@ -418,20 +418,23 @@ int run(int argc, char** argv) {
     }
     const std::string g = "generation " + std::to_string(generations) + ": ";
     const std::int64_t drops = counter(s, "socket_drops");
+    // A replay that reached the daemon late is rightly stale instead of out of
+    // order: the stale beyond ours count for the replays.
+    const std::int64_t late_replays = std::max<std::int64_t>(0, counter(s, kKindCounter[kStale]) - hostile[kStale]);
     for (int k = 0; k < kKinds; ++k) {
-      std::int64_t n = counter(s, kKindCounter[k]);
+      const std::int64_t n = counter(s, kKindCounter[k]) + (k == kOutOfOrder ? late_replays : 0);
       // The sender's own targets can be stale (for one offset-file read after a
       // clock step) or out of order: those two are at least ours; the rest exactly.
-      // A replay that reached the daemon late is rightly stale instead of out
-      // of order: the stale beyond ours count for the replays.
-      if (k == kOutOfOrder) n += std::max<std::int64_t>(0, counter(s, "stale") - hostile[kStale]);
       const bool at_least = k == kStale || k == kOutOfOrder;
       if (drops == 0 ? (at_least ? n < hostile[k] : n != hostile[k]) : n > hostile[k] && !at_least)
-        fail(g + kKindCounter[k] + " = " + std::to_string(n) + " for " + std::to_string(hostile[k]) + " sent");
+        fail(g + kKindCounter[k] + " = " + std::to_string(counter(s, kKindCounter[k])) +
+             (k == kOutOfOrder ? " (+ " + std::to_string(late_replays) + " stale beyond ours)" : "") + " for " +
+             std::to_string(hostile[k]) + " sent");
     }
     if (counter(s, "joint_states_accepted") != 0) fail(g + "a hostile joint state accepted");
     // Every skipped seq of a stream is a lost (dropped) or a rejected target of the sender's.
-    const std::int64_t sender_rejected = counter(s, "stale") - hostile[kStale] + counter(s, "out_of_order") - hostile[kOutOfOrder];
+    const std::int64_t sender_rejected = counter(s, kKindCounter[kStale]) - hostile[kStale] +
+                                         counter(s, kKindCounter[kOutOfOrder]) - hostile[kOutOfOrder];
     if (counter(s, "target_seq_gaps") > sender_rejected + drops)
       fail(g + "target_seq_gaps " + std::to_string(counter(s, "target_seq_gaps")) + " > the sender's rejected " +
            std::to_string(sender_rejected) + " + socket drops " + std::to_string(drops));

@@ -501,8 +501,8 @@ TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
     restartDaemon(extra);
     lcm::LCM& lcm = listener.lcm();
     std::int64_t seq = 0;
-    // The jump follows the first stream without a pause (a watchdog stop would
-    // make it an acquisition): both are sent before either is checked.
+    // The jump follows the first stream without a pause: both are sent before
+    // either is checked.
     listener.clearCommands();
     stream(lcm, seq, start, 3.0);
     auto cs = listener.takeCommands();

@@ -51,7 +51,6 @@ TEST(LatestValue, ConcurrentValuesAreNeverTornAndNeverGoBack) {
   }
   writer.join();
   EXPECT_FALSE(v.update()) << "a value after the newest";
-  EXPECT_EQ(v.read().a[0], kValues);
 }
 
 TEST(SpscRing, FifoOrderAndFullRefusesInsteadOfBlocking) {

@@ -160,9 +160,9 @@ TEST_F(RuntimeTest, WatchdogHoldsAndReportsWhenTargetsStop) {
     send(seq, poses);
     drain(20);
   }
-  EXPECT_FALSE(runtime->holding());
   // (A loaded machine may have stalled this thread past the watchdog above.)
   const std::int64_t trips_before = runtime->stats().counters.get(Counter::kWatchdogTrips);
+  EXPECT_FALSE(runtime->holding());
   drain(1000);  // 10 watchdog periods without targets
   EXPECT_TRUE(runtime->holding());
   EXPECT_TRUE(commands.back().holding);
