@@ -16,8 +16,8 @@ namespace hrik::workloads {
 
 
 // The largest joint step from a to b, and whether any joint jumped: moved
-// beyond its step bound (hrik/solve/continuity.h, the bound the solvers keep:
-// 0.1 rad, or less where the velocity limit over the period is less).
+// beyond its step bound (hrik/solve/continuity.h, at its defaults the bound the
+// solvers keep: 0.1 rad, or less where the velocity limit over the period is less).
 struct Step {
   double largest = 0;
   int joint = -1;  // the joint of the largest step

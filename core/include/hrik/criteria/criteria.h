@@ -39,7 +39,7 @@ struct Criteria {
                                              // can hold an iterate just outside
   double still_scale = 0.01;                 // c4: TCP motion (m + rad) at which its extra weight halves
   double step_margin = 0.4;                  // c6 (single arm) acts beyond this fraction of a joint's step bound
-  double step_margin_body = 0.7;             // the same in the whole body (0.4 there: more holds, docs/tracking.md)
+  double step_margin_body = 0.7;             // the same in the whole body (lower: Justin holds more, docs/tracking.md)
   double tilt_margin = 0.5;                  // c5 while tracking: acts below this shoulder or wrist tilt (a sine;
                                              // whole body: and the elbow's bend)
   // Weights (0: the criterion is off).
