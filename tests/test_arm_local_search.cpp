@@ -31,16 +31,16 @@ enum class Next { kShoulderOrWrist, kShoulder, kElbowAndShoulderOrWrist };
 
 // One case: the arm's last joints q, next to a shoulder (joint 2) or wrist
 // (joint 6) singularity, and its next joints: each moved by up to 0.3 of its
-// step bound, the tilt joint still within kTilt of 0. The next TCP has a
-// continuation within the bound (the moved joints themselves).
+// step bound (by default), the tilt joint still within kTilt of 0. The next
+// TCP then has a continuation within the bound (the moved joints themselves).
 struct NearSingularCase {
   std::array<double, kArmJoints> q, next;
 };
 
 // Calls visit(case) for each of 1000 random draws with both q and next
-// within the limits.
+// within the limits; `motion`: each joint's move, in step bounds, at most.
 template <class Visit>
-void forEachCaseNextToASingularity(const Model& m, Next which, Visit&& visit) {
+void forEachCaseNextToASingularity(const Model& m, Next which, Visit&& visit, double motion = 0.3) {
   const Arm& arm = m.arms[0];
   const Continuity continuity;
   std::mt19937_64 rng(11);
@@ -55,7 +55,7 @@ void forEachCaseNextToASingularity(const Model& m, Next which, Visit&& visit) {
     c.q[tilt_joint] = kTilt * unit(rng);
     if (straight) c.q[3] = phase + kStraight * unit(rng);
     c.next = c.q;
-    for (int k = 0; k < kArmJoints; ++k) c.next[k] += 0.3 * unit(rng) * stepBound(m, arm.joint[k], continuity);
+    for (int k = 0; k < kArmJoints; ++k) c.next[k] += motion * unit(rng) * stepBound(m, arm.joint[k], continuity);
     c.next[tilt_joint] = kTilt * unit(rng);
     bool inside = true;
     for (int k = 0; k < kArmJoints; ++k) {
@@ -219,6 +219,53 @@ TEST(ArmLocalSearch, TheArmSolverContinuesWhereverItsLocalSearchDoes) {
     // where the warm start's LM left the arm angle.
     EXPECT_LE(missed, 0.01 * found) << model_name;
     std::printf("%s: the solver missed %d of the %d continuations its local search finds\n", model_name, missed, found);
+  }
+}
+
+// The polishes a lower bound skips could not have found anything better:
+// the search returns the same arm angle, branch and step with and without
+// the pruning, next to every kind of singularity, where continuations exist
+// (each joint moved 0.3 of its bound) and where most do not (1.5 of it, so
+// that the nearest beyond the bound is what is returned).
+TEST(ArmLocalSearch, SkippingPolishesThatCannotImproveKeepsEveryResult) {
+  for (const char* model_name : {"lwr", "iiwa14"}) {
+    const auto model = test::loadShipped(model_name);
+    const Model& m = *model;
+    const SrsGeometry& g = m.arms[0].geometry;
+    SearchBounds bounds = searchBoundsOf(m);
+    ArmContinuation& c = bounds.c;
+    ArmLocalSearch exhaustive;
+    exhaustive.prune_polishes = false;
+    int draws = 0, cases = 0, beyond = 0;
+    for (const Next which : {Next::kShoulderOrWrist, Next::kShoulder, Next::kElbowAndShoulderOrWrist})
+      for (const double motion : {0.3, 1.5})
+        forEachCaseNextToASingularity(
+            m, which,
+            [&](const NearSingularCase& k) {
+              if (++draws % 2) return;  // every other draw: the exhaustive search is slow
+              c.reference = k.q;
+              const Pose<double> base = Pose<double>::Identity();
+              const Pose<double> target = armForwardKinematics(g, k.next.data());
+              double psi_pruned, psi_all;
+              ArmBranch branch_pruned, branch_all;
+              trackingStart(g, base, target, c, &psi_pruned, &branch_pruned);
+              psi_all = psi_pruned, branch_all = branch_pruned;
+              ArmSolution<double> pruned, all;
+              const double step_pruned =
+                  nearestArmSolution(g, base, target, bounds.limits, c, ArmLocalSearch(), psi_pruned, branch_pruned, pruned);
+              const double step_all =
+                  nearestArmSolution(g, base, target, bounds.limits, c, exhaustive, psi_all, branch_all, all);
+              ++cases;
+              beyond += !withinStepBound(step_all);
+              ASSERT_EQ(step_pruned, step_all) << model_name << " case " << cases;
+              ASSERT_EQ(psi_pruned, psi_all) << model_name << " case " << cases;
+              ASSERT_EQ(branch_pruned.index(), branch_all.index()) << model_name << " case " << cases;
+            },
+            motion);
+    ASSERT_GT(cases, 1500) << model_name;
+    EXPECT_GT(beyond, 500) << model_name << ": the nearest beyond the bound, too, must be compared";
+    std::printf("%s: %d searches the same with and without the pruning, %d with nothing within the bound\n",
+                model_name, cases, beyond);
   }
 }
 

@@ -130,8 +130,39 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
     if (fitArmToLimits(s, limits)) keep(wrapAngle(p), b, s, armStep(s, c), nullptr);
     return worst;
   };
+  // A polish can only beat the best found so far if some point between its
+  // samples steps less. Between two samples a joint that turns by well under
+  // pi turns monotonically (a singular turn is a fast half turn, so it is
+  // never skipped), so its least wrapped step there is 0 if it passes the
+  // reference and its nearer end's otherwise; the largest of those over the
+  // joints bounds the step from below. kRoundingMargin covers a joint's
+  // curvature between samples one fine spacing apart.
+  const auto solutionAt = [&](double p, int b, ArmSolution<double>& s) {
+    s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, wrapAngle(p), ArmBranch::fromIndex(b));
+    return reachesTarget(s.status);
+  };
+  const auto leastStepBetween = [&](const ArmSolution<double>& a, const ArmSolution<double>& z) {
+    constexpr double kMonotoneTurn = 0.5 * kPi;
+    double bound = 0.0;
+    for (int k = 0; k < kArmJoints; ++k) {
+      const double da = wrapAngle(a.q[k] - c.reference[k]), dz = wrapAngle(z.q[k] - c.reference[k]);
+      const double turn = wrapAngle(z.q[k] - a.q[k]);
+      if (std::abs(turn) > kMonotoneTurn) return 0.0;  // may be a singular turn: no bound
+      const bool passes = (da <= 0.0) != (da + turn < 0.0);
+      if (!passes) bound = std::max(bound, std::min(std::abs(da), std::abs(dz)) * c.inv_step_bound[k]);
+    }
+    return bound;
+  };
+  constexpr double kRoundingMargin = 1e-2;
+  const auto mayImprove = [&](int b, double centre) {
+    if (!search.prune_polishes) return true;
+    ArmSolution<double> lo, mid, hi;
+    if (!solutionAt(centre - hf, b, lo) || !solutionAt(centre, b, mid) || !solutionAt(centre + hf, b, hi)) return true;
+    return std::min(leastStepBetween(lo, mid), leastStepBetween(mid, hi)) < best + kRoundingMargin;
+  };
   constexpr double kInvPhi = 0.6180339887498949;
   const auto polish = [&](int b, double centre) {
+    if (!mayImprove(b, centre)) return;
     double lo = centre - hf, hi = centre + hf;
     double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
     double f1 = wrappedStepAt(x1, b), f2 = wrappedStepAt(x2, b);
@@ -145,10 +176,13 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
       }
     }
   };
+  // Each branch's best of the scans, taken before any polish: a polish that
+  // is skipped must leave every later one as it would have been.
+  const BranchBests scanned = anywhere;
   for (int b = 0; b < kNumArmBranches; ++b) {
     for (int i = 0; i < num_crossings; ++i)
       if (near[i][b].step < 1e300) polish(b, near[i][b].psi);
-    if (coarse[b].step < 4.0 * std::max(best, 0.25)) polish(b, anywhere[b].psi);
+    if (coarse[b].step < 4.0 * std::max(best, 0.25)) polish(b, scanned[b].psi);
   }
   return best;
 }

@@ -39,6 +39,11 @@ struct ArmLocalSearch {
   int fine_samples = 12;  // per side of each fine scan's centre (a crossing's place or a branch's
                           // best coarse sample), one coarse spacing wide
   int polish_iterations = 20;  // golden-section steps within one fine spacing of a fine scan's best
+  // Skip a polish whose interval, by its ends and centre, cannot hold a step
+  // below the best found so far (the same result: joints turn monotonically
+  // over one fine spacing unless they take a singular turn, which is never
+  // skipped). Off only to check that claim.
+  bool prune_polishes = true;
 };
 
 // Arm angles within window of psi and of psi + pi, every branch, then finer
@@ -52,7 +57,7 @@ struct ArmLocalSearch {
 // none within the bound; 1e300 and out.status kOutOfReach: none within the
 // limits at all). Bounded: at most 2 (2 samples + 1) + 4 (2 fine_samples + 1)
 // closed forms of all branches, then 8 (2 fine_samples + 1) + 40
-// (polish_iterations + 2) of one branch.
+// (polish_iterations + 5) of one branch.
 double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                           const ArmLimits& limits, const ArmContinuation& c, const ArmLocalSearch& search,
                           double& psi, ArmBranch& branch, ArmSolution<double>& out);
