@@ -403,7 +403,9 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
 // A burst of 10,000 targets published as fast as one thread can: every one
 // that is missing is visible, in the kernel's drop count of the socket and
 // as a sequence gap, and the counters add up. With the default receive
-// buffer (sized for this burst, docs/runtime.md) none is lost here.
+// buffer (sized for this burst, docs/runtime.md) none is lost here; with a
+// 32 KiB one the daemon is stopped for the burst, so that the kernel must
+// drop most of it however fast the daemon would have read.
 TEST_F(DaemonOverLcm, LossInABurstIsCountedAndTheCountersAddUp) {
   for (const bool small_buffer : {false, true}) {
     SCOPED_TRACE(small_buffer ? "a 32 KiB receive buffer" : "the default receive buffer");
@@ -421,10 +423,12 @@ void DaemonOverLcm::burst(bool small_buffer) {
   auto first = targets(1, poses);
   lcm.publish("HRIK_TCP_TARGETS", &first);
   usleep(100000);
+  if (small_buffer) ASSERT_EQ(kill(daemon, SIGSTOP), 0);
   for (int seq = 2; seq < kBurst; ++seq) {
     auto t = targets(seq, poses);  // fresh stamps: none is stale when it leaves
     lcm.publish("HRIK_TCP_TARGETS", &t);
   }
+  if (small_buffer) ASSERT_EQ(kill(daemon, SIGCONT), 0);
   usleep(500000);
   auto last = targets(kBurst, poses);
   lcm.publish("HRIK_TCP_TARGETS", &last);
@@ -437,7 +441,9 @@ void DaemonOverLcm::burst(bool small_buffer) {
   EXPECT_EQ(c["targets_received"], c["targets_accepted"] + rejected);
   EXPECT_GE(c["targets_received"] + c["socket_drops"], kBurst) << "a target lost without a trace";
   EXPECT_EQ(c["target_seq_gaps"], kBurst - c["targets_accepted"]);  // first and last accepted
-  if (!small_buffer) {
+  if (small_buffer) {
+    EXPECT_GT(c["socket_drops"], 0) << "a stopped reader's 32 KiB buffer held the whole burst";
+  } else {
     EXPECT_EQ(c["socket_drops"], 0) << "the default receive buffer did not hold the burst";
     EXPECT_EQ(c["targets_received"], kBurst);
   }
