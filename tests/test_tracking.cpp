@@ -409,6 +409,76 @@ TEST_P(Tracking, EveryStepOfRandomPathsIsWithinTheBoundOrFlagged) {
   }
 }
 
+// A deadline that counts its checks and passes from check number pass_after
+// + 1 on (never with a negative pass_after).
+class CountedDeadline final : public Deadline {
+ public:
+  explicit CountedDeadline(int pass_after = -1) : pass_after_(pass_after) {}
+  bool passed() const override {
+    const bool past = pass_after_ >= 0 && checks_ >= pass_after_;
+    ++checks_;
+    checks_after_passing_ += past && passed_once_;
+    passed_once_ = passed_once_ || past;
+    return past;
+  }
+  int checks() const { return checks_; }
+  int checksAfterPassing() const { return checks_after_passing_; }  // after the first that said passed
+
+ private:
+  int pass_after_;
+  mutable int checks_ = 0, checks_after_passing_ = 0;
+  mutable bool passed_once_ = false;
+};
+
+// The anytime deadline reaches into the local search: along singular paths
+// (where the warm start often leaves the bound) a tracking solve asks it
+// again within the search, not only between the solver's stages, and once
+// told it has passed it stops asking, whatever it had left to search; what
+// it returns then still keeps the step contract.
+TEST_P(Tracking, TheDeadlineStopsTheLocalSearchPartWay) {
+  auto m = test::loadShipped(GetParam());
+  Solver solver(*m), probe(*m);
+  const Continuity& c = solver.settings().continuity;
+  workloads::PathOptions o;
+  o.kind = workloads::PathKind::kSingular;
+  o.duration_s = 4.0;
+  o.seed = 3;
+  const workloads::JointPath path(*m, o);
+  JointVector<double> command = path.at(0.0), last_step{};
+  std::array<Pose<double>, kMaxArms> previous = workloads::tcpPoses(*m, command);
+  int most_checks = 0, cut_short = 0;
+  for (int k = 1; k * c.period <= o.duration_s + 1e-12; ++k) {
+    const std::array<Pose<double>, kMaxArms> now = workloads::tcpPoses(*m, path.at(k * c.period));
+    std::array<const Pose<double>*, kMaxArms> t{}, p{};
+    for (int a = 0; a < m->num_arms; ++a) t[a] = &now[a], p[a] = &previous[a];
+    JointVector<double> predicted{};
+    continueMotion(*m, command.data(), last_step.data(), t.data(), predicted.data());
+    const CountedDeadline counting;
+    solver.setBudget(SolveBudget{0, 0, &counting, false});
+    const SolveResult& r = solver.solve(t.data(), predicted.data(), command.data(), p.data());
+    most_checks = std::max(most_checks, counting.checks());
+    if (counting.checks() > 3) {
+      // The same solve with a deadline that passes at its second check.
+      const CountedDeadline soon(1);
+      probe.setBudget(SolveBudget{0, 0, &soon, false});
+      const SolveResult& cut = probe.solve(t.data(), predicted.data(), command.data(), p.data());
+      ++cut_short;
+      EXPECT_LE(soon.checksAfterPassing(), 2) << "the search went on past the deadline at step " << k;
+      if (cut.status == SolveStatus::kSolved) EXPECT_TRUE(withinStepBound(largestStep(*m, cut.q.data(), command.data(), c)));
+      if (cut.status == SolveStatus::kReconfiguration) EXPECT_TRUE(cut.report.valid);
+    }
+    if (!isValid(r.status)) continue;
+    for (int j = 0; j < m->num_joints; ++j) last_step[j] = r.status == SolveStatus::kSolved ? r.q[j] - command[j] : 0.0;
+    command = r.q, previous = now;
+  }
+  // Between the stages alone a tracking solve checks at most twice (before
+  // the local search, before its second torso); the polishes check each.
+  EXPECT_GT(most_checks, 5) << "the local search does not ask the deadline";
+  EXPECT_GT(cut_short, 0);
+  std::printf("%s: at most %d checks of the deadline in one solve; %d solves cut short\n", GetParam(), most_checks,
+              cut_short);
+}
+
 // With the solves held to a share of the velocity limits, a path that needs
 // more than that share of one joint's limit is flagged (where the whole limit
 // would have tracked it), one within the share is tracked, and every solved

@@ -8,7 +8,10 @@
 // ChainIkSolverPos_LMA and _NR_JL run the same paths warm-started the same way.
 //
 //   hrik_bench_tracking [--model FILE.yaml]... [--kinds tame,full-range,singular]
-//       [--paths N] [--duration S] [--seed S] [--config FILE] [--quick] [--markdown FILE]
+//       [--paths N] [--duration S] [--seed S] [--config FILE] [--deadline-us US] [--quick]
+//       [--markdown FILE]
+// --deadline-us: each of our solves stops searching that long after it began
+// (the daemon's anytime deadline, on this process's clock); none by default.
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
@@ -42,6 +45,17 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kPeriod = 0.01;  // the IK period the paths are sampled at
 
+// The anytime deadline of one solve: passed once `us` have gone by since it was made.
+class SolveEndsAt final : public Deadline {
+ public:
+  explicit SolveEndsAt(double us)
+      : end_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::micro>(us))) {}
+  bool passed() const override { return Clock::now() >= end_; }
+
+ private:
+  Clock::time_point end_;
+};
+
 struct Options {
   std::vector<std::string> models;
   std::vector<PathKind> kinds{kPathKinds, kPathKinds + 3};
@@ -49,12 +63,14 @@ struct Options {
   double duration = 60;
   std::uint64_t seed = 1;
   std::string config, markdown;
+  double deadline_us = 0.0;  // 0: none
   bool kdl = true;
 };
 
 constexpr const char* kUsage =
     "usage: hrik_bench_tracking [--model FILE.yaml]... [--kinds tame,full-range,singular] [--paths N]\n"
-    "          [--duration S] [--seed S] [--config FILE] [--no-kdl] [--quick] [--markdown FILE]\n";
+    "          [--duration S] [--seed S] [--config FILE] [--deadline-us US] [--no-kdl] [--quick]\n"
+    "          [--markdown FILE]\n";
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -70,6 +86,7 @@ Options parse(int argc, char** argv) {
   cli.number("--duration", &o.duration, 1.0, 1e6);
   cli.unsignedInteger("--seed", &o.seed);
   cli.text("--config", &o.config);
+  cli.number("--deadline-us", &o.deadline_us, 0.0, 1e7);
   cli.text("--markdown", &o.markdown);
   cli.flag("--no-kdl", &no_kdl);
   cli.flag("--quick", &quick);
@@ -127,7 +144,11 @@ std::string table(const Model& m, const std::vector<Row>& rows, const Options& o
                     fmt("%.0f", o.duration) + " s per kind at 100 Hz, seeds " + std::to_string(o.seed) + ".." +
                     std::to_string(o.seed + o.paths - 1) +
                     "; each solve warm-started from the previous command; the start configuration is the tray "
-                    "demo's home. Solved and steps count from the first solved target on.\n\n";
+                    "demo's home. Solved and steps count from the first solved target on." +
+                    (o.deadline_us > 0.0 ? " Our solves stop searching " + fmt("%.0f", o.deadline_us) +
+                                               " us after they begin (the anytime deadline)."
+                                         : std::string()) +
+                    "\n\n";
   out += "| kind | solver | solved | acquire (s): median / max | largest step (rad): median / p99 / max | jumps "
          "(per min) | flagged | reacquire (s): median / max | solve (us): median / p99 / p99.9 / max |\n"
          "|---|---|---:|---|---|---:|---:|---|---|\n";
@@ -182,11 +203,14 @@ int run(int argc, char** argv) {
     std::vector<Tracker> trackers;
     auto ours = [&](const std::string& name, const SolverSettings& s) {
       auto solver = std::make_shared<Solver>(m, s);
-      trackers.push_back({name, [solver](const Pose<double>* const* t, const Pose<double>* const* prev,
+      const double deadline_us = o.deadline_us;
+      trackers.push_back({name, [solver, deadline_us](const Pose<double>* const* t, const Pose<double>* const* prev,
                                          const JointVector<double>& last, bool acquire, JointVector<double>* out,
                                          bool* flagged) {
                             SolveBudget budget;
                             budget.acquire = acquire;
+                            const SolveEndsAt deadline(deadline_us);
+                            if (deadline_us > 0.0) budget.deadline = &deadline;
                             solver->setBudget(budget);
                             const SolveResult& r = acquire ? solver->solve(t, last.data())
                                                            : solver->solve(t, last.data(), last.data(), prev);

@@ -34,6 +34,7 @@ ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& option
 void ArmIkSolver::setBudget(const SolveBudget& budget) {
   const int n = budget.iterationsWithin(options_.max_iterations);
   lm_autodiff_.options.max_num_iterations = lm_numeric_.options.max_num_iterations = n;
+  deadline_ = budget.deadline;
 }
 
 ArmSolution<double> ArmIkSolver::refine(double& psi) {
@@ -75,7 +76,7 @@ bool ArmIkSolver::continueLocally(double& psi, ArmSolution<double>& best) {
   ArmBranch local_branch = criteria_.branch;
   ArmSolution<double> local;
   const double step = nearestArmSolution(arm_.geometry, criteria_.base, criteria_.target, criteria_.limits, c,
-                                         options_.local_search, local_psi, local_branch, local);
+                                         options_.local_search, local_psi, local_branch, local, deadline_);
   if (!reachesTarget(local.status)) return false;
   criteria_.branch = local_branch;
   best = local, psi = local_psi;

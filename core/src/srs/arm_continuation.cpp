@@ -63,7 +63,8 @@ void seedNearReference(const SrsGeometry& g, const Pose<double>& base, const Pos
 
 double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                           const ArmLimits& limits, const ArmContinuation& c, const ArmLocalSearch& search,
-                          double& psi, ArmBranch& branch, ArmSolution<double>& out) {
+                          double& psi, ArmBranch& branch, ArmSolution<double>& out, const Deadline* deadline) {
+  const auto stop = [&] { return deadline != nullptr && deadline->passed(); };
   const double psi0 = psi;
   double best = 1e300;
   out.status = ArmStatus::kOutOfReach;  // until a sample is kept
@@ -99,7 +100,9 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   };
   const int n = std::max(1, search.samples), fine = std::max(1, search.fine_samples);
   const double h = search.window / n, hf = h / fine;
-  for (int half_turn = 0; half_turn < 2; ++half_turn) scan(psi0 + half_turn * kPi, n, h, -1, nullptr);
+  scan(psi0, n, h, -1, nullptr);  // whatever the deadline: something to return
+  if (stop()) return best;
+  scan(psi0 + kPi, n, h, -1, nullptr);
   // Finer, on every branch, next to where a crossing continues: psi0 and
   // psi0 + pi (an elbow crossing turns the arm angle by pi) and, next to a
   // shoulder singularity, arm angles 0 and pi (where the elbow meets axis
@@ -109,10 +112,16 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   std::array<double, kMaxCrossings> crossing{psi0, psi0 + kPi, 0.0, kPi};
   const int num_crossings = std::abs(branchMargins(g, c.reference.data()).shoulder) < kFlipZone ? 4 : 2;
   std::array<BranchBests, kMaxCrossings> near;
-  for (int i = 0; i < num_crossings; ++i) scan(crossing[i], fine, hf, -1, &near[i]);
+  for (int i = 0; i < num_crossings; ++i) {
+    if (stop()) return best;
+    scan(crossing[i], fine, hf, -1, &near[i]);
+  }
   const BranchBests coarse = anywhere;
-  for (int b = 0; b < kNumArmBranches; ++b)
-    if (coarse[b].step < 4.0 * std::max(best, 0.25)) scan(coarse[b].psi, fine, hf, b, nullptr);
+  for (int b = 0; b < kNumArmBranches; ++b) {
+    if (coarse[b].step >= 4.0 * std::max(best, 0.25)) continue;
+    if (stop()) return best;
+    scan(coarse[b].psi, fine, hf, b, nullptr);
+  }
   if (withinStepBound(best) || search.polish_iterations <= 0) return best;
   // None within the bound yet. Next to a shoulder or wrist singularity a
   // joint turns by up to pi over an arm-angle interval as narrow as the
@@ -180,9 +189,15 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   // is skipped must leave every later one as it would have been.
   const BranchBests scanned = anywhere;
   for (int b = 0; b < kNumArmBranches; ++b) {
-    for (int i = 0; i < num_crossings; ++i)
-      if (near[i][b].step < 1e300) polish(b, near[i][b].psi);
-    if (coarse[b].step < 4.0 * std::max(best, 0.25)) polish(b, scanned[b].psi);
+    for (int i = 0; i < num_crossings; ++i) {
+      if (near[i][b].step >= 1e300) continue;
+      if (stop()) return best;
+      polish(b, near[i][b].psi);
+    }
+    if (coarse[b].step < 4.0 * std::max(best, 0.25)) {
+      if (stop()) return best;
+      polish(b, scanned[b].psi);
+    }
   }
   return best;
 }

@@ -161,8 +161,10 @@ class ArmIkSolver {
                            const Pose<double>* previous_target = nullptr);
 
   // Budget of the next solves: max_iterations lowers the LM iterations of the
-  // warm start and of the polish (the complete search always runs when the
-  // warm start fails; there are no restarts).
+  // warm start and of the polish; the deadline stops the tracking local
+  // search (which then returns what it found). The complete search, bounded
+  // by search_levels, always runs when nothing valid was found: it is what
+  // reaches a target from any guess (there are no restarts).
   void setBudget(const SolveBudget& budget);
 
   const ArmIkOptions& options() const { return options_; }
@@ -194,6 +196,7 @@ class ArmIkSolver {
   ceres::TinySolver<AutoDiff> lm_autodiff_;
   ceres::TinySolver<Numeric> lm_numeric_;
   ArmIkResult result_;
+  const Deadline* deadline_ = nullptr;  // not owned: the budget's
 };
 
 }  // namespace hrik

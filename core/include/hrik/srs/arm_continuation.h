@@ -9,6 +9,7 @@
 // elbow flip moves the arm angle by pi) on every branch.
 #include <array>
 
+#include "hrik/solve/budget.h"
 #include "hrik/srs/arm_search.h"
 
 namespace hrik {
@@ -57,9 +58,12 @@ struct ArmLocalSearch {
 // none within the bound; 1e300 and out.status kOutOfReach: none within the
 // limits at all). Bounded: at most 2 (2 samples + 1) + 4 (2 fine_samples + 1)
 // closed forms of all branches, then 8 (2 fine_samples + 1) + 40
-// (polish_iterations + 5) of one branch.
+// (polish_iterations + 5) of one branch. deadline (optional): checked before
+// each scan but the first and before each polish; once passed, the search
+// returns what it has found so far.
 double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                           const ArmLimits& limits, const ArmContinuation& c, const ArmLocalSearch& search,
-                          double& psi, ArmBranch& branch, ArmSolution<double>& out);
+                          double& psi, ArmBranch& branch, ArmSolution<double>& out,
+                          const Deadline* deadline = nullptr);
 
 }  // namespace hrik

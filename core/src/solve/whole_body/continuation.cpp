@@ -3,7 +3,8 @@
 // its step bound (or hold it where the last command had it) and give each
 // arm the closed form nearest its last joints, on the branch q_init (the
 // motion continued) crosses to. Every joint then moves within its bound, or
-// the search says no.
+// the search says no. Past the deadline (checked before each attempt but
+// the first, each arm's search and within it) the search says no at once.
 #include "hrik/solve/whole_body_solver.h"
 #include <algorithm>
 
@@ -14,7 +15,7 @@ namespace hrik {
 bool WholeBodySolver::continueLocally(const Pose<double>* const* targets, const double* q_init,
                                       const double* q_previous, const double* q_lm, JointVector<double>& q) const {
   // The torso toward LM's first (it follows the targets' motion), then held.
-  for (int held = 0; held < 2; ++held) {
+  for (int held = 0; held < 2 && !(held > 0 && pastDeadline()); ++held) {
     for (int j = 0; j < model_.num_joints; ++j) {
       const double b = stepBound(model_, j, continuity_);
       q[j] = held ? q_previous[j] : std::clamp(q_lm[j], q_previous[j] - b, q_previous[j] + b);
@@ -60,9 +61,8 @@ bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const 
     seedNearReference(g, frames[arm.base_link], *targets[a], c, psi, branch, predicted);
     ArmSolution<double> s = solveArm(g, frames[arm.base_link], *targets[a], ArmAlgorithm::kArmAngle, psi, branch);
     const bool seed_ok = reachesTarget(s.status) && fitArmToLimits(s, limits) && withinStepBound(armStep(s, c));
-    if (!seed_ok &&
-        nearestArmSolution(g, frames[arm.base_link], *targets[a], limits, c, options_.local_search, psi, branch, s) >
-            1.0 + 1e-9)
+    if (!seed_ok && (pastDeadline() || nearestArmSolution(g, frames[arm.base_link], *targets[a], limits, c,
+                                                          options_.local_search, psi, branch, s, deadline_) > 1.0 + 1e-9))
       return false;
     for (int k = 0; k < kArmJoints; ++k) q[arm.joint[k]] = s.q[k];
   }
