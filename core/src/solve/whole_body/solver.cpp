@@ -111,7 +111,10 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
       !pastDeadline()) {
     JointVector<double> local{};  // zeros beyond num_joints, as every result
     if (continueLocally(targets, q_init, q_previous, r.q.data(), local)) r.q = local, continued = true;  // 3. near the last command
-    if (!continued && !best.valid()) {  // 4. reach first: LM again without the tracking criteria
+    // 4. reach first: LM again without the tracking criteria. Whatever the
+    // deadline (a bounded LM run): where the local search ran out of time,
+    // this is what still finds a valid result.
+    if (!continued && !best.valid()) {
       problem_.stopTracking();
       x = x0;
       runLm(x, true, r);
