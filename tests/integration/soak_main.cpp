@@ -448,7 +448,9 @@ int run(int argc, char** argv) {
   const std::int64_t t0 = monotonicNs(), end = t0 + seconds(duration);
   std::int64_t offset_us = 0;
   std::int64_t next_sender_kill = t0 + seconds(uniform(5, 15)), sender_restart_at = -1;
-  std::int64_t next_clock_step = t0 + seconds(uniform(8, 20)), next_daemon_kill = t0 + seconds(uniform(20, 40));
+  // The first daemon kill within even a short run (CI's sanitized one is 30 s).
+  std::int64_t next_clock_step = t0 + seconds(uniform(8, 20)),
+               next_daemon_kill = t0 + seconds(std::min(uniform(20, 40), 0.6 * duration));
   std::int64_t step_ns = -1;  // the last clock step, until checked
   // After a clock step, a target sent after it is answered before the next
   // disturbance, if the sender ran and the daemon stayed until then.
@@ -532,7 +534,10 @@ int run(int argc, char** argv) {
               checks_failed);
   for (const auto& v : seen.first_violations) std::printf("  violation: %s\n", v.c_str());
   for (const auto& f : failures) std::printf("  failed: %s\n", f.c_str());
-  const bool ok = seen.violations == 0 && checks_failed == 0 && seen.commands > duration * 500;
+  // Every kind of fault happened at least once (the schedule puts each within the first 20 s).
+  const bool every_fault = duration < 20 || (daemon_kills > 0 && sender_runs > 1 && clock_steps > 0);
+  if (!every_fault) std::printf("  failed: not every kind of fault happened (a run of at least 20 s needs each)\n");
+  const bool ok = seen.violations == 0 && checks_failed == 0 && seen.commands > duration * 500 && every_fault;
   std::printf("%d passed, %d failed\n", ok ? 1 : 0, ok ? 0 : 1);
   return ok ? 0 : 1;
 }
