@@ -226,23 +226,29 @@ TEST(ArmLocalSearch, TheArmSolverContinuesWhereverItsLocalSearchDoes) {
 // the search returns the same arm angle, branch and step with and without
 // the pruning, next to every kind of singularity, where continuations exist
 // (each joint moved 0.3 of its bound) and where most do not (1.5 of it, so
-// that the nearest beyond the bound is what is returned).
+// that the nearest beyond the bound is what is returned), at the whole
+// velocity limit and at a quarter of it.
 TEST(ArmLocalSearch, SkippingPolishesThatCannotImproveKeepsEveryResult) {
   for (const char* model_name : {"lwr", "iiwa14"}) {
     const auto model = test::loadShipped(model_name);
     const Model& m = *model;
     const SrsGeometry& g = m.arms[0].geometry;
-    SearchBounds bounds = searchBoundsOf(m);
+    const SearchBounds full = searchBoundsOf(m);
+    SearchBounds bounds = full;
     ArmContinuation& c = bounds.c;
     ArmLocalSearch exhaustive;
     exhaustive.prune_polishes = false;
     int draws = 0, cases = 0, beyond = 0;
+    // The whole velocity limit, and a quarter of it (each step bound 4 times
+    // tighter: a skipped polish's margin counts 4 times as much).
+    for (const double share : {1.0, 0.25})
     for (const Next which : {Next::kShoulderOrWrist, Next::kShoulder, Next::kElbowAndShoulderOrWrist})
       for (const double motion : {0.3, 1.5})
         forEachCaseNextToASingularity(
             m, which,
             [&](const NearSingularCase& k) {
-              if (++draws % 2) return;  // every other draw: the exhaustive search is slow
+              if (++draws % (share < 1.0 ? 4 : 2)) return;  // the exhaustive search is slow
+              for (int i = 0; i < kArmJoints; ++i) c.inv_step_bound[i] = full.c.inv_step_bound[i] / share;
               c.reference = k.q;
               const Pose<double> base = Pose<double>::Identity();
               const Pose<double> target = armForwardKinematics(g, k.next.data());
@@ -262,8 +268,8 @@ TEST(ArmLocalSearch, SkippingPolishesThatCannotImproveKeepsEveryResult) {
               ASSERT_EQ(branch_pruned.index(), branch_all.index()) << model_name << " case " << cases;
             },
             motion);
-    ASSERT_GT(cases, 1500) << model_name;
-    EXPECT_GT(beyond, 500) << model_name << ": the nearest beyond the bound, too, must be compared";
+    ASSERT_GT(cases, 2000) << model_name;
+    EXPECT_GT(beyond, 800) << model_name << ": the nearest beyond the bound, too, must be compared";
     std::printf("%s: %d searches the same with and without the pruning, %d with nothing within the bound\n",
                 model_name, cases, beyond);
   }

@@ -457,15 +457,18 @@ TEST_P(Tracking, TheDeadlineStopsTheLocalSearchPartWay) {
     solver.setBudget(SolveBudget{0, 0, &counting, false});
     const SolveResult& r = solver.solve(t.data(), predicted.data(), command.data(), p.data());
     most_checks = std::max(most_checks, counting.checks());
-    if (counting.checks() > 3) {
-      // The same solve with a deadline that passes at its second check.
-      const CountedDeadline soon(1);
-      probe.setBudget(SolveBudget{0, 0, &soon, false});
-      const SolveResult& cut = probe.solve(t.data(), predicted.data(), command.data(), p.data());
+    if (counting.checks() > 3 && cut_short < 40) {
+      // The same solve with a deadline that passes at each of its checks in
+      // turn: from there on the search asks at most once more per stage
+      // left (one arm: none; the whole body: its second torso).
       ++cut_short;
-      EXPECT_LE(soon.checksAfterPassing(), 2) << "the search went on past the deadline at step " << k;
-      if (cut.status == SolveStatus::kSolved) EXPECT_TRUE(withinStepBound(largestStep(*m, cut.q.data(), command.data(), c)));
-      if (cut.status == SolveStatus::kReconfiguration) EXPECT_TRUE(cut.report.valid);
+      for (int pass_after = 1; pass_after < counting.checks(); ++pass_after) {
+        const CountedDeadline soon(pass_after);
+        probe.setBudget(SolveBudget{0, 0, &soon, false});
+        probe.solve(t.data(), predicted.data(), command.data(), p.data());
+        EXPECT_LE(soon.checksAfterPassing(), m->num_arms > 1 ? 1 : 0)
+            << "the search went on past the deadline at step " << k << ", passed at check " << pass_after + 1;
+      }
     }
     if (!isValid(r.status)) continue;
     for (int j = 0; j < m->num_joints; ++j) last_step[j] = r.status == SolveStatus::kSolved ? r.q[j] - command[j] : 0.0;

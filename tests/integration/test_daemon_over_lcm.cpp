@@ -423,7 +423,12 @@ void DaemonOverLcm::burst(bool small_buffer) {
   auto first = targets(1, poses);
   lcm.publish("HRIK_TCP_TARGETS", &first);
   usleep(100000);
-  if (small_buffer) ASSERT_EQ(kill(daemon, SIGSTOP), 0);
+  if (small_buffer) {
+    ASSERT_EQ(kill(daemon, SIGSTOP), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(daemon, &status, WUNTRACED), daemon);  // stopped before the burst begins
+    ASSERT_TRUE(WIFSTOPPED(status));
+  }
   for (int seq = 2; seq < kBurst; ++seq) {
     auto t = targets(seq, poses);  // fresh stamps: none is stale when it leaves
     lcm.publish("HRIK_TCP_TARGETS", &t);

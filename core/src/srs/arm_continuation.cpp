@@ -140,34 +140,37 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
     return worst;
   };
   // A polish can only beat the best found so far if some point between its
-  // samples steps less. Between two samples a joint that turns by well under
-  // pi turns monotonically (a singular turn is a fast half turn, so it is
-  // never skipped), so its least wrapped step there is 0 if it passes the
-  // reference and its nearer end's otherwise; the largest of those over the
-  // joints bounds the step from below. kRoundingMargin covers a joint's
-  // curvature between samples one fine spacing apart.
+  // samples steps less. Between two samples one fine spacing apart a roll
+  // joint (1, 3, 5, 7) turns monotonically: next to a singularity it takes a
+  // fast turn of up to pi (a turn beyond kMonotoneTurn is never bounded), and
+  // elsewhere it curves by far less than kCurve radians. So its least
+  // wrapped step there is 0 if it passes the reference and its nearer end's
+  // otherwise, less kCurve. A tilt joint (2, 6: about the tilt itself, which
+  // the arm angle turns no faster than itself on an orthogonal shoulder or
+  // wrist) may dip to a minimum between them: allowed a whole spacing. The
+  // largest of those over the joints bounds the step from below.
   const auto solutionAt = [&](double p, int b, ArmSolution<double>& s) {
     s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, wrapAngle(p), ArmBranch::fromIndex(b));
     return reachesTarget(s.status);
   };
   const auto leastStepBetween = [&](const ArmSolution<double>& a, const ArmSolution<double>& z) {
-    constexpr double kMonotoneTurn = 0.5 * kPi;
+    constexpr double kMonotoneTurn = 0.5 * kPi, kCurve = 1e-4;
     double bound = 0.0;
     for (int k = 0; k < kArmJoints; ++k) {
       const double da = wrapAngle(a.q[k] - c.reference[k]), dz = wrapAngle(z.q[k] - c.reference[k]);
       const double turn = wrapAngle(z.q[k] - a.q[k]);
       if (std::abs(turn) > kMonotoneTurn) return 0.0;  // may be a singular turn: no bound
       const bool passes = (da <= 0.0) != (da + turn < 0.0);
-      if (!passes) bound = std::max(bound, std::min(std::abs(da), std::abs(dz)) * c.inv_step_bound[k]);
+      const double slack = k == 1 || k == 5 ? hf : kCurve;
+      if (!passes) bound = std::max(bound, std::max(0.0, std::min(std::abs(da), std::abs(dz)) - slack) * c.inv_step_bound[k]);
     }
     return bound;
   };
-  constexpr double kRoundingMargin = 1e-2;
   const auto mayImprove = [&](int b, double centre) {
     if (!search.prune_polishes) return true;
     ArmSolution<double> lo, mid, hi;
     if (!solutionAt(centre - hf, b, lo) || !solutionAt(centre, b, mid) || !solutionAt(centre + hf, b, hi)) return true;
-    return std::min(leastStepBetween(lo, mid), leastStepBetween(mid, hi)) < best + kRoundingMargin;
+    return std::min(leastStepBetween(lo, mid), leastStepBetween(mid, hi)) < best;
   };
   constexpr double kInvPhi = 0.6180339887498949;
   const auto polish = [&](int b, double centre) {
@@ -187,14 +190,18 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   };
   // Each branch's best of the scans, taken before any polish: a polish that
   // is skipped must leave every later one as it would have been.
+  // The branch's best may be a crossing's, polished already: the same
+  // interval again finds nothing new.
   const BranchBests scanned = anywhere;
   for (int b = 0; b < kNumArmBranches; ++b) {
+    bool best_polished = false;
     for (int i = 0; i < num_crossings; ++i) {
       if (near[i][b].step >= 1e300) continue;
       if (stop()) return best;
       polish(b, near[i][b].psi);
+      best_polished = best_polished || near[i][b].psi == scanned[b].psi;
     }
-    if (coarse[b].step < 4.0 * std::max(best, 0.25)) {
+    if (coarse[b].step < 4.0 * std::max(best, 0.25) && !best_polished) {
       if (stop()) return best;
       polish(b, scanned[b].psi);
     }

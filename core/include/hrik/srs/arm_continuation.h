@@ -52,15 +52,15 @@ struct ArmLocalSearch {
 // to arm angles 0 and pi, where the elbow meets axis 1's line) and around
 // each promising branch's best; only if none is within the bound, a
 // golden-section polish of each branch's best next to each of those places
-// and of each promising branch's best. Into psi, branch and out: the first
-// sample found within the bound, else the one within the limits nearest the
-// reference of all the samples and polishes. Returns its armStep (> 1:
-// none within the bound; 1e300 and out.status kOutOfReach: none within the
-// limits at all). Bounded: at most 2 (2 samples + 1) + 4 (2 fine_samples + 1)
-// closed forms of all branches, then 8 (2 fine_samples + 1) + 40
-// (polish_iterations + 5) of one branch. deadline (optional): checked before
-// each scan but the first and before each polish; once passed, the search
-// returns what it has found so far.
+// and of each promising branch's best. Into psi, branch and out: of all the
+// samples and polishes within the limits, the one nearest the reference.
+// Returns its armStep (> 1: none within the bound; 1e300 and out.status
+// kOutOfReach: none within the limits at all). Bounded: at most 2 (2 samples
+// + 1) + 4 (2 fine_samples + 1) closed forms of all branches, then 8 (2
+// fine_samples + 1) + 40 (polish_iterations + 5) of one branch. deadline
+// (optional): checked before each scan but the first and before each
+// polish; once passed, the search returns what it has found so far, with
+// the same meaning (so > 1 or 1e300 may then also mean out of time).
 double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                           const ArmLimits& limits, const ArmContinuation& c, const ArmLocalSearch& search,
                           double& psi, ArmBranch& branch, ArmSolution<double>& out,

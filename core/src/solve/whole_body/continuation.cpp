@@ -4,7 +4,8 @@
 // arm the closed form nearest its last joints, on the branch q_init (the
 // motion continued) crosses to. Every joint then moves within its bound, or
 // the search says no. Past the deadline (checked before each attempt but
-// the first, each arm's search and within it) the search says no at once.
+// the first, before each arm's search and within it) the search ends with
+// what it has: a continuation only if every arm found one by then.
 #include "hrik/solve/whole_body_solver.h"
 #include <algorithm>
 
