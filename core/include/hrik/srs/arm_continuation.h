@@ -41,9 +41,10 @@ struct ArmLocalSearch {
                           // best coarse sample), one coarse spacing wide
   int polish_iterations = 20;  // golden-section steps within one fine spacing of a fine scan's best
   // Skip a polish whose interval, by its ends and centre, cannot hold a step
-  // below the best found so far (the same result: joints turn monotonically
-  // over one fine spacing unless they take a singular turn, which is never
-  // skipped). Off only to check that claim.
+  // below the best found so far (the same result: over one fine spacing a
+  // roll joint turns monotonically unless it takes a singular turn, which is
+  // never skipped, and a tilt joint dips by less than the spacing). Off only
+  // to check that claim.
   bool prune_polishes = true;
 };
 
