@@ -188,10 +188,10 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
       }
     }
   };
-  // Each branch's best of the scans, taken before any polish: a polish that
-  // is skipped must leave every later one as it would have been.
-  // The branch's best may be a crossing's, polished already: the same
-  // interval again finds nothing new.
+  // Each branch's best of the scans, taken before any polish (a polish that
+  // is skipped must leave every later one as it would have been), polished
+  // unless it is a crossing's place, polished already: the same interval
+  // again would find nothing new.
   const BranchBests scanned = anywhere;
   for (int b = 0; b < kNumArmBranches; ++b) {
     bool best_polished = false;
