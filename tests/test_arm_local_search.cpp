@@ -31,7 +31,7 @@ enum class Next { kShoulderOrWrist, kShoulder, kElbowAndShoulderOrWrist };
 
 // One case: the arm's last joints q, next to a shoulder (joint 2) or wrist
 // (joint 6) singularity, and its next joints: each moved by up to 0.3 of its
-// step bound (by default), the tilt joint still within kTilt of 0. The next
+// step bound (by default), the tilt joint still within `tilt` of 0. The next
 // TCP then has a continuation within the bound (the moved joints themselves).
 struct NearSingularCase {
   std::array<double, kArmJoints> q, next;
@@ -40,7 +40,8 @@ struct NearSingularCase {
 // Calls visit(case) for each of 1000 random draws with both q and next
 // within the limits; `motion`: each joint's move, in step bounds, at most.
 template <class Visit>
-void forEachCaseNextToASingularity(const Model& m, Next which, Visit&& visit, double motion = 0.3) {
+void forEachCaseNextToASingularity(const Model& m, Next which, Visit&& visit, double motion = 0.3,
+                                   double tilt = kTilt) {
   const Arm& arm = m.arms[0];
   const Continuity continuity;
   std::mt19937_64 rng(11);
@@ -52,11 +53,11 @@ void forEachCaseNextToASingularity(const Model& m, Next which, Visit&& visit, do
     const double phase = arm.geometry.reach_phase;
     NearSingularCase c;
     c.q = test::armJoints(arm, test::randomConfiguration(m, rng));
-    c.q[tilt_joint] = kTilt * unit(rng);
+    c.q[tilt_joint] = tilt * unit(rng);
     if (straight) c.q[3] = phase + kStraight * unit(rng);
     c.next = c.q;
     for (int k = 0; k < kArmJoints; ++k) c.next[k] += motion * unit(rng) * stepBound(m, arm.joint[k], continuity);
-    c.next[tilt_joint] = kTilt * unit(rng);
+    c.next[tilt_joint] = tilt * unit(rng);
     bool inside = true;
     for (int k = 0; k < kArmJoints; ++k) {
       const Joint& j = m.joints[arm.joint[k]];
@@ -242,12 +243,13 @@ TEST(ArmLocalSearch, SkippingPolishesThatCannotImproveKeepsEveryResult) {
     // The whole velocity limit, and a quarter of it (each step bound 4 times
     // tighter: a skipped polish's margin counts 4 times as much).
     for (const double share : {1.0, 0.25})
+    for (const double tilt : {kTilt, 1e-6})
     for (const Next which : {Next::kShoulderOrWrist, Next::kShoulder, Next::kElbowAndShoulderOrWrist})
       for (const double motion : {0.3, 1.5})
         forEachCaseNextToASingularity(
             m, which,
             [&](const NearSingularCase& k) {
-              if (++draws % (share < 1.0 ? 4 : 2)) return;  // the exhaustive search is slow
+              if (++draws % (share < 1.0 || tilt < kTilt ? 4 : 2)) return;  // the exhaustive search is slow
               for (int i = 0; i < kArmJoints; ++i) c.inv_step_bound[i] = full.c.inv_step_bound[i] / share;
               c.reference = k.q;
               const Pose<double> base = Pose<double>::Identity();
@@ -267,7 +269,7 @@ TEST(ArmLocalSearch, SkippingPolishesThatCannotImproveKeepsEveryResult) {
               ASSERT_EQ(psi_pruned, psi_all) << model_name << " case " << cases;
               ASSERT_EQ(branch_pruned.index(), branch_all.index()) << model_name << " case " << cases;
             },
-            motion);
+            motion, tilt);
     ASSERT_GT(cases, 2000) << model_name;
     EXPECT_GT(beyond, 800) << model_name << ": the nearest beyond the bound, too, must be compared";
     std::printf("%s: %d searches the same with and without the pruning, %d with nothing within the bound\n",

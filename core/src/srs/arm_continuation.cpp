@@ -170,6 +170,10 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
     if (!search.prune_polishes) return true;
     ArmSolution<double> lo, mid, hi;
     if (!solutionAt(centre - hf, b, lo) || !solutionAt(centre, b, mid) || !solutionAt(centre + hf, b, hi)) return true;
+    // A sample on a singularity itself has its roll joints split by a
+    // convention, off the branch's continuous path: it bounds nothing.
+    constexpr double kOnSingularity = 1e-9;
+    if (std::min({lo.singularity_distance, mid.singularity_distance, hi.singularity_distance}) < kOnSingularity) return true;
     return std::min(leastStepBetween(lo, mid), leastStepBetween(mid, hi)) < best;
   };
   constexpr double kInvPhi = 0.6180339887498949;

@@ -43,8 +43,8 @@ struct ArmLocalSearch {
   // Skip a polish whose interval, by its ends and centre, cannot hold a step
   // below the best found so far (the same result: over one fine spacing a
   // roll joint turns monotonically unless it takes a singular turn, which is
-  // never skipped, and a tilt joint dips by less than the spacing). Off only
-  // to check that claim.
+  // never skipped, and a tilt joint dips by less than the spacing; samples on
+  // a singularity never skip). Off only to check that claim.
   bool prune_polishes = true;
 };
 
