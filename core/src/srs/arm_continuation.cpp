@@ -130,9 +130,13 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   // They minimise the step with the joints' differences wrapped, so that a
   // joint beyond its limits or a whole turn away does not hide the way down;
   // each point is kept by its step within the limits.
+  const auto solutionAt = [&](double p, int b, ArmSolution<double>& s) {
+    s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, wrapAngle(p), ArmBranch::fromIndex(b));
+    return reachesTarget(s.status);
+  };
   const auto wrappedStepAt = [&](double p, int b) {
-    ArmSolution<double> s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, wrapAngle(p), ArmBranch::fromIndex(b));
-    if (!reachesTarget(s.status)) return 1e300;
+    ArmSolution<double> s;
+    if (!solutionAt(p, b, s)) return 1e300;
     double worst = 0.0;
     for (int k = 0; k < kArmJoints; ++k)
       worst = std::max(worst, std::abs(wrapAngle(s.q[k] - c.reference[k])) * c.inv_step_bound[k]);
@@ -149,10 +153,6 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   // the arm angle turns no faster than itself on an orthogonal shoulder or
   // wrist) may dip to a minimum between them: allowed a whole spacing. The
   // largest of those over the joints bounds the step from below.
-  const auto solutionAt = [&](double p, int b, ArmSolution<double>& s) {
-    s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, wrapAngle(p), ArmBranch::fromIndex(b));
-    return reachesTarget(s.status);
-  };
   const auto leastStepBetween = [&](const ArmSolution<double>& a, const ArmSolution<double>& z) {
     constexpr double kMonotoneTurn = 0.5 * kPi, kCurve = 1e-4;
     double bound = 0.0;
