@@ -128,6 +128,46 @@ TEST_P(ClosedForm, EveryExistingBranchReachesTheTcp) {
   std::printf("%d of %d branch solutions exist; worst %.3g m, %.3g rad\n", existing, total, worst_p, worst_r);
 }
 
+// A search solves one target at many arm angles from its prepared stages; it
+// must get what solving each arm angle on its own gets, to the bit, next to
+// every singularity too (its results are compared and kept by their steps).
+TEST_P(ClosedForm, APreparedTargetSolvesEveryArmAngleAsASolveOnItsOwnDoes) {
+  const SrsGeometry& g = arm_->geometry;
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  const auto bitwiseEqual = [](const ArmSolution<double>& a, const ArmSolution<double>& b) {
+    for (int k = 0; k < kArmJoints; ++k)
+      if (!(a.q[k] == b.q[k] && a.cos_q[k] == b.cos_q[k] && a.sin_q[k] == b.sin_q[k])) return false;
+    return a.status == b.status && a.reach_excess == b.reach_excess && a.feasibility == b.feasibility &&
+           a.wrist_feasibility == b.wrist_feasibility && a.singularity_distance == b.singularity_distance;
+  };
+  for (int n = 0; n < 3000; ++n) {
+    JointVector<double> q = test::randomConfiguration(*model_, rng);
+    // A third of them on or next to a shoulder, elbow or wrist singularity.
+    const int singular = n % 9;
+    const double tilt = n % 2 ? 0.0 : 1e-7;
+    if (singular == 1) q[arm_->joint[1]] = tilt;
+    if (singular == 2) q[arm_->joint[3]] = g.reach_phase + tilt;
+    if (singular == 3) q[arm_->joint[5]] = tilt;
+    Pose<double> base, tcp;
+    frames(q, base, tcp);
+    const ArmAngleTarget<double> at = prepareArmAngleTarget(g, base, tcp);
+    for (int i = 0; i < 4; ++i) {
+      const double psi = i == 0 ? 0.0 : i == 1 ? kPi : angle(rng);
+      std::array<ArmSolution<double>, kNumArmBranches> all, prepared_all;
+      solveArmAllBranches(g, base, tcp, ArmAlgorithm::kArmAngle, psi, all);
+      solveArmAtAngleAllBranches(g, at, psi, prepared_all);
+      for (int b = 0; b < kNumArmBranches; ++b) {
+        const ArmBranch branch = ArmBranch::fromIndex(b);
+        const ArmSolution<double> own = solveArm(g, base, tcp, ArmAlgorithm::kArmAngle, psi, branch);
+        ASSERT_TRUE(bitwiseEqual(own, solveArmAtAngle(g, at, psi, branch))) << "sample " << n << " branch " << b;
+        ASSERT_TRUE(bitwiseEqual(own, prepared_all[b])) << "sample " << n << " branch " << b;
+        ASSERT_TRUE(bitwiseEqual(own, all[b])) << "sample " << n << " branch " << b;
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(ShippedArms, ClosedForm,
                          ::testing::Values(ArmCase{"lwr", 0}, ArmCase{"iiwa14", 0}, ArmCase{"justin", 0},
                                            ArmCase{"justin", 1}),

@@ -46,6 +46,7 @@ void seedNearReference(const SrsGeometry& g, const Pose<double>& base, const Pos
   if (!flip_s && !flip_e && !flip_w) return;
   const double psi0 = psi;
   const ArmBranch own = branch;
+  const ArmAngleTarget<double> at = prepareArmAngleTarget(g, base, target);
   double best = 1e300;
   for (int fs = 0; fs <= int(flip_s); ++fs)
     for (int fe = 0; fe <= int(flip_e); ++fe)
@@ -54,7 +55,7 @@ void seedNearReference(const SrsGeometry& g, const Pose<double>& base, const Pos
           const ArmBranch b{fs ? -own.shoulder : own.shoulder, fe ? -own.elbow : own.elbow,
                             fw ? -own.wrist : own.wrist};
           const double p = wrapAngle(psi0 + half_turn * kPi);
-          const ArmSolution<double> s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, p, b);
+          const ArmSolution<double> s = solveArmAtAngle(g, at, p, b);
           if (!reachesTarget(s.status)) continue;
           const double d = armStep(s, expected);
           if (d < best) best = d, psi = p, branch = b;
@@ -66,6 +67,8 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
                           double& psi, ArmBranch& branch, ArmSolution<double>& out, const Deadline* deadline) {
   const auto stop = [&] { return deadline != nullptr && deadline->passed(); };
   const double psi0 = psi;
+  // Every sample below solves this one target.
+  const ArmAngleTarget<double> at = prepareArmAngleTarget(g, base, target);
   double best = 1e300;
   out.status = ArmStatus::kOutOfReach;  // until a sample is kept
   // The best sample of each branch, over the whole scan and next to each
@@ -86,12 +89,11 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
     for (int i = -count; i <= count; ++i) {
       const double p = wrapAngle(centre + spacing * i);
       if (only_branch >= 0) {
-        ArmSolution<double> s =
-            solveArm(g, base, target, ArmAlgorithm::kArmAngle, p, ArmBranch::fromIndex(only_branch));
+        ArmSolution<double> s = solveArmAtAngle(g, at, p, ArmBranch::fromIndex(only_branch));
         if (fitArmToLimits(s, limits)) keep(p, only_branch, s, armStep(s, c), near);
         continue;
       }
-      solveArmAllBranches(g, base, target, ArmAlgorithm::kArmAngle, p, all);
+      solveArmAtAngleAllBranches(g, at, p, all);
       for (int b = 0; b < kNumArmBranches; ++b) {
         ArmSolution<double>& s = all[b];
         if (fitArmToLimits(s, limits)) keep(p, b, s, armStep(s, c), near);
@@ -131,7 +133,7 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   // joint beyond its limits or a whole turn away does not hide the way down;
   // each point is kept by its step within the limits.
   const auto solutionAt = [&](double p, int b, ArmSolution<double>& s) {
-    s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, wrapAngle(p), ArmBranch::fromIndex(b));
+    s = solveArmAtAngle(g, at, wrapAngle(p), ArmBranch::fromIndex(b));
     return reachesTarget(s.status);
   };
   const auto wrappedStepAt = [&](double p, int b) {

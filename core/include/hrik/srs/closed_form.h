@@ -8,6 +8,10 @@
 //   |d|    -> elbow q4 (elbow sign), v = e + R4 u  (solveElbow)
 //   d, v, fixed value -> q1 q2 q3 (shoulder sign)  (solveShoulder)
 //   orientation -> q5 q6 (wrist sign), q7          (solveWrist)
+// At the arm angle the stages one target fixes (the target, both elbows, the
+// reference plane) are made once by prepareArmAngleTarget, for solving it at
+// many arm angles (solveArmAtAngle); the shoulder rotation is shared by both
+// shoulder signs.
 #include "hrik/srs/geometry.h"
 #include "hrik/srs/types.h"
 #include "hrik/srs/subproblems.h"
@@ -106,6 +110,71 @@ HRIK_INLINE Vec3<T> bendDirection(const SrsGeometry& g, const Vec3<T>& vh, const
   return n * T(side / finiteSqrt(T(n.squaredNorm())));
 }
 
+// The elbow's own frame for the arm angle: the shoulder rotation maps
+// (vh, bend, vh x bend) onto (dh, m, dh x m), m the arm angle's direction in
+// the plane normal to d. It and how straight the elbow is depend on the target
+// and the elbow sign only, not on the arm angle.
+template <class T>
+struct ElbowFrame {
+  Mat3<T> F;    // columns vh, bend direction, vh x bend direction
+  T stretched;  // |ep| / |e|: 0 for a straight elbow
+};
+
+template <class T>
+HRIK_INLINE ElbowFrame<T> elbowFrame(const SrsGeometry& g, const ElbowStage<T>& el) {
+  const Vec3<T> e = g.e.cast<T>();
+  const Vec3<T> vh = el.v * T(1.0 / finiteSqrt(T(el.v.squaredNorm())));
+  const Vec3<T> ep = e - vh * vh.dot(e);
+  const T epn = finiteSqrt(T(ep.squaredNorm()));
+  const Vec3<T> nl = bendDirection(g, vh, ep, epn, el.q4);
+  ElbowFrame<T> ef;
+  ef.F << vh, nl, vh.cross(nl);
+  ef.stretched = epn * (1.0 / g.e.norm());
+  return ef;
+}
+
+// R1 R2 R3 at arm angle psi: it maps (v, e) onto (d, E - S), E - S at arm
+// angle psi in the plane normal to d. The same for either shoulder sign.
+template <class T>
+HRIK_INLINE Mat3<T> shoulderRotation(const ArmAngleFrame<T>& f, const ElbowFrame<T>& ef, const T& psi) {
+  T sv, cv;
+  sinCos(psi, sv, cv);
+  const Vec3<T> m = f.y * cv + f.z * sv;
+  Mat3<T> Fw;
+  Fw << f.dh, m, f.dh.cross(m);
+  return Fw * ef.F.transpose();
+}
+
+// q1 q2 q3 of a shoulder rotation R1 R2 R3, with the shoulder sign.
+// frame_distance and stretched: the arm angle's own degeneracies.
+template <class T>
+HRIK_INLINE ShoulderStage<T> shoulderAtRotation(const SrsGeometry& g, const Mat3<T>& rotation,
+                                                const T& frame_distance, const T& stretched, int sign) {
+  const Vec3<T> w1 = g.axis[0].cast<T>(), w2 = g.axis[1].cast<T>(), w3 = g.axis[2].cast<T>();
+  ShoulderStage<T> sh;
+  auto take = [&sh](int i, const AxisAngle<T>& a) {
+    sh.q[i] = a.angle;
+    sh.c[i] = a.cos;
+    sh.s[i] = a.sin;
+  };
+  sh.rotation = rotation;
+  sh.has_rotation = true;
+  const TwoAngles<T> r = twoAngles<T>(circleAs<T>(g.shoulder_circle), Vec3<T>(sh.rotation * w3), sign);
+  take(0, r.a);
+  take(1, r.b);
+  // q3 from R3 x = (R1 R2)^T R_sh x for a normal x of axis 3.
+  const Vec3<T> x = g.normal3.cast<T>();
+  Vec3<T> x3 = sh.rotation * x;
+  x3 = rotateVector<T>(w1, sh.c[0], T(-sh.s[0]), x3);
+  x3 = rotateVector<T>(w2, sh.c[1], T(-sh.s[1]), x3);
+  take(2, angleAbout<T, false>(w3, x, x3));  // both normal to axis 3
+  sh.k = r.k;
+  sh.singular = r.singular_distance;
+  if (frame_distance < sh.singular) sh.singular = frame_distance;
+  if (stretched < sh.singular) sh.singular = stretched;
+  return sh;
+}
+
 template <class T>
 HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget<T>& t, const ElbowStage<T>& el,
                                ArmAlgorithm algorithm, const T& value, int sign) {
@@ -153,36 +222,9 @@ HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget
       break;
     }
     case ArmAlgorithm::kArmAngle: {
-      // The shoulder rotation maps (v, e) onto (d, E - S); E - S lies at arm
-      // angle psi in the plane normal to d. Then R1 R2 R3 = R_sh.
       const ArmAngleFrame<T> f = armAngleFrame(g, t.d);
-      T sv, cv;
-      sinCos(value, sv, cv);
-      const Vec3<T> m = f.y * cv + f.z * sv;
-      const Vec3<T> e = g.e.cast<T>();
-      const Vec3<T> vh = el.v * T(1.0 / finiteSqrt(T(el.v.squaredNorm())));
-      const Vec3<T> ep = e - vh * vh.dot(e);
-      const T epn = finiteSqrt(T(ep.squaredNorm()));
-      const Vec3<T> nl = bendDirection(g, vh, ep, epn, el.q4);
-      Mat3<T> Fw, Fl;
-      Fw << f.dh, m, f.dh.cross(m);
-      Fl << vh, nl, vh.cross(nl);
-      sh.rotation = Fw * Fl.transpose();
-      sh.has_rotation = true;
-      const TwoAngles<T> r = twoAngles<T>(circleAs<T>(g.shoulder_circle), Vec3<T>(sh.rotation * w3), sign);
-      take(0, r.a);
-      take(1, r.b);
-      // q3 from R3 x = (R1 R2)^T R_sh x for a normal x of axis 3.
-      const Vec3<T> x = g.normal3.cast<T>();
-      Vec3<T> x3 = sh.rotation * x;
-      x3 = rotateVector<T>(w1, sh.c[0], T(-sh.s[0]), x3);
-      x3 = rotateVector<T>(w2, sh.c[1], T(-sh.s[1]), x3);
-      take(2, angleAbout<T, false>(w3, x, x3));  // both normal to axis 3
-      sh.k = r.k;
-      const T stretched = epn * (1.0 / g.e.norm());
-      sh.singular = r.singular_distance;
-      if (f.distance < sh.singular) sh.singular = f.distance;
-      if (stretched < sh.singular) sh.singular = stretched;
+      const ElbowFrame<T> ef = elbowFrame(g, el);
+      sh = shoulderAtRotation(g, shoulderRotation(f, ef, value), f.distance, ef.stretched, sign);
       break;
     }
   }
@@ -267,12 +309,69 @@ HRIK_INLINE ArmSolution<T> solveArm(const SrsGeometry& g, const Pose<T>& base, c
   return out;
 }
 
+// The arm-angle closed form's stages that one target fixes (the target, both
+// elbows and their frames, the arm angle's reference plane), made once for a
+// search that solves the same target at many arm angles.
+template <class T>
+struct ArmAngleTarget {
+  ArmTarget<T> target;
+  ArmAngleFrame<T> frame;
+  ElbowStage<T> elbow[2];  // elbow sign +1, then -1
+  ElbowFrame<T> elbow_frame[2];
+};
+
+template <class T>
+ArmAngleTarget<T> prepareArmAngleTarget(const SrsGeometry& g, const Pose<T>& base, const Pose<T>& target) {
+  ArmAngleTarget<T> at;
+  at.target = prepareArmTarget(g, base, target);
+  at.frame = armAngleFrame(g, at.target.d);
+  for (int i = 0; i < 2; ++i) {
+    at.elbow[i] = solveElbow(g, at.target, i == 0 ? 1 : -1);
+    at.elbow_frame[i] = elbowFrame(g, at.elbow[i]);
+  }
+  return at;
+}
+
+// One branch at arm angle psi: the same as solveArm(kArmAngle, psi, branch).
+template <class T>
+HRIK_INLINE ArmSolution<T> solveArmAtAngle(const SrsGeometry& g, const ArmAngleTarget<T>& at, const T& psi,
+                                           ArmBranch branch, const ArmSolveOptions& o = ArmSolveOptions()) {
+  const int e = branch.elbow > 0 ? 0 : 1;
+  const ShoulderStage<T> sh = shoulderAtRotation(g, shoulderRotation(at.frame, at.elbow_frame[e], psi),
+                                                 at.frame.distance, at.elbow_frame[e].stretched, branch.shoulder);
+  ArmSolution<T> out;
+  assembleArmSolution(g, at.target, at.elbow[e], sh, branch.wrist, o, out);
+  return out;
+}
+
+// All 8 branches at arm angle psi, indexed by ArmBranch::index(): the same as
+// solveArmAllBranches(kArmAngle, psi).
+template <class T>
+void solveArmAtAngleAllBranches(const SrsGeometry& g, const ArmAngleTarget<T>& at, const T& psi,
+                                std::array<ArmSolution<T>, kNumArmBranches>& out,
+                                const ArmSolveOptions& o = ArmSolveOptions()) {
+  for (int e = 0; e < 2; ++e) {
+    const int elbow = e == 0 ? 1 : -1;
+    const Mat3<T> rotation = shoulderRotation(at.frame, at.elbow_frame[e], psi);
+    for (int shoulder = 1; shoulder >= -1; shoulder -= 2) {
+      const ShoulderStage<T> sh =
+          shoulderAtRotation(g, rotation, at.frame.distance, at.elbow_frame[e].stretched, shoulder);
+      for (int wrist = 1; wrist >= -1; wrist -= 2)
+        assembleArmSolution(g, at.target, at.elbow[e], sh, wrist, o, out[ArmBranch{shoulder, elbow, wrist}.index()]);
+    }
+  }
+}
+
 // All 8 branches, indexed by ArmBranch::index(), sharing the common stages.
 template <class T>
 void solveArmAllBranches(const SrsGeometry& g, const Pose<T>& base, const Pose<T>& target,
                          ArmAlgorithm algorithm, const T& value,
                          std::array<ArmSolution<T>, kNumArmBranches>& out,
                          const ArmSolveOptions& o = ArmSolveOptions()) {
+  if (algorithm == ArmAlgorithm::kArmAngle) {
+    solveArmAtAngleAllBranches(g, prepareArmAngleTarget(g, base, target), value, out, o);
+    return;
+  }
   const ArmTarget<T> t = prepareArmTarget(g, base, target);
   for (int elbow = 1; elbow >= -1; elbow -= 2) {
     const ElbowStage<T> el = solveElbow(g, t, elbow);
