@@ -465,11 +465,18 @@ TEST_P(Tracking, TheDeadlineStopsTheLocalSearchPartWay) {
       for (int pass_after = 1; pass_after < counting.checks(); ++pass_after) {
         const CountedDeadline soon(pass_after);
         probe.setBudget(SolveBudget{0, 0, &soon, false});
-        probe.solve(t.data(), predicted.data(), command.data(), p.data());
+        const bool probe_cut_short = probe.solve(t.data(), predicted.data(), command.data(), p.data()).cut_short;
         EXPECT_LE(soon.checksAfterPassing(), m->num_arms > 1 ? 1 : 0)
             << "the search went on past the deadline at step " << k << ", passed at check " << pass_after + 1;
+        // The result says it was cut short exactly when a check said passed.
+        EXPECT_EQ(probe_cut_short, soon.checks() > pass_after) << "step " << k << ", check " << pass_after + 1;
       }
+      // ... and says so of that solve only.
+      const CountedDeadline never;
+      probe.setBudget(SolveBudget{0, 0, &never, false});
+      EXPECT_FALSE(probe.solve(t.data(), predicted.data(), command.data(), p.data()).cut_short) << "step " << k;
     }
+    EXPECT_FALSE(r.cut_short) << "a deadline that never passed cut step " << k << " short";
     if (!isValid(r.status)) continue;
     for (int j = 0; j < m->num_joints; ++j) last_step[j] = r.status == SolveStatus::kSolved ? r.q[j] - command[j] : 0.0;
     command = r.q, previous = now;

@@ -91,6 +91,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
                                                   previous_known ? previous : nullptr);
   SolveStatus status = r->status;
   int iterations = r->iterations, restarts = r->restarts;
+  bool cut_short = r->cut_short;
   // A reconfiguration within follow_steps_ of the last goal: followed,
   // flagged, whatever the policy and the hold.
   const auto nearMiss = [&](const SolveResult& x, SolveStatus s) {
@@ -132,9 +133,12 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
       continued[a] = held_active_[a] ? &held_targets_[a] : nullptr;
       if (target.active[a] != held_active_[a]) same_arms = false;
     }
-    if (same_arms && !deadline.passed()) {
+    const bool continue_hold = same_arms && !deadline.passed();
+    cut_short = cut_short || (same_arms && !continue_hold);
+    if (continue_hold) {
       const SolveResult& h = solver_.solve(targets, held_continuation_.data(), held_continuation_.data(), continued);
       iterations += h.iterations, restarts += h.restarts;
+      cut_short = cut_short || h.cut_short;
       if (isValid(h.status)) continueHold(h.q, target);
       if (consider(h)) best = &h;
     }
@@ -144,6 +148,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
       solver_.setBudget(cold);
       const SolveResult& c = solver_.solve(targets, q_init);
       iterations += c.iterations, restarts += c.restarts;
+      cut_short = cut_short || c.cut_short;
       if (consider(c)) best = &c;
       else r = &c;  // nothing valid: its status is the answer
     }
@@ -171,6 +176,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   out.status = targetStatusOf(status);
   out.reacquired_after_hold = reacquired;
   out.near_miss_followed = near_miss;
+  out.cut_short = cut_short;
   // A hold that is over moves to what it found, flagged.
   out.goal = goalChangeOf(acquire, status, hold_over ? ReconfigurationPolicy::kMove : policy_, near_miss);
   // Valid: track on from the goal (a held reconfiguration's too). Not: the

@@ -30,6 +30,7 @@ const char* counterName(Counter c) {
     case Counter::kReconfigurations: return "reconfigurations";
     case Counter::kHoldReacquisitions: return "hold_reacquisitions";
     case Counter::kNearMissesFollowed: return "near_misses_followed";
+    case Counter::kSearchesCutShort: return "searches_cut_short";
     case Counter::kInvalidNumber: return "invalid_number";
     case Counter::kInvalidQuaternion: return "invalid_quaternion";
     case Counter::kUnknownArm: return "unknown_arm";

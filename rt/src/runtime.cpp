@@ -136,6 +136,7 @@ void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
                                                                       : Counter::kSolved);
   if (out.reacquired_after_hold) stats_.counters.bump(Counter::kHoldReacquisitions);
   if (out.near_miss_followed) stats_.counters.bump(Counter::kNearMissesFollowed);
+  if (out.cut_short) stats_.counters.bump(Counter::kSearchesCutShort);
   ik_output_.publish();
 }
 

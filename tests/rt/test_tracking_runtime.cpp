@@ -235,7 +235,8 @@ class CountingDeadline final : public Deadline {
 
 // The IK task's deadline reaches the search: an acquisition that needs
 // restarts runs none with a deadline already passed, at most k with one
-// that passes after k checks, and all it needs with none.
+// that passes after k checks, and all it needs with none; the answer says
+// whether the deadline cut it short.
 TEST(IkTask, TheDeadlineBoundsTheAcquisitionSearch) {
   const auto model = test::loadShipped("justin");
   const TrayDemo demo(*model);
@@ -257,17 +258,21 @@ TEST(IkTask, TheDeadlineBoundsTheAcquisitionSearch) {
   task.run(t, nullptr, CountingDeadline(0), none);
   EXPECT_EQ(none.restarts, 0);
   EXPECT_FALSE(none.valid);
+  EXPECT_TRUE(none.cut_short) << "a search the deadline stopped does not say so";
   EXPECT_FALSE(task.tracking());
   task.restartFrom(demo.home().data());
   task.run(t, nullptr, CountingDeadline(2), few);
   EXPECT_LE(few.restarts, 2);
   EXPECT_FALSE(few.valid);
+  EXPECT_TRUE(few.cut_short);
   // The same search again, unbounded: the same answer bit for bit.
   IkOutput again;
   task.restartFrom(demo.home().data());
   task.run(t, nullptr, NeverDeadline(), again);
   EXPECT_EQ(again.q, unbounded.q);
   EXPECT_EQ(again.restarts, unbounded.restarts);
+  EXPECT_FALSE(unbounded.cut_short);
+  EXPECT_FALSE(again.cut_short);
 }
 
 // The commanded TCP's distance from the path, lag excluded: the nearest

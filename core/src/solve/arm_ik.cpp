@@ -34,7 +34,7 @@ ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& option
 void ArmIkSolver::setBudget(const SolveBudget& budget) {
   const int n = budget.iterationsWithin(options_.max_iterations);
   lm_autodiff_.options.max_num_iterations = lm_numeric_.options.max_num_iterations = n;
-  deadline_ = budget.deadline;
+  deadline_.watch(budget.deadline);
 }
 
 ArmSolution<double> ArmIkSolver::refine(double& psi) {
@@ -76,7 +76,7 @@ bool ArmIkSolver::continueLocally(double& psi, ArmSolution<double>& best) {
   ArmBranch local_branch = criteria_.branch;
   ArmSolution<double> local;
   const double step = nearestArmSolution(arm_.geometry, criteria_.base, criteria_.target, criteria_.limits, c,
-                                         options_.local_search, local_psi, local_branch, local, deadline_);
+                                         options_.local_search, local_psi, local_branch, local, &deadline_);
   if (!reachesTarget(local.status)) return false;
   criteria_.branch = local_branch;
   best = local, psi = local_psi;
@@ -92,6 +92,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
                                       const Pose<double>* previous_target) {
   ArmIkResult& r = result_;
   r = ArmIkResult();
+  deadline_.startSolve();
   bool finite = true;
   for (int j = 0; j < model_.num_joints; ++j) {
     r.q[j] = q_init[j];
@@ -180,6 +181,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   r.status = !r.report.valid ? SolveStatus::kNoValidSolution
              : !withinStepBound(r.step) ? SolveStatus::kReconfiguration
                              : SolveStatus::kSolved;
+  r.cut_short = deadline_.tripped();
   return r;
 }
 

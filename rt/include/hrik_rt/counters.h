@@ -16,6 +16,7 @@ enum class Counter : int {
                          // miss), held or moved to, flagged
   kHoldReacquisitions,   // a hold ran its time (at once with a hold time of 0): the nearest solution moved to, flagged
   kNearMissesFollowed,   // a reconfiguration within the follow limit: followed, flagged, not held
+  kSearchesCutShort,     // the IK deadline stopped a search: the answer is the best found by then
   kInvalidNumber,        // NaN or infinite values
   kInvalidQuaternion,    // quaternion norm off by more than the tolerance
   kUnknownArm,           // arm name not in the model, listed twice, or too many arms

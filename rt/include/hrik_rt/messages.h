@@ -67,6 +67,7 @@ struct IkOutput {
   bool acquired = false;        // a cold solve (no previous command to continue) that found one
   bool reacquired_after_hold = false;  // a hold ran out: the nearest solution found is moved to
   bool near_miss_followed = false;     // a reconfiguration within the follow limit: followed, flagged
+  bool cut_short = false;       // the deadline stopped a search: a better answer may have been found
   GoalChange goal = GoalChange::kNone;
   JointVector<double> q{};      // the goal to command: the last one commanded unless goal says otherwise
   int iterations = 0, restarts = 0;

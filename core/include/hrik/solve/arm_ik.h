@@ -196,7 +196,7 @@ class ArmIkSolver {
   ceres::TinySolver<AutoDiff> lm_autodiff_;
   ceres::TinySolver<Numeric> lm_numeric_;
   ArmIkResult result_;
-  const Deadline* deadline_ = nullptr;  // not owned: the budget's
+  DeadlineWatch deadline_;  // the budget's
 };
 
 }  // namespace hrik

@@ -20,6 +20,26 @@ class Deadline {
   ~Deadline() = default;
 };
 
+// A solver's view of its budget's deadline: it remembers whether it ever
+// answered passed during a solve. Every check is asked only where more search
+// would follow, so a passed answer means a stage was skipped or ended early:
+// the result is the best found by then (SolveResult::cut_short).
+class DeadlineWatch final : public Deadline {
+ public:
+  void watch(const Deadline* deadline) { deadline_ = deadline; }
+  void startSolve() { tripped_ = false; }
+  bool passed() const override {
+    const bool p = deadline_ != nullptr && deadline_->passed();
+    tripped_ = tripped_ || p;
+    return p;
+  }
+  bool tripped() const { return tripped_; }
+
+ private:
+  const Deadline* deadline_ = nullptr;  // not owned: the budget's
+  mutable bool tripped_ = false;
+};
+
 struct SolveBudget {
   static constexpr int kConfigured = 0;
   static constexpr int kNoRestarts = -1;

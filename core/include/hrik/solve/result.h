@@ -19,6 +19,10 @@ struct SolveResult {
   // fraction of that joint's step bound (hrik/solve/continuity.h); above 1
   // only with kReconfiguration or an invalid result. 0 without q_previous.
   double step = 0;
+  // The budget's deadline stopped a search (a stage skipped or ended early):
+  // a reconfiguration or kNoValidSolution may have a better answer than
+  // this, which a complete search would have found.
+  bool cut_short = false;
   CriteriaValues criteria;  // each criterion at q (zeros from the nonlinear baseline)
   ValidityReport report;    // TCP errors, limit and coupling violations of q
   std::chrono::nanoseconds solve_time{0};  // steady clock over the whole solve; set by hrik::Solver

@@ -115,8 +115,8 @@ class WholeBodySolver {
   const WholeBodyOptions options_;
   const Continuity continuity_;
   int max_iterations_, restarts_;  // within options_, by the budget
-  const Deadline* deadline_ = nullptr;  // the budget's, if any: no restart starts once passed
-  bool pastDeadline() const { return deadline_ != nullptr && deadline_->passed(); }
+  DeadlineWatch deadline_;  // the budget's, if any: no restart starts once passed
+  bool pastDeadline() const { return deadline_.passed(); }
   bool valid_ = false;
   WholeBodyProblem problem_;
   // Two arms on a small torso (Justin), and anything else.

@@ -63,7 +63,7 @@ bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const 
     ArmSolution<double> s = solveArm(g, frames[arm.base_link], *targets[a], ArmAlgorithm::kArmAngle, psi, branch);
     const bool seed_ok = reachesTarget(s.status) && fitArmToLimits(s, limits) && withinStepBound(armStep(s, c));
     if (!seed_ok && (pastDeadline() || nearestArmSolution(g, frames[arm.base_link], *targets[a], limits, c,
-                                                          options_.local_search, psi, branch, s, deadline_) > 1.0 + 1e-9))
+                                                          options_.local_search, psi, branch, s, &deadline_) > 1.0 + 1e-9))
       return false;
     for (int k = 0; k < kArmJoints; ++k) q[arm.joint[k]] = s.q[k];
   }

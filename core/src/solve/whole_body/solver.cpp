@@ -45,7 +45,7 @@ WholeBodySolver::WholeBodySolver(const Model& model, const WholeBodyOptions& opt
 void WholeBodySolver::setBudget(const SolveBudget& budget) {
   max_iterations_ = budget.iterationsWithin(options_.max_iterations);
   restarts_ = budget.restartsWithin(options_.restarts);
-  deadline_ = budget.deadline;
+  deadline_.watch(budget.deadline);
   lm_small_.options.max_num_iterations = lm_large_.options.max_num_iterations = max_iterations_;
 }
 
@@ -86,6 +86,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
                                           const double* q_previous, const Pose<double>* const* previous_targets) {
   SolveResult& r = result_;
   r = SolveResult();
+  deadline_.startSolve();
   for (int j = 0; j < model_.num_joints; ++j) r.q[j] = q_init[j];
   if (!valid_ || !isValidSolveInput(model_, targets, q_init, q_previous)) {
     r.status = SolveStatus::kInvalidInput;
@@ -133,6 +134,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   r.status = !r.report.valid ? SolveStatus::kNoValidSolution
              : !withinStepBound(r.step) ? SolveStatus::kReconfiguration
                              : SolveStatus::kSolved;
+  r.cut_short = deadline_.tripped();
   return r;
 }
 
