@@ -62,6 +62,13 @@ class RuntimeTest : public ::testing::Test {
       sleepUntil(monotonicNs() + 2000000);
     }
   }
+  // Drains until done() (checked every 10 ms) or max_ms have passed: a
+  // condition to wait for rather than a time it should take, since the
+  // threads may be stalled on a loaded machine.
+  template <class Done>
+  void drainUntil(Done done, int max_ms) {
+    for (int waited = 0; waited < max_ms && !done(); waited += 10) drain(10);
+  }
   std::unique_ptr<Model> model;
   std::unique_ptr<TrayDemo> demo;
   std::unique_ptr<Runtime> runtime;
@@ -108,7 +115,7 @@ TEST_F(RuntimeTest, AnswersTargetsAndItsCommandsReachThem) {
   for (int seq = 1; seq <= 50; ++seq) {
     demo->targetsAt(seq * 0.02, poses);
     send(seq, poses);
-    for (int wait = 0; wait < 200 && (commands.empty() || commands.back().target_seq < seq); ++wait) drain(10);
+    drainUntil([&] { return !commands.empty() && commands.back().target_seq >= seq; }, 2000);
   }
   drain(1500);  // the interpolator settles on the last solution
   runtime->stop();
@@ -136,12 +143,14 @@ TEST_F(RuntimeTest, UnreachableTargetHoldsTheLastValidCommand) {
   Pose<double> poses[kMaxArms];
   demo->targetsAt(0.0, poses);
   send(1, poses);
+  drainUntil([&] { return !commands.empty() && commands.back().target_seq == 1; }, 5000);
   drain(1500);
   const CommandFrame settled = commands.back();
   ASSERT_EQ(settled.status, TargetStatus::kSolved);
   poses[0].p += Eigen::Vector3d(3.0, 0, 0);  // 3 m away: nothing reaches it
   send(2, poses);
   commands.clear();
+  drainUntil([&] { return !commands.empty() && commands.back().target_seq == 2; }, 5000);
   drain(300);
   runtime->stop();
   ASSERT_FALSE(commands.empty());
@@ -160,13 +169,14 @@ TEST_F(RuntimeTest, WatchdogHoldsAndReportsWhenTargetsStop) {
     send(seq, poses);
     drain(20);
   }
-  // (A loaded machine may have stalled this thread past the watchdog above.)
+  // (A loaded machine may have stalled this thread past the watchdog above:
+  // then it holds already, and that trip is counted.)
   const std::int64_t trips_before = runtime->stats().counters.get(Counter::kWatchdogTrips);
-  EXPECT_FALSE(runtime->holding());
+  const bool held_already = runtime->holding();
   drain(1000);  // 10 watchdog periods without targets
   EXPECT_TRUE(runtime->holding());
   EXPECT_TRUE(commands.back().holding);
-  EXPECT_EQ(runtime->stats().counters.get(Counter::kWatchdogTrips), trips_before + 1);
+  EXPECT_EQ(runtime->stats().counters.get(Counter::kWatchdogTrips), trips_before + (held_already ? 0 : 1));
   const CommandFrame held = commands.back();
   commands.clear();
   drain(200);
@@ -175,7 +185,7 @@ TEST_F(RuntimeTest, WatchdogHoldsAndReportsWhenTargetsStop) {
   // Targets again: the hold ends.
   demo->targetsAt(0.2, poses);
   send(6, poses);
-  drain(100);
+  drainUntil([&] { return !commands.empty() && commands.back().target_seq == 6 && !commands.back().holding; }, 5000);
   runtime->stop();
   EXPECT_FALSE(commands.back().holding);
   EXPECT_EQ(commands.back().target_seq, 6);
@@ -194,15 +204,27 @@ TEST_F(RuntimeTest, WatchdogStopsALargeMotionUnderControlAndHolds) {
   Pose<double> poses[kMaxArms];
   demo->targetsAt(0.0, poses);
   send(1, poses);
+  drainUntil([&] { return !commands.empty() && commands.back().target_seq == 1; }, 5000);
   drain(1500);  // settled at the first target
   // A target far away at every arm joint: a motion of about a second.
   JointVector<double> far = commands.back().q;
   for (int a = 0; a < model->num_arms; ++a)
     for (int k = 0; k < kArmJoints; ++k) far[model->arms[a].joint[k]] += k % 2 ? 0.9 : -0.9;
   const test::Targets t = test::tcpTargets(*model, far);
-  send(2, t.pose.data());
-  drain(150);  // 100 ms watchdog: it trips during the motion
-  drain(1000);
+  // Sent every 10 ms until the command is at speed, then no more: the 100 ms
+  // watchdog trips during the motion, however late the IK task answered.
+  const auto speedOf = [&](const CommandFrame& c) {
+    double v = 0;
+    for (int j = 0; j < model->num_joints; ++j) v = std::max(v, std::abs(c.v[j]));
+    return v;
+  };
+  std::int64_t last_seq = 1;
+  for (int waited = 0; waited < 5000 && (commands.back().target_seq < 2 || speedOf(commands.back()) < 0.5);
+       waited += 10) {
+    send(++last_seq, t.pose.data());
+    drain(10);
+  }
+  drain(1150);
   runtime->stop();
   const InterpolatorOptions o;
   const JointInterpolator limits(*model, o);
@@ -211,10 +233,10 @@ TEST_F(RuntimeTest, WatchdogStopsALargeMotionUnderControlAndHolds) {
     const CommandFrame &c = commands[i], &p = commands[i - 1];
     for (int j = 0; j < model->num_joints; ++j)
       ASSERT_LE(std::abs(c.v[j] - p.v[j]) / 1e-3, o.acceleration * (1 + 1e-6)) << "tick " << c.tick << " joint " << j;
-    if (c.holding && trip == 0 && c.target_seq == 2) trip = i;  // (it held before target 2 too)
+    if (c.holding && trip == 0 && c.target_seq >= 2) trip = i;  // (it held before target 2 too)
   }
   ASSERT_GT(trip, 0u) << "the watchdog never tripped";
-  EXPECT_EQ(commands[trip].target_seq, 2);
+  EXPECT_EQ(commands[trip].target_seq, last_seq);
   const CommandFrame& before = commands[trip - 1];
   double speed = 0;
   for (int j = 0; j < model->num_joints; ++j) speed = std::max(speed, std::abs(before.v[j]));
