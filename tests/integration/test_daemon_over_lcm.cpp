@@ -244,10 +244,18 @@ TEST_F(DaemonOverLcm, AnswersTheSendersTargetsAndReachesThem) {
       EXPECT_LT(c.tcp_rotation_error, 1e-9);
     }
   }
-  EXPECT_GE(answered.size(), 145u) << "targets answered of 150 (a target superseded within one IK period is not)";
+  // A target superseded within one IK period (two arrived in it: a stalled
+  // sender) is not solved; every solve is answered. So the answers are the
+  // solves, and at 50 Hz most of the targets, however the sender was stalled.
+  const hrik_lcm::rt_stats_t stats = listener.nextStats();
+  std::map<std::string, std::int64_t> counter;
+  for (int i = 0; i < stats.num_counters; ++i) counter[stats.counter_name[i]] = stats.counter_value[i];
+  EXPECT_EQ(counter["targets_accepted"], 150);
+  EXPECT_EQ(counter["unreachable"], 0);
+  EXPECT_EQ(static_cast<std::int64_t>(answered.size()), counter["solved"] + counter["reconfigurations"])
+      << "a solve was not answered, or an answer names a target never solved";
+  EXPECT_GE(answered.size(), 75u) << "targets answered of 150";
   EXPECT_TRUE(answered.count(150));
-  EXPECT_EQ(listener.counterAfterNextStats("targets_accepted"), 150);
-  EXPECT_EQ(listener.counterAfterNextStats("unreachable"), 0);
   // The last command: the sender's last target through FK.
   const rt::TrayDemo demo(*model);
   Pose<double> last[kMaxArms];
