@@ -2,6 +2,8 @@
 // branch reproducing the TCP, infeasible and out-of-reach inputs.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <Eigen/SVD>
 
 #include "hrik/model/jacobian.h"
@@ -131,15 +133,20 @@ TEST_P(ClosedForm, EveryExistingBranchReachesTheTcp) {
 // A search solves one target at many arm angles from its prepared stages; it
 // must get what solving each arm angle on its own gets, to the bit, next to
 // every singularity too (its results are compared and kept by their steps).
+// The routes share their stages' code: this checks how they are put
+// together (which elbow's stages, which frame, which rotation each branch
+// takes), not the stages themselves (the round trips above do).
 TEST_P(ClosedForm, APreparedTargetSolvesEveryArmAngleAsASolveOnItsOwnDoes) {
   const SrsGeometry& g = arm_->geometry;
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> angle(-kPi, kPi);
+  // Bit for bit: a NaN equals itself, -0 and +0 differ.
   const auto bitwiseEqual = [](const ArmSolution<double>& a, const ArmSolution<double>& b) {
+    const auto same = [](const double& x, const double& y) { return std::memcmp(&x, &y, sizeof x) == 0; };
     for (int k = 0; k < kArmJoints; ++k)
-      if (!(a.q[k] == b.q[k] && a.cos_q[k] == b.cos_q[k] && a.sin_q[k] == b.sin_q[k])) return false;
-    return a.status == b.status && a.reach_excess == b.reach_excess && a.feasibility == b.feasibility &&
-           a.wrist_feasibility == b.wrist_feasibility && a.singularity_distance == b.singularity_distance;
+      if (!same(a.q[k], b.q[k]) || !same(a.cos_q[k], b.cos_q[k]) || !same(a.sin_q[k], b.sin_q[k])) return false;
+    return a.status == b.status && same(a.reach_excess, b.reach_excess) && same(a.feasibility, b.feasibility) &&
+           same(a.wrist_feasibility, b.wrist_feasibility) && same(a.singularity_distance, b.singularity_distance);
   };
   for (int n = 0; n < 3000; ++n) {
     JointVector<double> q = test::randomConfiguration(*model_, rng);
@@ -152,8 +159,12 @@ TEST_P(ClosedForm, APreparedTargetSolvesEveryArmAngleAsASolveOnItsOwnDoes) {
     Pose<double> base, tcp;
     frames(q, base, tcp);
     const ArmAngleTarget<double> at = prepareArmAngleTarget(g, base, tcp);
-    for (int i = 0; i < 4; ++i) {
-      const double psi = i == 0 ? 0.0 : i == 1 ? kPi : angle(rng);
+    // The configuration's own arm angle (where its wrist singularity lies),
+    // 0 and pi (where a shoulder singularity lies), two at random.
+    const auto qa = armJoints(*arm_, q);
+    const double own_psi = armAngleOf(g, qa.data());
+    for (int i = 0; i < 5; ++i) {
+      const double psi = i == 0 ? own_psi : i == 1 ? 0.0 : i == 2 ? kPi : angle(rng);
       std::array<ArmSolution<double>, kNumArmBranches> all, prepared_all;
       solveArmAllBranches(g, base, tcp, ArmAlgorithm::kArmAngle, psi, all);
       solveArmAtAngleAllBranches(g, at, psi, prepared_all);

@@ -31,11 +31,15 @@ ElbowChoices elbowChoices(const SrsGeometry& g, const ArmTarget<double>& t, cons
   return c;
 }
 
-bool firstWithinLimits(const SrsGeometry& g, const ArmTarget<double>& t, const ElbowStage<double>& elbow,
-                       ArmAlgorithm algorithm, double value, ArmBranch preferred, const ArmLimits& limits,
-                       ArmSolution<double>& out, int* shoulder_sign, int* wrist_sign) {
+namespace {
+
+// firstWithinLimits with the shoulder stage of each sign from shoulderOf(sign).
+template <class ShoulderOf>
+bool firstFitting(const SrsGeometry& g, const ArmTarget<double>& t, const ElbowStage<double>& elbow,
+                  const ShoulderOf& shoulderOf, ArmBranch preferred, const ArmLimits& limits,
+                  ArmSolution<double>& out, int* shoulder_sign, int* wrist_sign) {
   for (const int sh_sign : {preferred.shoulder, -preferred.shoulder}) {
-    const ShoulderStage<double> sh = solveShoulder(g, t, elbow, algorithm, value, sh_sign);
+    const ShoulderStage<double> sh = shoulderOf(sh_sign);
     bool shoulder_ok = sh.k >= -ArmSolveOptions().feasibility_tolerance;
     for (int k = 0; k < 3; ++k) shoulder_ok = shoulder_ok && sh.q[k] >= limits.lower[k] && sh.q[k] <= limits.upper[k];
     if (!shoulder_ok) continue;
@@ -50,11 +54,23 @@ bool firstWithinLimits(const SrsGeometry& g, const ArmTarget<double>& t, const E
   return false;
 }
 
+}  // namespace
+
+bool firstWithinLimits(const SrsGeometry& g, const ArmTarget<double>& t, const ElbowStage<double>& elbow,
+                       ArmAlgorithm algorithm, double value, ArmBranch preferred, const ArmLimits& limits,
+                       ArmSolution<double>& out, int* shoulder_sign, int* wrist_sign) {
+  const auto shoulderOf = [&](int sign) { return solveShoulder(g, t, elbow, algorithm, value, sign); };
+  return firstFitting(g, t, elbow, shoulderOf, preferred, limits, out, shoulder_sign, wrist_sign);
+}
+
 ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                                const ArmLimits& limits, double psi0, ArmBranch preferred, int levels) {
   ArmSearchResult out;
   levels = std::clamp(levels, 0, 16);
-  const ArmTarget<double> t = prepareArmTarget(g, base, target);
+  // The stages the target alone fixes, once (prepareArmAngleTarget), and at
+  // each sample one shoulder rotation per elbow for both shoulder signs.
+  const ArmAngleTarget<double> at = prepareArmAngleTarget(g, base, target);
+  const ArmTarget<double>& t = at.target;
   if (t.reach_excess > ArmSolveOptions().reach_tolerance) return out;  // no arm angle helps
   const ElbowChoices elbows = elbowChoices(g, t, limits, preferred.elbow);
   if (!elbows.within[0] && !elbows.within[1]) return out;
@@ -63,10 +79,14 @@ ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, c
     ++out.samples;
     for (int e = 0; e < 2; ++e) {
       if (!elbows.within[e]) continue;
+      const int i = armAngleElbowIndex(elbows.sign[e]);
+      const ElbowFrame<double>& ef = at.elbow_frame[i];
+      const Mat3<double> rotation = shoulderRotation(at.frame, ef, value);
+      const auto shoulderOf = [&](int sign) {
+        return shoulderAtRotation(g, rotation, at.frame.distance, ef.stretched, sign);
+      };
       int sh_sign, w_sign;
-      if (!firstWithinLimits(g, t, elbows.stage[e], ArmAlgorithm::kArmAngle, value, preferred, limits, out.solution,
-                             &sh_sign, &w_sign))
-        continue;
+      if (!firstFitting(g, t, at.elbow[i], shoulderOf, preferred, limits, out.solution, &sh_sign, &w_sign)) continue;
       out.found = true;
       out.psi = value;
       out.branch = ArmBranch{sh_sign, elbows.sign[e], w_sign};

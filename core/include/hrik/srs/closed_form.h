@@ -316,17 +316,19 @@ template <class T>
 struct ArmAngleTarget {
   ArmTarget<T> target;
   ArmAngleFrame<T> frame;
-  ElbowStage<T> elbow[2];  // elbow sign +1, then -1
+  ElbowStage<T> elbow[2];  // by armAngleElbowIndex: elbow sign +1, then -1
   ElbowFrame<T> elbow_frame[2];
 };
+inline int armAngleElbowIndex(int elbow_sign) { return elbow_sign < 0 ? 1 : 0; }
 
 template <class T>
 ArmAngleTarget<T> prepareArmAngleTarget(const SrsGeometry& g, const Pose<T>& base, const Pose<T>& target) {
   ArmAngleTarget<T> at;
   at.target = prepareArmTarget(g, base, target);
   at.frame = armAngleFrame(g, at.target.d);
-  for (int i = 0; i < 2; ++i) {
-    at.elbow[i] = solveElbow(g, at.target, i == 0 ? 1 : -1);
+  for (const int sign : {1, -1}) {
+    const int i = armAngleElbowIndex(sign);
+    at.elbow[i] = solveElbow(g, at.target, sign);
     at.elbow_frame[i] = elbowFrame(g, at.elbow[i]);
   }
   return at;
@@ -336,7 +338,7 @@ ArmAngleTarget<T> prepareArmAngleTarget(const SrsGeometry& g, const Pose<T>& bas
 template <class T>
 HRIK_INLINE ArmSolution<T> solveArmAtAngle(const SrsGeometry& g, const ArmAngleTarget<T>& at, const T& psi,
                                            ArmBranch branch, const ArmSolveOptions& o = ArmSolveOptions()) {
-  const int e = branch.elbow > 0 ? 0 : 1;
+  const int e = armAngleElbowIndex(branch.elbow);
   const ShoulderStage<T> sh = shoulderAtRotation(g, shoulderRotation(at.frame, at.elbow_frame[e], psi),
                                                  at.frame.distance, at.elbow_frame[e].stretched, branch.shoulder);
   ArmSolution<T> out;
@@ -350,8 +352,8 @@ template <class T>
 void solveArmAtAngleAllBranches(const SrsGeometry& g, const ArmAngleTarget<T>& at, const T& psi,
                                 std::array<ArmSolution<T>, kNumArmBranches>& out,
                                 const ArmSolveOptions& o = ArmSolveOptions()) {
-  for (int e = 0; e < 2; ++e) {
-    const int elbow = e == 0 ? 1 : -1;
+  for (const int elbow : {1, -1}) {
+    const int e = armAngleElbowIndex(elbow);
     const Mat3<T> rotation = shoulderRotation(at.frame, at.elbow_frame[e], psi);
     for (int shoulder = 1; shoulder >= -1; shoulder -= 2) {
       const ShoulderStage<T> sh =
