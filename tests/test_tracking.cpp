@@ -468,10 +468,14 @@ TEST_P(Tracking, TheDeadlineStopsTheLocalSearchPartWay) {
         const bool probe_cut_short = probe.solve(t.data(), predicted.data(), command.data(), p.data()).cut_short;
         EXPECT_LE(soon.checksAfterPassing(), m->num_arms > 1 ? 1 : 0)
             << "the search went on past the deadline at step " << k << ", passed at check " << pass_after + 1;
-        // The result says it was cut short exactly when a check said passed.
-        EXPECT_EQ(probe_cut_short, soon.checks() > pass_after) << "step " << k << ", check " << pass_after + 1;
+        // A check said passed: the result says it was cut short.
+        EXPECT_TRUE(probe_cut_short) << "step " << k << ", check " << pass_after + 1;
       }
-      // ... and says so of that solve only.
+      // ... and not when it would have passed only after the solve's last
+      // check, nor in the next solve, one that never passes.
+      const CountedDeadline after_last(counting.checks());
+      probe.setBudget(SolveBudget{0, 0, &after_last, false});
+      EXPECT_FALSE(probe.solve(t.data(), predicted.data(), command.data(), p.data()).cut_short) << "step " << k;
       const CountedDeadline never;
       probe.setBudget(SolveBudget{0, 0, &never, false});
       EXPECT_FALSE(probe.solve(t.data(), predicted.data(), command.data(), p.data()).cut_short) << "step " << k;

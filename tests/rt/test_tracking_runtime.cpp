@@ -50,7 +50,7 @@ class Driven {
     runtime.targetInput().publish();
   }
   const CommandFrame& step() {
-    runtime.runCycle(tick, now(), never);
+    runtime.runCycle(tick, now(), ik_deadline != nullptr ? *ik_deadline : never);
     ++tick;
     CommandFrame c;
     EXPECT_TRUE(runtime.popCommand(c));
@@ -93,6 +93,7 @@ class Driven {
   JointInterpolator limits;
   double acceleration;
   NeverDeadline never;
+  const Deadline* ik_deadline = nullptr;  // every IK cycle's, if set; else one that never passes
   std::int64_t tick = 0, seq = 0;
   std::vector<CommandFrame> commands;
   std::vector<JointVector<double>> goals;  // the interpolator's goal after each command
@@ -755,6 +756,82 @@ TEST(IkTask, AHoldEndsOnTheNearestSolutionOfTheCurrentTarget) {
     EXPECT_NEAR(std::abs(out.q[elbow] - q0[elbow]) / bound, offset, 1e-6);
     EXPECT_NEAR(largestStep(*model, out.q.data(), q0.data(), Continuity()), offset, 0.05);
   }
+}
+
+// A deadline that never passes and counts how often it was asked.
+class CountedNever final : public Deadline {
+ public:
+  bool passed() const override {
+    ++checks_;
+    return false;
+  }
+  int checks() const { return checks_; }
+
+ private:
+  mutable int checks_ = 0;
+};
+
+// While a hold lasts, a target is solved by the tracking solve, then (unless
+// the deadline has passed by then) along the hold's own continuation. The
+// answer says it was cut short exactly when one of the deadline's checks
+// said passed, whichever it was: within the tracking solve, the task's own
+// before the continuation (which is then skipped), or within the
+// continuation; and the runtime counts such answers.
+TEST(IkTask, AHoldCutShortByTheDeadlineSaysSoWhereverItWasCut) {
+  const auto model = test::loadShipped("lwr");
+  const TrayDemo demo(*model);
+  // The same three targets on a fresh task (deterministic), the last one
+  // solved under `deadline`: an acquisition, then two held reconfigurations.
+  const auto secondHeld = [&](const Deadline& deadline, bool* holding) {
+    IkTask task(*model, SolverSettings(), demo.home().data(), ReconfigurationPolicy::kHold);
+    TargetFrame t;
+    const JointVector<double> q0 = acquireLwrHome(*model, task, t);
+    IkOutput out;
+    // The second three step bounds on: its continuation too leaves the bound.
+    for (const double offset : {2.0 * kMaxFollowSteps, 2.0 * kMaxFollowSteps + 3.0}) {
+      t.pose[0] = posesAt(*model, elbowMovedBy(*model, q0, offset))[0];
+      ++t.seq, t.arrival_ns += 10 * kMs;
+      const bool last = offset > 2.0 * kMaxFollowSteps;
+      task.run(t, nullptr, last ? deadline : static_cast<const Deadline&>(NeverDeadline()), out);
+    }
+    *holding = task.holding();
+    return out;
+  };
+  CountedNever counting;
+  bool holding = false;
+  const IkOutput full = secondHeld(counting, &holding);
+  ASSERT_FALSE(HasFailure());
+  ASSERT_TRUE(holding && full.status == TargetStatus::kReconfiguration) << "the test needs a hold going on";
+  EXPECT_FALSE(full.cut_short);
+  // The tracking solve's local search asks at least once, the task once
+  // more, the continuation's own search at least once.
+  ASSERT_GE(counting.checks(), 3);
+  std::printf("%d checks of the deadline\n", counting.checks());
+  for (int k = 0; k < counting.checks(); ++k) {
+    const IkOutput o = secondHeld(CountingDeadline(k), &holding);
+    EXPECT_TRUE(o.cut_short) << "the deadline passed at check " << k + 1 << " of " << counting.checks()
+                             << ", and the answer does not say so";
+  }
+  EXPECT_FALSE(secondHeld(CountingDeadline(counting.checks()), &holding).cut_short)
+      << "no check said passed, and the answer says it was cut short";
+
+  // The runtime counts such answers: Justin's first target far from the
+  // start, every IK cycle's deadline passed at once, so the acquisition's
+  // warm start runs and its restarts are cut (and again at every target
+  // while nothing valid is found).
+  const auto justin = test::loadShipped("justin");
+  const TrayDemo justin_demo(*justin);
+  Driven d(*justin, justin_demo.home(), fakeClockOptions());
+  const CountingDeadline passed(0);
+  d.ik_deadline = &passed;
+  d.stream(posesAt(*justin, farConfiguration(*justin, justin_demo.home(), 5)), 100);
+  const std::int64_t cut_short = d.runtime.stats().counters.get(Counter::kSearchesCutShort);
+  EXPECT_GT(cut_short, 0);
+  std::printf("%lld of %lld answers cut short\n", static_cast<long long>(cut_short),
+              static_cast<long long>(d.runtime.stats().counters.get(Counter::kSolved) +
+                                     d.runtime.stats().counters.get(Counter::kUnreachable) +
+                                     d.runtime.stats().counters.get(Counter::kReconfigurations)));
+  EXPECT_STREQ(counterName(Counter::kSearchesCutShort), "searches_cut_short");
 }
 
 // Tracking starts from the last goal's motion continued; an arm whose target
