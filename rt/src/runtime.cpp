@@ -4,20 +4,11 @@
 #include <cmath>
 
 #include "hrik_rt/clock.h"
+#include "hrik_rt/forecast_deadline.h"
 
 namespace hrik::rt {
 
 namespace {
-
-// The IK task's deadline: a fixed point of its cycle on the monotonic clock.
-class CycleDeadline final : public Deadline {
- public:
-  void setAt(std::int64_t at_ns) { at_ns_ = at_ns; }
-  bool passed() const override { return monotonicNs() >= at_ns_; }
-
- private:
-  std::int64_t at_ns_ = 0;
-};
 
 // The solver's step bound is over the IK period this runtime runs.
 SolverSettings withPeriod(SolverSettings s, std::int64_t ik_period_ns) {
@@ -88,7 +79,8 @@ void Runtime::ikThread() {
   const std::int64_t lead = std::clamp<std::int64_t>(options_.ik_lead_ns, 0, ik_period_ns_ - 1);
   std::int64_t deadline = t0_ns_ + ik_period_ns_ - lead;
   const std::int64_t warmup = warmupNs(options_, ik_period_ns_);
-  CycleDeadline solve_deadline;
+  // A fixed point of the cycle, one stage ahead (forecast_deadline.h).
+  MonotonicForecastDeadline solve_deadline;
   while (running_.load(std::memory_order_relaxed)) {
     if (warmup > 0) {
       // After 10 ms asleep the first solve runs several times slower than
@@ -100,7 +92,7 @@ void Runtime::ikThread() {
     waitUntil(deadline, options_.ik_thread.spin_ns + warmup);
     const std::int64_t woke = monotonicNs();
     stats_.ik_jitter.record(woke - deadline);
-    solve_deadline.setAt(deadline + ik_deadline_ns_);
+    solve_deadline.start(woke, deadline + ik_deadline_ns_);
     ikCycle(woke, solve_deadline);
     deadline += ik_period_ns_;
     // Overran whole periods: count them and skip ahead (no burst of late cycles).

@@ -28,6 +28,7 @@
 
 #include "hrik/solve/solver.h"
 #include "hrik_rt/demo_targets.h"
+#include "hrik_rt/forecast_deadline.h"
 #include "kdl_from_model.h"
 #include "latency_stats.h"
 #include "main_guard.h"
@@ -44,17 +45,6 @@ using namespace hrik::workloads;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kPeriod = 0.01;  // the IK period the paths are sampled at
-
-// The anytime deadline of one solve: passed once `us` have gone by since it was made.
-class SolveEndsAt final : public Deadline {
- public:
-  explicit SolveEndsAt(double us)
-      : end_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::micro>(us))) {}
-  bool passed() const override { return Clock::now() >= end_; }
-
- private:
-  Clock::time_point end_;
-};
 
 struct Options {
   std::vector<std::string> models;
@@ -209,7 +199,10 @@ int run(int argc, char** argv) {
                                          bool* flagged) {
                             SolveBudget budget;
                             budget.acquire = acquire;
-                            const SolveEndsAt deadline(deadline_us);
+                            // The daemon's deadline, counted from this solve's start.
+                            rt::MonotonicForecastDeadline deadline;
+                            const std::int64_t now = rt::monotonicNs();
+                            deadline.start(now, now + static_cast<std::int64_t>(deadline_us * 1e3));
                             if (deadline_us > 0.0) budget.deadline = &deadline;
                             solver->setBudget(budget);
                             const SolveResult& r = acquire ? solver->solve(t, last.data())
