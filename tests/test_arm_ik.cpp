@@ -127,9 +127,15 @@ TEST_P(ArmIk, BadAndUnreachableTargetsAreReported) {
   JointVector<double> bad_guess{};
   bad_guess[0] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(solver.solve(Pose<double>(), bad_guess.data()).status, SolveStatus::kInvalidInput);
-  // The joints handed back are the initial ones, finite.
+  // The joints handed back are the initial ones, finite, and the errors
+  // reported are theirs (as the whole body's are): not zero, the TCP's
+  // distance from the target.
   const ArmIkResult& r = solver.solve(far, q0.data());
   for (int j = 0; j < m->num_joints; ++j) EXPECT_EQ(r.q[j], 0.0);
+  LinkFrames<double> f;
+  forwardKinematics(*m, r.q.data(), f.data());
+  EXPECT_NEAR(r.report.position_error, (f[m->arms[0].tcp_link].p - far.p).norm(), 1e-12);
+  EXPECT_FALSE(r.report.valid);
 }
 
 INSTANTIATE_TEST_SUITE_P(SingleArms, ArmIk, ::testing::Values("lwr", "iiwa14"));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hrik_rt/clock.h"
 #include "hrik_rt/forecast_deadline.h"
@@ -14,6 +15,13 @@ namespace {
 SolverSettings withPeriod(SolverSettings s, std::int64_t ik_period_ns) {
   s.continuity.period = ik_period_ns * 1e-9;
   return s;
+}
+
+// A measure for a float field of the command: a finite target can be
+// further away than a float holds (1e38 m), and the field must stay finite.
+float toReportedFloat(double x) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  return static_cast<float>(std::isnan(x) ? kMax : std::clamp(x, -kMax, kMax));
 }
 
 std::int64_t warmupNs(const RuntimeOptions& o, std::int64_t ik_period_ns) {
@@ -222,9 +230,9 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   c.reconfiguring = reconfiguring_;
   c.iterations = answered_.iterations;
   c.restarts = answered_.restarts;
-  c.solve_time_us = static_cast<float>(answered_.solve_time_us);
-  c.position_error = static_cast<float>(answered_.position_error);
-  c.rotation_error = static_cast<float>(answered_.rotation_error);
+  c.solve_time_us = toReportedFloat(answered_.solve_time_us);
+  c.position_error = toReportedFloat(answered_.position_error);
+  c.rotation_error = toReportedFloat(answered_.rotation_error);
   if (!commands_.push(c)) stats_.counters.bump(Counter::kCommandsDropped);
   if (answered_now) stats_.end_to_end.record((manual_ ? now_ns : monotonicNs()) - answered_.arrival_ns);
 }

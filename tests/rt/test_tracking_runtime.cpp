@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "../test_support.h"
@@ -233,6 +234,30 @@ class CountingDeadline final : public Deadline {
  private:
   mutable int left_;
 };
+
+// A finite target further away than a float holds (4e38 m) is unreachable,
+// and the command's error fields, floats, stay finite (the largest float)
+// for either solver.
+TEST(Runtime, ACommandsErrorFieldsStayFiniteForAnyFiniteTarget) {
+  for (const char* name : {"lwr", "justin"}) {
+    SCOPED_TRACE(name);
+    const auto model = test::loadShipped(name);
+    const TrayDemo demo(*model);
+    Driven d(*model, demo.home(), fakeClockOptions());
+    std::array<Pose<double>, kMaxArms> far = posesAt(*model, demo.home());
+    for (int a = 0; a < model->num_arms; ++a) far[a].p = Eigen::Vector3d(4e38, 0.0, 0.0);
+    d.stream(far, 50);
+    bool answered = false;
+    for (const CommandFrame& c : d.commands) {
+      if (c.target_seq <= 0) continue;
+      answered = true;
+      EXPECT_EQ(c.status, TargetStatus::kUnreachable);
+      ASSERT_TRUE(std::isfinite(c.position_error) && std::isfinite(c.rotation_error)) << "tick " << c.tick;
+      EXPECT_EQ(c.position_error, std::numeric_limits<float>::max());
+    }
+    EXPECT_TRUE(answered);
+  }
+}
 
 // The IK task's deadline reaches the search: an acquisition that needs
 // restarts runs none with a deadline already passed, at most k with one

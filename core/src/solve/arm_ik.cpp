@@ -119,7 +119,11 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     criteria_.limits.lower[k] = lim.lower;
     criteria_.limits.upper[k] = lim.upper;
   }
+  std::array<const Pose<double>*, kMaxArms> targets{};
+  for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
   if (prepareArmTarget(g, criteria_.base, target).reach_excess > ArmSolveOptions().reach_tolerance) {
+    // The errors of what is returned (the initial joints), as every result reports them.
+    r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
     r.status = SolveStatus::kOutOfReach;
     return r;
   }
@@ -175,8 +179,6 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   r.criteria = criteria_.valuesOf(best);
   for (int k = 0; k < kArmJoints; ++k) r.q[arm_.joint[k]] = best.q[k];
   applyPassiveCouplings(model_, r.q.data());
-  std::array<const Pose<double>*, kMaxArms> targets{};
-  for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
   r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
   r.status = !r.report.valid ? SolveStatus::kNoValidSolution
              : !withinStepBound(r.step) ? SolveStatus::kReconfiguration
