@@ -71,6 +71,11 @@ struct ShoulderStage {
   // then needs no chain of joint rotations.
   bool has_rotation = false;
   Mat3<T> rotation;
+  void take(int i, const AxisAngle<T>& a) {
+    q[i] = a.angle;
+    c[i] = a.cos;
+    s[i] = a.sin;
+  }
 };
 
 // The reference plane of the arm angle: spanned by d and axis 1; psi = 0 puts
@@ -152,22 +157,17 @@ HRIK_INLINE ShoulderStage<T> shoulderAtRotation(const SrsGeometry& g, const Mat3
                                                 const T& frame_distance, const T& stretched, int sign) {
   const Vec3<T> w1 = g.axis[0].cast<T>(), w2 = g.axis[1].cast<T>(), w3 = g.axis[2].cast<T>();
   ShoulderStage<T> sh;
-  auto take = [&sh](int i, const AxisAngle<T>& a) {
-    sh.q[i] = a.angle;
-    sh.c[i] = a.cos;
-    sh.s[i] = a.sin;
-  };
   sh.rotation = rotation;
   sh.has_rotation = true;
   const TwoAngles<T> r = twoAngles<T>(circleAs<T>(g.shoulder_circle), Vec3<T>(sh.rotation * w3), sign);
-  take(0, r.a);
-  take(1, r.b);
+  sh.take(0, r.a);
+  sh.take(1, r.b);
   // q3 from R3 x = (R1 R2)^T R_sh x for a normal x of axis 3.
   const Vec3<T> x = g.normal3.cast<T>();
   Vec3<T> x3 = sh.rotation * x;
   x3 = rotateVector<T>(w1, sh.c[0], T(-sh.s[0]), x3);
   x3 = rotateVector<T>(w2, sh.c[1], T(-sh.s[1]), x3);
-  take(2, angleAbout<T, false>(w3, x, x3));  // both normal to axis 3
+  sh.take(2, angleAbout<T, false>(w3, x, x3));  // both normal to axis 3
   sh.k = r.k;
   sh.singular = r.singular_distance;
   if (frame_distance < sh.singular) sh.singular = frame_distance;
@@ -180,11 +180,6 @@ HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget
                                ArmAlgorithm algorithm, const T& value, int sign) {
   const Vec3<T> w1 = g.axis[0].cast<T>(), w2 = g.axis[1].cast<T>(), w3 = g.axis[2].cast<T>();
   ShoulderStage<T> sh;
-  auto take = [&sh](int i, const AxisAngle<T>& a) {
-    sh.q[i] = a.angle;
-    sh.c[i] = a.cos;
-    sh.s[i] = a.sin;
-  };
   auto fix = [&sh, &value](int i) {
     sh.q[i] = value;
     sinCos(value, sh.s[i], sh.c[i]);
@@ -194,8 +189,8 @@ HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget
       fix(0);
       const Vec3<T> q = rotateVector<T>(w1, sh.c[0], T(-sh.s[0]), t.d);
       const TwoAngles<T> r = twoAngles<T>(w2, w3, el.v, q, sign);
-      take(1, r.a);
-      take(2, r.b);
+      sh.take(1, r.a);
+      sh.take(2, r.b);
       sh.k = r.k;
       sh.singular = r.singular_distance;
       break;
@@ -205,8 +200,8 @@ HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget
       const Vec3<T> wb = rotateVector<T>(w2, sh.c[1], sh.s[1], w3);
       const Vec3<T> p = rotateVector<T>(w2, sh.c[1], sh.s[1], el.v);
       const TwoAngles<T> r = twoAngles<T>(w1, wb, p, t.d, sign);
-      take(0, r.a);
-      take(2, r.b);
+      sh.take(0, r.a);
+      sh.take(2, r.b);
       sh.k = r.k;
       sh.singular = r.singular_distance;
       break;
@@ -215,8 +210,8 @@ HRIK_INLINE ShoulderStage<T> solveShoulder(const SrsGeometry& g, const ArmTarget
       fix(2);
       const Vec3<T> p = rotateVector<T>(w3, sh.c[2], sh.s[2], el.v);
       const TwoAngles<T> r = twoAngles<T>(w1, w2, p, t.d, sign);
-      take(0, r.a);
-      take(1, r.b);
+      sh.take(0, r.a);
+      sh.take(1, r.b);
       sh.k = r.k;
       sh.singular = r.singular_distance;
       break;
