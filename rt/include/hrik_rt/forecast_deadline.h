@@ -28,7 +28,6 @@ class ForecastDeadline : public Deadline {
     last_check_ns_ = now;
     return now + longest_gap_ns_ >= end_ns_;
   }
-  std::int64_t endNs() const { return end_ns_; }
 
  protected:
   ~ForecastDeadline() = default;
