@@ -453,11 +453,15 @@ int run(int argc, char** argv) {
                next_daemon_kill = t0 + seconds(std::min(uniform(20, 40), 0.6 * duration));
   std::int64_t step_ns = -1;  // the last clock step, until checked
   // After a clock step, a target sent after it is answered before the next
-  // disturbance, if the sender ran and the daemon stayed until then.
+  // disturbance, if the sender ran and the daemon stayed until then, and the
+  // disturbance left them time: both read the offset file every 20 ms, the
+  // answer needs the next IK cycle, and a sanitized build is slow (the daemon
+  // kill of a 30 s run comes at a fixed time, which a step may just precede).
   const auto checkStep = [&] {
     if (step_ns < 0) return;
     std::lock_guard<std::mutex> l(seen.mu);
-    const bool undisturbed = sender > 0 && last_sender_start_ns < step_ns && seen.generation_start_ns < step_ns;
+    const bool undisturbed = sender > 0 && last_sender_start_ns < step_ns && seen.generation_start_ns < step_ns &&
+                             monotonicNs() - step_ns >= seconds(1.0);
     if (undisturbed && seen.newest_answered_capture_ns <= step_ns)
       fail("no target sent after clock step " + std::to_string(clock_steps) + " was answered");
     step_ns = -1;
