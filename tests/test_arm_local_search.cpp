@@ -277,5 +277,64 @@ TEST(ArmLocalSearch, SkippingPolishesThatCannotImproveKeepsEveryResult) {
   }
 }
 
+// Next to a shoulder (wrist) singularity, with tilts up to 0.1 rad that may
+// change sign (a crossing), and the next joints' joint 1 (joint 7) where the
+// last joints have it: those next joints are a solution with the roll joint
+// held, so the roll-held solution holds it too, reaches the target, and is
+// no further from the last joints than they are (joint 1: every branch of
+// the fixed-joint-1 closed form, exhaustive; joint 7: Newton from the
+// tracking start). With both tilts beyond the zone there is none.
+TEST(ArmLocalSearch, TheRollHeldSolutionGoesStraightThroughACrossing) {
+  for (const char* model_name : {"lwr", "iiwa14"}) {
+    const auto model = test::loadShipped(model_name);
+    const Model& m = *model;
+    const SrsGeometry& g = m.arms[0].geometry;
+    SearchBounds bounds = searchBoundsOf(m);
+    ArmContinuation& c = bounds.c;
+    const ArmRollHold hold;
+    const Pose<double> base = Pose<double>::Identity();
+    int cases[2] = {}, as_near[2] = {}, outside = 0;
+    forEachCaseNextToASingularity(m, Next::kShoulderOrWrist, [&](const NearSingularCase& k) {
+      const bool wrist = std::abs(k.q[1]) > 0.1;  // the case's tilt joint is 6
+      const int held = wrist ? kArmJoints - 1 : 0;
+      std::array<double, kArmJoints> next = k.next;
+      next[held] = k.q[held];
+      c.reference = k.q;
+      const Pose<double> target = armForwardKinematics(g, next.data());
+      double psi;
+      ArmBranch branch;
+      trackingStart(g, base, target, c, &psi, &branch);
+      ArmSolution<double> s;
+      const double step = rollHeldSolution(g, base, target, bounds.limits, c, hold, psi, branch, s);
+      ArmSolution<double> truth;
+      truth.q = next;
+      ++cases[wrist];
+      if (step < 1e300) {
+        const Pose<double> reached = armForwardKinematics(g, s.q.data());
+        EXPECT_LT((reached.p - target.p).norm(), 1e-9) << model_name;
+        EXPECT_LT(rotationDistance(reached.R, target.R), 1e-9) << model_name;
+        const bool holds_1 = std::abs(wrapAngle(s.q[0] - k.q[0])) < 1e-9;
+        const bool holds_7 = std::abs(wrapAngle(s.q[kArmJoints - 1] - k.q[kArmJoints - 1])) < 1e-9;
+        EXPECT_TRUE(holds_1 || holds_7) << model_name;
+        EXPECT_NEAR(step, armStep(s, c), 1e-12);
+        const ArmSolution<double> at_psi = solveArm(g, base, target, ArmAlgorithm::kArmAngle, psi, branch);
+        EXPECT_LT(armStep(at_psi, ArmContinuation{s.q, c.inv_step_bound}), 1e-6) << model_name;
+      }
+      as_near[wrist] += step <= armStep(truth, c) + 1e-6;
+      // Both tilts beyond the zone: nothing is held.
+      c.reference[1] = c.reference[5] = 0.5;
+      outside += rollHeldSolution(g, base, target, bounds.limits, c, hold, psi, branch, s) < 1e300;
+    }, 0.3, 0.1);
+    ASSERT_GT(cases[0], 250) << model_name;
+    ASSERT_GT(cases[1], 250) << model_name;
+    EXPECT_EQ(as_near[0], cases[0]) << model_name;
+    // Measured: 98 % on both arms (Newton may settle on another root).
+    EXPECT_GE(as_near[1], 0.95 * cases[1]) << model_name;
+    EXPECT_EQ(outside, 0) << model_name;
+    std::printf("%s: roll held as near as the path's own: shoulder %d of %d, wrist %d of %d\n", model_name,
+                as_near[0], cases[0], as_near[1], cases[1]);
+  }
+}
+
 }  // namespace
 }  // namespace hrik

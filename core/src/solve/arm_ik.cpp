@@ -88,6 +88,24 @@ bool ArmIkSolver::continueLocally(double& psi, ArmSolution<double>& best) {
   return true;
 }
 
+bool ArmIkSolver::warmStart(bool tracking, double& psi, ArmSolution<double>& best) {
+  const ArmContinuation c = continuation();
+  double held_psi = psi;
+  ArmBranch held_branch = criteria_.branch;
+  ArmSolution<double> held;
+  const bool hold = criteria_.tracking && options_.roll_hold.zone > 0.0 &&
+                    withinStepBound(rollHeldSolution(arm_.geometry, criteria_.base, criteria_.target, criteria_.limits,
+                                                     c, options_.roll_hold, held_psi, held_branch, held));
+  best = refine(psi);
+  const bool found = withinLimits(best) && (!tracking || withinStepBound(armStep(best, c)));
+  if (!hold) return found;
+  ArmContinuation from_lm = c;
+  for (int k = 0; k < kArmJoints; ++k) from_lm.reference[k] = best.q[k];
+  if (found && armStep(held, from_lm) > options_.roll_hold.agreement) return true;
+  best = held, psi = held_psi, criteria_.branch = held_branch;
+  return true;
+}
+
 const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* q_init, const double* q_previous,
                                       const Pose<double>* previous_target) {
   ArmIkResult& r = result_;
@@ -142,8 +160,8 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   if (tracking) seedNearReference(g, criteria_.base, target, continuation(), psi, own, qa);
   criteria_.branch = own;
   const double psi_start = psi;
-  ArmSolution<double> best = refine(psi);
-  bool found = withinLimits(best) && (!tracking || withinStepBound(armStep(best, continuation())));
+  ArmSolution<double> best;
+  bool found = warmStart(tracking, psi, best);
   // Later searches start where the warm start began when tracking, next to
   // the previous command: LM trades the criteria and may have carried the
   // arm angle far from the narrow interval in which a crossing continues.

@@ -215,4 +215,62 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
   return best;
 }
 
+double rollHeldSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                        const ArmLimits& limits, const ArmContinuation& c, const ArmRollHold& hold,
+                        double& psi, ArmBranch& branch, ArmSolution<double>& out) {
+  const BranchMargins m = branchMargins(g, c.reference.data());
+  const bool hold_1 = std::abs(m.shoulder) < hold.zone, hold_7 = std::abs(m.wrist) < hold.zone;
+  double best = 1e300;
+  const auto consider = [&](ArmSolution<double> s) {
+    if (!reachesTarget(s.status) || !fitArmToLimits(s, limits)) return;
+    const double step = armStep(s, c);
+    if (step >= best) return;
+    best = step, out = s;
+  };
+  if (!hold_1 && !hold_7) return best;
+  const ArmAngleTarget<double> at = prepareArmAngleTarget(g, base, target);
+  if (hold_1)
+    for (int i = 0; i < kNumArmBranches; ++i) {
+      const ArmBranch b = ArmBranch::fromIndex(i);
+      const ElbowStage<double>& el = at.elbow[armAngleElbowIndex(b.elbow)];
+      ArmSolution<double> s;
+      assembleArmSolution(g, at.target, el,
+                          solveShoulder(g, at.target, el, ArmAlgorithm::kFixedJoint1, c.reference[0], b.shoulder),
+                          b.wrist, ArmSolveOptions(), s);
+      consider(s);
+    }
+  if (hold_7) {
+    const double q7 = c.reference[kArmJoints - 1];
+    // The reference's own branch, and the signs a crossing next to it may
+    // flip (the wrist's, the shoulder's next to its singularity too): a
+    // branch beyond those is more than a step away.
+    const ArmBranch own = branchOf(g, ArmAlgorithm::kArmAngle, c.reference.data());
+    const bool flip_shoulder = std::abs(m.shoulder) < kFlipZone;
+    for (int i = 0; i < 2 * (1 + int(flip_shoulder)); ++i) {
+      const ArmBranch b{(i & 2) ? -own.shoulder : own.shoulder, own.elbow, (i & 1) ? -own.wrist : own.wrist};
+      // Joint 7's miss at arm angle p (NaN where the target is out of reach).
+      const auto miss = [&](double p, ArmSolution<double>& s) {
+        s = solveArmAtAngle(g, at, p, b);
+        return reachesTarget(s.status) ? wrapAngle(s.q[kArmJoints - 1] - q7) : NAN;
+      };
+      double p = psi;
+      ArmSolution<double> s, ahead;
+      for (int it = 0; it < hold.newton_iterations; ++it) {
+        const double f = miss(p, s);
+        if (!std::isfinite(f)) break;
+        if (std::abs(f) < 1e-9) {
+          consider(s);
+          break;
+        }
+        constexpr double kDifference = 1e-6;
+        const double slope = wrapAngle(miss(p + kDifference, ahead) - f) / kDifference;
+        if (!std::isfinite(slope) || slope == 0.0) break;
+        p += std::clamp(-f / slope, -0.1, 0.1);  // damped: stays by the start, where the path continues
+      }
+    }
+  }
+  if (best < 1e300) psi = armAngleOf(g, out.q.data()), branch = branchOf(g, ArmAlgorithm::kArmAngle, out.q.data());
+  return best;
+}
+
 }  // namespace hrik

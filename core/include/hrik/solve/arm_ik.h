@@ -46,6 +46,7 @@ struct ArmIkOptions {
   double difference_step = 1e-7;    // radians, for finite differences
   int search_levels = 8;            // complete search: up to 2^levels arm-angle samples
   ArmLocalSearch local_search;      // tracking: the search near the previous arm angle
+  ArmRollHold roll_hold;            // tracking: next to a shoulder or wrist singularity, the way through
   ValidityTolerances tolerances;
 };
 
@@ -182,6 +183,12 @@ class ArmIkSolver {
   // Tracking, when the warm start left the bound: the local search, then LM
   // from what it found. False if it found nothing within the limits.
   bool continueLocally(double& psi, ArmSolution<double>& best);
+  // The warm start (LM from psi on the criteria's branch) into best and psi;
+  // while the targets move next to a shoulder or wrist singularity, the
+  // roll-held solution instead where it is within the bound and LM's result
+  // is not, or is within roll_hold.agreement step bounds of it. True if the
+  // result is within the limits (and, tracking, the bound).
+  bool warmStart(bool tracking, double& psi, ArmSolution<double>& best);
 
   const Model& model_;
   const bool arm_valid_;

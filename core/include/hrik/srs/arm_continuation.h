@@ -67,4 +67,29 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
                           double& psi, ArmBranch& branch, ArmSolution<double>& out,
                           const Deadline* deadline = nullptr);
 
+// Next to a shoulder (wrist) singularity a path crosses it exactly: the tilt
+// passes through 0 while joint 1 (joint 7) keeps its angle, and the branch
+// sign flips. A command that passes near it but not through turns joints 1
+// and 3 (5 and 7) by about pi within a time proportional to how near it
+// passes, far beyond the step bound. Holding the roll joint puts the command
+// on such a straight way through.
+struct ArmRollHold {
+  double zone = 0.2;            // the reference's tilt (a sine) below which a roll joint is held; 0: never
+  double agreement = 0.5;       // the solver takes it over its warm start's own result, if that is within
+                                // the bound too, only within this many step bounds of it: the redundancy
+                                // resolution must not switch abruptly (the goals' acceleration)
+  int newton_iterations = 6;    // per branch, for joint 7
+};
+
+// Where the reference's shoulder (wrist) tilt is below hold.zone: the
+// solutions with joint 1 (joint 7) where the reference has it (joint 1:
+// the fixed-joint-1 closed form, every branch; joint 7: Newton on the arm
+// angle from psi, on the reference's branch and those a crossing next to it
+// may continue on). Into psi, branch and out: the one within the limits
+// nearest the reference. Returns its armStep; 1e300 if there is none (and
+// outside both zones). Bounded: 8 + 8 newton_iterations closed forms.
+double rollHeldSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                        const ArmLimits& limits, const ArmContinuation& c, const ArmRollHold& hold,
+                        double& psi, ArmBranch& branch, ArmSolution<double>& out);
+
 }  // namespace hrik
