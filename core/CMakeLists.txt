@@ -10,6 +10,7 @@ add_library(hrik_core
   src/srs/arm_rates.cpp
   src/srs/arm_search.cpp
   src/srs/arm_continuation.cpp
+  src/srs/arm_acquisition.cpp
   src/solve/arm_ik.cpp
   src/solve/whole_body/problem.cpp
   src/solve/whole_body/evaluation.cpp
@@ -19,6 +20,7 @@ add_library(hrik_core
   src/solve/whole_body/restarts.cpp
   src/solve/whole_body/torso_feasibility.cpp
   src/solve/whole_body/continuation.cpp
+  src/solve/whole_body/acquisition.cpp
   src/solve/whole_body/solver.cpp
   src/solve/solver.cpp
   src/solve/nonlinear_problem.cpp

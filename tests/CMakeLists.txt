@@ -27,6 +27,7 @@ add_executable(hrik_tests
   test_tiny_solver_contract.cpp
   test_tracking.cpp
   test_arm_local_search.cpp
+  test_acquisition.cpp
   test_criteria.cpp
   test_options_file.cpp
 )

@@ -187,7 +187,8 @@ TEST(NoAllocation, WholeBodyRestartSearchesOnHardTargets) {
 }
 
 // The facade on both kinds of model: one-arm (ArmIkSolver with its search)
-// and whole-body with restarts; the steady clock it reads allocates nothing either.
+// and whole-body with restarts, tracking and acquiring; the steady clock it
+// reads allocates nothing either.
 void solveWithoutAllocating(const char* name, const SolverSettings& settings, int solves) {
   auto m = test::loadShipped(name);
   Solver solver(*m, settings);
@@ -204,7 +205,9 @@ void solveWithoutAllocating(const char* name, const SolverSettings& settings, in
     targets.push_back(t);
     configs.push_back(q);
   }
-  int restarts = 0;
+  int restarts = 0, acquired = 0;
+  SolveBudget acquire;
+  acquire.acquire = true;
   AllocationGuard guard;
   for (int n = 0; n < solves; ++n) {
     const auto& t = targets[n % 64];
@@ -213,8 +216,14 @@ void solveWithoutAllocating(const char* name, const SolverSettings& settings, in
     if (n % 7 == 3) ptr[0] = nullptr;  // an inactive arm now and then
     const SolveResult& r = solver.solve(ptr.data(), configs[(n + 1) % 64].data(), configs[n % 64].data(), ptr.data());
     restarts += r.restarts;
+    if (n % 5 == 1) {  // an acquisition now and then: each arm's roomiest solution too
+      solver.setBudget(acquire);
+      acquired += isValid(solver.solve(ptr.data(), configs[(n + 2) % 64].data()).status);
+      solver.setBudget(SolveBudget());
+    }
   }
   EXPECT_EQ(guard.stop(), 0);
+  EXPECT_GT(acquired, 0);
   if (settings.variant == SolverVariant::kSubchainsIterative && !solver.singleArm()) {
     EXPECT_GT(restarts, 0);
   }

@@ -30,6 +30,7 @@ void expectSameWholeBody(const WholeBodyOptions& a, const WholeBodyOptions& b) {
   EXPECT_EQ(a.restart_search_levels, b.restart_search_levels);
   EXPECT_EQ(a.restart_draws, b.restart_draws);
   EXPECT_EQ(a.difference_step, b.difference_step);
+  EXPECT_EQ(a.acquisition_levels, b.acquisition_levels);
 }
 
 void expectSameArm(const ArmIkOptions& a, const ArmIkOptions& b) {
@@ -37,6 +38,7 @@ void expectSameArm(const ArmIkOptions& a, const ArmIkOptions& b) {
   EXPECT_EQ(a.derivatives, b.derivatives);
   EXPECT_EQ(a.difference_step, b.difference_step);
   EXPECT_EQ(a.search_levels, b.search_levels);
+  EXPECT_EQ(a.acquisition_levels, b.acquisition_levels);
 }
 
 // Every number of kCriteriaKeys, bit for bit (15 deg read back as 15 * pi / 180).
@@ -100,6 +102,7 @@ TEST(SolverConfig, GoodValuesAreRead) {
                                        "  cost_change_tolerance: 1e-8\n"
                                        "  restarts: 7\n"
                                        "  seed: 18446744073709551615\n"
+                                       "  acquisition_levels: 0\n"
                                        "criteria:\n"
                                        "  limit_margin_deg: 10\n"
                                        "  weights: {c1_elbow: 0.5, c3_motion: 0.2, c5_singular: 0}\n"
@@ -109,6 +112,7 @@ TEST(SolverConfig, GoodValuesAreRead) {
                                        "arm:\n"
                                        "  derivatives: automatic\n"
                                        "  search_levels: 0\n"
+                                       "  acquisition_levels: 10\n"
                                        "tolerances: {position: 1e-9, limits: 0}\n"
                                        "tracking: {velocity_share: 0.7}\n");
   SolverConfig c;
@@ -128,6 +132,8 @@ TEST(SolverConfig, GoodValuesAreRead) {
   EXPECT_EQ(c.criteria.weight_limits, Criteria().weight_limits);  // missing: default
   EXPECT_EQ(c.arm.derivatives, Derivatives::kAutomatic);
   EXPECT_EQ(c.arm.search_levels, 0);
+  EXPECT_EQ(c.arm.acquisition_levels, 10);
+  EXPECT_EQ(c.whole_body.acquisition_levels, 0);
   EXPECT_EQ(c.arm.max_iterations, ArmIkOptions().max_iterations);
   EXPECT_EQ(c.tolerances.position, 1e-9);
   EXPECT_EQ(c.tolerances.limits, 0.0);
@@ -211,6 +217,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"infinite_weight", "criteria:\n  weights:\n    reach: .inf\n", "criteria.weights.reach (line 3)",
                 "must be finite"},
         BadCase{"levels", "arm:\n  search_levels: 17\n", "arm.search_levels (line 2)", "must be in [0, 16]"},
+        BadCase{"acquisition_levels", "whole_body:\n  acquisition_levels: -1\n", "whole_body.acquisition_levels (line 2)",
+                "must be in [0, 16]"},
         BadCase{"margin_zero", "criteria:\n  limit_margin_deg: 0\n", "criteria.limit_margin_deg (line 2)",
                 "must be in (0, 180]"},
         BadCase{"singular_margin", "criteria:\n  singular_margin: 1.5\n", "criteria.singular_margin (line 2)",

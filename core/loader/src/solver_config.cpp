@@ -91,7 +91,7 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   WholeBodyOptions& o = out.whole_body;
   if (!r.section(n, e,
                  {"max_iterations", "max_recovery_rounds", "cost_change_tolerance", "step_tolerance", "restarts", "seed",
-                  "restart_search_levels", "restart_draws", "derivatives", "difference_step"}))
+                  "restart_search_levels", "restart_draws", "derivatives", "difference_step", "acquisition_levels"}))
     return false;
   if (!n || n.IsNull()) return true;
   return readDerivatives(r, n, e, {Derivatives::kImplicit, Derivatives::kFiniteDifferences}, o.derivatives) &&
@@ -102,18 +102,21 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
          r.integer(n, e, "restarts", o.restarts, 0, kIntMax) && r.unsignedInteger(n, e, "seed", o.seed) &&
          r.integer(n, e, "restart_search_levels", o.restart_search_levels, 0, 16) &&
          r.integer(n, e, "restart_draws", o.restart_draws, 1, 100000) &&
-         r.real(n, e, "difference_step", o.difference_step, 0.0, false, 0.1);
+         r.real(n, e, "difference_step", o.difference_step, 0.0, false, 0.1) &&
+         r.integer(n, e, "acquisition_levels", o.acquisition_levels, 0, 16);
 }
 
 bool readArm(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   const std::string e = "arm";
   ArmIkOptions& o = out.arm;
-  if (!r.section(n, e, {"max_iterations", "derivatives", "difference_step", "search_levels"})) return false;
+  if (!r.section(n, e, {"max_iterations", "derivatives", "difference_step", "search_levels", "acquisition_levels"}))
+    return false;
   if (!n || n.IsNull()) return true;
   return readDerivatives(r, n, e, {Derivatives::kFiniteDifferences, Derivatives::kAutomatic}, o.derivatives) &&
          r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&
          r.real(n, e, "difference_step", o.difference_step, 0.0, false, 0.1) &&
-         r.integer(n, e, "search_levels", o.search_levels, 0, 16);
+         r.integer(n, e, "search_levels", o.search_levels, 0, 16) &&
+         r.integer(n, e, "acquisition_levels", o.acquisition_levels, 0, 16);
 }
 
 bool readTolerances(YamlReader& r, const YAML::Node& n, SolverConfig& out) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "hrik/srs/arm_acquisition.h"
+
 namespace hrik {
 
 namespace {
@@ -35,6 +37,7 @@ void ArmIkSolver::setBudget(const SolveBudget& budget) {
   const int n = budget.iterationsWithin(options_.max_iterations);
   lm_autodiff_.options.max_num_iterations = lm_numeric_.options.max_num_iterations = n;
   deadline_.watch(budget.deadline);
+  acquire_ = budget.acquire;
 }
 
 ArmSolution<double> ArmIkSolver::refine(double& psi) {
@@ -188,6 +191,19 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
       double refined_psi = psi;
       ArmSolution<double> refined = refine(refined_psi);
       if (withinLimits(refined)) best = refined, psi = refined_psi;
+    }
+  }
+
+  // An acquisition starts where the arm has the most room to its limits.
+  if (!tracking && acquire_ && options_.acquisition_levels > 0) {
+    const ArmRoomiest roomiest =
+        roomiestArmSolution(g, criteria_.base, target, criteria_.limits, options_.acquisition_levels, &deadline_);
+    r.evaluations += roomiest.result.samples;
+    if (roomiest.result.found && (!found || roomiest.room > armLimitRoom(best, criteria_.limits))) {
+      found = true;
+      best = roomiest.result.solution;
+      psi = roomiest.result.psi;
+      criteria_.branch = roomiest.result.branch;
     }
   }
 

@@ -47,6 +47,11 @@ struct ArmIkOptions {
   int search_levels = 8;            // complete search: up to 2^levels arm-angle samples
   ArmLocalSearch local_search;      // tracking: the search near the previous arm angle
   ArmRollHold roll_hold;            // tracking: next to a shoulder or wrist singularity, the way through
+  // An acquisition (a cold solve with SolveBudget::acquire): the solution
+  // with the most room to the joint limits among 2^levels arm angles, every
+  // branch (hrik/srs/arm_acquisition.h), where it has more than the cold
+  // solve's own; 0: the cold solve's own.
+  int acquisition_levels = 8;
   ValidityTolerances tolerances;
 };
 
@@ -204,6 +209,7 @@ class ArmIkSolver {
   ceres::TinySolver<Numeric> lm_numeric_;
   ArmIkResult result_;
   DeadlineWatch deadline_;  // the budget's
+  bool acquire_ = false;    // the budget's
 };
 
 }  // namespace hrik

@@ -61,6 +61,11 @@ struct WholeBodyOptions {
   Derivatives derivatives = Derivatives::kImplicit;  // or kFiniteDifferences (comparison)
   double difference_step = 1e-7;             // radians, forward differences
   ArmLocalSearch local_search;               // tracking: each arm's search near its previous arm angle
+  // An acquisition (a cold solve with SolveBudget::acquire): each arm with a
+  // target, the torso as found, re-solved to its solution with the most room
+  // to the joint limits among 2^levels arm angles, every branch
+  // (hrik/srs/arm_acquisition.h), where that has more; 0: as found.
+  int acquisition_levels = 8;
   ValidityTolerances tolerances;
 };
 
@@ -104,6 +109,9 @@ class WholeBodySolver {
   // if every arm has one within the bound and q is valid.
   bool continueLocally(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
                        const double* q_lm, JointVector<double>& q) const;
+  // An acquisition's result valid: each arm with a target, q's torso held,
+  // moved to its roomiest solution where that has more room (acquisition.cpp).
+  void roomiestArms(const Pose<double>* const* targets, JointVector<double>& q);
   // q's torso given: each arm's nearest solution within the bound into q.
   bool armsWithinBound(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
                        JointVector<double>& q) const;
@@ -116,6 +124,7 @@ class WholeBodySolver {
   const Continuity continuity_;
   int max_iterations_, restarts_;  // within options_, by the budget
   DeadlineWatch deadline_;  // the budget's, if any: no restart starts once passed
+  bool acquire_ = false;    // the budget's
   bool pastDeadline() const { return deadline_.passed(); }
   bool valid_ = false;
   WholeBodyProblem problem_;

@@ -46,6 +46,7 @@ void WholeBodySolver::setBudget(const SolveBudget& budget) {
   max_iterations_ = budget.iterationsWithin(options_.max_iterations);
   restarts_ = budget.restartsWithin(options_.restarts);
   deadline_.watch(budget.deadline);
+  acquire_ = budget.acquire;
   lm_small_.options.max_num_iterations = lm_large_.options.max_num_iterations = max_iterations_;
 }
 
@@ -129,6 +130,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
     r.q = best.q;
     r.criteria = best.criteria;
   }
+  if (q_previous == nullptr && acquire_ && options_.acquisition_levels > 0 && best.valid()) roomiestArms(targets, r.q);
   r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances);
   if (q_previous != nullptr) r.step = largestStep(model_, r.q.data(), q_previous, continuity_);
   r.status = !r.report.valid ? SolveStatus::kNoValidSolution

@@ -47,6 +47,8 @@ whole_body:
                             # in reach and elbow within its limits (cheap test: torso chain only)
   derivatives: implicit     # implicit (the closed forms' joint rates) or finite-differences
   difference_step: 1.0e-7   # radians: differences where the rates do not apply (or everywhere)
+  acquisition_levels: 8     # an acquisition: each arm, the torso as found, at its solution with the
+                            # most room to the joint limits among 2^levels arm angles; 0: as found
 
 # Models that are a single S-R-S arm (lwr, iiwa14).
 arm:
@@ -54,6 +56,8 @@ arm:
   derivatives: finite-differences  # or automatic (Jets through the closed form)
   difference_step: 1.0e-7          # radians
   search_levels: 8                 # complete search: up to 2^levels arm angles, 0..16
+  acquisition_levels: 8            # an acquisition: the solution with the most room to the joint
+                                   # limits among 2^levels arm angles, 0..16; 0: the cold solve's own
 
 # When a result counts as solved (every solver).
 tolerances:

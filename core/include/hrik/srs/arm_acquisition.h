@@ -1,0 +1,31 @@
+#pragma once
+// Where one arm starts to track: of the solutions for a target, the one with
+// the most room to its joint limits. Starting next to a limit (as the
+// solution nearest wherever the arm stood often is), the redundancy soon runs
+// into it while the path moves on and the arm must stop or reconfigure; a
+// path in the middle of the joint ranges is followed longest from the middle.
+#include "hrik/solve/budget.h"
+#include "hrik/srs/arm_search.h"
+
+namespace hrik {
+
+// The least room any joint of s has to its nearer limit, as a share of the
+// joint's range (0.5: every joint in the middle; negative: beyond a limit).
+// Joints without finite limits do not count; with none, +infinity.
+double armLimitRoom(const ArmSolution<double>& s, const ArmLimits& limits);
+
+// 2^levels arm angles over the whole circle (coarse to fine, as the
+// complete search), every branch at each, then a finer pass around the best
+// sample on its branch: into result the reachable solution within the
+// limits with the most armLimitRoom. Bounded: 8 * 2^levels + kRefineSamples
+// closed forms, fewer if the deadline passes (asked before each arm angle;
+// the best so far is kept, none if it had passed before the first).
+struct ArmRoomiest {
+  static constexpr int kRefineSamples = 16;
+  ArmSearchResult result;
+  double room = -1e300;
+};
+ArmRoomiest roomiestArmSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                                const ArmLimits& limits, int levels, const Deadline* deadline = nullptr);
+
+}  // namespace hrik
