@@ -17,9 +17,12 @@ double armLimitRoom(const ArmSolution<double>& s, const ArmLimits& limits);
 // 2^levels arm angles over the whole circle (coarse to fine, as the
 // complete search), every branch at each, then a finer pass around the best
 // sample on its branch: into result the reachable solution within the
-// limits with the most armLimitRoom. Bounded: 8 * 2^levels + kRefineSamples
-// closed forms, fewer if the deadline passes (asked before each arm angle;
-// the best so far is kept, none if it had passed before the first).
+// limits with the most armLimitRoom. A branch whose elbow, or elbow and
+// shoulder joints, leave no more room than the best so far is not assembled
+// (the room is a least share, so they bound it). Bounded: 8 * 2^levels +
+// kRefineSamples closed forms, fewer if the deadline passes (asked before
+// each arm angle; the best so far is kept, none if it had passed before the
+// first). Of equally roomy solutions, the first found.
 struct ArmRoomiest {
   static constexpr int kRefineSamples = 16;
   ArmSearchResult result;
