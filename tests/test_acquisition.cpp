@@ -41,6 +41,20 @@ double denseRoom(const SrsGeometry& g, const Pose<double>& target, const ArmLimi
   return best;
 }
 
+// The same coarse samples as roomiestArmSolution at `levels`, every branch,
+// without its bound: the most room any of them has.
+double coarseRoom(const SrsGeometry& g, const Pose<double>& target, const ArmLimits& limits, int levels) {
+  const ArmAngleTarget<double> at = prepareArmAngleTarget(g, Pose<double>::Identity(), target);
+  double best = -1e300;
+  std::array<ArmSolution<double>, kNumArmBranches> all;
+  for (int j = 0; j < (1 << levels); ++j) {
+    solveArmAtAngleAllBranches(g, at, wrapAngle(-kPi + 2.0 * kPi * j / (1 << levels)), all);
+    for (ArmSolution<double>& s : all)
+      if (fitArmToLimits(s, limits)) best = std::max(best, armLimitRoom(s, limits));
+  }
+  return best;
+}
+
 TEST(ArmLimitRoom, IsTheLeastShareOfItsRangeAnyJointHasToItsNearerLimit) {
   ArmLimits l;
   for (int k = 0; k < kArmJoints; ++k) l.lower[k] = -1.0, l.upper[k] = 1.0;
@@ -52,15 +66,18 @@ TEST(ArmLimitRoom, IsTheLeastShareOfItsRangeAnyJointHasToItsNearerLimit) {
   EXPECT_DOUBLE_EQ(armLimitRoom(asSolution(q), l), 0.1);
   q[4] = -1.5;  // beyond
   EXPECT_DOUBLE_EQ(armLimitRoom(asSolution(q), l), -0.25);
+  q[1] = NAN;
+  EXPECT_EQ(armLimitRoom(asSolution(q), l), -INFINITY);
   for (int k = 0; k < kArmJoints; ++k) l.lower[k] = -INFINITY, l.upper[k] = INFINITY;
   EXPECT_EQ(armLimitRoom(asSolution(q), l), INFINITY);
 }
 
 // Targets of random configurations within the limits: the roomiest solution
-// reaches the target within the limits, with the room it reports, and has
-// as much room as the configuration the target came from and as a dense
-// scan finds (every fifth case), up to its sampling (measured: within
-// 0.005 of both in every case but one in 2000).
+// reaches the target within the limits, with the room it reports, has at
+// least the room of every coarse sample its bound let it skip (exactly), and
+// as much as the configuration the target came from and as a dense scan
+// finds (every fifth case), up to its sampling (measured: within 0.005 of
+// both in every case but one in 2000).
 TEST(RoomiestArmSolution, ReachesTheTargetWithTheMostRoomAnyOfItsSolutionsHas) {
   for (const char* name : {"lwr", "iiwa14"}) {
     const auto model = test::loadShipped(name);
@@ -87,6 +104,7 @@ TEST(RoomiestArmSolution, ReachesTheTargetWithTheMostRoomAnyOfItsSolutionsHas) {
       const ArmSolution<double> at_psi = solveArm(g, Pose<double>::Identity(), target, ArmAlgorithm::kArmAngle,
                                                   r.result.psi, r.result.branch);
       for (int k = 0; k < kArmJoints; ++k) ASSERT_NEAR(std::abs(wrapAngle(at_psi.q[k] - s.q[k])), 0.0, 1e-9) << name;
+      ASSERT_GE(r.room, coarseRoom(g, target, limits, 8)) << name;
       const double own = armLimitRoom(asSolution(qa), limits);
       worst_own = std::max(worst_own, own - r.room);
       as_own += r.room >= own - 0.005;
@@ -98,6 +116,31 @@ TEST(RoomiestArmSolution, ReachesTheTargetWithTheMostRoomAnyOfItsSolutionsHas) {
                 "(at worst %.4f less), as a dense scan in %d of %d\n", name, as_own, n, worst_own, as_dense, dense);
     EXPECT_GE(as_own, 0.99 * n) << name;
     EXPECT_GE(as_dense, 0.99 * dense) << name;
+  }
+}
+
+// A joint without limits does not count, and one whose range is a whole
+// turn fits at any angle: the bound and the scan agree with armLimitRoom
+// there too.
+TEST(RoomiestArmSolution, CountsJointsWithoutLimitsAndWholeTurnRangesAsArmLimitRoomDoes) {
+  const auto model = test::loadShipped("iiwa14");
+  const Model& m = *model;
+  const SrsGeometry& g = m.arms[0].geometry;
+  std::mt19937_64 rng(95);
+  for (int i = 0; i < 300; ++i) {
+    const JointVector<double> q = test::randomConfiguration(m, rng);
+    ArmLimits limits = limitsOf(m, m.arms[0], q);
+    limits.lower[6] = -INFINITY, limits.upper[6] = INFINITY;  // joint 7: none
+    limits.lower[i % 3] = 0.0, limits.upper[i % 3] = 2.0 * kPi;  // a shoulder joint: a whole turn
+    const std::array<double, kArmJoints> qa = test::armJoints(m.arms[0], q);
+    const Pose<double> target = armForwardKinematics(g, qa.data());
+    const ArmRoomiest r = roomiestArmSolution(g, Pose<double>::Identity(), target, limits, 8);
+    ASSERT_TRUE(r.result.found);
+    ArmSolution<double> s = r.result.solution;
+    ASSERT_TRUE(fitArmToLimits(s, limits));
+    ASSERT_EQ(s.q, r.result.solution.q);  // already fitted
+    ASSERT_DOUBLE_EQ(r.room, armLimitRoom(s, limits));
+    ASSERT_GE(r.room, coarseRoom(g, target, limits, 8));
   }
 }
 
@@ -138,8 +181,9 @@ TEST(RoomiestArmSolution, FindsNothingOutOfReachAndStopsAtAPassedDeadline) {
 
 // An acquisition (SolveBudget::acquire) from any guess is valid and has at
 // least the room the cold solve from the same guess has, more in most cases;
-// with acquisition_levels 0 it is that cold solve, bit for bit; a tracking
-// solve under the same budget is not changed by it.
+// with acquisition_levels 0, or a deadline passed before its scan, it is
+// that cold solve, bit for bit; a tracking solve under the same budget is
+// not changed by it.
 TEST(ArmIkAcquisition, StartsWithAtLeastTheRoomTheColdSolveHas) {
   for (const char* name : {"lwr", "iiwa14"}) {
     const auto model = test::loadShipped(name);
@@ -152,6 +196,12 @@ TEST(ArmIkAcquisition, StartsWithAtLeastTheRoomTheColdSolveHas) {
     acquire.acquire = true;
     acquiring.setBudget(acquire);
     acquiring_off.setBudget(acquire);
+    struct Passed final : Deadline {
+      bool passed() const override { return true; }
+    } passed;
+    SolveBudget passed_acquire = acquire;
+    passed_acquire.deadline = &passed;
+    ArmIkSolver passed_solver(m, 0), passed_off(m, 0, off);
     std::mt19937_64 rng(93);
     const int n = 1000;
     int roomier = 0;
@@ -172,10 +222,23 @@ TEST(ArmIkAcquisition, StartsWithAtLeastTheRoomTheColdSolveHas) {
       const double room = armLimitRoom(asSolution(test::armJoints(arm, a.q)), limits);
       ASSERT_GE(room, room_cold) << name;
       roomier += room > room_cold + 0.01;
-      // Tracking from the acquisition, the same budget: as without it.
-      const ArmIkResult t_cold = cold.solve(target, a.q.data(), a.q.data(), &target);
-      const ArmIkResult t = acquiring.solve(target, a.q.data(), a.q.data(), &target);
+      // Tracking on from the acquisition to a target a little way off, the
+      // same budget: as without it.
+      JointVector<double> nudged = a.q;
+      for (int k = 0; k < kArmJoints; ++k) nudged[arm.joint[k]] += 0.01 * (k % 2 ? 1 : -1);
+      forwardKinematics(m, nudged.data(), f.data());
+      const Pose<double> next = f[arm.tcp_link];
+      const ArmIkResult t_cold = cold.solve(next, a.q.data(), a.q.data(), &target);
+      const ArmIkResult t = acquiring.solve(next, a.q.data(), a.q.data(), &target);
       ASSERT_EQ(t.q, t_cold.q) << name;
+      // A deadline passed before the acquisition's scan: the cold solve's own
+      // answer, said to be cut short.
+      passed_solver.setBudget(passed_acquire);
+      passed_off.setBudget(passed_acquire);
+      const ArmIkResult p = passed_solver.solve(target, guess.data());
+      const ArmIkResult p_off = passed_off.solve(target, guess.data());
+      ASSERT_EQ(p.q, p_off.q) << name;
+      ASSERT_TRUE(p.cut_short) << name;
     }
     std::printf("%s: the acquisition roomier than the cold solve by more than 0.01 in %d of %d cases\n", name,
                 roomier, n);
@@ -186,7 +249,7 @@ TEST(ArmIkAcquisition, StartsWithAtLeastTheRoomTheColdSolveHas) {
 // The whole body (Justin, both arms): an acquisition is the same cold solve
 // with each arm moved, the torso where it found it, to a solution with at
 // least the room that arm had (more in most cases), valid whenever the cold
-// solve is.
+// solve is; a tracking solve under the same budget is not changed by it.
 TEST(WholeBodyAcquisition, KeepsTheTorsoAndGivesEachArmAtLeastItsRoom) {
   const auto model = test::loadShipped("justin");
   const Model& m = *model;
@@ -220,12 +283,22 @@ TEST(WholeBodyAcquisition, KeepsTheTorsoAndGivesEachArmAtLeastItsRoom) {
     for (int j = 0; j < m.num_joints; ++j)
       if (!in_arm[j]) ASSERT_EQ(r.q[j], o.q[j]) << m.joints[j].name.c_str();
     for (int a = 0; a < m.num_arms; ++a) {
-      const ArmLimits limits = limitsOf(m, m.arms[a], r.q);
+      const ArmLimits limits = limitsOf(m, m.arms[a], o.q);
       const double before = armLimitRoom(asSolution(test::armJoints(m.arms[a], o.q)), limits);
       const double after = armLimitRoom(asSolution(test::armJoints(m.arms[a], r.q)), limits);
       ASSERT_GE(after, before);
       roomier += after > before + 0.01;
     }
+    // Tracking on from the acquisition to targets a little way off, the same
+    // budget: as without it.
+    JointVector<double> nudged = r.q;
+    for (int j = 0; j < m.num_joints; ++j) nudged[j] += 0.005 * (j % 2 ? 1 : -1);
+    forwardKinematics(m, nudged.data(), f.data());
+    std::array<Pose<double>, kMaxArms> next_poses;
+    const Pose<double>* next[kMaxArms] = {};
+    for (int a = 0; a < m.num_arms; ++a) next_poses[a] = f[m.arms[a].tcp_link], next[a] = &next_poses[a];
+    const JointVector<double> t_off = acquiring_off.solve(next, r.q.data(), r.q.data(), targets).q;
+    ASSERT_EQ(acquiring.solve(next, r.q.data(), r.q.data(), targets).q, t_off);
   }
   std::printf("justin: %d of %d acquisitions valid; an arm roomier by more than 0.01 in %d of %d\n", valid, n,
               roomier, 2 * valid);

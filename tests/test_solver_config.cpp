@@ -219,6 +219,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"levels", "arm:\n  search_levels: 17\n", "arm.search_levels (line 2)", "must be in [0, 16]"},
         BadCase{"acquisition_levels", "whole_body:\n  acquisition_levels: -1\n", "whole_body.acquisition_levels (line 2)",
                 "must be in [0, 16]"},
+        BadCase{"arm_acquisition_levels", "arm:\n  acquisition_levels: 17\n", "arm.acquisition_levels (line 2)",
+                "must be in [0, 16]"},
         BadCase{"margin_zero", "criteria:\n  limit_margin_deg: 0\n", "criteria.limit_margin_deg (line 2)",
                 "must be in (0, 180]"},
         BadCase{"singular_margin", "criteria:\n  singular_margin: 1.5\n", "criteria.singular_margin (line 2)",

@@ -106,10 +106,10 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     // of 0). The candidates: the tracking solve's reconfiguration; while a
     // hold lasts, the hold's own continuation (each held target solved from
     // the one before's solution, so it follows the path while the command
-    // stands); a cold search (as an acquisition would, within what is left
-    // of the deadline) only if neither is valid. The one nearest the last
-    // goal is taken: a hold ends in the shortest move the task knows of,
-    // not wherever a cold search lands. What it is beyond one step is a
+    // stands); a cold search (an acquisition, each arm at its roomiest
+    // solution, within what is left of the deadline) only if neither is
+    // valid. The one nearest the last goal is taken: a hold ends in the
+    // shortest move the task knows of, not wherever a cold search lands. What it is beyond one step is a
     // reconfiguration, for the policy (moved to once the hold is over); the
     // robot program sees the jump either way.
     double nearest_step = INFINITY;

@@ -194,16 +194,22 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     }
   }
 
-  // An acquisition starts where the arm has the most room to its limits.
+  // An acquisition starts where the arm has the most room to its limits,
+  // if that is valid (a limit table may read a joint it moved).
   if (!tracking && acquire_ && options_.acquisition_levels > 0) {
     const ArmRoomiest roomiest =
         roomiestArmSolution(g, criteria_.base, target, criteria_.limits, options_.acquisition_levels, &deadline_);
     r.evaluations += roomiest.result.samples;
     if (roomiest.result.found && (!found || roomiest.room > armLimitRoom(best, criteria_.limits))) {
-      found = true;
-      best = roomiest.result.solution;
-      psi = roomiest.result.psi;
-      criteria_.branch = roomiest.result.branch;
+      JointVector<double> moved = r.q;
+      for (int k = 0; k < kArmJoints; ++k) moved[arm_.joint[k]] = roomiest.result.solution.q[k];
+      applyPassiveCouplings(model_, moved.data());
+      if (checkValidity(model_, moved.data(), targets.data(), options_.tolerances).valid) {
+        found = true;
+        best = roomiest.result.solution;
+        psi = roomiest.result.psi;
+        criteria_.branch = roomiest.result.branch;
+      }
     }
   }
 

@@ -10,7 +10,9 @@ double armLimitRoom(const ArmSolution<double>& s, const ArmLimits& limits) {
   for (int k = 0; k < kArmJoints; ++k) {
     const double range = limits.upper[k] - limits.lower[k];
     if (!std::isfinite(range) || !(range > 0.0)) continue;
-    room = std::min(room, std::min(s.q[k] - limits.lower[k], limits.upper[k] - s.q[k]) / range);
+    const double share = std::min(s.q[k] - limits.lower[k], limits.upper[k] - s.q[k]) / range;
+    if (std::isnan(share)) return -INFINITY;
+    room = std::min(room, share);
   }
   return room;
 }

@@ -168,9 +168,11 @@ class ArmIkSolver {
 
   // Budget of the next solves: max_iterations lowers the LM iterations of the
   // warm start and of the polish; the deadline stops the tracking local
-  // search (which then returns what it found). The complete search, bounded
-  // by search_levels, always runs when nothing valid was found: it is what
-  // reaches a target from any guess (there are no restarts).
+  // search and an acquisition's scan (each then returns what it found);
+  // acquire makes a cold solve an acquisition (acquisition_levels). The
+  // complete search, bounded by search_levels, always runs when nothing
+  // valid was found: it is what reaches a target from any guess (there are
+  // no restarts).
   void setBudget(const SolveBudget& budget);
 
   const ArmIkOptions& options() const { return options_; }

@@ -51,7 +51,8 @@ struct SolveBudget {
   // Acquisition (the first target, or one after a hold or an unreachable
   // stretch): search with the configured restarts whatever the variant, so
   // the real-time variant, which never restarts while tracking, can start
-  // from anywhere. Meant with a deadline.
+  // from anywhere, and (a cold solve) move each arm to its solution with the
+  // most room to the joint limits (acquisition_levels). Meant with a deadline.
   bool acquire = false;
 
   // The iterations and restarts to use, given the configured ones.

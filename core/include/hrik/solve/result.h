@@ -23,7 +23,9 @@ struct SolveResult {
   // a reconfiguration or kNoValidSolution may have a better answer than
   // this, which a complete search would have found.
   bool cut_short = false;
-  CriteriaValues criteria;  // each criterion at q (zeros from the nonlinear baseline)
+  // Each criterion at q (zeros from the nonlinear baseline; the whole body:
+  // at LM's best point, before a local search or an acquisition moved arms).
+  CriteriaValues criteria;
   ValidityReport report;    // TCP errors, limit and coupling violations of q
   std::chrono::nanoseconds solve_time{0};  // steady clock over the whole solve; set by hrik::Solver
 };
