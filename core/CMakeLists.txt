@@ -12,6 +12,7 @@ add_library(hrik_core
   src/srs/arm_continuation.cpp
   src/srs/arm_acquisition.cpp
   src/solve/arm_ik.cpp
+  src/solve/limit_room.cpp
   src/solve/whole_body/problem.cpp
   src/solve/whole_body/evaluation.cpp
   src/solve/whole_body/arm_angle_arcs.cpp

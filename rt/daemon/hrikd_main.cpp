@@ -90,7 +90,9 @@ std::string usage() {
          "  --on-reconfiguration hold|move   no solution within one IK period's step of the last goal:\n"
          "                        hold the last goal (default) or move to the new one, flagged\n"
          "  --hold-seconds S      hold: a target in step with the held goal resumes tracking; after S\n"
-         "                        (default 0.5; 0: at once) the nearest solution found is moved to, flagged\n"
+         "                        (default 0.5; 0: at once) a solution found is moved to, flagged\n"
+         "  --hold-end nearest|roomiest   where a hold moves to: the nearest solution found, or the\n"
+         "                        acquisition's where it has more room to the joint limits (default roomiest)\n"
          "  --follow-steps N      a reconfiguration within N step bounds of the last goal is a near miss:\n"
          "                        followed (slowed to the velocity limits), flagged, not held or moved to\n"
          "                        (1 to 2, default 2; 1: none is)\n"
@@ -142,6 +144,11 @@ void parse(int argc, char** argv, Options& o) {
     return false;
   });
   duration("--hold-seconds", &o.runtime.hold_ns, 1e9, 0, 1e6);
+  p.custom("--hold-end", [&o](const std::string& v, std::string* error) {
+    if (holdEndFromName(v.c_str(), &o.runtime.hold_end)) return true;
+    *error = "nearest or roomiest";
+    return false;
+  });
   p.number("--follow-steps", &o.runtime.follow_steps, 1, hrik::rt::kMaxFollowSteps);
   duration("--watchdog-ms", &o.runtime.watchdog_ns, 1e6, 1, 1e6);
   p.custom("--stale-ms", [&o](const std::string& v, std::string* error) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "hrik/solve/limit_room.h"
 #include "hrik_rt/clock.h"
 
 namespace hrik::rt {
@@ -37,6 +38,24 @@ bool reconfigurationPolicyFromName(const char* name, ReconfigurationPolicy* out)
   return false;
 }
 
+const char* toString(HoldEnd e) {
+  switch (e) {
+    case HoldEnd::kNearest: return "nearest";
+    case HoldEnd::kRoomiest: return "roomiest";
+  }
+  return "?";
+}
+
+bool holdEndFromName(const char* name, HoldEnd* out) {
+  for (HoldEnd e : {HoldEnd::kNearest, HoldEnd::kRoomiest}) {
+    if (std::strcmp(name, toString(e)) == 0) {
+      *out = e;
+      return true;
+    }
+  }
+  return false;
+}
+
 GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p, bool near_miss) {
   if (!isValid(s)) return GoalChange::kNone;          // unreachable: the last goal stays
   if (acquiring) return GoalChange::kMove;            // from wherever the command is: off the path
@@ -46,12 +65,13 @@ GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p, 
 }
 
 IkTask::IkTask(const Model& model, const SolverSettings& settings, const double* q_start,
-               ReconfigurationPolicy policy, std::int64_t hold_ns, double follow_steps)
+               ReconfigurationPolicy policy, std::int64_t hold_ns, double follow_steps, HoldEnd hold_end)
     : model_(model),
       solver_(model, settings),
       policy_(policy),
       hold_ns_(std::max<std::int64_t>(0, hold_ns)),
-      follow_steps_(std::isfinite(follow_steps) ? std::clamp(follow_steps, 1.0, kMaxFollowSteps) : 1.0) {
+      follow_steps_(std::isfinite(follow_steps) ? std::clamp(follow_steps, 1.0, kMaxFollowSteps) : 1.0),
+      hold_end_(hold_end) {
   for (int j = 0; j < model_.num_joints; ++j) last_[j] = q_start[j];
   applyPassiveCouplings(model_, last_.data());
 }
@@ -108,10 +128,11 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     // the one before's solution, so it follows the path while the command
     // stands); a cold search (an acquisition, each arm at its roomiest
     // solution, within what is left of the deadline) only if neither is
-    // valid. The one nearest the last goal is taken: a hold ends in the
-    // shortest move the task knows of, not wherever a cold search lands. What it is beyond one step is a
-    // reconfiguration, for the policy (moved to once the hold is over); the
-    // robot program sees the jump either way.
+    // valid. The one nearest the last goal is taken (a hold ends in the
+    // shortest move the task knows of, not wherever a cold search lands),
+    // unless the hold-end rule takes the roomier acquisition's. What it is
+    // beyond one step is a reconfiguration, for the policy (moved to once
+    // the hold is over); the robot program sees the jump either way.
     double nearest_step = INFINITY;
     const auto consider = [&](const SolveResult& x) {
       if (!isValid(x.status)) return false;
@@ -142,15 +163,35 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
       if (isValid(h.status)) continueHold(h.q, target);
       if (consider(h)) best = &h;
     }
-    if (!best) {
+    const auto coldSearch = [&]() -> const SolveResult& {
       SolveBudget cold = budget;
       cold.acquire = true;
       solver_.setBudget(cold);
       const SolveResult& c = solver_.solve(targets, q_init);
       iterations += c.iterations, restarts += c.restarts;
       cut_short = cut_short || c.cut_short;
+      return c;
+    };
+    if (!best) {
+      const SolveResult& c = coldSearch();
       if (consider(c)) best = &c;
       else r = &c;  // nothing valid: its status is the answer
+    } else if (hold_over && hold_end_ == HoldEnd::kRoomiest && nearest_step > follow_steps_) {
+      // A hold ends in a move: to the acquisition's solution instead, where
+      // that has more room to the limits than the nearest.
+      if (best != &tracking_result_) {
+        nearest_result_ = *best;  // the solver's, overwritten by the next solve
+        best = &nearest_result_;
+      }
+      if (deadline.passed()) {
+        cut_short = true;
+      } else {
+        const SolveResult& c = coldSearch();
+        if (isValid(c.status) && limitRoom(model_, c.q.data(), targets) > limitRoom(model_, best->q.data(), targets)) {
+          best = &c;
+          nearest_step = largestStep(model_, c.q.data(), last_.data(), solver_.settings().continuity);
+        }
+      }
     }
     if (best) {
       r = best;

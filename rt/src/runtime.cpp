@@ -42,7 +42,7 @@ Runtime::Runtime(const Model& model, const SolverSettings& solver, const Runtime
       continuity_(withPeriod(solver, ik_period_ns_).continuity),
       stats_(loop_period_ns_, ik_period_ns_),
       ik_(model, withPeriod(solver, ik_period_ns_), q_start, options.on_reconfiguration, options.hold_ns,
-          options.follow_steps),
+          options.follow_steps, options.hold_end),
       interpolator_(model, options.interpolator) {
   start_valid_ = interpolator_.reset(ik_.lastSolution().data());
   answered_.q = interpolator_.position();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../test_support.h"
+#include "hrik/solve/limit_room.h"
 #include "hrik/workloads/tracking_paths.h"
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
@@ -746,41 +747,112 @@ TEST(TrackingRuntime, ANearMissIsFollowedFlaggedUntilInStepNotHeld) {
 }
 
 // A hold while the path goes on (lwr's elbow 4 step bounds away, then on by
-// 0.2 bounds a target): the command stands on the held goal for the hold
-// time; then it moves, flagged, to the nearest solution of the current
-// target the task knows of, here the elbow just that far from the held goal
-// with every other joint where it was (no solution is nearer: the TCP fixes
-// the elbow angle).
-TEST(IkTask, AHoldEndsOnTheNearestSolutionOfTheCurrentTarget) {
-  const auto model = test::loadShipped("lwr");
-  const TrayDemo demo(*model);
-  const int elbow = model->arms[0].joint[3];
-  const double bound = stepBound(*model, elbow, Continuity());
-  IkTask task(*model, SolverSettings(), demo.home().data(), ReconfigurationPolicy::kHold);
-  TargetFrame t;
-  const JointVector<double> q0 = acquireLwrHome(*model, task, t);
-  ASSERT_FALSE(HasFailure());
+// 0.2 bounds a target), under a hold-end rule: the command stands on the
+// held goal for the hold time; then it moves, flagged. Returns that move's
+// answer and sets t to the target it answered.
+IkOutput holdUntilItEnds(const Model& m, HoldEnd hold_end, JointVector<double>* q0, TargetFrame* t) {
+  IkTask task(m, SolverSettings(), TrayDemo(m).home().data(), ReconfigurationPolicy::kHold, kDefaultHoldNs,
+              kDefaultFollowSteps, hold_end);
+  *q0 = acquireLwrHome(m, task, *t);
   IkOutput out;
   const int held_targets = static_cast<int>(kDefaultHoldNs / (10 * kMs));
   for (int i = 0; i <= held_targets; ++i) {
     SCOPED_TRACE("target " + std::to_string(i));
-    const double offset = 2.0 * kMaxFollowSteps + 0.2 * i;  // step bounds
-    t.pose[0] = posesAt(*model, elbowMovedBy(*model, q0, offset))[0];
-    ++t.seq, t.arrival_ns += 10 * kMs;
-    task.run(t, nullptr, NeverDeadline(), out);
-    ASSERT_EQ(out.status, TargetStatus::kReconfiguration);
+    t->pose[0] = posesAt(m, elbowMovedBy(m, *q0, 2.0 * kMaxFollowSteps + 0.2 * i))[0];
+    ++t->seq, t->arrival_ns += 10 * kMs;
+    task.run(*t, nullptr, NeverDeadline(), out);
+    EXPECT_EQ(out.status, TargetStatus::kReconfiguration);
     if (i < held_targets) {
-      ASSERT_EQ(out.goal, GoalChange::kNone);
-      ASSERT_EQ(out.q, q0);
-      ASSERT_TRUE(task.holding());
+      EXPECT_EQ(out.goal, GoalChange::kNone);
+      EXPECT_EQ(out.q, *q0);
+      EXPECT_TRUE(task.holding());
       continue;
     }
     EXPECT_EQ(out.goal, GoalChange::kMove);
     EXPECT_TRUE(out.reacquired_after_hold);
     EXPECT_FALSE(task.holding());
+  }
+  return out;
+}
+
+// The move goes to the nearest solution of the current target the task
+// knows of, here the elbow just that far from the held goal with every other
+// joint where it was (no solution is nearer: the TCP fixes the elbow angle):
+// under HoldEnd::kNearest, and under kRoomiest too, since the acquisition
+// finds none with more room (the elbow, which the TCP fixes, is the
+// tightest joint).
+TEST(IkTask, AHoldEndsOnTheNearestSolutionOfTheCurrentTarget) {
+  const auto model = test::loadShipped("lwr");
+  const int elbow = model->arms[0].joint[3];
+  const double bound = stepBound(*model, elbow, Continuity());
+  for (HoldEnd rule : {HoldEnd::kNearest, HoldEnd::kRoomiest}) {
+    SCOPED_TRACE(toString(rule));
+    JointVector<double> q0;
+    TargetFrame t;
+    const IkOutput out = holdUntilItEnds(*model, rule, &q0, &t);
+    ASSERT_FALSE(HasFailure());
+    const double offset = 2.0 * kMaxFollowSteps + 0.2 * (kDefaultHoldNs / (10 * kMs));
     EXPECT_NEAR(std::abs(out.q[elbow] - q0[elbow]) / bound, offset, 1e-6);
     EXPECT_NEAR(largestStep(*model, out.q.data(), q0.data(), Continuity()), offset, 0.05);
   }
+}
+
+// HoldEnd::kRoomiest (the default), along lwr's tame paths: two tasks, one
+// per rule, answer alike up to the first hold's end; there the roomiest
+// rule's move goes to the nearest rule's solution, or to the acquisition's
+// (solved from the held goal, as the task's cold search is) where that has
+// more room to the joint limits: a flagged reconfiguration onto the target
+// either way, with at least the nearest's room. (On these paths it is the
+// acquisition's; a tie keeps the nearest: the test above.)
+TEST(IkTask, AHoldEndsOnTheAcquisitionsSolutionWhereThatHasMoreRoom) {
+  const auto model = test::loadShipped("lwr");
+  const TrayDemo demo(*model);
+  int ends = 0, acquisitions = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    workloads::PathOptions po;
+    po.kind = workloads::PathKind::kTame;
+    po.duration_s = 20;
+    po.seed = seed;
+    const workloads::JointPath path(*model, po);
+    IkTask nearest(*model, SolverSettings(), demo.home().data(), ReconfigurationPolicy::kHold, kDefaultHoldNs,
+                   kDefaultFollowSteps, HoldEnd::kNearest);
+    IkTask roomiest(*model, SolverSettings(), demo.home().data());
+    TargetFrame t;
+    t.active[0] = true;
+    IkOutput a, b;
+    JointVector<double> held{};
+    for (int k = 0; k < path.numSamples(); ++k) {
+      t.pose[0] = workloads::tcpPoses(*model, path.sample(k))[0];
+      t.seq = k + 1, t.arrival_ns = 1000 * kMs + k * 10 * kMs;
+      held = nearest.lastSolution();
+      nearest.run(t, nullptr, NeverDeadline(), a);
+      roomiest.run(t, nullptr, NeverDeadline(), b);
+      if (a.reacquired_after_hold) break;
+      ASSERT_EQ(a.q, b.q) << "target " << k << ": the rules differ before a hold ends";
+    }
+    if (!a.reacquired_after_hold) continue;
+    ++ends;
+    ASSERT_TRUE(b.reacquired_after_hold);
+    EXPECT_EQ(b.goal, GoalChange::kMove);
+    EXPECT_EQ(b.status, TargetStatus::kReconfiguration);
+    const Pose<double>* targets[kMaxArms] = {&t.pose[0]};
+    Solver solver(*model, SolverSettings());
+    const NeverDeadline never;
+    solver.setBudget(SolveBudget{t.max_iterations, t.restarts, &never, true});
+    const SolveResult& acquired = solver.solve(targets, held.data());
+    const double room_nearest = limitRoom(*model, a.q.data(), targets);
+    const bool roomier = isValid(acquired.status) && limitRoom(*model, acquired.q.data(), targets) > room_nearest;
+    EXPECT_EQ(b.q, roomier ? acquired.q : a.q);
+    EXPECT_GE(limitRoom(*model, b.q.data(), targets), room_nearest);
+    LinkFrames<double> f;
+    forwardKinematics(*model, b.q.data(), f.data());
+    EXPECT_LT(test::positionError(f[model->arms[0].tcp_link], t.pose[0]), 1e-6);
+    EXPECT_LT(test::rotationError(f[model->arms[0].tcp_link], t.pose[0]), 1e-6);
+    acquisitions += roomier;
+  }
+  std::printf("%d of %d first hold ends on the acquisition's solution\n", acquisitions, ends);
+  EXPECT_GT(acquisitions, 0) << "no hold ended on the acquisition's solution: the test needs one that does";
 }
 
 // A deadline that never passes and counts how often it was asked.

@@ -19,7 +19,7 @@
 //
 //   hrik_bench_reconfiguration_policy [--model FILE.yaml]... [--kinds tame,full-range,singular]
 //       [--paths N] [--duration S] [--policy hold|move] [--hold-seconds S]
-//       [--follow-steps N[,N...]] [--config SOLVER.yaml] [--markdown FILE]
+//       [--follow-steps N[,N...]] [--hold-end nearest|roomiest] [--config SOLVER.yaml] [--markdown FILE]
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -53,6 +53,7 @@ struct Options {
   rt::ReconfigurationPolicy policy = rt::ReconfigurationPolicy::kHold;
   std::int64_t hold_ns = rt::kDefaultHoldNs;
   std::vector<double> follow_steps{1.0, rt::kDefaultFollowSteps};
+  rt::HoldEnd hold_end = rt::HoldEnd::kRoomiest;
   std::string config;  // solver configuration, as hrikd's --config; empty: the defaults
   std::string markdown;
 };
@@ -60,7 +61,7 @@ struct Options {
 constexpr const char* kUsage =
     "usage: hrik_bench_reconfiguration_policy [--model FILE.yaml]... [--kinds tame,full-range,singular]\n"
     "         [--paths N] [--duration S] [--policy hold|move] [--hold-seconds S]\n"
-    "         [--follow-steps N[,N...]] [--config SOLVER.yaml] [--markdown FILE]\n";
+    "         [--follow-steps N[,N...]] [--hold-end nearest|roomiest] [--config SOLVER.yaml] [--markdown FILE]\n";
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -89,6 +90,9 @@ Options parse(int argc, char** argv) {
                           std::all_of(o.follow_steps.begin(), o.follow_steps.end(),
                                       [](double x) { return x >= 1 && x <= rt::kMaxFollowSteps; });
     return in_range || (*error = "comma-separated numbers in [1, 2]", false);
+  });
+  cli.custom("--hold-end", [&](const std::string& v, std::string* error) {
+    return rt::holdEndFromName(v.c_str(), &o.hold_end) || (*error = "nearest or roomiest", false);
   });
   cli.text("--config", &o.config);
   cli.text("--markdown", &o.markdown);
@@ -125,6 +129,7 @@ void runRuntime(const Model& m, const SolverSettings& settings, const JointPath&
   ro.on_reconfiguration = o.policy;
   ro.hold_ns = o.hold_ns;
   ro.follow_steps = follow;
+  ro.hold_end = o.hold_end;
   const auto runtime = std::make_unique<rt::Runtime>(m, settings, ro, demo.home().data());
   const rt::NeverDeadline never;
   const PathTcps path_tcps(m, path);
@@ -172,7 +177,7 @@ double quantile(std::vector<double> v, double q) {
 void runPath(const Model& m, const SolverSettings& settings, const JointPath& path, const Options& o, double follow,
              Tally* t) {
   const rt::TrayDemo demo(m);
-  rt::IkTask task(m, settings, demo.home().data(), o.policy, o.hold_ns, follow);
+  rt::IkTask task(m, settings, demo.home().data(), o.policy, o.hold_ns, follow, o.hold_end);
   const rt::NeverDeadline never;
   rt::TargetFrame target;
   rt::IkOutput out;
@@ -210,7 +215,8 @@ void runPath(const Model& m, const SolverSettings& settings, const JointPath& pa
 
 int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
-  std::string report = "solver configuration: " + (o.config.empty() ? std::string("the defaults") : o.config) + "\n\n" +
+  std::string report = "solver configuration: " + (o.config.empty() ? std::string("the defaults") : o.config) +
+      ", hold end: " + rt::toString(o.hold_end) + "\n\n" +
       "| model | kind | paths x s | follow steps | followed in step | near misses followed | held answers (holds) "
       "| flagged moves: count / summed / largest (step bounds) | unreachable | commands flagged / held "
       "| commanded TCP to path (mm): median / p99 / within 1 mm "

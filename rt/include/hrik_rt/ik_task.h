@@ -33,8 +33,11 @@
 //   continuation's) is followed flagged; a reconfiguration that arrives
 //   `hold` or more after the first held one is moved to, flagged, whatever
 //   the policy: the nearest the held goal of the tracking solve's, the
-//   continuation's and (if neither is valid) the cold search's solutions.
-//   The task tracks on from there.
+//   continuation's and (if neither is valid) the cold search's solutions;
+//   or, by the hold-end rule (HoldEnd::kRoomiest, the default), the cold
+//   search's (an acquisition: each arm at its roomiest solution) where that
+//   leaves the arms more room to their joint limits (limitRoom,
+//   hrik/solve/limit_room.h) than the nearest. The task tracks on from there.
 #include "hrik/solve/solver.h"
 #include "hrik_rt/messages.h"
 
@@ -58,6 +61,19 @@ bool reconfigurationPolicyFromName(const char* name, ReconfigurationPolicy* out)
 // near miss is followed flagged and any other reconfiguration is moved to or
 // held by the policy; nothing valid, nothing.
 GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p, bool near_miss = false);
+
+// Where a hold that is over moves to (hrikd --hold-end). A hold ends where
+// the path has left the held goal's reach, often next to a joint limit; the
+// nearest solution is the shortest move, and often one that soon runs into
+// the same limit and holds again. The roomiest costs a longer move, once, for
+// fewer holds after it (docs/tracking.md, "Where a hold ends").
+enum class HoldEnd : std::int8_t {
+  kNearest,   // the nearest the held goal of the solutions the task found
+  kRoomiest,  // that, or the acquisition's where it leaves more room to the limits
+};
+const char* toString(HoldEnd e);
+// False if name is not "nearest" or "roomiest".
+bool holdEndFromName(const char* name, HoldEnd* out);
 
 // A reconfiguration within this many step bounds of the last goal is a near
 // miss, followed flagged rather than held or moved to (hrikd --follow-steps;
@@ -84,9 +100,10 @@ class IkTask {
   // hold_ns: how long kHold holds a reconfiguration (0: not at all, it is moved to at once).
   // follow_steps: a reconfiguration within this many step bounds is a near miss, followed
   // (clamped to [1, kMaxFollowSteps]).
+  // hold_end: where a hold that is over moves to.
   IkTask(const Model& model, const SolverSettings& settings, const double* q_start,
          ReconfigurationPolicy policy = ReconfigurationPolicy::kHold, std::int64_t hold_ns = kDefaultHoldNs,
-         double follow_steps = kDefaultFollowSteps);
+         double follow_steps = kDefaultFollowSteps, HoldEnd hold_end = HoldEnd::kRoomiest);
   bool valid() const { return solver_.valid(); }
 
   // Solves `target`; `measured` (or null) is the initial configuration.
@@ -121,9 +138,11 @@ class IkTask {
   const Model& model_;
   Solver solver_;
   SolveResult tracking_result_{};  // the tracking solve's, kept while the continuation or a cold search runs
+  SolveResult nearest_result_{};   // a hold's nearest end, kept while the acquisition runs
   ReconfigurationPolicy policy_;
   std::int64_t hold_ns_;
   double follow_steps_;
+  HoldEnd hold_end_;
   bool tracking_ = false;
   bool held_ = false;                           // the last goal is held against a reconfiguration
   std::int64_t held_since_ns_ = 0;              // the arrival of the first target held

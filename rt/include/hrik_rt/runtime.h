@@ -34,12 +34,13 @@ struct RuntimeOptions {
   // cycle's start; at most the IK period minus the warm-up (clamped).
   std::int64_t ik_deadline_ns = 2000000;
   ReconfigurationPolicy on_reconfiguration = ReconfigurationPolicy::kHold;
-  // kHold: after a reconfiguration held this long (targets' arrival time), the nearest solution
-  // found is moved to, flagged.
+  // kHold: after a reconfiguration held this long (targets' arrival time), a solution found is
+  // moved to, flagged (which one: hold_end).
   std::int64_t hold_ns = kDefaultHoldNs;
   // A reconfiguration within this many step bounds of the last goal is followed, flagged, not
   // held or moved to (1: none is; at most kMaxFollowSteps).
   double follow_steps = kDefaultFollowSteps;
+  HoldEnd hold_end = HoldEnd::kRoomiest;  // where a hold that is over moves to (ik_task.h)
   ThreadSetup loop_thread{80, -1, 200000};
   ThreadSetup ik_thread{70, -1, 200000};
   bool lock_memory = true;
