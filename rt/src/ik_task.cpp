@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 
 #include "hrik/solve/limit_room.h"
 #include "hrik_rt/clock.h"
@@ -18,6 +19,18 @@ class PassedDeadline final : public Deadline {
 };
 const PassedDeadline kPassed;
 
+// The value of `values` whose toString is name.
+template <class E>
+bool fromName(const char* name, std::initializer_list<E> values, E* out) {
+  for (E e : values) {
+    if (std::strcmp(name, toString(e)) == 0) {
+      *out = e;
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 const char* toString(ReconfigurationPolicy p) {
@@ -29,13 +42,7 @@ const char* toString(ReconfigurationPolicy p) {
 }
 
 bool reconfigurationPolicyFromName(const char* name, ReconfigurationPolicy* out) {
-  for (ReconfigurationPolicy p : {ReconfigurationPolicy::kHold, ReconfigurationPolicy::kMove}) {
-    if (std::strcmp(name, toString(p)) == 0) {
-      *out = p;
-      return true;
-    }
-  }
-  return false;
+  return fromName(name, {ReconfigurationPolicy::kHold, ReconfigurationPolicy::kMove}, out);
 }
 
 const char* toString(HoldEnd e) {
@@ -47,13 +54,7 @@ const char* toString(HoldEnd e) {
 }
 
 bool holdEndFromName(const char* name, HoldEnd* out) {
-  for (HoldEnd e : {HoldEnd::kNearest, HoldEnd::kRoomiest}) {
-    if (std::strcmp(name, toString(e)) == 0) {
-      *out = e;
-      return true;
-    }
-  }
-  return false;
+  return fromName(name, {HoldEnd::kNearest, HoldEnd::kRoomiest}, out);
 }
 
 GoalChange goalChangeOf(bool acquiring, SolveStatus s, ReconfigurationPolicy p, bool near_miss) {

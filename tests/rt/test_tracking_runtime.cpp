@@ -147,6 +147,11 @@ TEST(GoalChange, AcquisitionMovesFlaggedTrackingFollowsReconfigurationByPolicy) 
   EXPECT_TRUE(reconfigurationPolicyFromName("hold", &parsed) && parsed == P::kHold);
   EXPECT_TRUE(reconfigurationPolicyFromName("move", &parsed) && parsed == P::kMove);
   EXPECT_FALSE(reconfigurationPolicyFromName("jump", &parsed));
+  HoldEnd end = HoldEnd::kNearest;
+  EXPECT_TRUE(holdEndFromName("roomiest", &end) && end == HoldEnd::kRoomiest);
+  EXPECT_TRUE(holdEndFromName("nearest", &end) && end == HoldEnd::kNearest);
+  EXPECT_FALSE(holdEndFromName("roomy", &end));
+  EXPECT_EQ(end, HoldEnd::kNearest);
 }
 
 // The built-in demo's stream, as the IK task solves it (every 10 ms, warm
