@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "hrik/solve/limit_room.h"
 #include "hrik/srs/arm_acquisition.h"
 
 namespace hrik {
@@ -136,10 +137,8 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
     qa[k] = r.q[arm_.joint[k]];
     criteria_.reference[k] = q_previous ? q_previous[arm_.joint[k]] : qa[k];
     criteria_.inv_step_bound[k] = 1.0 / stepBound(model_, arm_.joint[k], continuity_);
-    const JointRange lim = jointLimits(model_, arm_.joint[k], r.q.data());
-    criteria_.limits.lower[k] = lim.lower;
-    criteria_.limits.upper[k] = lim.upper;
   }
+  criteria_.limits = armLimitsAt(model_, arm_, r.q.data());
   std::array<const Pose<double>*, kMaxArms> targets{};
   for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
   if (prepareArmTarget(g, criteria_.base, target).reach_excess > ArmSolveOptions().reach_tolerance) {

@@ -6,6 +6,7 @@
 // Called with a valid q, it leaves q valid.
 
 #include "hrik/solve/whole_body_solver.h"
+#include "hrik/solve/limit_room.h"
 #include "hrik/srs/arm_acquisition.h"
 
 namespace hrik {
@@ -16,15 +17,9 @@ void WholeBodySolver::roomiestArms(const Pose<double>* const* targets, JointVect
   for (int a = 0; a < model_.num_arms; ++a) {
     if (targets[a] == nullptr) continue;
     const Arm& arm = model_.arms[a];
-    ArmLimits limits;
+    const ArmLimits limits = armLimitsAt(model_, arm, q.data());
     ArmSolution<double> now;
-    for (int k = 0; k < kArmJoints; ++k) {
-      const int j = arm.joint[k];
-      const JointRange range = jointLimits(model_, j, q.data());
-      limits.lower[k] = range.lower;
-      limits.upper[k] = range.upper;
-      now.q[k] = q[j];
-    }
+    for (int k = 0; k < kArmJoints; ++k) now.q[k] = q[arm.joint[k]];
     const ArmRoomiest r = roomiestArmSolution(arm.geometry, frames[arm.base_link], *targets[a], limits,
                                               options_.acquisition_levels, &deadline_);
     if (!r.result.found || r.room <= armLimitRoom(now, limits)) continue;

@@ -6,6 +6,7 @@
 // the search says no. Past the deadline (checked before each attempt but
 // the first, before each arm's search and within it) the search ends with
 // what it has: a continuation only if every arm found one by then.
+#include "hrik/solve/limit_room.h"
 #include "hrik/solve/whole_body_solver.h"
 #include <algorithm>
 
@@ -44,16 +45,13 @@ bool WholeBodySolver::armsWithinBound(const Pose<double>* const* targets, const 
     const Arm& arm = model_.arms[a];
     const SrsGeometry& g = arm.geometry;
     ArmContinuation c;
-    ArmLimits limits;
+    const ArmLimits limits = armLimitsAt(model_, arm, q.data());
     double predicted[kArmJoints];
     for (int k = 0; k < kArmJoints; ++k) {
       const int j = arm.joint[k];
       c.reference[k] = q_previous[j];
       predicted[k] = q_init[j];
       c.inv_step_bound[k] = 1.0 / stepBound(model_, j, continuity_);
-      const JointRange range = jointLimits(model_, j, q.data());
-      limits.lower[k] = range.lower;
-      limits.upper[k] = range.upper;
     }
     double psi = armAngleNearestShoulder(g, frames[arm.base_link], *targets[a], predicted);
     ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, predicted);

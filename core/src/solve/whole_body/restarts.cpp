@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "hrik/solve/limit_room.h"
 #include "hrik/solve/whole_body_solver.h"
 #include "hrik/srs/analysis.h"
 #include "hrik/srs/arm_search.h"
@@ -152,11 +153,7 @@ bool WholeBodyProblem::restartPoint(const JointVector<double>& torso_pose, int s
     double& psi = x[st.armAngleIndex(a)];
     psi = armAngleOf(arm.geometry, qa);
     if (data_.target[a] == nullptr) continue;
-    ArmLimits limits;
-    for (int k = 0; k < kArmJoints; ++k) {
-      const JointRange lim = jointLimits(m, arm.joint[k], q.data());
-      limits.lower[k] = lim.lower, limits.upper[k] = lim.upper;
-    }
+    const ArmLimits limits = armLimitsAt(m, arm, q.data());
     const ArmSearchResult s = searchArmAngle(arm.geometry, scratch_.frames[arm.base_link], *data_.target[a], limits,
                                              psi, flipped(data_.branch[a], (branch_flips >> (3 * a)) & 7),
                                              search_levels);
