@@ -7,6 +7,7 @@
 
 #include "hrik/solve/arm_ik.h"
 #include "hrik/solve/solver.h"
+#include "hrik/solve/limit_room.h"
 #include "hrik/srs/arm_acquisition.h"
 #include "test_support.h"
 
@@ -246,16 +247,18 @@ TEST(ArmIkAcquisition, StartsWithAtLeastTheRoomTheColdSolveHas) {
   }
 }
 
-// The whole body (Justin, both arms): an acquisition is the same cold solve
-// with each arm moved, the torso where it found it, to a solution with at
-// least the room that arm had (more in most cases), valid whenever the cold
-// solve is; a tracking solve under the same budget is not changed by it.
+// The whole body (Justin, both arms), no other torso poses tried: an
+// acquisition is the same cold solve with each arm moved, the torso where it
+// found it, to a solution with at least the room that arm had (more in most
+// cases), valid whenever the cold solve is; a tracking solve under the same
+// budget is not changed by it.
 TEST(WholeBodyAcquisition, KeepsTheTorsoAndGivesEachArmAtLeastItsRoom) {
   const auto model = test::loadShipped("justin");
   const Model& m = *model;
-  SolverSettings off_settings;
+  SolverSettings off_settings, torso_kept;
   off_settings.whole_body.acquisition_levels = 0;
-  Solver acquiring(m), acquiring_off(m, off_settings);
+  torso_kept.whole_body.acquisition_torsos = 0;
+  Solver acquiring(m, torso_kept), acquiring_off(m, off_settings);
   SolveBudget acquire;
   acquire.acquire = true;
   acquiring.setBudget(acquire);
@@ -304,6 +307,61 @@ TEST(WholeBodyAcquisition, KeepsTheTorsoAndGivesEachArmAtLeastItsRoom) {
               roomier, 2 * valid);
   EXPECT_GE(valid, n * 9 / 10);
   EXPECT_GE(roomier, valid);  // half of the arms
+}
+
+// Where the start at the cold solve's torso has little room (startRoom below
+// a tenth: an elbow nearly straight, a joint next to its limit), other torso
+// poses are tried: the start has at least that room, more in many cases,
+// with the torso moved; it is valid whenever the cold solve is, and where
+// the cold torso's start is roomy enough, or the deadline has passed before
+// the search, it is that start.
+TEST(WholeBodyAcquisition, TriesOtherTorsosWhereTheStartHasLittleRoom) {
+  const auto model = test::loadShipped("justin");
+  const Model& m = *model;
+  SolverSettings torso_kept;
+  torso_kept.whole_body.acquisition_torsos = 0;
+  Solver acquiring(m), kept(m, torso_kept);
+  SolveBudget acquire;
+  acquire.acquire = true;
+  acquiring.setBudget(acquire);
+  kept.setBudget(acquire);
+  struct Passed final : Deadline {
+    bool passed() const override { return true; }
+  } passed;
+  SolveBudget passed_acquire = acquire;
+  passed_acquire.deadline = &passed;
+  Solver passed_acquiring(m), passed_kept(m, torso_kept);
+  passed_acquiring.setBudget(passed_acquire);
+  passed_kept.setBudget(passed_acquire);
+  std::mt19937_64 rng(95);
+  const int n = 300;
+  int little = 0, moved = 0;
+  for (int i = 0; i < n; ++i) {
+    const JointVector<double> q = test::randomConfiguration(m, rng);
+    LinkFrames<double> f;
+    forwardKinematics(m, q.data(), f.data());
+    std::array<Pose<double>, kMaxArms> poses;
+    const Pose<double>* targets[kMaxArms] = {};
+    for (int a = 0; a < m.num_arms; ++a) poses[a] = f[m.arms[a].tcp_link], targets[a] = &poses[a];
+    const JointVector<double> guess = test::randomConfiguration(m, rng);
+    const SolveResult k = kept.solve(targets, guess.data());
+    const SolveResult r = acquiring.solve(targets, guess.data());
+    ASSERT_EQ(passed_acquiring.solve(targets, guess.data()).q, passed_kept.solve(targets, guess.data()).q);
+    if (!isValid(k.status)) continue;
+    ASSERT_TRUE(isValid(r.status));
+    ASSERT_TRUE(r.report.valid);
+    const double before = startRoom(m, k.q.data(), targets), after = startRoom(m, r.q.data(), targets);
+    ASSERT_GE(after, before);
+    if (before >= 0.1) {
+      ASSERT_EQ(r.q, k.q);
+      continue;
+    }
+    ++little;
+    moved += after > before + 0.01;
+  }
+  std::printf("justin: %d of %d starts with little room; %d of them moved to a roomier torso\n", little, n, moved);
+  EXPECT_GT(little, n / 10) << "the test needs starts with little room";
+  EXPECT_GE(moved, little / 2);
 }
 
 }  // namespace

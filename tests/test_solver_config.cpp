@@ -31,6 +31,7 @@ void expectSameWholeBody(const WholeBodyOptions& a, const WholeBodyOptions& b) {
   EXPECT_EQ(a.restart_draws, b.restart_draws);
   EXPECT_EQ(a.difference_step, b.difference_step);
   EXPECT_EQ(a.acquisition_levels, b.acquisition_levels);
+  EXPECT_EQ(a.acquisition_torsos, b.acquisition_torsos);
 }
 
 void expectSameArm(const ArmIkOptions& a, const ArmIkOptions& b) {
@@ -103,6 +104,7 @@ TEST(SolverConfig, GoodValuesAreRead) {
                                        "  restarts: 7\n"
                                        "  seed: 18446744073709551615\n"
                                        "  acquisition_levels: 0\n"
+                                       "  acquisition_torsos: 3\n"
                                        "criteria:\n"
                                        "  limit_margin_deg: 10\n"
                                        "  weights: {c1_elbow: 0.5, c3_motion: 0.2, c5_singular: 0}\n"
@@ -134,6 +136,7 @@ TEST(SolverConfig, GoodValuesAreRead) {
   EXPECT_EQ(c.arm.search_levels, 0);
   EXPECT_EQ(c.arm.acquisition_levels, 10);
   EXPECT_EQ(c.whole_body.acquisition_levels, 0);
+  EXPECT_EQ(c.whole_body.acquisition_torsos, 3);
   EXPECT_EQ(c.arm.max_iterations, ArmIkOptions().max_iterations);
   EXPECT_EQ(c.tolerances.position, 1e-9);
   EXPECT_EQ(c.tolerances.limits, 0.0);
@@ -219,6 +222,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"levels", "arm:\n  search_levels: 17\n", "arm.search_levels (line 2)", "must be in [0, 16]"},
         BadCase{"acquisition_levels", "whole_body:\n  acquisition_levels: -1\n", "whole_body.acquisition_levels (line 2)",
                 "must be in [0, 16]"},
+        BadCase{"acquisition_torsos", "whole_body:\n  acquisition_torsos: 65\n",
+                "whole_body.acquisition_torsos (line 2)", "must be in [0, 64]"},
         BadCase{"arm_acquisition_levels", "arm:\n  acquisition_levels: 17\n", "arm.acquisition_levels (line 2)",
                 "must be in [0, 16]"},
         BadCase{"margin_zero", "criteria:\n  limit_margin_deg: 0\n", "criteria.limit_margin_deg (line 2)",

@@ -91,7 +91,8 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   WholeBodyOptions& o = out.whole_body;
   if (!r.section(n, e,
                  {"max_iterations", "max_recovery_rounds", "cost_change_tolerance", "step_tolerance", "restarts", "seed",
-                  "restart_search_levels", "restart_draws", "derivatives", "difference_step", "acquisition_levels"}))
+                  "restart_search_levels", "restart_draws", "derivatives", "difference_step", "acquisition_levels",
+                  "acquisition_torsos"}))
     return false;
   if (!n || n.IsNull()) return true;
   return readDerivatives(r, n, e, {Derivatives::kImplicit, Derivatives::kFiniteDifferences}, o.derivatives) &&
@@ -103,7 +104,8 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
          r.integer(n, e, "restart_search_levels", o.restart_search_levels, 0, 16) &&
          r.integer(n, e, "restart_draws", o.restart_draws, 1, 100000) &&
          r.real(n, e, "difference_step", o.difference_step, 0.0, false, 0.1) &&
-         r.integer(n, e, "acquisition_levels", o.acquisition_levels, 0, 16);
+         r.integer(n, e, "acquisition_levels", o.acquisition_levels, 0, 16) &&
+         r.integer(n, e, "acquisition_torsos", o.acquisition_torsos, 0, kMaxAcquisitionTorsos);
 }
 
 bool readArm(YamlReader& r, const YAML::Node& n, SolverConfig& out) {

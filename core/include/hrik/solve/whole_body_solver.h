@@ -66,8 +66,17 @@ struct WholeBodyOptions {
   // to the joint limits among 2^levels arm angles, every branch
   // (hrik/srs/arm_acquisition.h), where that has more; 0: as found.
   int acquisition_levels = 8;
+  // Where that start leaves less than a tenth of a range to a torso or arm
+  // joint's limit, or an elbow bent by less than about 11 deg (startRoom,
+  // hrik/solve/limit_room.h), up to this many other torso poses (the
+  // restarts' sequence) with their arms at their roomiest too; the start
+  // with the most room is taken (acquisition.cpp). 0: none; at most
+  // kMaxAcquisitionTorsos.
+  int acquisition_torsos = 8;
   ValidityTolerances tolerances;
 };
+
+constexpr int kMaxAcquisitionTorsos = 64;
 
 class WholeBodySolver {
  public:
@@ -109,9 +118,16 @@ class WholeBodySolver {
   // if every arm has one within the bound and q is valid.
   bool continueLocally(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
                        const double* q_lm, JointVector<double>& q) const;
-  // An acquisition's result valid: each arm with a target, q's torso held,
-  // moved to its roomiest solution where that has more room (acquisition.cpp).
-  void roomiestArms(const Pose<double>* const* targets, JointVector<double>& q);
+  // An acquisition's result valid: where it starts (acquisition.cpp). Each
+  // arm with a target at its roomiest solution, q's torso held, where that
+  // has more room, and other torso poses where that start has little room
+  // (startRoom, hrik/solve/limit_room.h).
+  void acquisitionStart(const Pose<double>* const* targets, JointVector<double>& q);
+  // q's torso held: each arm with a target moved to its roomiest solution
+  // (where q's arms already reach their targets, `reached`: only where that
+  // has more room than q's own); false if an arm's target has none.
+  bool roomiestArms(const Pose<double>* const* targets, bool reached, JointVector<double>& q);
+
   // q's torso given: each arm's nearest solution within the bound into q.
   bool armsWithinBound(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
                        JointVector<double>& q) const;
@@ -137,6 +153,12 @@ class WholeBodySolver {
   ceres::TinySolver<SmallLm> lm_small_;
   ceres::TinySolver<LargeLm> lm_large_;
   SolveResult result_;
+  // The acquisition's other torso poses, and what bounds each one's room.
+  struct TorsoCandidate {
+    JointVector<double> q;
+    double bound;
+  };
+  std::array<TorsoCandidate, kMaxAcquisitionTorsos> torso_candidates_{};
 };
 
 }  // namespace hrik

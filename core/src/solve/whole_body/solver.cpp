@@ -130,7 +130,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
     r.q = best.q;
     r.criteria = best.criteria;
   }
-  if (q_previous == nullptr && acquire_ && options_.acquisition_levels > 0 && best.valid()) roomiestArms(targets, r.q);
+  if (q_previous == nullptr && acquire_ && options_.acquisition_levels > 0 && best.valid()) acquisitionStart(targets, r.q);
   r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances);
   if (q_previous != nullptr) r.step = largestStep(model_, r.q.data(), q_previous, continuity_);
   r.status = !r.report.valid ? SolveStatus::kNoValidSolution

@@ -49,6 +49,9 @@ whole_body:
   difference_step: 1.0e-7   # radians: differences where the rates do not apply (or everywhere)
   acquisition_levels: 8     # an acquisition: each arm, the torso as found, at its solution with the
                             # most room to the joint limits among 2^levels arm angles; 0: as found
+  acquisition_torsos: 8     # ... and where that start has little room (a joint within a tenth of
+                            # its range from a limit, an elbow nearly straight), up to this many
+                            # other torso poses with their arms at their roomiest; 0: none
 
 # Models that are a single S-R-S arm (lwr, iiwa14).
 arm:
