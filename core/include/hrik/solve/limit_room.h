@@ -1,10 +1,10 @@
 #pragma once
 // An arm's joint limits at a configuration, and how much room a
-// configuration leaves to them. The room is the
-// least share of any arm joint's range to its nearer limit, over the arms
-// with a target (armLimitRoom, hrik/srs/arm_acquisition.h, with each joint's
-// limits at q, a variable limit included). Where tracking starts or a hold
-// ends, a solution with more room runs into a limit later.
+// configuration leaves to them: the least share of any arm joint's range to
+// its nearer limit, over the arms with a target (armLimitRoom,
+// hrik/srs/arm_acquisition.h, with each joint's limits at q, a variable limit
+// included). Where tracking starts or a hold ends, a solution with more room
+// runs into a limit later.
 #include "hrik/math/pose.h"
 #include "hrik/model/model.h"
 #include "hrik/srs/arm_search.h"
