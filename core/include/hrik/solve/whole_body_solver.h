@@ -127,7 +127,6 @@ class WholeBodySolver {
   // (where q's arms already reach their targets, `reached`: only where that
   // has more room than q's own); false if an arm's target has none.
   bool roomiestArms(const Pose<double>* const* targets, bool reached, JointVector<double>& q);
-
   // q's torso given: each arm's nearest solution within the bound into q.
   bool armsWithinBound(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
                        JointVector<double>& q) const;

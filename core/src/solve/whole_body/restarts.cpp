@@ -22,9 +22,9 @@
 
 #include "hrik/solve/limit_room.h"
 #include "hrik/solve/whole_body_solver.h"
-#include "torso_sequence.h"
 #include "hrik/srs/analysis.h"
 #include "hrik/srs/arm_search.h"
+#include "torso_sequence.h"
 
 namespace hrik {
 
