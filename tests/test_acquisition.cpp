@@ -9,6 +9,7 @@
 #include "hrik/solve/solver.h"
 #include "hrik/solve/limit_room.h"
 #include "hrik/srs/arm_acquisition.h"
+#include "hrik/workloads/tracking_paths.h"
 #include "test_support.h"
 
 namespace hrik {
@@ -270,12 +271,9 @@ TEST(WholeBodyAcquisition, KeepsTheTorsoAndGivesEachArmAtLeastItsRoom) {
   const int n = 300;
   int valid = 0, roomier = 0;
   for (int i = 0; i < n; ++i) {
-    const JointVector<double> q = test::randomConfiguration(m, rng);
-    LinkFrames<double> f;
-    forwardKinematics(m, q.data(), f.data());
-    std::array<Pose<double>, kMaxArms> poses;
+    const std::array<Pose<double>, kMaxArms> poses = workloads::tcpPoses(m, test::randomConfiguration(m, rng));
     const Pose<double>* targets[kMaxArms] = {};
-    for (int a = 0; a < m.num_arms; ++a) poses[a] = f[m.arms[a].tcp_link], targets[a] = &poses[a];
+    for (int a = 0; a < m.num_arms; ++a) targets[a] = &poses[a];
     const JointVector<double> guess = test::randomConfiguration(m, rng);
     const SolveResult o = acquiring_off.solve(targets, guess.data());
     const SolveResult r = acquiring.solve(targets, guess.data());
@@ -296,6 +294,7 @@ TEST(WholeBodyAcquisition, KeepsTheTorsoAndGivesEachArmAtLeastItsRoom) {
     // budget: as without it.
     JointVector<double> nudged = r.q;
     for (int j = 0; j < m.num_joints; ++j) nudged[j] += 0.005 * (j % 2 ? 1 : -1);
+    LinkFrames<double> f;
     forwardKinematics(m, nudged.data(), f.data());
     std::array<Pose<double>, kMaxArms> next_poses;
     const Pose<double>* next[kMaxArms] = {};
@@ -337,12 +336,9 @@ TEST(WholeBodyAcquisition, TriesOtherTorsosWhereTheStartHasLittleRoom) {
   const int n = 300;
   int little = 0, moved = 0;
   for (int i = 0; i < n; ++i) {
-    const JointVector<double> q = test::randomConfiguration(m, rng);
-    LinkFrames<double> f;
-    forwardKinematics(m, q.data(), f.data());
-    std::array<Pose<double>, kMaxArms> poses;
+    const std::array<Pose<double>, kMaxArms> poses = workloads::tcpPoses(m, test::randomConfiguration(m, rng));
     const Pose<double>* targets[kMaxArms] = {};
-    for (int a = 0; a < m.num_arms; ++a) poses[a] = f[m.arms[a].tcp_link], targets[a] = &poses[a];
+    for (int a = 0; a < m.num_arms; ++a) targets[a] = &poses[a];
     const JointVector<double> guess = test::randomConfiguration(m, rng);
     const SolveResult k = kept.solve(targets, guess.data());
     const SolveResult r = acquiring.solve(targets, guess.data());
