@@ -181,8 +181,21 @@ void JointInterpolator::blendCoupled(const JointVector<double>& brake_v, double 
     }
   }
   // The braking step continues the sequence the last tick verified.
+  if (!safe)
+    for (int j = 0; j < model_.num_joints; ++j)
+      if (coupled_[j]) blended[j] = brake_v[j];
+  // Then each coupled joint on its own at its wanted velocity, where that
+  // keeps the sequence safe: a joint that no limit holds back (one driving
+  // only a passive joint far from its limits) is not slowed with those
+  // that a limit does.
+  for (int j = 0; j < model_.num_joints; ++j) {
+    if (!coupled_[j] || model_.joints[j].passive || blended[j] == (*v_next)[j]) continue;
+    const double held = blended[j];
+    blended[j] = (*v_next)[j];
+    if (!coupledSequenceSafe(blended, dt)) blended[j] = held;
+  }
   for (int j = 0; j < model_.num_joints; ++j)
-    if (coupled_[j]) (*v_next)[j] = safe ? blended[j] : brake_v[j];
+    if (coupled_[j]) (*v_next)[j] = blended[j];
 }
 
 void JointInterpolator::step(double dt) {

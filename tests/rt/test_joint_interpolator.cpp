@@ -336,6 +336,45 @@ TEST(InterpolatorJustin, VariableLimitIsKeptWhileItsSourceMoves) {
   }
 }
 
+// Goals that slide torso_1 and torso_2 along torso_2's variable limit (its
+// upper bound over torso_1, toward torso_1's own limit) while torso_3 moves
+// on its own at half its velocity limit. Braking each on its own would take
+// torso_2 off that limit, so at some ticks their steps are blended toward
+// braking; torso_3, tied to them only through the passive torso_4 far from
+// its limits, is not slowed with them: after its start from rest it stays
+// on its path (it lagged by 0.2 rad when every coupled joint was blended
+// alike).
+TEST(InterpolatorJustin, ALimitHoldingSomeCoupledJointsBackDoesNotSlowTheOthers) {
+  const auto m = test::loadShipped("justin");
+  const InterpolatorOptions o;
+  const int t1 = m->findJoint("torso_1"), t2 = m->findJoint("torso_2"), t3 = m->findJoint("torso_3");
+  const double period = 0.01;
+  const auto goalAt = [&](double t) {
+    JointVector<double> g{};
+    g[t1] = std::max(-2.9 - 0.2 * t, -2.99);
+    g[t2] = 0.0;
+    g[t2] = jointLimits(*m, t2, g.data()).upper;  // on the bound
+    g[t3] = -1.6 + 0.5 * t;
+    applyPassiveCouplings(*m, g.data());
+    return g;
+  };
+  JointInterpolator ip(*m, o);
+  ASSERT_TRUE(ip.reset(goalAt(0).data()));
+  TickChecker check(*m, ip, o);
+  double worst = 0;
+  long tick = 0;
+  for (int k = 1; k <= 200; ++k) {
+    ASSERT_TRUE(ip.followGoal(goalAt(k * period).data(), period));
+    for (int i = 0; i < 10; ++i, ++tick) {
+      ip.step(kDt);
+      check.check(tick);
+      if (HasFatalFailure()) return;
+      if (tick >= 500) worst = std::max(worst, std::abs(ip.position()[t3] - goalAt((tick + 1) * kDt)[t3]));
+    }
+  }
+  EXPECT_LT(worst, 1e-3);
+}
+
 // Tracking: goals 10 ms apart along smooth paths (every kind, joints at up
 // to 0.5 rad/s, dwelling at limits), each given by followGoal a period
 // before the path gets there. Every tick keeps every limit, and the command

@@ -19,8 +19,10 @@
 //   within every limit, passive velocities included, simulated tick by tick
 //   in the same arithmetic as the real steps. Otherwise the step is blended
 //   toward that braking step, which is always safe: it is the verified
-//   sequence of the tick before. So limits never need a step to be cut, and
-//   acceleration never jumps.
+//   sequence of the tick before; then each coupled joint is tried on its own
+//   at its wanted velocity, so a limit that holds some of them back does not
+//   slow the rest. So limits never need a step to be cut, and acceleration
+//   never jumps.
 // - The acceleration limit of a joint that drives passive joints is divided by
 //   the sum of |coefficients| of its coupling, so the passive joint's own
 //   acceleration is within the limit too.
@@ -96,7 +98,8 @@ class JointInterpolator {
   bool coupledSequenceSafe(const JointVector<double>& v, double dt) const;
   void commit(const JointVector<double>& q_next, const JointVector<double>& v, double dt);
   // The coupled joints' velocities v_next, blended toward their braking
-  // velocities until the braking sequence after them is safe.
+  // velocities until the braking sequence after them is safe, then each
+  // raised back on its own where that stays safe.
   void blendCoupled(const JointVector<double>& brake_v, double dt, JointVector<double>* v_next) const;
 
   const Model& model_;
