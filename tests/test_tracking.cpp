@@ -346,6 +346,38 @@ TEST(WholeBodyTracking, KeepsAJointThePathDrivesOntoItsLimitOff) {
       });
 }
 
+// The torso next to torso_2's variable limit (its upper bound over
+// torso_1), the targets moved as sliding along it needs (a fifth of the
+// step bound), and the solve started from the motion continued, which
+// crosses the limit by up to a step bound. Started beyond it, LM walked back
+// steeply: a whole step bound at every push, a sawtooth along the limit
+// over a path. Started on it, the step is what the targets need.
+TEST(WholeBodyTracking, AContinuedMotionAcrossATorsoLimitCostsNoStep) {
+  auto m = test::loadShipped("justin");
+  Solver solver(*m);
+  ASSERT_TRUE(solver.valid());
+  const int t1 = m->findJoint("torso_1"), t2 = m->findJoint("torso_2");
+  const auto nextToTheLimit = [&](double torso_1, double push) {
+    JointVector<double> q = bentMiddle(*m);
+    q[t1] = torso_1;
+    q[t2] = jointLimits(*m, t2, q.data()).upper - 0.0005 + push;
+    applyPassiveCouplings(*m, q.data());
+    return q;
+  };
+  const JointVector<double> previous = nextToTheLimit(-2.9, 0.0), next = nextToTheLimit(-2.902, 0.0);
+  const auto from = workloads::tcpPoses(*m, previous), to = workloads::tcpPoses(*m, next);
+  std::array<const Pose<double>*, kMaxArms> t{}, p{};
+  for (int a = 0; a < m->num_arms; ++a) t[a] = &to[a], p[a] = &from[a];
+  for (double push : {0.001, 0.002, 0.005, 0.01}) {
+    SCOPED_TRACE(push);
+    const JointVector<double> q_init = nextToTheLimit(-2.902, push);
+    ASSERT_GT(limitViolation(*m, q_init.data()), 0.0);  // beyond the limit
+    const SolveResult& r = solver.solve(t.data(), q_init.data(), previous.data(), p.data());
+    EXPECT_EQ(r.status, SolveStatus::kSolved);
+    EXPECT_LT(r.step, 0.5);  // measured: 0.21; 1.0 when started beyond the limit
+  }
+}
+
 TEST(TrackingPaths, AKindListNamesEveryKindInOrder) {
   std::vector<workloads::PathKind> kinds;
   std::string error;

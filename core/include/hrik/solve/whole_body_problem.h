@@ -82,6 +82,8 @@ class WholeBodyProblem {
   bool wristBeyondEveryTorsoPose() const;
 
  private:
+  // prepare()'s held torso joints moved into their limits (a tracking solve).
+  void clampTorsoIntoLimits();
   // Evaluation (evaluation.cpp). Whether every active arm reached its TCP
   // and every joint is within its limits.
   struct Outcome {

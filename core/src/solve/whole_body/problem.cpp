@@ -43,11 +43,28 @@ bool WholeBodyProblem::configure(const Model& m, const Setup& setup, const Crite
   return s.layout.size() <= kMaxBodyResiduals;
 }
 
+void WholeBodyProblem::clampTorsoIntoLimits() {
+  // The motion continued (a tracking q_init) may cross a torso limit that the
+  // last command was next to; LM started beyond it walks back steeply, a
+  // whole step bound, and the torso then saws along the limit. Started on
+  // it, LM slides along it. Twice: a variable limit reads a joint the first
+  // pass may have moved.
+  const Model& m = *structure_.model;
+  JointVector<double>& q = data_.held;
+  for (int pass = 0; pass < 2; ++pass)
+    for (int i = 0; i < structure_.num_torso; ++i) {
+      const int j = structure_.torso_joint[i];
+      const JointRange r = jointLimits(m, j, q.data());
+      q[j] = std::min(std::max(q[j], r.lower), r.upper);
+    }
+}
+
 void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double* q_init, const double* q_previous,
                                const Pose<double>* const* previous_targets, double* x) {
   const Model& m = *structure_.model;
   whole_body::SolveData& d = data_;
   for (int j = 0; j < m.num_joints; ++j) d.held[j] = q_init[j];
+  if (q_previous != nullptr) clampTorsoIntoLimits();
   applyPassiveCouplings(m, d.held.data());
   for (int j = 0; j < m.num_joints; ++j) d.reference[j] = q_previous ? q_previous[j] : d.held[j];
   d.motion_weight = motionWeight(structure_.criteria, targets, previous_targets, m.num_arms);
