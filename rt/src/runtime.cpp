@@ -67,6 +67,13 @@ void Runtime::start(std::vector<std::string>* report) {
     report->push_back(loop_ready_.load() ? loop_report_ : "hrik-loop: no start-up report before the first cycle");
     report->push_back(ik_ready_.load() ? ik_report_ : "hrik-ik: no start-up report before the first cycle");
   }
+  // The threads' stacks are mapped and touched: what is mapped later (the
+  // LCM library's buffers, sized by what senders claim) is locked only as
+  // it is used.
+  if (memory_locked_) {
+    const std::string line = lockFutureMemoryOnFault();
+    if (report) report->push_back(line);
+  }
 }
 
 void Runtime::stop() {

@@ -2,13 +2,17 @@
 // Runs inside a private network namespace (tools/in_private_network.sh, as
 // CTest starts it): nothing leaves loopback. Checks that targets are
 // answered, the commanded joints reach the targets through FK, each kind of
-// bad input is counted and survived with the command held, the first
+// bad input is counted and survived with the command held, LCM fragment
+// headers claiming huge messages cost no memory, the first
 // target is acquired as a flagged move and a jump is reported as a
 // reconfiguration (held, or moved to flagged), the watchdog holds when the
 // sender is killed, and SIGTERM shuts down cleanly.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -143,13 +147,15 @@ class DaemonOverLcm : public ::testing::Test {
     // Up when it publishes statistics.
     listener.nextStats();
   }
-  // Replaces the daemon with one started with `extra` options.
-  void restartDaemon(const std::vector<std::string>& extra) {
+  // Replaces the daemon with one started with `extra` options (and its memory
+  // locked, as a production daemon's is, where lock_memory says so).
+  void restartDaemon(const std::vector<std::string>& extra, bool lock_memory = false) {
     kill(daemon, SIGKILL);
     waitpid(daemon, nullptr, 0);
     std::vector<std::string> args = {HRIKD, "--model", test::modelPath("justin"), "--lcm-url", kUrl, "--print-period",
-                                      "0", "--loop-priority", "0", "--ik-priority", "0", "--no-mlock", "--watchdog-ms",
+                                      "0", "--loop-priority", "0", "--ik-priority", "0", "--watchdog-ms",
                                       "300", "--stale-ms", "500"};
+    if (!lock_memory) args.push_back("--no-mlock");
     args.insert(args.end(), extra.begin(), extra.end());
     daemon = spawn(args, out_file);
     listener.nextStats();
@@ -405,6 +411,76 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
     for (int j = 0; j < c.num_joints; ++j) ASSERT_EQ(c.joint_position[j], held.joint_position[j]);
   EXPECT_EQ(cs.back().target_seq, far.seq);
   EXPECT_EQ(cs.back().status, hrik_lcm::joint_command_t::STATUS_UNREACHABLE);
+  EXPECT_EQ(waitpid(daemon, nullptr, WNOHANG), 0) << "the daemon died";
+}
+
+// The daemon's resident memory (kB), from /proc.
+long residentKb(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+// The first fragment of an LCM message (LC03) that claims `size` bytes on
+// the targets channel, sent to the group from a socket of its own: the rest
+// never comes.
+void sendFirstFragment(std::uint32_t seqno, std::uint32_t size) {
+  std::vector<unsigned char> b;
+  const auto put32 = [&](std::uint32_t v) {
+    for (int s = 24; s >= 0; s -= 8) b.push_back(static_cast<unsigned char>(v >> s));
+  };
+  put32(0x4c433033), put32(seqno), put32(size), put32(0);  // magic, seqno, size, offset
+  b.insert(b.end(), {0, 0, 0, 3});                         // fragment 0 of 3
+  const std::string channel = "HRIK_TCP_TARGETS";
+  b.insert(b.end(), channel.begin(), channel.end());
+  b.push_back(0);
+  b.insert(b.end(), 50, 0xab);
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  const unsigned char ttl = 0, loop = 1;
+  setsockopt(fd, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+  setsockopt(fd, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof loop);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(7667);
+  inet_pton(AF_INET, "239.255.76.67", &to.sin_addr);
+  EXPECT_EQ(sendto(fd, b.data(), b.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to),
+            static_cast<ssize_t>(b.size()));
+  close(fd);
+}
+
+// First fragments that claim 100 MiB messages, a few a second, while a
+// sender streams valid targets, to a daemon whose memory is locked. The LCM
+// library allocates a buffer of the claimed size for each; locked in full at
+// once, each was made resident (100 MiB) and stalled the LCM thread for
+// 60-100 ms, and valid targets went stale. Later mappings are locked only as
+// they are touched: the daemon's resident memory stays, and no valid target
+// goes stale.
+TEST_F(DaemonOverLcm, FragmentsClaimingHugeMessagesCostNoMemoryAndStaleNoTarget) {
+  restartDaemon({}, true);
+  {
+    std::ifstream out(out_file);
+    const std::string text((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
+    if (text.find("memory: locked (mlockall)") == std::string::npos)
+      GTEST_SKIP() << "memory could not be locked here (needs CAP_IPC_LOCK): nothing to check";
+  }
+  const rt::TrayDemo demo(*model);
+  Pose<double> poses[kMaxArms];
+  demo.targetsAt(0.0, poses);
+  lcm::LCM& lcm = listener.lcm();
+  std::int64_t seq = 0;
+  stream(lcm, seq, poses, 1.0);
+  const long rss_before = residentKb(daemon);
+  const std::int64_t stale_before = listener.counterAfterNextStats("stale");
+  for (std::uint32_t k = 0; k < 10; ++k) {
+    sendFirstFragment(7000 + k, 100u << 20);
+    stream(lcm, seq, poses, 0.1);
+  }
+  stream(lcm, seq, poses, 0.5);
+  const long rss_after = residentKb(daemon);
+  EXPECT_LT(rss_after - rss_before, 20 * 1024) << "kB resident: " << rss_before << " -> " << rss_after;
+  EXPECT_EQ(listener.counterAfterNextStats("stale"), stale_before);
   EXPECT_EQ(waitpid(daemon, nullptr, WNOHANG), 0) << "the daemon died";
 }
 

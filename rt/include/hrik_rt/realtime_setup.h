@@ -22,5 +22,10 @@ void prefaultStack();
 
 // mlockall(MCL_CURRENT | MCL_FUTURE); returns a line saying whether it worked.
 std::string lockMemory(bool* locked);
+// Once start-up is done (everything the real-time threads use is mapped and
+// locked): later mappings are locked only as their pages are touched
+// (MCL_FUTURE | MCL_ONFAULT); what is locked stays locked. Returns a line
+// saying whether it worked.
+std::string lockFutureMemoryOnFault();
 
 }  // namespace hrik::rt
