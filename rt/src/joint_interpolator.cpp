@@ -80,6 +80,7 @@ bool JointInterpolator::setGoal(const double* q) {
   std::copy(q, q + model_.num_joints, goal_.begin());
   braking_ = false;
   following_ = false;
+  chasing_ = false;
   return true;
 }
 
@@ -101,6 +102,7 @@ bool JointInterpolator::followGoal(const double* q, double period) {
   sv_ = s.v0;
   goal_ = s.p1;
   braking_ = false;
+  chasing_ = false;
   following_ = s.duration > 0;
   return true;
 }
@@ -120,6 +122,19 @@ void JointInterpolator::setpointAt(double t, JointVector<double>* p, JointVector
 void JointInterpolator::brake() {
   braking_ = true;
   following_ = false;
+  chasing_ = false;
+}
+
+bool JointInterpolator::chaseGoal(const double* q, const double* v, double period) {
+  for (int j = 0; j < model_.num_joints; ++j)
+    if (!std::isfinite(q[j]) || !std::isfinite(v[j])) return false;
+  std::copy(q, q + model_.num_joints, goal_.begin());
+  std::copy(v, v + model_.num_joints, chase_v_.begin());
+  chase_duration_ = std::max(period, 0.0), chase_t_ = 0;
+  braking_ = false;
+  following_ = false;
+  chasing_ = true;
+  return true;
 }
 
 bool JointInterpolator::atRest() const {
@@ -218,10 +233,24 @@ void JointInterpolator::step(double dt) {
     // command, which may lag it.
     if (segment_.t >= segment_.duration + 0.5 * dt) following_ = false;
   }
+  if (chasing_) {
+    chase_t_ += dt;
+    // Arrived (as a followed segment, not on the tick rounding picks): q is
+    // approached as by setGoal and reached exactly.
+    if (chase_t_ >= chase_duration_ + 0.5 * dt) chasing_ = false;
+  }
   if (braking_) {
     v_next = brake_v;
-  } else if (following_) {
-    setpointAt(segment_.t, &sp_, &sv_);
+  } else if (following_ || chasing_) {
+    if (following_) {
+      setpointAt(segment_.t, &sp_, &sv_);
+    } else {
+      const double left = std::max(0.0, chase_duration_ - chase_t_);
+      for (int j = 0; j < m.num_joints; ++j) {
+        sp_[j] = goal_[j] - chase_v_[j] * left;
+        sv_[j] = left > 0.0 ? chase_v_[j] : 0.0;
+      }
+    }
     for (int j = 0; j < m.num_joints; ++j) {
       if (m.joints[j].passive) continue;
       const Joint& jt = m.joints[j];

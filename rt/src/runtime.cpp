@@ -296,6 +296,20 @@ void Runtime::takeGoal(const IkOutput& out) {
         }
         return;
       }
+      // Not near enough to merge: the flagged move goes on toward the new
+      // goal alongside the goals' own motion (the last goal to this one over
+      // a period), not stopping at each of them. After a watchdog stop it
+      // starts afresh, point to point.
+      if (!stopped_) {
+        const double period = ik_period_ns_ * 1e-9;
+        JointVector<double> v{};
+        for (int j = 0; j < model_.num_joints; ++j) v[j] = (out.q[j] - interpolator_.goal()[j]) / period;
+        interpolator_.chaseGoal(out.q.data(), v.data(), period);
+        reconfiguring_ = true;
+        near_miss_ = false;
+        in_step_ticks_ = 0;
+        return;
+      }
       [[fallthrough]];
     case GoalChange::kMove:
       interpolator_.setGoal(out.q.data());

@@ -116,11 +116,19 @@ TEST_P(Interpolator, LongRandomRunsKeepEveryLimitAtEveryTick) {
   int brakes = 0;
   for (int goal = 0; tick < 200000; ++goal) {
     JointVector<double> g;
-    if (goal % 7 == 6) {  // a stream of followGoal steps near the command
+    if (goal % 7 == 6) {  // a stream of followGoal (or chaseGoal) steps near the command
       const int n = std::uniform_int_distribution<int>(1, 60)(rng);
+      const bool chase = goal % 14 == 13;
       for (int k = 0; k < n && tick < 200000; ++k) {
         const JointVector<double> next = nearbyValid(*m, k == 0 ? ip.position() : ip.goal(), 0.03, rng);
-        ASSERT_TRUE(ip.followGoal(next.data(), 0.01));
+        if (chase) {  // the goals' velocity, or at times a wild one
+          const double scale = std::uniform_int_distribution<int>(0, 4)(rng) == 0 ? 300.0 : 1.0;
+          JointVector<double> v{};
+          for (int j = 0; j < m->num_joints; ++j) v[j] = scale * (next[j] - ip.goal()[j]) / 0.01;
+          ASSERT_TRUE(ip.chaseGoal(next.data(), v.data(), 0.01));
+        } else {
+          ASSERT_TRUE(ip.followGoal(next.data(), 0.01));
+        }
         for (int i = 0; i < 10; ++i, ++tick) {
           ip.step(kDt);
           check.check(tick);
@@ -239,6 +247,11 @@ TEST_P(Interpolator, NonFiniteGoalIsRefusedAndTheCommandHolds) {
   EXPECT_FALSE(ip.setGoal(bad.data()));
   bad[1] = INFINITY;
   EXPECT_FALSE(ip.setGoal(bad.data()));
+  EXPECT_FALSE(ip.followGoal(bad.data(), 0.01));
+  EXPECT_FALSE(ip.chaseGoal(bad.data(), JointVector<double>{}.data(), 0.01));
+  JointVector<double> bad_velocity{};
+  bad_velocity[1] = std::nan("");
+  EXPECT_FALSE(ip.chaseGoal(goal.data(), bad_velocity.data(), 0.01));
   EXPECT_EQ(ip.goal(), goal);
   ip.step(kDt);
   for (int j = 0; j < m->num_joints; ++j) EXPECT_TRUE(std::isfinite(ip.position()[j]));
@@ -468,6 +481,65 @@ TEST_P(Interpolator, CatchesUpWithMovingGoalsWithoutSwingingAboutThem) {
     EXPECT_LT(ahead_most[j], 0.01 * step) << "joint " << j << " passed the goals";
     EXPECT_LT(std::abs(ip.position()[j] - last[j]), 0.01 * step) << "joint " << j;
   }
+}
+
+// A move onto goals that move: the command at rest, goals 0.2 rad ahead on
+// every arm joint and moving on at half its velocity limit, a new one every
+// 10 ms. Given each by setGoal, the command brakes toward each goal and
+// speeds up again when the next comes; by chaseGoal (with the goals' own
+// velocity), it comes alongside them: within a hundredth of a step of
+// their line, at their speed, to stay, and sooner; every tick within every
+// limit either way.
+TEST_P(Interpolator, ChasingMovingGoalsComesAlongsideThemSoonerThanStoppingAtEach) {
+  const auto m = test::loadShipped(GetParam());
+  const InterpolatorOptions o;
+  const double period = 0.01;
+  std::mt19937_64 rng(11);
+  const JointVector<double> start = validConfiguration(*m, rng);
+  JointVector<double> speed{}, ahead{};
+  JointInterpolator probe(*m, o);
+  for (int a = 0; a < m->num_arms; ++a)
+    for (int k = 0; k < kArmJoints; ++k) {
+      const int j = m->arms[a].joint[k];
+      const double sign = start[j] < 0.5 * (m->joints[j].lower + m->joints[j].upper) ? 1.0 : -1.0;
+      speed[j] = 0.5 * sign * probe.velocityLimit(j);
+      ahead[j] = 0.2 * sign;
+    }
+  const auto goalAt = [&](double t) {
+    JointVector<double> g = start;
+    for (int j = 0; j < m->num_joints; ++j) g[j] += ahead[j] + speed[j] * t;
+    return g;
+  };
+  // The tick from which every moving joint stays alongside the goals' line.
+  const auto alongsideFrom = [&](bool chase) {
+    JointInterpolator ip(*m, o);
+    EXPECT_TRUE(ip.reset(start.data()));
+    TickChecker check(*m, ip, o);
+    long tick = 0, from = -1;
+    for (int k = 1; k <= 100; ++k) {
+      const JointVector<double> g = goalAt(k * period);
+      EXPECT_TRUE(chase ? ip.chaseGoal(g.data(), speed.data(), period) : ip.setGoal(g.data()));
+      for (int i = 0; i < 10; ++i, ++tick) {
+        ip.step(kDt);
+        check.check(tick);
+        if (::testing::Test::HasFatalFailure()) return -2L;
+        const JointVector<double> line = goalAt((tick + 1) * kDt);
+        bool alongside = true;
+        for (int j = 0; j < m->num_joints; ++j) {
+          if (speed[j] == 0.0) continue;
+          const double tolerance = 0.01 * ip.velocityLimit(j) * period;
+          alongside = alongside && std::abs(ip.position()[j] - line[j]) <= tolerance &&
+                      std::abs(ip.velocity()[j] - speed[j]) * period <= tolerance;
+        }
+        if (!alongside) from = -1;
+        else if (from < 0) from = tick;
+      }
+    }
+    return from;
+  };
+  const long stopping = alongsideFrom(false), chasing = alongsideFrom(true);  // measured: never; 536-674
+  ASSERT_GE(chasing, 0) << "the chase never came alongside for good";
+  EXPECT_TRUE(stopping < 0 || chasing < stopping) << "setGoal " << stopping << ", chaseGoal " << chasing;
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, Interpolator, ::testing::Values("justin", "lwr", "iiwa14"));

@@ -26,6 +26,8 @@
 // - The acceleration limit of a joint that drives passive joints is divided by
 //   the sum of |coefficients| of its coupling, so the passive joint's own
 //   acceleration is within the limit too.
+// - chaseGoal(): as setGoal, toward a goal that moves; each active joint as
+//   followGoal's below, relative to the moving point, until it arrives.
 // - brake(): every joint decelerates at its limit to rest, then holds there
 //   (the goal becomes the rest position) until the next setGoal.
 // - followGoal(): tracking. The goal continues the ones before it (an IK
@@ -68,6 +70,15 @@ class JointInterpolator {
   bool followGoal(const double* q, double period);
   // Decelerate every joint to rest within its acceleration limit, then hold.
   void brake();
+  // As setGoal, but the goal moves: it is where goals moving at v (rad/s,
+  // every joint) arrive `period` seconds from now. The command approaches
+  // that moving point (q - v (period - t) at time t) as followGoal's command
+  // approaches its setpoint, at the point's velocity plus the approach to
+  // what is left of the gap, never passing it; once the point has arrived
+  // it reaches q as setGoal does. A move onto goals that move comes
+  // alongside them rather than stopping at each. False (goal unchanged)
+  // when q or v has a non-finite value.
+  bool chaseGoal(const double* q, const double* v, double period);
   // One cycle of dt seconds (the same dt every call).
   void step(double dt);
 
@@ -80,7 +91,10 @@ class JointInterpolator {
   bool braking() const { return braking_; }
   // A followGoal() segment is being played.
   bool following() const { return following_; }
-  // Where that segment's setpoint is (valid while following()).
+  // A chaseGoal() point is being approached.
+  bool chasing() const { return chasing_; }
+  // Where that segment's setpoint, or that point, is (valid while following()
+  // or chasing()).
   const JointVector<double>& setpoint() const { return sp_; }
   const JointVector<double>& setpointVelocity() const { return sv_; }
   // Every joint at rest (the last step moved nothing).
@@ -117,6 +131,10 @@ class JointInterpolator {
   void setpointAt(double t, JointVector<double>* p, JointVector<double>* v) const;
   Segment segment_;
   bool following_ = false;
+  // The chaseGoal() point: at goal_ - chase_v_ (chase_duration_ - chase_t_).
+  bool chasing_ = false;
+  JointVector<double> chase_v_{};
+  double chase_duration_ = 0, chase_t_ = 0;
   JointVector<double> sp_{}, sv_{};
   int max_brake_ticks_ = 0;  // bound of the braking simulation, set on the first step
   double dt_ = 0;
