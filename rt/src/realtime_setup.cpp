@@ -50,8 +50,8 @@ std::string lockFutureMemoryOnFault() {
   // Mappings made from here on are locked page by page as they are touched,
   // not all at once: a mapping nobody touches costs nothing. Without this a
   // sender's LCM fragment header claiming hundreds of MiB made the LCM
-  // library's buffer for it lock and zero that much memory at once, stalling
-  // the LCM thread for 60-100 ms a packet.
+  // library's buffer for it fault in and lock that much memory at once,
+  // stalling the LCM thread for 60-100 ms a packet.
   if (mlockall(MCL_FUTURE | MCL_ONFAULT) == 0) return "memory: later mappings locked as they are touched";
   return std::string("memory: later mappings stay locked in full (MCL_ONFAULT NOT granted: ") + std::strerror(errno) +
          ")";

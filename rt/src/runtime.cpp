@@ -300,25 +300,27 @@ void Runtime::takeGoal(const IkOutput& out) {
       // goal alongside the goals' own motion (the last goal to this one over
       // a period), not stopping at each of them. After a watchdog stop it
       // starts afresh, point to point.
-      if (!stopped_) {
-        const double period = ik_period_ns_ * 1e-9;
-        JointVector<double> v{};
-        for (int j = 0; j < model_.num_joints; ++j) v[j] = (out.q[j] - interpolator_.goal()[j]) / period;
-        interpolator_.chaseGoal(out.q.data(), v.data(), period);
-        reconfiguring_ = true;
-        near_miss_ = false;
-        in_step_ticks_ = 0;
-        return;
-      }
-      [[fallthrough]];
+      moveTo(out.q, !stopped_);
+      return;
     case GoalChange::kMove:
-      interpolator_.setGoal(out.q.data());
-      reconfiguring_ = true;
-      near_miss_ = false;
-      in_step_ticks_ = 0;
-      stopped_ = false;
+      moveTo(out.q, false);
       return;
   }
+}
+
+void Runtime::moveTo(const JointVector<double>& goal, bool chase) {
+  if (chase) {
+    const double period = ik_period_ns_ * 1e-9;
+    JointVector<double> v{};
+    for (int j = 0; j < model_.num_joints; ++j) v[j] = (goal[j] - interpolator_.goal()[j]) / period;
+    interpolator_.chaseGoal(goal.data(), v.data(), period);
+  } else {
+    interpolator_.setGoal(goal.data());
+  }
+  reconfiguring_ = true;
+  near_miss_ = false;
+  in_step_ticks_ = 0;
+  stopped_ = false;
 }
 
 }  // namespace hrik::rt

@@ -110,6 +110,9 @@ class Runtime {
   void ikCycle(std::int64_t woke_ns, const Deadline& deadline);
   // The loop takes an IK result's goal (GoalChange).
   void takeGoal(const IkOutput& out);
+  // A flagged move to goal: point to point, or chasing it where it continues
+  // the last goal (the goals move on: JointInterpolator::chaseGoal).
+  void moveTo(const JointVector<double>& goal, bool chase);
   // Whether a flagged move can end in following `goal` (runtime.cpp).
   bool canMerge(const JointVector<double>& goal) const;
   // During a flagged move, while a segment plays: whether the command is in step with it.
