@@ -414,6 +414,21 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
   EXPECT_EQ(waitpid(daemon, nullptr, WNOHANG), 0) << "the daemon died";
 }
 
+// Whether the daemon's resident memory says what its own code maps: under
+// AddressSanitizer (built alike with this test) the allocator's shadow of
+// every claimed buffer is resident too.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kResidentMemoryIsTheDaemons = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kResidentMemoryIsTheDaemons = false;
+#else
+constexpr bool kResidentMemoryIsTheDaemons = true;
+#endif
+#else
+constexpr bool kResidentMemoryIsTheDaemons = true;
+#endif
+
 // The daemon's resident memory (kB), from /proc.
 long residentKb(pid_t pid) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");
@@ -479,7 +494,9 @@ TEST_F(DaemonOverLcm, FragmentsClaimingHugeMessagesCostNoMemoryAndStaleNoTarget)
   }
   stream(lcm, seq, poses, 0.5);
   const long rss_after = residentKb(daemon);
-  EXPECT_LT(rss_after - rss_before, 20 * 1024) << "kB resident: " << rss_before << " -> " << rss_after;
+  if (kResidentMemoryIsTheDaemons) {
+    EXPECT_LT(rss_after - rss_before, 20 * 1024) << "kB resident: " << rss_before << " -> " << rss_after;
+  }
   EXPECT_EQ(listener.counterAfterNextStats("stale"), stale_before);
   EXPECT_EQ(waitpid(daemon, nullptr, WNOHANG), 0) << "the daemon died";
 }
@@ -517,7 +534,9 @@ void DaemonOverLcm::burst(bool small_buffer) {
     auto t = targets(seq, poses);  // fresh stamps: none is stale when it leaves
     lcm.publish("HRIK_TCP_TARGETS", &t);
   }
-  if (small_buffer) ASSERT_EQ(kill(daemon, SIGCONT), 0);
+  if (small_buffer) {
+    ASSERT_EQ(kill(daemon, SIGCONT), 0);
+  }
   usleep(500000);
   auto last = targets(kBurst, poses);
   lcm.publish("HRIK_TCP_TARGETS", &last);
