@@ -99,6 +99,18 @@ JointVector<double> goalAtLimits(const Model& m, std::mt19937_64& rng, bool beyo
   return g;
 }
 
+// For each arm joint of q, +1 where the middle of its range lies above it,
+// else -1: the way it has the more room (0 for every other joint).
+JointVector<double> awayFromNearerLimit(const Model& m, const JointVector<double>& q) {
+  JointVector<double> sign{};
+  for (int a = 0; a < m.num_arms; ++a)
+    for (int k = 0; k < kArmJoints; ++k) {
+      const int j = m.arms[a].joint[k];
+      sign[j] = q[j] < 0.5 * (m.joints[j].lower + m.joints[j].upper) ? 1.0 : -1.0;
+    }
+  return sign;
+}
+
 class Interpolator : public ::testing::TestWithParam<const char*> {};
 
 using test::validConfiguration;
@@ -444,13 +456,9 @@ TEST_P(Interpolator, CatchesUpWithMovingGoalsWithoutSwingingAboutThem) {
   TickChecker check(*m, ip, o);
   // Every arm joint (none is coupled to another) away from its nearer
   // limit; the line stays within the limits for the test's second.
+  const JointVector<double> sign = awayFromNearerLimit(*m, start);
   JointVector<double> speed{};
-  for (int a = 0; a < m->num_arms; ++a)
-    for (int k = 0; k < kArmJoints; ++k) {
-      const int j = m->arms[a].joint[k];
-      const bool up = start[j] < 0.5 * (m->joints[j].lower + m->joints[j].upper);
-      speed[j] = (up ? 0.5 : -0.5) * ip.velocityLimit(j);
-    }
+  for (int j = 0; j < m->num_joints; ++j) speed[j] = 0.5 * sign[j] * ip.velocityLimit(j);
   const auto goalAt = [&](double t) {
     JointVector<double> g = start;
     for (int j = 0; j < m->num_joints; ++j) g[j] += speed[j] * t;
@@ -498,13 +506,8 @@ TEST_P(Interpolator, ChasingMovingGoalsComesAlongsideThemSoonerThanStoppingAtEac
   const JointVector<double> start = validConfiguration(*m, rng);
   JointVector<double> speed{}, ahead{};
   JointInterpolator probe(*m, o);
-  for (int a = 0; a < m->num_arms; ++a)
-    for (int k = 0; k < kArmJoints; ++k) {
-      const int j = m->arms[a].joint[k];
-      const double sign = start[j] < 0.5 * (m->joints[j].lower + m->joints[j].upper) ? 1.0 : -1.0;
-      speed[j] = 0.5 * sign * probe.velocityLimit(j);
-      ahead[j] = 0.2 * sign;
-    }
+  const JointVector<double> sign = awayFromNearerLimit(*m, start);
+  for (int j = 0; j < m->num_joints; ++j) speed[j] = 0.5 * sign[j] * probe.velocityLimit(j), ahead[j] = 0.2 * sign[j];
   const auto goalAt = [&](double t) {
     JointVector<double> g = start;
     for (int j = 0; j < m->num_joints; ++j) g[j] += ahead[j] + speed[j] * t;
