@@ -20,6 +20,7 @@ add_library(hrik_core
   src/solve/whole_body/difference_jacobian.cpp
   src/solve/whole_body/restarts.cpp
   src/solve/whole_body/torso_feasibility.cpp
+  src/solve/whole_body/limit_restoration.cpp
   src/solve/whole_body/continuation.cpp
   src/solve/whole_body/acquisition.cpp
   src/solve/whole_body/solver.cpp

@@ -19,6 +19,7 @@ add_executable(hrik_tests
   test_arm_ik.cpp
   test_whole_body.cpp
   test_whole_body_skewed.cpp
+  test_whole_body_limit_restoration.cpp
   test_hard_targets.cpp
   test_nonlinear.cpp
   test_validity.cpp

@@ -14,6 +14,7 @@
 #include "hrik/solve/arm_ik.h"
 #include "hrik/model/jacobian.h"
 #include "hrik/solve/nonlinear_solver.h"
+#include "hrik/solve/whole_body_problem.h"
 #include "hrik/solve/whole_body_solver.h"
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/solver.h"
@@ -153,6 +154,37 @@ TEST(NoAllocation, WholeBodySolverOnJustin) {
     solver.solve(ptr.data(), guess.data(), configs[n % 64].data(), ptr.data());
   }
   EXPECT_EQ(guard.stop(), 0);
+}
+
+// The tracking solve's limit restoration (its KKT system at fixed size), from
+// points next to valid ones that leave an arm joint beyond its limit.
+TEST(NoAllocation, WholeBodyLimitRestoration) {
+  auto m = test::loadShipped("justin");
+  WholeBodyProblem p;
+  ASSERT_TRUE(p.configure(*m, WholeBodyProblem::Setup(), Criteria()));
+  std::mt19937_64 rng(59);
+  std::vector<JointVector<double>> configs;
+  std::vector<test::Targets> targets;
+  for (int i = 0; i < 64; ++i) {
+    JointVector<double> q = test::validConfiguration(*m, rng);
+    const int j = m->arms[i % 2].joint[i % kArmJoints];
+    q[j] = jointLimits(*m, j, q.data()).upper - 0.001;
+    configs.push_back(q);
+    targets.push_back(test::tcpTargets(*m, q));
+  }
+  std::array<double, kMaxBodyResiduals> r{};
+  int restored = 0;
+  AllocationGuard guard;
+  for (int n = 0; n < 640; ++n) {
+    const JointVector<double>& q = configs[n % 64];
+    std::array<double, kMaxBodyParameters> x;
+    p.prepare(targets[n % 64].ptr.data(), q.data(), q.data(), targets[(n + 1) % 64].ptr.data(), x.data());
+    for (int i = 0; i < p.numVariables(); ++i) x[i] += 0.0005 * ((n * 7 + i * 3) % 11 - 5);
+    p.residuals(x.data(), r.data());
+    restored += p.restoreLimits(x.data(), 3);
+  }
+  EXPECT_EQ(guard.stop(), 0);
+  EXPECT_GT(restored, 0);
 }
 
 // Cold solves of the hard target kinds with both restart searches: the

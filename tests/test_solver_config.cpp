@@ -22,6 +22,7 @@ std::string writeConfig(const std::string& name, const std::string& text) {
 void expectSameWholeBody(const WholeBodyOptions& a, const WholeBodyOptions& b) {
   EXPECT_EQ(a.max_iterations, b.max_iterations);
   EXPECT_EQ(a.max_recovery_rounds, b.max_recovery_rounds);
+  EXPECT_EQ(a.restoration_rounds, b.restoration_rounds);
   EXPECT_EQ(a.cost_change_tolerance, b.cost_change_tolerance);
   EXPECT_EQ(a.step_tolerance, b.step_tolerance);
   EXPECT_EQ(a.derivatives, b.derivatives);
@@ -105,6 +106,7 @@ TEST(SolverConfig, GoodValuesAreRead) {
                                        "  seed: 18446744073709551615\n"
                                        "  acquisition_levels: 0\n"
                                        "  acquisition_torsos: 3\n"
+                                       "  restoration_rounds: 0\n"
                                        "criteria:\n"
                                        "  limit_margin_deg: 10\n"
                                        "  weights: {c1_elbow: 0.5, c3_motion: 0.2, c5_singular: 0}\n"
@@ -126,6 +128,7 @@ TEST(SolverConfig, GoodValuesAreRead) {
   EXPECT_EQ(c.whole_body.derivatives, Derivatives::kFiniteDifferences);
   EXPECT_EQ(c.whole_body.cost_change_tolerance, 1e-8);
   EXPECT_EQ(c.whole_body.restarts, 7);
+  EXPECT_EQ(c.whole_body.restoration_rounds, 0);
   EXPECT_EQ(c.whole_body.seed, 18446744073709551615ull);
   EXPECT_DOUBLE_EQ(c.criteria.limit_margin, 10.0 * kPi / 180.0);
   EXPECT_EQ(c.criteria.weight_elbow, 0.5);
@@ -213,6 +216,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"list_for_number", "tolerances:\n  position: [1, 2]\n", "tolerances.position (line 2)",
                 "expected a number"},
         BadCase{"section_not_map", "whole_body: 3\n", "whole_body (line 1)", "expected a mapping"},
+        BadCase{"restoration_rounds", "whole_body:\n  restoration_rounds: 17\n",
+                "whole_body.restoration_rounds (line 2)", "17 is out of range: must be in [0, 16]"},
         BadCase{"zero_iterations", "whole_body:\n  max_iterations: 0\n", "whole_body.max_iterations (line 2)",
                 "0 is out of range: must be at least 1"},
         BadCase{"negative_weight", "criteria:\n  weights:\n    c2_limits: -1\n",

@@ -90,7 +90,7 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   const std::string e = "whole_body";
   WholeBodyOptions& o = out.whole_body;
   if (!r.section(n, e,
-                 {"max_iterations", "max_recovery_rounds", "cost_change_tolerance", "step_tolerance", "restarts", "seed",
+                 {"max_iterations", "max_recovery_rounds", "restoration_rounds", "cost_change_tolerance", "step_tolerance", "restarts", "seed",
                   "restart_search_levels", "restart_draws", "derivatives", "difference_step", "acquisition_levels",
                   "acquisition_torsos"}))
     return false;
@@ -98,6 +98,7 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   return readDerivatives(r, n, e, {Derivatives::kImplicit, Derivatives::kFiniteDifferences}, o.derivatives) &&
          r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&
          r.integer(n, e, "max_recovery_rounds", o.max_recovery_rounds, 0, kIntMax) &&
+         r.integer(n, e, "restoration_rounds", o.restoration_rounds, 0, 16) &&
          r.real(n, e, "cost_change_tolerance", o.cost_change_tolerance, 0.0, true, 1.0) &&
          r.real(n, e, "step_tolerance", o.step_tolerance, 0.0, true, 1.0) &&
          r.integer(n, e, "restarts", o.restarts, 0, kIntMax) && r.unsignedInteger(n, e, "seed", o.seed) &&

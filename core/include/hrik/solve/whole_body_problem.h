@@ -59,6 +59,13 @@ class WholeBodyProblem {
   const whole_body::Evaluation& lastPoint() const { return point_; }
   const whole_body::BestPoint& best() const { return best_; }
 
+  // Tracking (limit_restoration.cpp): from x (LM's best point), at most
+  // `rounds` constrained steps that put each joint beyond its limit back
+  // just inside it, with the least change of the linearised cost. True, with
+  // x moved, if x then reaches every TCP with every joint within its limits;
+  // the best point follows.
+  bool restoreLimits(double* x, int rounds);
+
   // Restarts (restarts.cpp). Whether at torso pose q every active arm's
   // wrist is within reach with an elbow angle joint 4 allows, and the
   // passive joints within their limits: the cheap test before a restart.
@@ -82,6 +89,9 @@ class WholeBodyProblem {
   bool wristBeyondEveryTorsoPose() const;
 
  private:
+  // Every active joint of q within its step bound of the previous command
+  // (true when the solve does not continue one).
+  bool withinStepBound(const JointVector<double>& q) const;
   // prepare()'s held torso joints moved into their limits (a tracking solve).
   void clampTorsoIntoLimits();
   // Evaluation (evaluation.cpp). Whether every active arm reached its TCP

@@ -51,6 +51,7 @@ struct SolveData {
   std::array<bool, kMaxJoints> solved_by_arm{};        // joint written by an active arm's closed form
   double motion_weight = 0;                            // c3 + c4 for this solve
   bool tracking = false;                               // q_previous given: c3 per step bound, c6, c5 of the tilts
+  bool continues = false;                              // q_previous given (moving targets or not): steps are bounded
   std::array<double, kMaxArms> arc_centre{};           // a mapped arm's arc, by its centre where it was chosen
   std::array<Eigen::Vector3d, kMaxArms> wrist{};       // each active target's wrist centre, root frame
 };
@@ -73,10 +74,12 @@ struct Evaluation {
 };
 
 // The best point evaluated in a solve, by (every active TCP reached, every
-// joint within its limits, cost): what the solver returns, so a step that
-// trades reach or limits for the other criteria is never handed out.
+// joint within its limits, every step within its bound while continuing,
+// cost): what the solver returns, so a step that trades reach or limits for
+// the other criteria is never handed out, and a continuation is not traded
+// for a lower cost beyond the step bound.
 struct BestPoint {
-  bool any = false, reached = false, within = false;
+  bool any = false, reached = false, within = false, bounded = false;
   double cost = 0;
   int updates = 0;  // how often a better point replaced it
   std::array<double, kMaxBodyParameters> x{};
@@ -86,7 +89,7 @@ struct BestPoint {
   bool valid() const { return reached && within; }
   // Takes the point if it is better; r: its residuals (layout's size).
   void consider(const double* x_in, int num_variables, const double* r, const WholeBodyLayout& layout, bool reached_in,
-                bool within_in, const JointVector<double>& q_in);
+                bool within_in, bool bounded_in, const JointVector<double>& q_in);
 };
 
 }  // namespace hrik::whole_body

@@ -71,6 +71,7 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
   // Targets that stand still need no continuity criteria (the warm start
   // is the previous solution); with them the tilts would creep the null
   // space while nothing moves.
+  d.continues = q_previous != nullptr;
   d.tracking = q_previous != nullptr && targetMotion(targets, previous_targets, m.num_arms) != 0.0;
   std::fill(x, x + kMaxBodyParameters, 0.0);
   for (int i = 0; i < structure_.num_torso; ++i) x[i] = d.held[structure_.torso_joint[i]];
@@ -110,9 +111,18 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
   best_ = whole_body::BestPoint();
 }
 
+bool WholeBodyProblem::withinStepBound(const JointVector<double>& q) const {
+  if (!data_.continues) return true;
+  const Model& m = *structure_.model;
+  double worst = 0.0;  // as largestStep (continuity.h), with the bounds' inverses at hand
+  for (int j = 0; j < m.num_joints; ++j)
+    if (!m.joints[j].passive) worst = std::max(worst, std::abs(q[j] - data_.reference[j]) * structure_.inv_step_bound[j]);
+  return hrik::withinStepBound(worst);
+}
+
 bool WholeBodyProblem::residuals(const double* x, double* r) {
   const Outcome o = evaluate(x, r, point_);
-  best_.consider(x, numVariables(), r, structure_.layout, o.reached, o.within, point_.q);
+  best_.consider(x, numVariables(), r, structure_.layout, o.reached, o.within, withinStepBound(point_.q), point_.q);
   return o.reached;
 }
 
@@ -128,13 +138,16 @@ void WholeBodyProblem::jacobian(const double* x, const double* r, double* J, int
 namespace whole_body {
 
 void BestPoint::consider(const double* x_in, int num_variables, const double* r, const WholeBodyLayout& layout,
-                         bool reached_in, bool within_in, const JointVector<double>& q_in) {
+                         bool reached_in, bool within_in, bool bounded_in, const JointVector<double>& q_in) {
   double c = 0;
   for (int i = 0; i < layout.size(); ++i) c += r[i] * r[i];
-  const bool better = !any || (reached_in && !reached) ||
-                      (reached_in == reached && ((within_in && !within) || (within_in == within && c < cost)));
+  const bool better =
+      !any || (reached_in && !reached) ||
+      (reached_in == reached &&
+       ((within_in && !within) ||
+        (within_in == within && ((bounded_in && !bounded) || (bounded_in == bounded && c < cost)))));
   if (!better) return;
-  any = true, reached = reached_in, within = within_in, cost = c;
+  any = true, reached = reached_in, within = within_in, bounded = bounded_in, cost = c;
   ++updates;
   x.fill(0.0);
   std::copy(x_in, x_in + num_variables, x.begin());

@@ -106,14 +106,18 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   runLm(x, true, r);                               // 1. from the initial configuration
   recover(x, r);                                   // 2. from the best point
   const whole_body::BestPoint& best = problem_.best();
+  if (q_previous != nullptr && best.reached && !best.within && options_.restoration_rounds > 0 && !pastDeadline()) {
+    for (int i = 0; i < kMaxBodyParameters; ++i) x(i) = best.x[i];
+    problem_.restoreLimits(x.data(), options_.restoration_rounds);  // 3. LM's point back into the limits
+  }
   r.q = best.q;  // the best point evaluated: never one that traded a TCP away
   r.criteria = best.criteria;
   bool continued = false;
   if (q_previous != nullptr && (!best.valid() || !withinStepBound(largestStep(model_, r.q.data(), q_previous, continuity_))) &&
       !pastDeadline()) {
     JointVector<double> local{};  // zeros beyond num_joints, as every result
-    if (continueLocally(targets, q_init, q_previous, r.q.data(), local)) r.q = local, continued = true;  // 3. near the last command
-    // 4. reach first: LM again without the tracking criteria. Whatever the
+    if (continueLocally(targets, q_init, q_previous, r.q.data(), local)) r.q = local, continued = true;  // 4. near the last command
+    // 5. reach first: LM again without the tracking criteria. Whatever the
     // deadline (a bounded LM run): where the local search ran out of time,
     // this is what still finds a valid result.
     if (!continued && !best.valid()) {
@@ -125,7 +129,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
       r.criteria = best.criteria;
     }
   }
-  if (!continued && restarts_ > 0 && !best.valid()) {  // 5. from other torso poses
+  if (!continued && restarts_ > 0 && !best.valid()) {  // 6. from other torso poses
     restart(r);
     r.q = best.q;
     r.criteria = best.criteria;
