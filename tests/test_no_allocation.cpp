@@ -181,10 +181,11 @@ TEST(NoAllocation, WholeBodyLimitRestoration) {
     p.prepare(targets[n % 64].ptr.data(), q.data(), q.data(), targets[(n + 1) % 64].ptr.data(), x.data());
     for (int i = 0; i < p.numVariables(); ++i) x[i] += 0.0005 * ((n * 7 + i * 3) % 11 - 5);
     p.residuals(x.data(), r.data());
+    if (!p.best().reached || p.best().within) continue;  // only points beyond a limit run the KKT solve
     restored += p.restoreLimits(x.data(), 3);
   }
   EXPECT_EQ(guard.stop(), 0);
-  EXPECT_GT(restored, 0);
+  EXPECT_GT(restored, 20);
 }
 
 // Cold solves of the hard target kinds with both restart searches: the

@@ -90,9 +90,9 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
   const std::string e = "whole_body";
   WholeBodyOptions& o = out.whole_body;
   if (!r.section(n, e,
-                 {"max_iterations", "max_recovery_rounds", "restoration_rounds", "cost_change_tolerance", "step_tolerance", "restarts", "seed",
-                  "restart_search_levels", "restart_draws", "derivatives", "difference_step", "acquisition_levels",
-                  "acquisition_torsos"}))
+                 {"max_iterations", "max_recovery_rounds", "restoration_rounds", "cost_change_tolerance",
+                  "step_tolerance", "restarts", "seed", "restart_search_levels", "restart_draws", "derivatives",
+                  "difference_step", "acquisition_levels", "acquisition_torsos"}))
     return false;
   if (!n || n.IsNull()) return true;
   return readDerivatives(r, n, e, {Derivatives::kImplicit, Derivatives::kFiniteDifferences}, o.derivatives) &&

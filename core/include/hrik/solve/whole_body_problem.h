@@ -59,11 +59,12 @@ class WholeBodyProblem {
   const whole_body::Evaluation& lastPoint() const { return point_; }
   const whole_body::BestPoint& best() const { return best_; }
 
-  // Tracking (limit_restoration.cpp): from x (LM's best point), at most
-  // `rounds` constrained steps that put each joint beyond its limit back
-  // just inside it, with the least change of the linearised cost. True, with
-  // x moved, if x then reaches every TCP with every joint within its limits;
-  // the best point follows.
+  // A solve that continues a previous command (limit_restoration.cpp): from
+  // x (LM's best point), at most `rounds` constrained steps that put each
+  // joint beyond its limit back just inside it, with the least change of the
+  // linearised cost. True, with x moved, if x then reaches every TCP with
+  // every joint within its limits and its step bound: that point is then the
+  // best one. Otherwise the best point is left as it was.
   bool restoreLimits(double* x, int rounds);
 
   // Restarts (restarts.cpp). Whether at torso pose q every active arm's
@@ -91,7 +92,9 @@ class WholeBodyProblem {
  private:
   // Every active joint of q within its step bound of the previous command
   // (true when the solve does not continue one).
-  bool withinStepBound(const JointVector<double>& q) const;
+  bool stepsWithinBound(const JointVector<double>& q) const;
+  // restoreLimits' rounds; true once x is within the limits.
+  bool putBackInsideLimits(double* x, int rounds);
   // prepare()'s held torso joints moved into their limits (a tracking solve).
   void clampTorsoIntoLimits();
   // Evaluation (evaluation.cpp). Whether every active arm reached its TCP

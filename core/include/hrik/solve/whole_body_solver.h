@@ -40,7 +40,7 @@ enum class RestartSearch : std::uint8_t {
 struct WholeBodyOptions {
   int max_iterations = 4;                    // TinySolver iterations per LM run
   int max_recovery_rounds = 5;               // more runs from the best point while no valid point was found
-  int restoration_rounds = 3;                // tracking: constrained steps putting LM's point back into the limits
+  int restoration_rounds = 3;                // continuing: constrained steps putting LM's point back into the limits
   // The stop rules besides the iteration count: LM stops when a step lowers
   // the cost (half the sum of squared residuals) by less than this, or moves
   // x by less than step_tolerance * |x|. The default's trade of criteria

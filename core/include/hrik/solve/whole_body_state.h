@@ -10,6 +10,7 @@
 #include "hrik/criteria/tilt.h"
 #include "hrik/model/reach_bound.h"
 #include "hrik/model/kinematics.h"
+#include "hrik/solve/continuity.h"
 #include "hrik/solve/derivatives.h"
 #include "hrik/solve/whole_body_layout.h"
 #include "hrik/srs/types.h"
@@ -22,6 +23,7 @@ struct Structure {
   Criteria criteria;
   Derivatives derivatives = Derivatives::kImplicit;
   double difference_step = 1e-7;
+  Continuity continuity;                               // what bounds a step while continuing
   JointVector<double> inv_step_bound{};                // tracking: 1 / each joint's step bound
   WholeBodyLayout layout{0, 0};
   int num_torso = 0;                                   // torso variables, then one arm angle per arm
@@ -74,10 +76,10 @@ struct Evaluation {
 };
 
 // The best point evaluated in a solve, by (every active TCP reached, every
-// joint within its limits, every step within its bound while continuing,
-// cost): what the solver returns, so a step that trades reach or limits for
-// the other criteria is never handed out, and a continuation is not traded
-// for a lower cost beyond the step bound.
+// joint within its limits, every step within its bound while continuing (a
+// reached point's), cost): what the solver returns, so a step that trades
+// reach or limits for the other criteria is never handed out, and a
+// continuation is not traded for a lower cost beyond the step bound.
 struct BestPoint {
   bool any = false, reached = false, within = false, bounded = false;
   double cost = 0;

@@ -4,11 +4,14 @@
 // that changes LM's own linearised cost least while putting each such joint
 // back just inside its limit, a least squares under equality constraints
 // (its KKT system), for a few rounds, a joint put back in an earlier round
-// kept where it was put. The change is about as small as the violation.
-// Every point is evaluated as LM's are: the best point takes the first valid
-// one (BestPoint: within the limits before any cost).
+// kept where it was put; kept only if that ends within the step bound.
+// Each gap's gradient is a forward difference of the
+// gap itself, so it holds whatever c2's weights (0 included) and either
+// Jacobian. Every point is evaluated as LM's are: the best point takes the
+// first valid one (BestPoint: within the limits before any cost).
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 
 #include "hrik/criteria/joint_limits.h"
 #include "jacobian_view.h"
@@ -19,13 +22,28 @@ namespace {
 
 constexpr double kLimitInside = 1e-4;  // radians: where a joint put back is put, inside its limit
 
+double gapOf(const Model& m, int j, const JointVector<double>& q) {
+  const JointRange lim = jointLimits(m, j, q.data());
+  return limitGap(q[j], lim.lower, lim.upper);
+}
+
 }  // namespace
 
 bool WholeBodyProblem::restoreLimits(double* x, int rounds) {
+  // Only a continuation is worth keeping: a valid point beyond the step bound
+  // is a reconfiguration, which the solver's later stages look for better
+  // (with it kept, Justin's direct tracking flagged a fifth more on full-range
+  // paths: docs/tracking.md).
+  const whole_body::BestPoint before = best_;
+  if (putBackInsideLimits(x, rounds) && best_.valid() && best_.bounded) return true;
+  best_ = before;
+  return false;
+}
+
+bool WholeBodyProblem::putBackInsideLimits(double* x, int rounds) {
   const Model& m = *structure_.model;
-  const WholeBodyLayout& L = structure_.layout;
   const int n = numVariables(), rows = numResiduals();
-  std::array<double, kMaxBodyResiduals> r{};
+  std::array<double, kMaxBodyResiduals> r{}, r_moved{};
   std::array<double, kMaxBodyResiduals * kMaxBodyParameters> jacobian_data{};
   std::array<int, kMaxBodyParameters> put_back{};  // no more constraints than variables
   int num_put_back = 0;
@@ -34,15 +52,14 @@ bool WholeBodyProblem::restoreLimits(double* x, int rounds) {
     const JointVector<double>& q = point_.q;
     bool beyond = false;
     for (int j = 0; j < m.num_joints; ++j) {
-      const JointRange lim = jointLimits(m, j, q.data());
-      if (!(limitGap(q[j], lim.lower, lim.upper) < 0.0)) continue;
+      if (!(gapOf(m, j, q) < 0.0)) continue;
       beyond = true;
       if (std::find(put_back.begin(), put_back.begin() + num_put_back, j) != put_back.begin() + num_put_back) continue;
       if (num_put_back == n) return false;
       put_back[num_put_back++] = j;
     }
     if (!beyond) return true;
-    if (round == rounds) return false;
+    if (round >= rounds) return false;
     std::fill(jacobian_data.begin(), jacobian_data.end(), 0.0);
     jacobian(x, r.data(), jacobian_data.data(), rows);
     const JacobianView J{jacobian_data.data(), rows};
@@ -53,9 +70,9 @@ bool WholeBodyProblem::restoreLimits(double* x, int rounds) {
     double largest = 0.0;
     for (int c = 0; c < n; ++c) {
       for (int d = 0; d < n; ++d) {
-        double h = 0.0;
-        for (int k = 0; k < rows; ++k) h += J(k, c) * J(k, d);
-        kkt(c, d) = h;
+        double sum = 0.0;
+        for (int k = 0; k < rows; ++k) sum += J(k, c) * J(k, d);
+        kkt(c, d) = sum;
       }
       double g = 0.0;
       for (int k = 0; k < rows; ++k) g += J(k, c) * r[k];
@@ -64,17 +81,21 @@ bool WholeBodyProblem::restoreLimits(double* x, int rounds) {
     }
     for (int c = 0; c < n; ++c) kkt(c, c) += 1e-9 * (1.0 + largest);  // no step along the cost's null space
     for (int i = 0; i < num_put_back; ++i) {
-      // The gap's gradient: its c2 row's over the slope of c2 at the gap.
-      const int j = put_back[i], row = n + i;
-      const JointRange lim = jointLimits(m, j, q.data());
-      const double gap = limitGap(q[j], lim.lower, lim.upper);
-      const double slope =
-          limitPenalty(gap, structure_.criteria, BeyondLimit::kSteep, limitWeight(structure_.criteria, data_.tracking))
-              .slope;
-      if (!(std::abs(slope) > 0.0)) return false;
-      for (int c = 0; c < n; ++c) kkt(row, c) = kkt(c, row) = J(L.limit(j), c) / slope;
-      kkt(row, row) = 0.0;
-      rhs(row) = kLimitInside - gap;
+      const int j = put_back[i];
+      kkt(n + i, n + i) = 0.0;
+      rhs(n + i) = kLimitInside - gapOf(m, j, q);
+    }
+    // Each gap's gradient, one evaluation per variable (the last point's q stays where it is).
+    const double h = structure_.difference_step;
+    for (int c = 0; c < n; ++c) {
+      std::array<double, kMaxBodyParameters> moved{};
+      std::copy(x, x + n, moved.begin());
+      moved[c] += h;
+      evaluate(moved.data(), r_moved.data(), scratch_);
+      for (int i = 0; i < num_put_back; ++i) {
+        const int j = put_back[i];
+        kkt(n + i, c) = kkt(c, n + i) = (gapOf(m, j, scratch_.q) - gapOf(m, j, q)) / h;
+      }
     }
     const Eigen::Matrix<double, K, 1> step = kkt.fullPivLu().solve(rhs);
     if (!step.allFinite()) return false;

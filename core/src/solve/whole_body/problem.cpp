@@ -16,6 +16,7 @@ bool WholeBodyProblem::configure(const Model& m, const Setup& setup, const Crite
   s.criteria = criteria;
   s.derivatives = setup.derivatives;
   s.difference_step = setup.difference_step;
+  s.continuity = setup.continuity;
   for (int j = 0; j < m.num_joints; ++j) s.inv_step_bound[j] = 1.0 / stepBound(m, j, setup.continuity);
   s.layout = WholeBodyLayout{m.num_arms, m.num_joints};
   if (m.num_arms <= 0 || m.num_arms > kMaxArms) return false;
@@ -111,18 +112,17 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
   best_ = whole_body::BestPoint();
 }
 
-bool WholeBodyProblem::withinStepBound(const JointVector<double>& q) const {
-  if (!data_.continues) return true;
-  const Model& m = *structure_.model;
-  double worst = 0.0;  // as largestStep (continuity.h), with the bounds' inverses at hand
-  for (int j = 0; j < m.num_joints; ++j)
-    if (!m.joints[j].passive) worst = std::max(worst, std::abs(q[j] - data_.reference[j]) * structure_.inv_step_bound[j]);
-  return hrik::withinStepBound(worst);
+bool WholeBodyProblem::stepsWithinBound(const JointVector<double>& q) const {
+  return !data_.continues ||
+         withinStepBound(largestStep(*structure_.model, q.data(), data_.reference.data(), structure_.continuity));
 }
 
 bool WholeBodyProblem::residuals(const double* x, double* r) {
   const Outcome o = evaluate(x, r, point_);
-  best_.consider(x, numVariables(), r, structure_.layout, o.reached, o.within, withinStepBound(point_.q), point_.q);
+  // The step bound ranks reached points only: one that misses a TCP is
+  // ranked by how near it comes.
+  const bool bounded = o.reached && stepsWithinBound(point_.q);
+  best_.consider(x, numVariables(), r, structure_.layout, o.reached, o.within, bounded, point_.q);
   return o.reached;
 }
 
