@@ -1,14 +1,14 @@
-// Tracking: LM's best point reaches every TCP, but c2 is a penalty and the
-// tracking rows pull against it, so LM may end a joint a few mrad beyond its
-// limit where a valid continuation is that close. From that point: the step
-// that changes LM's own linearised cost least while putting each such joint
-// back just inside its limit, a least squares under equality constraints
-// (its KKT system), for a few rounds, a joint put back in an earlier round
-// kept where it was put; kept only if that ends within the step bound.
-// Each gap's gradient is a forward difference of the
-// gap itself, so it holds whatever c2's weights (0 included) and either
-// Jacobian. Every point is evaluated as LM's are: the best point takes the
-// first valid one (BestPoint: within the limits before any cost).
+// A solve that continues a previous command: LM's best point reaches every
+// TCP, but c2 is a penalty and the tracking rows pull against it, so LM may
+// end a joint a few mrad beyond its limit where a valid continuation is that
+// close. From that point: the step that changes LM's own linearised cost
+// least while putting each such joint back just inside its limit, a least
+// squares under equality constraints (its KKT system), for a few rounds, a
+// joint put back in an earlier round kept where it was put. Each gap's
+// gradient is a forward difference of the gap itself, so it holds whatever
+// c2's weights (0 included) and either Jacobian. Every point is evaluated as
+// LM's are; the point found is kept as the best only if it is also within
+// the step bound.
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
