@@ -7,7 +7,7 @@
 
 #include <cstdio>
 
-#include "hrik/criteria/joint_limits.h"
+#include "hrik/model/kinematics.h"
 #include "hrik/model/validity.h"
 #include "hrik/solve/whole_body_problem.h"
 #include "hrik/solve/whole_body_solver.h"
@@ -16,16 +16,6 @@
 
 namespace hrik {
 namespace {
-
-// The largest distance beyond a limit of any joint of q (0: all within).
-double largestViolation(const Model& m, const JointVector<double>& q) {
-  double worst = 0.0;
-  for (int j = 0; j < m.num_joints; ++j) {
-    const JointRange lim = jointLimits(m, j, q.data());
-    worst = std::max(worst, -limitGap(q[j], lim.lower, lim.upper));
-  }
-  return worst;
-}
 
 TEST(WholeBodyLimitRestoration, PutsJointsJustBeyondTheirLimitsBackWithinTheStepBound) {
   const auto m = test::loadShipped("justin");
@@ -51,7 +41,7 @@ TEST(WholeBodyLimitRestoration, PutsJointsJustBeyondTheirLimitsBackWithinTheStep
     // A point near it that leaves a joint up to 10 mrad beyond its limit (what LM leaves).
     for (int i = 0; i < p.numVariables(); ++i) x[i] += 0.01 * (unit(rng) - 0.5);
     if (!p.residuals(x.data(), r.data())) continue;
-    const double violation = largestViolation(*m, p.lastPoint().q);
+    const double violation = limitViolation(*m, p.lastPoint().q.data());
     if (!(violation > 1e-6 && violation < 0.01)) continue;
     ++cases;
     const JointVector<double> best_before = p.best().q;
@@ -62,7 +52,7 @@ TEST(WholeBodyLimitRestoration, PutsJointsJustBeyondTheirLimitsBackWithinTheStep
     ++restored;
     const JointVector<double> after = p.lastPoint().q;
     EXPECT_LE(largestStep(*m, after.data(), q.data(), Continuity()), 1.0 + 1e-9) << "case " << n;
-    EXPECT_EQ(largestViolation(*m, after), 0.0) << "case " << n;
+    EXPECT_EQ(limitViolation(*m, after.data()), 0.0) << "case " << n;
     EXPECT_TRUE(checkValidity(*m, after.data(), t.ptr.data(), ValidityTolerances()).valid) << "case " << n;
     EXPECT_TRUE(p.best().valid()) << "case " << n;
     EXPECT_EQ(p.best().q, after) << "case " << n << ": the first valid point is the best";
