@@ -59,6 +59,10 @@ if(HRIK_BUILD_BENCHMARKS)
   add_test(NAME bench_hard_targets_quick COMMAND hrik_bench_hard_targets --targets 10)
   add_test(NAME bench_reconfiguration_policy_quick
            COMMAND hrik_bench_reconfiguration_policy --model ${HRIK_MODEL_DIR}/lwr.yaml --paths 1 --duration 2)
+  add_test(NAME dead_end_viability_quick
+           COMMAND hrik_dead_end_viability --model ${HRIK_MODEL_DIR}/lwr.yaml --paths 1 --duration 3)
+  add_test(NAME dead_end_viability_plan_quick
+           COMMAND hrik_dead_end_viability --model ${HRIK_MODEL_DIR}/lwr.yaml --paths 1 --duration 3 --plan)
 endif()
 # The reachability experiment, quick: the tree (KDL's tree solver) and one arm
 # (KDL's LMA, the parametrisation searches).

@@ -77,6 +77,10 @@ if(HRIK_BUILD_BENCHMARKS)
   target_include_directories(hrik_bench_reconfiguration_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
   target_link_libraries(hrik_bench_reconfiguration_policy PRIVATE hrik_workloads hrik_loader hrik_rt hrik_tools_common)
   target_compile_definitions(hrik_bench_reconfiguration_policy PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
+  # Whether a look-ahead could avoid one arm's flagged reconfigurations
+  # (docs/tracking.md, "Looking ahead").
+  add_executable(hrik_dead_end_viability tracking/dead_end_viability.cpp)
+  target_link_libraries(hrik_dead_end_viability PRIVATE hrik_workloads hrik_loader hrik_tools_common)
 endif()
 
 # A user's program tracking a path through hrikd over LCM: streams targets,
