@@ -20,6 +20,12 @@ bool isValidSolveInput(const Model& m, const Pose<double>* const* targets, const
 
 ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
                              const ValidityTolerances& tol) {
+  LinkFrames<double> frames;
+  return checkValidity(m, q, targets, tol, frames);
+}
+
+ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
+                             const ValidityTolerances& tol, LinkFrames<double>& frames) {
   ValidityReport r;
   r.finite = true;
   for (int j = 0; j < m.num_joints; ++j) r.finite = r.finite && std::isfinite(q[j]);
@@ -29,7 +35,6 @@ ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>
   for (int a = 0; a < m.num_arms; ++a)
     if (targets[a] != nullptr)
       for (int l = m.arms[a].tcp_link; l > 0 && !needed[l]; l = m.links[l].parent) needed[l] = true;
-  LinkFrames<double> frames;
   frames[0] = Pose<double>();
   for (int l = 1; l < m.num_links; ++l)
     if (needed[l]) linkFrame(m, l, q, frames.data());

@@ -128,9 +128,8 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   // arm base (and the final check) must see the same torso.
   applyPassiveCouplings(model_, r.q.data());
   const SrsGeometry& g = arm_.geometry;
-  LinkFrames<double> frames;
-  forwardKinematics(model_, r.q.data(), frames.data());
-  criteria_.base = frames[arm_.base_link];
+  forwardKinematics(model_, r.q.data(), frames_.data());
+  criteria_.base = frames_[arm_.base_link];
   criteria_.target = target;
   double qa[kArmJoints];
   for (int k = 0; k < kArmJoints; ++k) {
@@ -143,7 +142,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   for (int a = 0; a < model_.num_arms; ++a) targets[a] = &model_.arms[a] == &arm_ ? &target : nullptr;
   if (prepareArmTarget(g, criteria_.base, target).reach_excess > ArmSolveOptions().reach_tolerance) {
     // The errors of what is returned (the initial joints), as every result reports them.
-    r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
+    r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances, frames_);
     r.status = SolveStatus::kOutOfReach;
     return r;
   }
@@ -203,7 +202,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
       JointVector<double> moved = r.q;
       for (int k = 0; k < kArmJoints; ++k) moved[arm_.joint[k]] = roomiest.result.solution.q[k];
       applyPassiveCouplings(model_, moved.data());
-      if (checkValidity(model_, moved.data(), targets.data(), options_.tolerances).valid) {
+      if (checkValidity(model_, moved.data(), targets.data(), options_.tolerances, frames_).valid) {
         found = true;
         best = roomiest.result.solution;
         psi = roomiest.result.psi;
@@ -218,7 +217,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   r.criteria = criteria_.valuesOf(best);
   for (int k = 0; k < kArmJoints; ++k) r.q[arm_.joint[k]] = best.q[k];
   applyPassiveCouplings(model_, r.q.data());
-  r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances);
+  r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances, frames_);
   r.status = !r.report.valid ? SolveStatus::kNoValidSolution
              : !withinStepBound(r.step) ? SolveStatus::kReconfiguration
                              : SolveStatus::kSolved;

@@ -210,6 +210,7 @@ class ArmIkSolver {
   ceres::TinySolver<AutoDiff> lm_autodiff_;
   ceres::TinySolver<Numeric> lm_numeric_;
   ArmIkResult result_;
+  LinkFrames<double> frames_;  // the arm base's forward kinematics and the validity checks
   DeadlineWatch deadline_;  // the budget's
   bool acquire_ = false;    // the budget's
 };

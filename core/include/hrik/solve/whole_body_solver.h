@@ -144,6 +144,7 @@ class WholeBodySolver {
   bool pastDeadline() const { return deadline_.passed(); }
   bool valid_ = false;
   WholeBodyProblem problem_;
+  LinkFrames<double> check_frames_;  // the final validity check's
   // Two arms on a small torso (Justin), and anything else.
   using SmallLm = LmFunction<WholeBodyProblem, kSmallBodyParameters, kSmallBodyResiduals>;
   using LargeLm = LmFunction<WholeBodyProblem, kMaxBodyParameters, kMaxBodyResiduals>;

@@ -98,7 +98,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   r.restarts_allowed = restarts_;
   if (problem_.wristBeyondEveryTorsoPose()) {  // no search can help: say so at once
     r.q = problem_.solveData().held;
-    r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances);
+    r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances, check_frames_);
     r.status = SolveStatus::kOutOfReach;
     return r;
   }
@@ -135,7 +135,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
     r.criteria = best.criteria;
   }
   if (q_previous == nullptr && acquire_ && options_.acquisition_levels > 0 && best.valid()) acquisitionStart(targets, r.q);
-  r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances);
+  r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances, check_frames_);
   if (q_previous != nullptr) r.step = largestStep(model_, r.q.data(), q_previous, continuity_);
   r.status = !r.report.valid ? SolveStatus::kNoValidSolution
              : !withinStepBound(r.step) ? SolveStatus::kReconfiguration
