@@ -38,12 +38,14 @@ inline double targetMotion(const Pose<double>* const* targets, const Pose<double
 }
 
 // c3 + c4 for one solve: weight_motion, plus weight_motion_still scaled down
-// by targetMotion. Only c3 without previous targets (null, or null for an
-// active arm).
+// by the targets' motion (targetMotion). Only c3 where that is unknown (no
+// previous targets, or none for an active arm).
+inline double motionWeight(const Criteria& c, double tcp_motion) {
+  return c.weight_motion + (tcp_motion >= 0.0 ? c.weight_motion_still / (1.0 + tcp_motion / c.still_scale) : 0.0);
+}
 inline double motionWeight(const Criteria& c, const Pose<double>* const* targets,
                            const Pose<double>* const* previous_targets, int num_arms) {
-  const double tcp_motion = targetMotion(targets, previous_targets, num_arms);
-  return c.weight_motion + (tcp_motion >= 0.0 ? c.weight_motion_still / (1.0 + tcp_motion / c.still_scale) : 0.0);
+  return motionWeight(c, targetMotion(targets, previous_targets, num_arms));
 }
 
 }  // namespace hrik

@@ -37,6 +37,22 @@ void applyPassiveCouplings(const Model& m, T* q) {
   }
 }
 
+// R = A Rot(e_I, angle) from c, s of the angle: column I stays, the other two turn.
+template <int I, class T>
+HRIK_INLINE void turnAboutPrincipalAxis(const Mat3<T>& A, const T& c, const T& s, Mat3<T>& R) {
+  constexpr int j = (I + 1) % 3, k = (I + 2) % 3;
+  R.col(I) = A.col(I);
+  R.col(j) = c * A.col(j) + s * A.col(k);
+  R.col(k) = c * A.col(k) - s * A.col(j);
+}
+template <class T>
+HRIK_INLINE void turnAboutPrincipalAxis(int axis, const Mat3<T>& A, const T& c, const T& s, Mat3<T>& R) {
+  // The axis as a constant: fixed column offsets, no index arithmetic.
+  if (axis == 0) turnAboutPrincipalAxis<0>(A, c, s, R);
+  else if (axis == 1) turnAboutPrincipalAxis<1>(A, c, s, R);
+  else turnAboutPrincipalAxis<2>(A, c, s, R);
+}
+
 // Frame of link i from its parent's frame (already computed) and q.
 template <class T>
 void linkFrame(const Model& m, int i, const T* q, Pose<T>* frames) {
@@ -49,11 +65,11 @@ void linkFrame(const Model& m, int i, const T* q, Pose<T>* frames) {
     T s, c;
     sinCos(q[l.joint], s, c);
     if (l.axis_sign < 0.0) s = -s;
-    const Mat3<T> A = l.origin_rotates ? Mat3<T>(parent.R * l.origin.R.template cast<T>()) : parent.R;
-    const int i0 = l.principal_axis, j = (i0 + 1) % 3, k = (i0 + 2) % 3;
-    f.R.col(i0) = A.col(i0);
-    f.R.col(j) = c * A.col(j) + s * A.col(k);
-    f.R.col(k) = c * A.col(k) - s * A.col(j);
+    if (l.origin_rotates) {
+      turnAboutPrincipalAxis(l.principal_axis, Mat3<T>(parent.R * l.origin.R.template cast<T>()), c, s, f.R);
+    } else {
+      turnAboutPrincipalAxis(l.principal_axis, parent.R, c, s, f.R);
+    }
   } else if (l.kind == JointKind::kRevolute) {
     T s, c;
     sinCos(q[l.joint], s, c);

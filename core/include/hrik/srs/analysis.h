@@ -45,9 +45,11 @@ constexpr int kNumArmSingularities = 5;
 
 template <class T>
 T armAngleSingularityMeasure(const SrsGeometry& g, const T* c, const T* s, ArmBranch b, ArmSingularity which) {
-  const Vec3<T> v = g.e.template cast<T>() + rotateVector<T>(g.axis[3], c[3], s[3], g.u);
+  // The elbow vector e + R4 u, for the measures that need it.
+  auto elbowVector = [&] { return Vec3<T>(g.e.template cast<T>() + rotateVector<T>(g.axis[3], c[3], s[3], g.u)); };
   switch (which) {
     case ArmSingularity::kElbow: {  // prepareArmTarget's elbow_sin, from |d| = |v|
+      const Vec3<T> v = elbowVector();
       const T ce = clampTo(T((v.squaredNorm() - g.reach_k0) * g.inv_reach_amp), -1.0, 1.0);
       return finiteSqrt(T((1.0 - ce) * (1.0 + ce)));
     }
@@ -57,12 +59,13 @@ T armAngleSingularityMeasure(const SrsGeometry& g, const T* c, const T* s, ArmBr
       return twoAnglesSingularDistance<T>(circleAs<T>(g.shoulder_circle), target3, b.shoulder);
     }
     case ArmSingularity::kReference: {
-      Vec3<T> d = rotateVector<T>(g.axis[2], c[2], s[2], v);
+      Vec3<T> d = rotateVector<T>(g.axis[2], c[2], s[2], elbowVector());
       d = rotateVector<T>(g.axis[1], c[1], s[1], d);
       d = rotateVector<T>(g.axis[0], c[0], s[0], d);
       return armAngleFrame(g, d).distance;
     }
     case ArmSingularity::kStretched: {
+      const Vec3<T> v = elbowVector();
       const Vec3<T> vh = v * T(1.0 / finiteSqrt(T(v.squaredNorm())));
       const Vec3<T> e = g.e.template cast<T>();
       return finiteSqrt(T((e - vh * vh.dot(e)).squaredNorm())) * (1.0 / g.e.norm());

@@ -68,12 +68,13 @@ void WholeBodyProblem::prepare(const Pose<double>* const* targets, const double*
   if (q_previous != nullptr) clampTorsoIntoLimits();
   applyPassiveCouplings(m, d.held.data());
   for (int j = 0; j < m.num_joints; ++j) d.reference[j] = q_previous ? q_previous[j] : d.held[j];
-  d.motion_weight = motionWeight(structure_.criteria, targets, previous_targets, m.num_arms);
+  const double tcp_motion = targetMotion(targets, previous_targets, m.num_arms);
+  d.motion_weight = motionWeight(structure_.criteria, tcp_motion);
   // Targets that stand still need no continuity criteria (the warm start
   // is the previous solution); with them the tilts would creep the null
   // space while nothing moves.
   d.continues = q_previous != nullptr;
-  d.tracking = q_previous != nullptr && targetMotion(targets, previous_targets, m.num_arms) != 0.0;
+  d.tracking = q_previous != nullptr && tcp_motion != 0.0;
   std::fill(x, x + kMaxBodyParameters, 0.0);
   for (int i = 0; i < structure_.num_torso; ++i) x[i] = d.held[structure_.torso_joint[i]];
   for (int a = 0; a < m.num_arms; ++a) {
