@@ -281,8 +281,11 @@ TEST(WholeBodyAcquisition, KeepsTheTorsoAndGivesEachArmAtLeastItsRoom) {
     ++valid;
     ASSERT_TRUE(isValid(r.status));
     ASSERT_TRUE(r.report.valid);
-    for (int j = 0; j < m.num_joints; ++j)
-      if (!in_arm[j]) ASSERT_EQ(r.q[j], o.q[j]) << m.joints[j].name.c_str();
+    for (int j = 0; j < m.num_joints; ++j) {
+      if (!in_arm[j]) {
+        ASSERT_EQ(r.q[j], o.q[j]) << m.joints[j].name.c_str();
+      }
+    }
     for (int a = 0; a < m.num_arms; ++a) {
       const ArmLimits limits = limitsOf(m, m.arms[a], o.q);
       const double before = armLimitRoom(asSolution(test::armJoints(m.arms[a], o.q)), limits);

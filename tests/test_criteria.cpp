@@ -120,7 +120,9 @@ TEST(Criteria, TheStepCriterionActsBeyondItsSolversMargin) {
         0.1 + 2 * bound, {0.1 - kink, 0.1, 0.1 + kink});
     const Penalty<double> p = stepPenalty(0.1 + half, 0.1, inv_bound, margin, c);
     EXPECT_EQ(p.active, margin < 0.5) << margin;
-    if (p.active) EXPECT_NEAR(p.value, c.weight_step * (0.5 - margin), 1e-9);
+    if (p.active) {
+      EXPECT_NEAR(p.value, c.weight_step * (0.5 - margin), 1e-9);
+    }
   }
   // The whole body's motion row: c3 alone at half the bound (below its margin), c6 added beyond.
   const double w = 0.3;

@@ -56,9 +56,15 @@ TEST(HardTargets, GeneratedConfigurationsAreValidAndOfTheirKind) {
       EXPECT_EQ(t.reachable, kind != HardKind::kOutOfReach);
       for (int a = 0; a < m->num_arms; ++a) {
         const auto& jn = m->arms[a].joint;
-        if (kind == HardKind::kStretchedElbows) EXPECT_LE(std::abs(t.q[jn[3]]), 0.08);
-        if (kind == HardKind::kSingularWrists) EXPECT_LE(std::abs(t.q[jn[5]]), 0.03);
-        if (kind == HardKind::kSingularShoulders) EXPECT_LE(std::abs(t.q[jn[1]]), 0.03);
+        if (kind == HardKind::kStretchedElbows) {
+          EXPECT_LE(std::abs(t.q[jn[3]]), 0.08);
+        }
+        if (kind == HardKind::kSingularWrists) {
+          EXPECT_LE(std::abs(t.q[jn[5]]), 0.03);
+        }
+        if (kind == HardKind::kSingularShoulders) {
+          EXPECT_LE(std::abs(t.q[jn[1]]), 0.03);
+        }
       }
       if (kind == HardKind::kTorsoNearLimit) {
         const Joint& j = m->joints[q3];

@@ -74,9 +74,10 @@ class Driven {
     for (int j = 0; j < model.num_joints; ++j) {
       ASSERT_TRUE(std::isfinite(c.q[j]) && std::isfinite(c.v[j])) << "tick " << c.tick;
       ASSERT_LE(std::abs(c.v[j]), limits.velocityLimit(j) * (1 + 1e-9)) << "tick " << c.tick << " joint " << j;
-      if (!commands.empty())
+      if (!commands.empty()) {
         ASSERT_LE(std::abs(c.v[j] - commands.back().v[j]) / 1e-3, acceleration * (1 + 1e-6))
             << "tick " << c.tick << " joint " << j;
+      }
     }
   }
   double tcpError(const CommandFrame& c, const std::array<Pose<double>, kMaxArms>& poses) const {
@@ -218,7 +219,9 @@ TEST(TrackingRuntime, AcquiresAFarFirstTargetWithinOneIkCycleFlaggedAndReachesIt
     std::size_t unflagged = 0;
     for (std::size_t i = from; i < d.commands.size(); ++i) {
       if (!d.commands[i].reconfiguring && unflagged == 0) unflagged = i;
-      if (unflagged > 0) ASSERT_FALSE(d.commands[i].reconfiguring) << "flagged again at tick " << d.commands[i].tick;
+      if (unflagged > 0) {
+        ASSERT_FALSE(d.commands[i].reconfiguring) << "flagged again at tick " << d.commands[i].tick;
+      }
       ASSERT_NE(d.commands[i].status, TargetStatus::kUnreachable);
     }
     ASSERT_GT(unflagged, from) << "still flagged after 10 s";
