@@ -36,8 +36,8 @@ bool isValidSolveInput(const Model& m, const Pose<double>* const* targets, const
 // is inactive (then only its limits are checked).
 ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
                              const ValidityTolerances& tol = ValidityTolerances());
-// The same into the caller's frames: a solver's preallocated ones (kMaxLinks
-// identity poses built per call cost a third of the check).
+// The same into the caller's frames: a solver's preallocated ones (building
+// kMaxLinks identity poses per call costs as much as three link frames).
 ValidityReport checkValidity(const Model& m, const double* q, const Pose<double>* const* targets,
                              const ValidityTolerances& tol, LinkFrames<double>& frames);
 
