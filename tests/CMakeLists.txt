@@ -56,6 +56,8 @@ if(HRIK_BUILD_BENCHMARKS)
 endif()
 if(HRIK_BUILD_BENCHMARKS)
   add_test(NAME bench_whole_body_quick COMMAND hrik_bench_whole_body --targets 10)
+  # Exits 1 unless every tray solve is solved within its step bound.
+  add_test(NAME tray_solves_quick COMMAND hrik_tray_solves --quick)
   add_test(NAME bench_hard_targets_quick COMMAND hrik_bench_hard_targets --targets 10)
   add_test(NAME bench_reconfiguration_policy_quick
            COMMAND hrik_bench_reconfiguration_policy --model ${HRIK_MODEL_DIR}/lwr.yaml --paths 1 --duration 2)
