@@ -69,13 +69,15 @@ void LcmBridge::onJointState(const lcm::ReceiveBuffer* rbuf, const std::string&,
   Counters& c = b->runtime_.stats().counters;
   c.bump(Counter::kJointStatesReceived);
   JointStateFrame& slot = b->runtime_.jointStateInput().writeSlot();
-  switch (admitJointState(b->runtime_.model(), rbuf->data, static_cast<int>(rbuf->data_size), monotonicNs(), &slot)) {
+  switch (admitJointState(b->runtime_.model(), rbuf->data, static_cast<int>(rbuf->data_size), realtimeUs(),
+                          b->gate_.checks().max_age_us, monotonicNs(), &slot)) {
     case JointStateVerdict::kAccepted:
       c.bump(Counter::kJointStatesAccepted);
       b->runtime_.jointStateInput().publish();
       return;
     case JointStateVerdict::kRejected: c.bump(Counter::kJointStatesRejected); return;
     case JointStateVerdict::kOutOfLimits: c.bump(Counter::kJointStatesOutOfLimits); return;
+    case JointStateVerdict::kStale: c.bump(Counter::kJointStatesStale); return;
   }
 }
 

@@ -66,9 +66,7 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
     f.pose[a].R = q.toRotationMatrix();
     f.pose[a].p = Eigen::Vector3d(m.position[i][0], m.position[i][1], m.position[i][2]);
   }
-  // Compared without subtracting a sender's value (no overflow on hostile stamps).
-  if (m.utime < now_realtime_us - checks_.max_age_us || m.utime > now_realtime_us + checks_.max_age_us)
-    return reject(TargetStatus::kStale);
+  if (isStale(m.utime, now_realtime_us, checks_.max_age_us)) return reject(TargetStatus::kStale);
   // A new stream (a restarted sender): a stamp well after the last accepted
   // one's, or a long enough quiet spell on the daemon's monotonic clock. The
   // second holds when CLOCK_REALTIME stepped back: a sender restarted after
@@ -98,8 +96,9 @@ bool TargetGate::admit(const void* data, int size, std::int64_t now_realtime_us,
   return true;
 }
 
-JointStateVerdict admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns,
-                                  JointStateFrame* out, double limit_tolerance) {
+JointStateVerdict admitJointState(const Model& model, const void* data, int size, std::int64_t now_realtime_us,
+                                  std::int64_t max_age_us, std::int64_t arrival_ns, JointStateFrame* out,
+                                  double limit_tolerance) {
   JointStateWire m;
   if (decodeJointState(data, size, &m) != WireResult::kOk || m.num_joints > model.num_joints)
     return JointStateVerdict::kRejected;
@@ -115,6 +114,7 @@ JointStateVerdict admitJointState(const Model& model, const void* data, int size
     if (!model.joints[j].passive && !seen[j]) return JointStateVerdict::kRejected;
   applyPassiveCouplings(model, f.q.data());
   if (!(limitViolation(model, f.q.data()) <= limit_tolerance)) return JointStateVerdict::kOutOfLimits;
+  if (isStale(m.utime, now_realtime_us, max_age_us)) return JointStateVerdict::kStale;
   // Within the tolerance: into the limits (twice: variable limits follow
   // the joints they depend on), the solve starts from a valid point.
   for (int pass = 0; pass < 2; ++pass) {

@@ -44,6 +44,7 @@ const char* counterName(Counter c) {
     case Counter::kJointStatesAccepted: return "joint_states_accepted";
     case Counter::kJointStatesRejected: return "joint_states_rejected";
     case Counter::kJointStatesOutOfLimits: return "joint_states_out_of_limits";
+    case Counter::kJointStatesStale: return "joint_states_stale";
     case Counter::kWatchdogTrips: return "watchdog_trips";
     case Counter::kCommandsPublished: return "commands_published";
     case Counter::kCommandsDropped: return "commands_dropped";

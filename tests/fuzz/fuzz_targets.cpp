@@ -128,7 +128,13 @@ int jointState(const std::uint8_t* data, std::size_t size) {
   if (size > 1 << 20) return 0;
   rt::JointStateFrame f;
   f.arrival_ns = -7;
-  const rt::JointStateVerdict v = rt::admitJointState(m, data, static_cast<int>(size), 1, &f);
+  // "Now" at the packet's stamp where it decodes, so that states can pass
+  // the staleness check to the others; within the clock's real range.
+  rt::JointStateWire w;
+  const std::int64_t stamp = rt::decodeJointState(data, static_cast<int>(size), &w) == rt::WireResult::kOk ? w.utime : 0;
+  const std::int64_t now = std::min<std::int64_t>(std::max<std::int64_t>(stamp, 0), 4000000000000000);
+  const rt::JointStateVerdict v =
+      rt::admitJointState(m, data, static_cast<int>(size), now, rt::TargetChecks().max_age_us, 1, &f);
   if (v == rt::JointStateVerdict::kAccepted) {
     require(f.arrival_ns == 1, "accepted frame written");
     require(limitViolation(m, f.q.data()) <= 0.0, "accepted joints within the limits");

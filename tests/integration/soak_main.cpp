@@ -241,8 +241,9 @@ class Soak {
                                   c["out_of_order"] + c["malformed"] + c["foreign"];
     if (c["targets_received"] != c["targets_accepted"] + rejected) violation(at + "targets received != accepted + rejected");
     if (c["joint_states_received"] !=
-        c["joint_states_accepted"] + c["joint_states_rejected"] + c["joint_states_out_of_limits"])
-      violation(at + "joint states received != accepted + rejected + out of limits");
+        c["joint_states_accepted"] + c["joint_states_rejected"] + c["joint_states_out_of_limits"] +
+            c["joint_states_stale"])
+      violation(at + "joint states received != accepted + rejected + out of limits + stale");
     if (c["solved"] + c["unreachable"] > c["targets_accepted"]) violation(at + "more solves than accepted targets");
     s.last_stats = st;
     ++s.stats_in_generation;

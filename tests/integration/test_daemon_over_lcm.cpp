@@ -393,6 +393,12 @@ TEST_F(DaemonOverLcm, EachBadInputIsCountedAndTheCommandHeld) {
     const std::int64_t before = listener.counterAfterNextStats("joint_states_out_of_limits");
     lcm.publish("HRIK_JOINT_STATE", &state);
     EXPECT_EQ(listener.counterReaching("joint_states_out_of_limits", before + 1), before + 1);
+    // Within the limits but stamped in 1970 (a replayed log): not used, counted on its own.
+    state.joint_position[0] = 0.0;
+    state.utime = 1;
+    const std::int64_t stale_before = listener.counterAfterNextStats("joint_states_stale");
+    lcm.publish("HRIK_JOINT_STATE", &state);
+    EXPECT_EQ(listener.counterReaching("joint_states_stale", stale_before + 1), stale_before + 1);
   }
   usleep(1500000);
   const hrik_lcm::joint_command_t held = listener.commands().back();

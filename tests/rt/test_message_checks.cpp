@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "../test_support.h"
@@ -15,6 +16,7 @@ namespace hrik::rt {
 namespace {
 
 constexpr std::int64_t kNow = 1700000000000000;
+const std::int64_t kMaxAge = TargetChecks().max_age_us;
 
 hrik_lcm::tcp_targets_t goodTargets(const Model& m, std::int64_t seq) {
   hrik_lcm::tcp_targets_t t{};
@@ -228,22 +230,51 @@ TEST_F(Gate, JointStateNeedsEveryActiveJointAndFiniteValues) {
   }
   s.num_joints = static_cast<int16_t>(s.joint_name.size());
   JointStateFrame f;
-  ASSERT_EQ(admitJointState(*model, encode(s).data(), s.getEncodedSize(), 7, &f), JointStateVerdict::kAccepted);
+  ASSERT_EQ(admitJointState(*model, encode(s).data(), s.getEncodedSize(), kNow, kMaxAge, 7, &f),
+            JointStateVerdict::kAccepted);
   JointVector<double> coupled = f.q;
   applyPassiveCouplings(*model, coupled.data());
   EXPECT_EQ(coupled, f.q);
   EXPECT_EQ(f.q[model->findJoint("torso_2")], 0.01 * model->findJoint("torso_2"));
   auto bad = s;
   bad.joint_position[2] = NAN;
-  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), kNow, kMaxAge, 7, &f));
   bad = s;
   bad.joint_name[0] = "nope";
-  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), kNow, kMaxAge, 7, &f));
   bad = s;
   bad.num_joints -= 1;
   bad.joint_name.pop_back(), bad.joint_position.pop_back(), bad.joint_velocity.pop_back();
-  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), 7, &f));
-  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(goodTargets(*model, 1)).data(), 40, 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), kNow, kMaxAge, 7, &f));
+  EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(goodTargets(*model, 1)).data(), 40, kNow, kMaxAge, 7, &f));
+}
+
+// A measurement stamped beyond the targets' staleness limit, either way, is
+// stale (a replayed log, a clock far off), hostile stamps included; at the
+// limit it is accepted. A stale state leaves *out alone.
+TEST_F(Gate, JointStateStampedBeyondTheStalenessLimitIsStale) {
+  hrik_lcm::joint_state_t s{};
+  for (int j = 0; j < model->num_joints; ++j) {
+    if (model->joints[j].passive) continue;
+    s.joint_name.push_back(std::string(model->joints[j].name.view()));
+    s.joint_position.push_back(0.0);
+    s.joint_velocity.push_back(0.0);
+  }
+  s.num_joints = static_cast<int16_t>(s.joint_name.size());
+  const auto verdict = [&](std::int64_t utime, JointStateFrame* f) {
+    s.utime = utime;
+    return admitJointState(*model, encode(s).data(), s.getEncodedSize(), kNow, kMaxAge, 7, f);
+  };
+  JointStateFrame f;
+  f.arrival_ns = -1;
+  for (const std::int64_t utime : {kNow - kMaxAge - 1, kNow + kMaxAge + 1, std::int64_t{0}, std::int64_t{1},
+                                   std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()})
+    EXPECT_EQ(verdict(utime, &f), JointStateVerdict::kStale) << utime;
+  EXPECT_EQ(f.arrival_ns, -1);
+  for (const std::int64_t utime : {kNow - kMaxAge, kNow, kNow + kMaxAge}) {
+    EXPECT_EQ(verdict(utime, &f), JointStateVerdict::kAccepted) << utime;
+    EXPECT_EQ(f.arrival_ns, 7);
+  }
 }
 
 // Joint states beyond the limits: within 0.02 rad accepted and clamped into
@@ -252,6 +283,7 @@ TEST_F(Gate, JointStateNeedsEveryActiveJointAndFiniteValues) {
 TEST_F(Gate, JointStateBeyondTheLimitsIsRejectedPastTheTolerance) {
   const auto state = [&](const JointVector<double>& q) {
     hrik_lcm::joint_state_t s{};
+    s.utime = kNow;
     for (int j = 0; j < model->num_joints; ++j) {
       if (model->joints[j].passive) continue;
       s.joint_name.push_back(std::string(model->joints[j].name.view()));
@@ -263,7 +295,7 @@ TEST_F(Gate, JointStateBeyondTheLimitsIsRejectedPastTheTolerance) {
   };
   const auto verdict = [&](const JointVector<double>& q, JointStateFrame* f) {
     const auto s = state(q);
-    return admitJointState(*model, encode(s).data(), s.getEncodedSize(), 7, f);
+    return admitJointState(*model, encode(s).data(), s.getEncodedSize(), kNow, kMaxAge, 7, f);
   };
   JointVector<double> valid{};
   applyPassiveCouplings(*model, valid.data());

@@ -64,10 +64,11 @@ def main():
                       counters.get("commands_dropped", 0)))
         rejected = sum(counters.get(n, 0) for n in REJECTIONS)
         out.append("targets: received %d = accepted %d + rejected %d; joint states: received %d, accepted %d, "
-                   "rejected %d, out of limits %d"
+                   "rejected %d, out of limits %d, stale %d"
                    % (counters.get("targets_received", 0), counters.get("targets_accepted", 0), rejected,
                       counters.get("joint_states_received", 0), counters.get("joint_states_accepted", 0),
-                      counters.get("joint_states_rejected", 0), counters.get("joint_states_out_of_limits", 0)))
+                      counters.get("joint_states_rejected", 0), counters.get("joint_states_out_of_limits", 0),
+                      counters.get("joint_states_stale", 0)))
         nonzero = ["%s=%d" % (n, v) for n, v in zip(s.counter_name, s.counter_value) if v]
         out.append("counters: " + " ".join(nonzero))
         sys.stdout.write(("" if a.once else "\x1b[2J\x1b[H") + "\n".join(out) + "\n")

@@ -30,6 +30,7 @@ enum class Counter : int {
   kJointStatesAccepted,     // passed every check, handed to the IK task
   kJointStatesRejected,     // malformed, foreign, unknown joint names or non-finite
   kJointStatesOutOfLimits,  // a joint beyond its limits by more than the tolerance
+  kJointStatesStale,        // stamped further from now than the staleness limit
   kWatchdogTrips,        // targets went stale: the last command is held
   kCommandsPublished,
   kCommandsDropped,      // the LCM thread fell behind the loop

@@ -5,6 +5,7 @@
 // packet that fails to decode is malformed, NaN/inf is an invalid number, a
 // quaternion far from unit length is invalid, an arm not in the model is
 // unknown, an old utime is stale, a non-increasing seq is out of order.
+// Joint states have their own verdicts (admitJointState).
 #include <cstdint>
 
 #include "hrik_rt/counters.h"
@@ -19,6 +20,13 @@ struct TargetChecks {
   // arriving this long after it (the daemon's monotonic clock): a restarted sender.
   std::int64_t stream_restart_us = 1000000;
 };
+
+// The staleness rule of every stamped input: its utime (the sender's
+// CLOCK_REALTIME) more than max_age_us before or after now. Compared without
+// subtracting the sender's value: no overflow on hostile stamps.
+inline bool isStale(std::int64_t utime_us, std::int64_t now_realtime_us, std::int64_t max_age_us) {
+  return utime_us < now_realtime_us - max_age_us || utime_us > now_realtime_us + max_age_us;
+}
 
 // A seq jump larger than this is not counted as lost targets (a new stream).
 constexpr std::int64_t kMaxSeqGap = 1000000;
@@ -36,6 +44,7 @@ class TargetGate {
              TargetStatus* reason);
   // Seq numbers skipped before the last admitted target (0: none, or a new stream).
   std::int64_t lastSeqGap() const { return last_seq_gap_; }
+  const TargetChecks& checks() const { return checks_; }
 
  private:
   const Model& model_;
@@ -48,6 +57,7 @@ enum class JointStateVerdict : std::int8_t {
   kAccepted,
   kRejected,     // malformed, foreign, unknown or repeated joint names, an active joint missing, non-finite
   kOutOfLimits,  // a joint (passive ones through their coupling) beyond its limits by more than the tolerance
+  kStale,        // otherwise usable, but stamped too far from now (isStale): a delayed or replayed measurement
 };
 
 // Measured joints within this of their limits (variable limits and passive
@@ -55,10 +65,12 @@ enum class JointStateVerdict : std::int8_t {
 // the limits. Further out is a broken sensor or a wrong robot: rejected.
 constexpr double kJointStateLimitTolerance = 0.02;  // rad
 
-// Measured joints: every active joint must be named, all values finite, and
-// within the limits to the tolerance. Passive joints are recomputed from
-// their coupling. *out is written only when accepted.
-JointStateVerdict admitJointState(const Model& model, const void* data, int size, std::int64_t arrival_ns,
-                                  JointStateFrame* out, double limit_tolerance = kJointStateLimitTolerance);
+// Measured joints: every active joint must be named, all values finite,
+// within the limits to the tolerance, and the state stamped within max_age_us
+// of now (the targets' staleness limit, TargetChecks). Passive joints are
+// recomputed from their coupling. *out is written only when accepted.
+JointStateVerdict admitJointState(const Model& model, const void* data, int size, std::int64_t now_realtime_us,
+                                  std::int64_t max_age_us, std::int64_t arrival_ns, JointStateFrame* out,
+                                  double limit_tolerance = kJointStateLimitTolerance);
 
 }  // namespace hrik::rt
