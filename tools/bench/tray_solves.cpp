@@ -1,6 +1,7 @@
-// The tray demo's stream solved as hrikd's IK task solves it (each solve
-// continues the last result from where its last step, continued, leads:
-// continueMotion), nothing else in the process: the probe for counting the
+// The tray demo's stream solved as hrikd's IK task solves it (hrik::Solver
+// with its default settings; each solve continues the last result from where
+// its last step, continued, leads: continueMotion), nothing else in the
+// process: the probe for counting the
 // work of a tracking solve, e.g. under callgrind with collection only in
 // solveTray:
 //
@@ -10,7 +11,8 @@
 // every result's joints: a change meant to leave the results bit-identical
 // must leave the hash as it was.
 //
-//   hrik_tray_solves [--model models/justin.yaml] [--solves N]
+//   hrik_tray_solves [--model models/justin.yaml] [--solves N]   (any model: a
+//   one-arm model's hand holds its pose while the base drives the circle)
 #include <algorithm>
 #include <chrono>
 #include <cinttypes>
@@ -21,7 +23,7 @@
 
 #include "bench_common.h"
 #include "hrik/solve/continuity.h"
-#include "hrik/solve/whole_body_solver.h"
+#include "hrik/solve/solver.h"
 #include "hrik/workloads/targets.h"
 #include "hrik_rt/demo_targets.h"
 #include "main_guard.h"
@@ -46,7 +48,7 @@ void hashJoints(const double* q, int n, std::uint64_t& h) {
 }
 
 // Out of line, so that a profiler can collect this and nothing else.
-__attribute__((noinline)) void solveTray(WholeBodySolver& solver, const Model& m, const JointVector<double>& home,
+__attribute__((noinline)) void solveTray(Solver& solver, const Model& m, const JointVector<double>& home,
                                          const std::vector<Targets>& stream, Run& run) {
   JointVector<double> last = home, last_step{};
   for (std::size_t i = 1; i < stream.size(); ++i) {
@@ -69,17 +71,12 @@ int run(int argc, char** argv) {
   const bench::Args args = bench::parseArgs(argc, argv, "justin.yaml", "solves", 20000, 300);
   const auto model = bench::loadOrExit(args.model_path);
   const Model& m = *model;
-  if (m.num_arms < 2) {
-    std::fprintf(stderr, "hrik_tray_solves: %s: the tray needs two arms (the whole-body solver)\n",
-                 args.model_path.c_str());
-    return 2;
-  }
   // The stream as the bench's tray rows: one lap per 2000 steps, from home.
   const rt::TrayDemo demo(m);
   std::vector<Targets> stream(args.count + 1);
   stream[0] = workloads::tcpTargets(m, demo.home()).pose;
   for (int i = 1; i <= args.count; ++i) demo.targetsAtAngle(2.0 * kPi * (i - 1) / 2000.0, stream[i].data());
-  WholeBodySolver solver(m);
+  Solver solver(m);
   Run r;
   r.us.reserve(args.count);
   solveTray(solver, m, demo.home(), stream, r);
