@@ -8,12 +8,16 @@
 // command is checked against every limit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
 #include "../test_support.h"
 #include "hrik/solve/limit_room.h"
+#include "hrik/solve/continuity.h"
+#include "hrik/workloads/targets.h"
 #include "hrik/workloads/tracking_paths.h"
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
@@ -178,6 +182,53 @@ TEST(TrayDemo, TwoLapsAreTrackedWithoutAReconfiguration) {
     q = r.q, previous = now;
   }
 }
+
+// The demo's stream for one arm (its hand holds its pose while the base
+// drives the circle), ten laps solved as the IK task solves them (warm from
+// the last solution moved on by its last step): from the eighth lap on, a
+// shoulder joint rides 0.3 mrad inside its limit for seconds, where LM's
+// trade of the tracking rows ends a hair beyond it (the single arm's c2 is
+// flat beyond a limit). The warm start puts that joint back inside along the
+// arm angle, so no solve there needs the local search (before, every one of
+// them did: a few hundred microseconds each).
+class TrayDemoOneArm : public ::testing::TestWithParam<const char*> {};
+TEST_P(TrayDemoOneArm, AJointRidingItsLimitNeedsNoLocalSearch) {
+  const auto model = test::loadShipped(GetParam());
+  const Model& m = *model;
+  const TrayDemo demo(m);
+  Solver solver(m);
+  ASSERT_TRUE(solver.valid());
+  JointVector<double> last = demo.home(), last_step{};
+  Pose<double> previous = workloads::tcpTargets(m, last).pose[0];
+  const int laps = 10, per_lap = 2000;
+  int riding = 0, local_searches = 0;
+  for (int i = 1; i <= laps * per_lap; ++i) {
+    Pose<double> now[kMaxArms];
+    demo.targetsAtAngle(2.0 * kPi * (i - 1) / per_lap, now);
+    const Pose<double>* t[kMaxArms] = {&now[0]};
+    const Pose<double>* p[kMaxArms] = {&previous};
+    JointVector<double> predicted{};
+    continueMotion(m, last.data(), last_step.data(), t, predicted.data());
+    const SolveResult& r = solver.solve(t, predicted.data(), last.data(), p);
+    ASSERT_EQ(r.status, SolveStatus::kSolved) << "solve " << i << ", largest step " << r.step << " of the bound";
+    double least_gap = kPi;
+    for (int j = 0; j < m.num_joints; ++j) {
+      const JointRange lim = jointLimits(m, j, r.q.data());
+      least_gap = std::min({least_gap, r.q[j] - lim.lower, lim.upper - r.q[j]});
+    }
+    const bool rides = least_gap < 1e-3;
+    riding += rides;
+    local_searches += rides && r.searched_locally;
+    for (int j = 0; j < m.num_joints; ++j) last_step[j] = r.q[j] - last[j];
+    last = r.q, previous = now[0];
+  }
+  std::printf("%s: %d solves within 1 mrad of a limit, %d of them searched locally\n", GetParam(), riding,
+              local_searches);
+  EXPECT_GT(riding, 100);  // the stream does ride a limit
+  EXPECT_EQ(local_searches, 0);
+}
+INSTANTIATE_TEST_SUITE_P(Models, TrayDemoOneArm, ::testing::Values("lwr", "iiwa14"),
+                         [](const auto& info) { return std::string(info.param); });
 
 // At start the command holds the start configuration until a target is
 // acquired (not while the first targets are unreachable); the first

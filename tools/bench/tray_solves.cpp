@@ -7,7 +7,7 @@
 //
 //   valgrind --tool=callgrind --toggle-collect='*solveTray*' build/tools/hrik_tray_solves --solves 2000
 //
-// Prints how many were solved, the median and p99 solve time, and a hash of
+// Prints how many were solved (and how many needed the local search), the median and p99 solve time, and a hash of
 // every result's joints: a change meant to leave the results bit-identical
 // must leave the hash as it was.
 //
@@ -36,6 +36,7 @@ using Targets = std::array<Pose<double>, kMaxArms>;
 struct Run {
   std::vector<double> us;
   int solved = 0;
+  int searched_locally = 0;  // solves whose warm start left the limits or the bound
   std::uint64_t hash = 1469598103934665603ULL;  // FNV-1a over the joints' bits
 };
 
@@ -61,6 +62,7 @@ __attribute__((noinline)) void solveTray(Solver& solver, const Model& m, const J
     run.us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     const bool solved = r.status == SolveStatus::kSolved;
     run.solved += solved;
+    run.searched_locally += r.searched_locally;
     hashJoints(r.q.data(), m.num_joints, run.hash);
     for (int j = 0; j < m.num_joints; ++j) last_step[j] = solved ? r.q[j] - last[j] : 0.0;
     last = r.q;
@@ -81,8 +83,9 @@ int run(int argc, char** argv) {
   r.us.reserve(args.count);
   solveTray(solver, m, demo.home(), stream, r);
   std::sort(r.us.begin(), r.us.end());
-  std::printf("tray solves: %d of %d solved; median %.2f us, p99 %.2f us; joints hash %016" PRIx64 "\n", r.solved,
-              args.count, r.us[r.us.size() / 2], r.us[r.us.size() * 99 / 100], r.hash);
+  std::printf("tray solves: %d of %d solved (%d searched locally); median %.2f us, p99 %.2f us; joints hash %016" PRIx64
+              "\n",
+              r.solved, args.count, r.searched_locally, r.us[r.us.size() / 2], r.us[r.us.size() * 99 / 100], r.hash);
   return r.solved == args.count ? 0 : 1;
 }
 

@@ -39,6 +39,9 @@ inline double limitWeight(const Criteria& c, bool tracking) {
   return tracking ? c.weight_tracking_limits_body : c.weight_limits;
 }
 
+// Radians: where a solver that puts a joint back inside its limit puts it.
+constexpr double kLimitInside = 1e-4;
+
 // The gap of q to the nearer of fixed limits.
 template <class T>
 HRIK_INLINE T limitGap(const T& q, double lower, double upper) {

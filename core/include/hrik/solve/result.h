@@ -19,6 +19,10 @@ struct SolveResult {
   // fraction of that joint's step bound (hrik/solve/continuity.h); above 1
   // only with kReconfiguration or an invalid result. 0 without q_previous.
   double step = 0;
+  // Tracking: the warm start found no valid continuation within the bound,
+  // and the local search near the last command ran (the costly part of a
+  // tracking solve, hundreds of microseconds).
+  bool searched_locally = false;
   // The budget's deadline stopped a search (a stage skipped or ended early):
   // a reconfiguration or kNoValidSolution may have a better answer than
   // this, which a complete search would have found.

@@ -20,8 +20,6 @@ namespace hrik {
 
 namespace {
 
-constexpr double kLimitInside = 1e-4;  // radians: where a joint put back is put, inside its limit
-
 double gapOf(const Model& m, int j, const JointVector<double>& q) {
   const JointRange lim = jointLimits(m, j, q.data());
   return limitGap(q[j], lim.lower, lim.upper);

@@ -116,6 +116,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   if (q_previous != nullptr && (!best.valid() || !withinStepBound(largestStep(model_, r.q.data(), q_previous, continuity_))) &&
       !pastDeadline()) {
     JointVector<double> local{};  // zeros beyond num_joints, as every result
+    r.searched_locally = true;
     if (continueLocally(targets, q_init, q_previous, r.q.data(), local)) r.q = local, continued = true;  // 4. near the last command
     // 5. reach first: LM again without the tracking criteria. Whatever the
     // deadline (a bounded LM run): where the local search ran out of time,
