@@ -106,7 +106,9 @@ JointStateVerdict admitJointState(const Model& model, const void* data, int size
   std::array<bool, kMaxJoints> seen{};
   for (int i = 0; i < m.num_joints; ++i) {
     const int j = model.findJoint(m.joint_name[i]);
-    if (j < 0 || seen[j] || !std::isfinite(m.position[i])) return JointStateVerdict::kRejected;
+    // Velocities are not used yet; a frame with a non-finite one is broken all the same.
+    if (j < 0 || seen[j] || !std::isfinite(m.position[i]) || !std::isfinite(m.velocity[i]))
+      return JointStateVerdict::kRejected;
     seen[j] = true;
     f.q[j] = m.position[i];
   }

@@ -239,6 +239,12 @@ TEST_F(Gate, JointStateNeedsEveryActiveJointAndFiniteValues) {
   auto bad = s;
   bad.joint_position[2] = NAN;
   EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), kNow, kMaxAge, 7, &f));
+  for (const double v : {double(NAN), double(INFINITY), -double(INFINITY)}) {  // velocities are not used yet, but
+    bad = s;                                                                  // a frame carrying these is broken
+    bad.joint_velocity[3] = v;
+    EXPECT_EQ(JointStateVerdict::kRejected,
+              admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), kNow, kMaxAge, 7, &f));
+  }
   bad = s;
   bad.joint_name[0] = "nope";
   EXPECT_EQ(JointStateVerdict::kRejected, admitJointState(*model, encode(bad).data(), bad.getEncodedSize(), kNow, kMaxAge, 7, &f));

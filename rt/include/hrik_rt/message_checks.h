@@ -65,7 +65,8 @@ enum class JointStateVerdict : std::int8_t {
 // the limits. Further out is a broken sensor or a wrong robot: rejected.
 constexpr double kJointStateLimitTolerance = 0.02;  // rad
 
-// Measured joints: every active joint must be named, all values finite,
+// Measured joints: every active joint must be named, all values finite
+// (velocities too, though not used yet),
 // within the limits to the tolerance, and the state stamped within max_age_us
 // of now (the targets' staleness limit, TargetChecks). Passive joints are
 // recomputed from their coupling. *out is written only when accepted.
