@@ -196,7 +196,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     }
     if (best) {
       r = best;
-      status = withinStepBound(nearest_step) ? SolveStatus::kSolved : SolveStatus::kReconfiguration;
+      status = statusOf(true, nearest_step);  // best is valid
     } else {
       status = r->status;
     }

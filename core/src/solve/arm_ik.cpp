@@ -265,9 +265,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   for (int k = 0; k < kArmJoints; ++k) r.q[arm_.joint[k]] = best.q[k];
   applyPassiveCouplings(model_, r.q.data());
   r.report = checkValidity(model_, r.q.data(), targets.data(), options_.tolerances, frames_);
-  r.status = !r.report.valid ? SolveStatus::kNoValidSolution
-             : !withinStepBound(r.step) ? SolveStatus::kReconfiguration
-                             : SolveStatus::kSolved;
+  r.status = statusOf(r.report.valid, r.step);
   r.cut_short = deadline_.tripped();
   return r;
 }

@@ -11,6 +11,7 @@
 
 #include "hrik/math/scalar.h"
 #include "hrik/model/model.h"
+#include "hrik/solve/status.h"
 
 namespace hrik {
 
@@ -46,6 +47,14 @@ inline double largestStep(const Model& m, const double* q, const double* q_previ
 // A step (as largestStep measures it) within the bound, up to rounding: a
 // joint moved exactly to its bound (a clamp) must not count as a jump.
 inline bool withinStepBound(double step) { return step <= 1.0 + 1e-9; }
+
+// How a solve that ended with a result of that validity and step ends (step
+// 0 without q_previous): the one rule by which a valid result beyond the
+// bound is a flagged reconfiguration, never kSolved.
+inline SolveStatus statusOf(bool valid, double step) {
+  if (!valid) return SolveStatus::kNoValidSolution;
+  return withinStepBound(step) ? SolveStatus::kSolved : SolveStatus::kReconfiguration;
+}
 
 // Where a solve that tracks moving targets starts (its q_init): the last
 // solution moved on by its last step. At a singular crossing both

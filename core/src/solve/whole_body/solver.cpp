@@ -138,9 +138,7 @@ const SolveResult& WholeBodySolver::solve(const Pose<double>* const* targets, co
   if (q_previous == nullptr && acquire_ && options_.acquisition_levels > 0 && best.valid()) acquisitionStart(targets, r.q);
   r.report = checkValidity(model_, r.q.data(), targets, options_.tolerances, check_frames_);
   if (q_previous != nullptr) r.step = largestStep(model_, r.q.data(), q_previous, continuity_);
-  r.status = !r.report.valid ? SolveStatus::kNoValidSolution
-             : !withinStepBound(r.step) ? SolveStatus::kReconfiguration
-                             : SolveStatus::kSolved;
+  r.status = statusOf(r.report.valid, r.step);
   r.cut_short = deadline_.tripped();
   return r;
 }
