@@ -4,6 +4,7 @@
 // search must still find the continuation within the step bound.
 #include <gtest/gtest.h>
 
+#include "hrik/criteria/joint_limits.h"
 #include "hrik/solve/arm_ik.h"
 #include "hrik/solve/continuity.h"
 #include "hrik/model/kinematics.h"
@@ -333,6 +334,65 @@ TEST(ArmLocalSearch, TheRollHeldSolutionGoesStraightThroughACrossing) {
     EXPECT_EQ(outside, 0) << model_name;
     std::printf("%s: roll held as near as the path's own: shoulder %d of %d, wrist %d of %d\n", model_name,
                 as_near[0], cases[0], as_near[1], cases[1]);
+  }
+}
+
+// armBackInsideLimits: random configurations with one joint set 0.05 mrad
+// beyond a limit moved next to it. Where it succeeds, the result reaches the
+// target within every limit and the bound, the joint about kLimitInside
+// inside that limit; the elbow (joint 4), which no arm angle moves, is never put
+// back, and a failure leaves s and psi as they were.
+TEST(ArmLocalSearch, BackInsideLimitsPutsAJointJustBeyondItsLimitBack) {
+  for (const char* model_name : {"lwr", "iiwa14"}) {
+    const auto model = test::loadShipped(model_name);
+    const Model& m = *model;
+    const SrsGeometry& g = m.arms[0].geometry;
+    const Pose<double> base = Pose<double>::Identity();
+    std::mt19937_64 rng(29);
+    int cases = 0, put_back = 0, elbow_put_back = 0;
+    for (int n = 0; n < 3000; ++n) {
+      SearchBounds b = searchBoundsOf(m);
+      const std::array<double, kArmJoints> q = test::armJoints(m.arms[0], test::randomConfiguration(m, rng));
+      const int k = n % kArmJoints;
+      const bool upper = (n / kArmJoints) % 2 == 0;
+      // The limit moved to 0.05 mrad inside q's value: q is beyond it.
+      (upper ? b.limits.upper[k] : b.limits.lower[k]) = q[k] + (upper ? -5e-5 : 5e-5);
+      if (b.limits.lower[k] >= b.limits.upper[k]) continue;
+      b.c.reference = q;
+      const Pose<double> target = armForwardKinematics(g, q.data());
+      const ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, q.data());
+      double psi = armAngleOf(g, q.data());
+      ArmSolution<double> s = solveArm(g, base, target, ArmAlgorithm::kArmAngle, psi, branch);
+      if (!reachesTarget(s.status)) continue;
+      ++cases;
+      const double psi_before = psi;
+      const std::array<double, kArmJoints> q_before = s.q;
+      if (!armBackInsideLimits(g, base, target, b.limits, b.c, branch, psi, s)) {
+        EXPECT_EQ(psi, psi_before);
+        EXPECT_EQ(s.q, q_before);
+        continue;
+      }
+      ++put_back;
+      elbow_put_back += k == 3;
+      const Pose<double> reached = armForwardKinematics(g, s.q.data());
+      EXPECT_LT((reached.p - target.p).norm(), 1e-9) << model_name;
+      EXPECT_LT(rotationDistance(reached.R, target.R), 1e-9) << model_name;
+      ArmSolution<double> fitted = s;
+      EXPECT_TRUE(fitArmToLimits(fitted, b.limits)) << model_name;
+      EXPECT_TRUE(withinStepBound(armStep(s, b.c))) << model_name;
+      // Inside, by about what the Newton step aims at (kLimitInside; the
+      // step is linear, the joint not: 0.06-0.2 mrad measured).
+      const double gap = std::abs(wrapAngle(upper ? b.limits.upper[k] - s.q[k] : s.q[k] - b.limits.lower[k]));
+      EXPECT_GT(gap, 0.25 * kLimitInside) << model_name << " joint " << k + 1;
+      EXPECT_LT(gap, 5.0 * kLimitInside) << model_name << " joint " << k + 1;
+    }
+    std::printf("%s: %d of %d put back inside\n", model_name, put_back, cases);
+    ASSERT_GT(cases, 2500) << model_name;
+    EXPECT_EQ(elbow_put_back, 0) << model_name;
+    // Measured: 2512 (lwr) and 2503 (iiwa14) of 3000, of at most 2571 that
+    // are not the elbow's: the rest where the joint barely turns with the arm
+    // angle there.
+    EXPECT_GE(put_back, 0.8 * cases) << model_name;
   }
 }
 

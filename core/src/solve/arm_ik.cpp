@@ -13,11 +13,6 @@ namespace {
 // a cost change below 5e-11 is converged; the TCP is exact regardless.
 LmStopRule stopRule(int max_iterations) { return {max_iterations, 5e-11, 1e-6}; }
 
-// Putting a joint LM left beyond its limit back inside along the arm angle:
-// at most this many Newton steps, each at most this far (radians of arm
-// angle; a joint just beyond its limit needs far less).
-constexpr int kBackInsideRounds = 3;
-constexpr double kBackInsideReach = 0.05;
 
 }  // namespace
 
@@ -98,44 +93,6 @@ bool ArmIkSolver::continueLocally(double& psi, ArmSolution<double>& best) {
   return true;
 }
 
-bool ArmIkSolver::backInsideLimits(double& psi, ArmSolution<double>& s) {
-  const ArmContinuation c = continuation();
-  const ArmLimits& limits = criteria_.limits;
-  auto solveAt = [&](double p) {
-    return solveArm(arm_.geometry, criteria_.base, criteria_.target, ArmAlgorithm::kArmAngle, p, criteria_.branch);
-  };
-  // The gap of joint k to its nearer limit, a whole turn away where that is nearer inside.
-  auto gapOf = [&](const ArmSolution<double>& at, int k) {
-    double gap = limitGap(at.q[k], limits.lower[k], limits.upper[k]);
-    for (const double turn : {2.0 * kPi, -2.0 * kPi})
-      gap = std::max(gap, limitGap(at.q[k] + turn, limits.lower[k], limits.upper[k]));
-    return gap;
-  };
-  double p = psi;
-  ArmSolution<double> at = s;
-  for (int round = 0; round < kBackInsideRounds; ++round) {
-    int worst = -1;
-    double worst_gap = 0.0;
-    for (int k = 0; k < kArmJoints; ++k) {
-      const double gap = gapOf(at, k);
-      if (gap < worst_gap) worst = k, worst_gap = gap;
-    }
-    if (worst < 0) break;
-    // A Newton step of the arm angle that puts that joint kLimitInside inside.
-    const ArmSolution<double> ahead = solveAt(p + options_.difference_step);
-    if (!reachesTarget(ahead.status)) return false;
-    const double slope = (gapOf(ahead, worst) - worst_gap) / options_.difference_step;
-    const double move = (kLimitInside - worst_gap) / slope;
-    if (!std::isfinite(move) || std::abs(move) > kBackInsideReach) return false;
-    p = wrapAngle(p + move);
-    at = solveAt(p);
-    if (!reachesTarget(at.status)) return false;
-  }
-  if (!withinLimits(at) || !withinStepBound(armStep(at, c))) return false;
-  s = at, psi = p;
-  return true;
-}
-
 bool ArmIkSolver::warmStart(bool tracking, double& psi, ArmSolution<double>& best) {
   const ArmContinuation c = continuation();
   double held_psi = psi;
@@ -146,8 +103,11 @@ bool ArmIkSolver::warmStart(bool tracking, double& psi, ArmSolution<double>& bes
                                                      c, options_.roll_hold, held_psi, held_branch, held));
   best = refine(psi);
   bool found = withinLimits(best) && (!tracking || withinStepBound(armStep(best, c)));
+  // Within the bound but a joint beyond its limit: the single arm's c2 is
+  // flat there, and the tracking rows pull against it.
   if (!found && tracking && reachesTarget(best.status) && withinStepBound(armStep(best, c)))
-    found = backInsideLimits(psi, best);
+    found = armBackInsideLimits(arm_.geometry, criteria_.base, criteria_.target, criteria_.limits, c, criteria_.branch,
+                                psi, best);
   if (!hold) return found;
   ArmContinuation from_lm = c;
   for (int k = 0; k < kArmJoints; ++k) from_lm.reference[k] = best.q[k];

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hrik/criteria/joint_limits.h"
 #include "hrik/math/fast_sincos.h"
 #include "hrik/solve/continuity.h"
 #include "hrik/srs/analysis.h"
@@ -213,6 +214,53 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
     }
   }
   return best;
+}
+
+namespace {
+
+// Putting a joint back inside its limit along the arm angle: at most this
+// many Newton steps, each at most this far (radians of arm angle; a joint
+// just beyond its limit needs far less).
+constexpr int kBackInsideRounds = 3;
+constexpr double kBackInsideReach = 0.05;
+constexpr double kBackInsideDifference = 1e-7;  // radians of arm angle, for the slope
+
+}  // namespace
+
+bool armBackInsideLimits(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                         const ArmLimits& limits, const ArmContinuation& c, ArmBranch branch, double& psi,
+                         ArmSolution<double>& s) {
+  auto solveAt = [&](double p) { return solveArm(g, base, target, ArmAlgorithm::kArmAngle, p, branch); };
+  // The gap of joint k to its nearer limit, a whole turn away where that is nearer inside.
+  auto gapOf = [&](const ArmSolution<double>& at, int k) {
+    double gap = limitGap(at.q[k], limits.lower[k], limits.upper[k]);
+    for (const double turn : {2.0 * kPi, -2.0 * kPi})
+      gap = std::max(gap, limitGap(at.q[k] + turn, limits.lower[k], limits.upper[k]));
+    return gap;
+  };
+  double p = psi;
+  ArmSolution<double> at = s;
+  for (int round = 0; round < kBackInsideRounds; ++round) {
+    int worst = -1;
+    double worst_gap = 0.0;
+    for (int k = 0; k < kArmJoints; ++k) {
+      const double gap = gapOf(at, k);
+      if (gap < worst_gap) worst = k, worst_gap = gap;
+    }
+    if (worst < 0) break;
+    // A Newton step of the arm angle that puts that joint kLimitInside inside.
+    const ArmSolution<double> ahead = solveAt(p + kBackInsideDifference);
+    if (!reachesTarget(ahead.status)) return false;
+    const double slope = (gapOf(ahead, worst) - worst_gap) / kBackInsideDifference;
+    const double move = (kLimitInside - worst_gap) / slope;
+    if (!std::isfinite(move) || std::abs(move) > kBackInsideReach) return false;
+    p = wrapAngle(p + move);
+    at = solveAt(p);
+    if (!reachesTarget(at.status)) return false;
+  }
+  if (!fitArmToLimits(at, limits) || !withinStepBound(armStep(at, c))) return false;
+  s = at, psi = p;
+  return true;
 }
 
 double rollHeldSolution(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,

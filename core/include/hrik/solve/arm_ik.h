@@ -191,12 +191,6 @@ class ArmIkSolver {
   // Tracking, when the warm start left the bound: the local search, then LM
   // from what it found. False if it found nothing within the limits.
   bool continueLocally(double& psi, ArmSolution<double>& best);
-  // Tracking, where LM's result s (at psi) is within the bound but a joint
-  // ended beyond its limit (the single arm's c2 is flat beyond it, and the
-  // tracking rows pull against it): a few Newton steps of the arm angle put
-  // the joint furthest beyond kLimitInside inside, into s and psi where the
-  // result is within the limits and the bound. False, both untouched, if not.
-  bool backInsideLimits(double& psi, ArmSolution<double>& s);
   // The warm start (LM from psi on the criteria's branch) into best and psi;
   // while the targets move next to a shoulder or wrist singularity, the
   // roll-held solution instead where it is within the bound and LM's result

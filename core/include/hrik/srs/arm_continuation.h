@@ -67,6 +67,17 @@ double nearestArmSolution(const SrsGeometry& g, const Pose<double>& base, const 
                           double& psi, ArmBranch& branch, ArmSolution<double>& out,
                           const Deadline* deadline = nullptr);
 
+// s: the closed form at psi on branch for target, reaching it within the
+// step bound but with a joint beyond its limit (a penalty's compromise with
+// the tracking criteria). Up to three Newton steps of the arm angle, each at
+// most 0.05 rad, put the joint furthest beyond kLimitInside (0.1 mrad)
+// inside; into s and psi where every joint is then within its limits (after
+// whole turns, as fitArmToLimits) and the bound. False, both untouched, if
+// not. Bounded: 6 closed forms.
+bool armBackInsideLimits(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
+                         const ArmLimits& limits, const ArmContinuation& c, ArmBranch branch, double& psi,
+                         ArmSolution<double>& s);
+
 // Next to a shoulder (wrist) singularity a path crosses it exactly: the tilt
 // passes through 0 while joint 1 (joint 7) keeps its angle, and the branch
 // sign flips. A command that passes near it but not through turns joints 1
