@@ -382,7 +382,7 @@ TEST(ArmLocalSearch, BackInsideLimitsPutsAJointJustBeyondItsLimitBack) {
       EXPECT_TRUE(withinStepBound(armStep(s, b.c))) << model_name;
       // Inside, by about what the Newton step aims at (kLimitInside; the
       // step is linear, the joint not: 0.06-0.2 mrad measured).
-      const double gap = std::abs(wrapAngle(upper ? b.limits.upper[k] - s.q[k] : s.q[k] - b.limits.lower[k]));
+      const double gap = upper ? b.limits.upper[k] - s.q[k] : s.q[k] - b.limits.lower[k];  // s.q: fitted
       EXPECT_GT(gap, 0.25 * kLimitInside) << model_name << " joint " << k + 1;
       EXPECT_LT(gap, 5.0 * kLimitInside) << model_name << " joint " << k + 1;
     }

@@ -311,6 +311,36 @@ TEST(WholeBodyTracking, WristCentreAcrossJoint1AxisNeedsNoReconfiguration) {
       });
 }
 
+// SolveResult::searched_locally, in the whole body and the single arm: a
+// target 0.3 rad of joint motion away from the last command cannot be
+// reached within the step bound, so the warm start leaves it and the local
+// search runs; the same target solved again from that result (it has not
+// moved) is continued by the warm start alone, and the flag is clear again.
+TEST(SearchedLocally, IsReportedWhereTheLocalSearchRan) {
+  for (const char* name : {"justin", "lwr"}) {
+    SCOPED_TRACE(name);
+    auto m = test::loadShipped(name);
+    Solver solver(*m);
+    ASSERT_TRUE(solver.valid());
+    const JointVector<double> q0 = bentMiddle(*m);
+    JointVector<double> far = q0;
+    for (int a = 0; a < m->num_arms; ++a)
+      for (const int k : {0, 2, 4}) far[m->arms[a].joint[k]] += 0.3;
+    applyPassiveCouplings(*m, far.data());
+    const std::array<Pose<double>, kMaxArms> before = workloads::tcpPoses(*m, q0), after = workloads::tcpPoses(*m, far);
+    std::array<const Pose<double>*, kMaxArms> t{}, p{};
+    for (int a = 0; a < m->num_arms; ++a) t[a] = &after[a], p[a] = &before[a];
+    const SolveResult& jump = solver.solve(t.data(), q0.data(), q0.data(), p.data());
+    EXPECT_TRUE(isValid(jump.status));
+    EXPECT_GT(jump.step, 1.0);
+    EXPECT_TRUE(jump.searched_locally);
+    const JointVector<double> q1 = jump.q;
+    const SolveResult& again = solver.solve(t.data(), q1.data(), q1.data(), t.data());
+    EXPECT_EQ(again.status, SolveStatus::kSolved);
+    EXPECT_FALSE(again.searched_locally);
+  }
+}
+
 // A path that straightens its elbow (joint 4 from 0.9 to 0.05 rad of
 // straight) while the torso could keep it bent. Driven straight, an elbow
 // must bounce back, its angle turning like the square root of the reach

@@ -13,7 +13,6 @@ namespace {
 // a cost change below 5e-11 is converged; the TCP is exact regardless.
 LmStopRule stopRule(int max_iterations) { return {max_iterations, 5e-11, 1e-6}; }
 
-
 }  // namespace
 
 ArmIkSolver::ArmIkSolver(const Model& model, int arm, const ArmIkOptions& options, const Criteria& criteria,
