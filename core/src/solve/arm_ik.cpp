@@ -101,10 +101,11 @@ bool ArmIkSolver::warmStart(bool tracking, double& psi, ArmSolution<double>& bes
                     withinStepBound(rollHeldSolution(arm_.geometry, criteria_.base, criteria_.target, criteria_.limits,
                                                      c, options_.roll_hold, held_psi, held_branch, held));
   best = refine(psi);
-  bool found = withinLimits(best) && (!tracking || withinStepBound(armStep(best, c)));
+  const bool inside = withinLimits(best), bounded = !tracking || withinStepBound(armStep(best, c));
+  bool found = inside && bounded;
   // Within the bound but a joint beyond its limit: the single arm's c2 is
   // flat there, and the tracking rows pull against it.
-  if (!found && tracking && reachesTarget(best.status) && withinStepBound(armStep(best, c)))
+  if (!found && tracking && bounded && reachesTarget(best.status))
     found = armBackInsideLimits(arm_.geometry, criteria_.base, criteria_.target, criteria_.limits, c, criteria_.branch,
                                 psi, best);
   if (!hold) return found;
