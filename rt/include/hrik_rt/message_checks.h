@@ -66,10 +66,10 @@ enum class JointStateVerdict : std::int8_t {
 constexpr double kJointStateLimitTolerance = 0.02;  // rad
 
 // Measured joints: every active joint must be named, all values finite
-// (velocities too, though not used yet),
-// within the limits to the tolerance, and the state stamped within max_age_us
-// of now (the targets' staleness limit, TargetChecks). Passive joints are
-// recomputed from their coupling. *out is written only when accepted.
+// (velocities too, though not used yet), within the limits to the
+// tolerance, and the state stamped within max_age_us of now (the targets'
+// staleness limit, TargetChecks). Passive joints are recomputed from their
+// coupling. *out is written only when accepted.
 JointStateVerdict admitJointState(const Model& model, const void* data, int size, std::int64_t now_realtime_us,
                                   std::int64_t max_age_us, std::int64_t arrival_ns, JointStateFrame* out,
                                   double limit_tolerance = kJointStateLimitTolerance);
