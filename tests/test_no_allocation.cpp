@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "hrik/solve/arm_ik.h"
 #include "hrik/model/jacobian.h"
@@ -19,6 +20,7 @@
 #include "hrik/model/kinematics.h"
 #include "hrik/solve/solver.h"
 #include "hrik/srs/analysis.h"
+#include "hrik/srs/arm_continuation.h"
 #include "hrik/workloads/hard_targets.h"
 #include "counting_new.h"
 #include "test_support.h"
@@ -129,6 +131,51 @@ TEST(NoAllocation, SingleArmSolverIncludingTheSearch) {
   EXPECT_EQ(guard.stop(), 0);
   EXPECT_GT(searched, 0);
   EXPECT_GT(tracked_far, 0);
+}
+
+// The single arm's way back inside a limit along the arm angle (the warm
+// start's, while tracking a joint that rides its limit), on cases set up
+// before the guard: one joint 0.05 mrad beyond a limit moved next to it.
+TEST(NoAllocation, SingleArmBackInsideLimits) {
+  auto m = test::loadShipped("lwr");
+  const Arm& arm = m->arms[0];
+  const SrsGeometry& g = arm.geometry;
+  const Continuity continuity;
+  std::mt19937_64 rng(53);
+  struct Case {
+    ArmLimits limits;
+    ArmContinuation c;
+    Pose<double> target;
+    ArmBranch branch;
+    double psi;
+    ArmSolution<double> s;
+  };
+  std::vector<Case> cases;
+  for (int n = 0; n < 500; ++n) {
+    Case k;
+    std::array<double, kArmJoints> q{};
+    const JointVector<double> all = test::randomConfiguration(*m, rng);
+    for (int i = 0; i < kArmJoints; ++i) {
+      q[i] = all[arm.joint[i]];
+      k.limits.lower[i] = m->joints[arm.joint[i]].lower;
+      k.limits.upper[i] = m->joints[arm.joint[i]].upper;
+      k.c.inv_step_bound[i] = 1.0 / stepBound(*m, arm.joint[i], continuity);
+    }
+    k.limits.upper[n % kArmJoints] = q[n % kArmJoints] - 5e-5;
+    if (k.limits.upper[n % kArmJoints] <= k.limits.lower[n % kArmJoints]) continue;
+    k.c.reference = q;
+    k.target = armForwardKinematics(g, q.data());
+    k.branch = branchOf(g, ArmAlgorithm::kArmAngle, q.data());
+    k.psi = armAngleOf(g, q.data());
+    k.s = solveArm(g, Pose<double>::Identity(), k.target, ArmAlgorithm::kArmAngle, k.psi, k.branch);
+    cases.push_back(k);
+  }
+  int put_back = 0;
+  AllocationGuard guard;
+  for (Case& k : cases)
+    put_back += armBackInsideLimits(g, Pose<double>::Identity(), k.target, k.limits, k.c, k.branch, k.psi, k.s);
+  EXPECT_EQ(guard.stop(), 0);
+  EXPECT_GT(put_back, 0);
 }
 
 TEST(NoAllocation, WholeBodySolverOnJustin) {
