@@ -4,6 +4,8 @@
 // search must still find the continuation within the step bound.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "hrik/criteria/joint_limits.h"
 #include "hrik/solve/arm_ik.h"
 #include "hrik/solve/continuity.h"
@@ -393,6 +395,30 @@ TEST(ArmLocalSearch, BackInsideLimitsPutsAJointJustBeyondItsLimitBack) {
     // are not the elbow's: the rest where the joint barely turns with the arm
     // angle there.
     EXPECT_GE(put_back, 0.8 * cases) << model_name;
+  }
+}
+
+// A NaN joint is neither within the limits nor within a step bound, in any
+// place of the arm: the searches keep no such solution.
+TEST(ArmLocalSearch, ANaNJointIsNeitherWithinTheLimitsNorWithinTheBound) {
+  ArmLimits limits;
+  ArmContinuation c;
+  ArmSolution<double> s;
+  s.status = ArmStatus::kSolved;
+  for (int k = 0; k < kArmJoints; ++k) {
+    limits.lower[k] = -2.0, limits.upper[k] = 2.0;
+    c.reference[k] = 0.1, c.inv_step_bound[k] = 10.0;
+    s.q[k] = 0.1;
+  }
+  ArmSolution<double> fitted = s;
+  ASSERT_TRUE(fitArmToLimits(fitted, limits));
+  ASSERT_TRUE(withinStepBound(armStep(s, c)));
+  for (int k = 0; k < kArmJoints; ++k) {
+    ArmSolution<double> bad = s;
+    bad.q[k] = std::numeric_limits<double>::quiet_NaN();
+    ArmSolution<double> bad_fitted = bad;
+    EXPECT_FALSE(fitArmToLimits(bad_fitted, limits)) << "joint " << k + 1;
+    EXPECT_FALSE(withinStepBound(armStep(bad, c))) << "joint " << k + 1;
   }
 }
 

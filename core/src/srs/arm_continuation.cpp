@@ -12,7 +12,10 @@ namespace hrik {
 
 double armStep(const ArmSolution<double>& s, const ArmContinuation& c) {
   double worst = 0;
-  for (int k = 0; k < kArmJoints; ++k) worst = std::max(worst, std::abs(s.q[k] - c.reference[k]) * c.inv_step_bound[k]);
+  for (int k = 0; k < kArmJoints; ++k) {
+    const double d = std::abs(s.q[k] - c.reference[k]) * c.inv_step_bound[k];
+    if (d > worst || std::isnan(d)) worst = d;  // a NaN step stays: never within a bound
+  }
   return worst;
 }
 

@@ -10,7 +10,7 @@ bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits) {
     double& q = s.q[k];
     if (q < limits.lower[k] && q + 2.0 * kPi <= limits.upper[k]) q += 2.0 * kPi;
     if (q > limits.upper[k] && q - 2.0 * kPi >= limits.lower[k]) q -= 2.0 * kPi;
-    if (q < limits.lower[k] || q > limits.upper[k]) return false;
+    if (!(q >= limits.lower[k] && q <= limits.upper[k])) return false;  // NaN too
   }
   return true;
 }

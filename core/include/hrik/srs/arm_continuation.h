@@ -19,7 +19,8 @@ struct ArmContinuation {
   std::array<double, kArmJoints> reference{}, inv_step_bound{};
 };
 
-// Largest |q_k - reference_k| / bound_k.
+// Largest |q_k - reference_k| / bound_k; NaN if a joint is NaN, so that
+// withinStepBound rejects it.
 double armStep(const ArmSolution<double>& s, const ArmContinuation& c);
 
 // psi and branch: the reference's own on entry. Among that branch and the

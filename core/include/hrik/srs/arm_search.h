@@ -20,7 +20,8 @@ struct ArmLimits {
 };
 
 // True if s reaches its target with every joint within the limits, after
-// moving each joint by a whole turn where that brings it inside.
+// moving each joint by a whole turn where that brings it inside. A NaN joint
+// is never within.
 bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits);
 
 // Index j of 2^levels in bit-reversed order: the first samples spread over
