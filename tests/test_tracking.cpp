@@ -584,6 +584,22 @@ TEST_P(ArmTracking, AVelocityShareBoundsEveryStep) {
   }
 }
 
+// A NaN joint, on either side, makes the step NaN, never within the bound,
+// wherever it is among the active joints.
+TEST(LargestStep, ANaNJointIsNeverWithinTheBound) {
+  auto m = test::loadShipped("justin");
+  const Continuity c;
+  const JointVector<double> q = bentMiddle(*m);
+  ASSERT_TRUE(withinStepBound(largestStep(*m, q.data(), q.data(), c)));
+  for (int j = 0; j < m->num_joints; ++j) {
+    if (m->joints[j].passive) continue;
+    JointVector<double> bad = q;
+    bad[j] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(withinStepBound(largestStep(*m, bad.data(), q.data(), c))) << m->joints[j].name.c_str();
+    EXPECT_FALSE(withinStepBound(largestStep(*m, q.data(), bad.data(), c))) << m->joints[j].name.c_str();
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, ArmTracking, ::testing::Values("lwr", "iiwa14"),
                          [](const auto& info) { return std::string(info.param); });
 INSTANTIATE_TEST_SUITE_P(Models, Tracking, ::testing::Values("lwr", "iiwa14", "justin"),

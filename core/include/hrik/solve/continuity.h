@@ -34,12 +34,14 @@ inline double stepBound(const Model& m, int j, const Continuity& c) {
 }
 
 // The largest |q_j - q_previous_j| / stepBound over the active joints
-// (passive joints follow their couplings and are not counted).
+// (passive joints follow their couplings and are not counted); NaN if an
+// active joint is NaN, so that withinStepBound rejects it.
 inline double largestStep(const Model& m, const double* q, const double* q_previous, const Continuity& c) {
   double worst = 0.0;
   for (int j = 0; j < m.num_joints; ++j) {
     if (m.joints[j].passive) continue;
-    worst = std::max(worst, std::abs(q[j] - q_previous[j]) / stepBound(m, j, c));
+    const double d = std::abs(q[j] - q_previous[j]) / stepBound(m, j, c);
+    if (d > worst || std::isnan(d)) worst = d;  // a NaN step stays
   }
   return worst;
 }
