@@ -36,8 +36,8 @@ criteria:
 
 # Models with a torso or several arms (justin).
 whole_body:
-  max_iterations: 4         # LM iterations per run (at least 1)
-  max_recovery_rounds: 5    # more runs from the best point while nothing valid was found
+  max_iterations: 4         # LM iterations per run (1 to 100)
+  max_recovery_rounds: 5    # more runs from the best point while nothing valid was found (0 to 100)
   cost_change_tolerance: 1.0e-4   # stop when a step lowers the cost by less than this
   step_tolerance: 1.0e-6    # ... or moves the variables by less than this times their norm
   restarts: 1000            # subchains-iterative only: restarts at most (at least 1 there)
@@ -55,7 +55,7 @@ whole_body:
 
 # Models that are a single S-R-S arm (lwr, iiwa14).
 arm:
-  max_iterations: 3                # LM iterations per solve (at least 1)
+  max_iterations: 3                # LM iterations per solve (1 to 100)
   derivatives: finite-differences  # or automatic (Jets through the closed form)
   difference_step: 1.0e-7          # radians
   search_levels: 8                 # complete search: up to 2^levels arm angles, 0..16

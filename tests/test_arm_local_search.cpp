@@ -422,5 +422,41 @@ TEST(ArmLocalSearch, ANaNJointIsNeitherWithinTheLimitsNorWithinTheBound) {
   }
 }
 
+// The complete search over up to 65536 arm angles stops once the deadline
+// has passed: asked every kSearchDeadlineStride samples after the first, so
+// a deadline passed from its first check leaves one stride of samples.
+TEST(ArmSearch, StopsOnceTheDeadlineHasPassed) {
+  const auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  const SrsGeometry& g = m.arms[0].geometry;
+  const Pose<double> base = Pose<double>::Identity();
+  std::mt19937_64 rng(5);
+  const std::array<double, kArmJoints> q = test::armJoints(m.arms[0], test::randomConfiguration(m, rng));
+  const Pose<double> target = armForwardKinematics(g, q.data());
+  ArmLimits none = searchBoundsOf(m).limits;
+  none.lower[0] = none.upper[0] = q[0] + 1.0;  // joint 1 fixed where no arm angle of this target puts it
+  constexpr int kLevels = 16;
+  const ArmBranch branch = branchOf(g, ArmAlgorithm::kArmAngle, q.data());
+  const ArmSearchResult whole = searchArmAngle(g, base, target, none, 0.0, branch, kLevels);
+  ASSERT_FALSE(whole.found);
+  ASSERT_EQ(whole.samples, 1 << kLevels);
+  for (const int pass_after : {0, 3}) {
+    const test::CountedDeadline deadline(pass_after);
+    const ArmSearchResult cut = searchArmAngle(g, base, target, none, 0.0, branch, kLevels, &deadline);
+    EXPECT_FALSE(cut.found);
+    EXPECT_EQ(cut.samples, (pass_after + 1) * kSearchDeadlineStride);
+    EXPECT_EQ(deadline.checksAfterPassing(), 0);
+  }
+  // A deadline that never passes changes nothing.
+  const test::CountedDeadline never;
+  const ArmLimits limits = searchBoundsOf(m).limits;
+  const ArmSearchResult free = searchArmAngle(g, base, target, limits, 0.0, branch, kLevels);
+  const ArmSearchResult watched = searchArmAngle(g, base, target, limits, 0.0, branch, kLevels, &never);
+  ASSERT_TRUE(free.found);
+  EXPECT_EQ(watched.samples, free.samples);
+  EXPECT_EQ(watched.psi, free.psi);
+  EXPECT_EQ(watched.solution.q, free.solution.q);
+}
+
 }  // namespace
 }  // namespace hrik

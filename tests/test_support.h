@@ -8,6 +8,7 @@
 
 #include "hrik/loader/model_loader.h"
 #include "hrik/model/kinematics.h"
+#include "hrik/solve/budget.h"
 #include "hrik/workloads/configurations.h"
 #include "hrik/workloads/paths.h"
 #include "hrik/workloads/targets.h"
@@ -79,5 +80,26 @@ struct WavyTorsoCoupling {
 
 inline double positionError(const Pose<double>& a, const Pose<double>& b) { return (a.p - b.p).norm(); }
 inline double rotationError(const Pose<double>& a, const Pose<double>& b) { return rotationDistance(a.R, b.R); }
+
+// A deadline that counts its checks and passes from check number pass_after
+// + 1 on (never with a negative pass_after).
+class CountedDeadline final : public Deadline {
+ public:
+  explicit CountedDeadline(int pass_after = -1) : pass_after_(pass_after) {}
+  bool passed() const override {
+    const bool past = pass_after_ >= 0 && checks_ >= pass_after_;
+    ++checks_;
+    checks_after_passing_ += past && passed_once_;
+    passed_once_ = passed_once_ || past;
+    return past;
+  }
+  int checks() const { return checks_; }
+  int checksAfterPassing() const { return checks_after_passing_; }  // after the first that said passed
+
+ private:
+  int pass_after_;
+  mutable int checks_ = 0, checks_after_passing_ = 0;
+  mutable bool passed_once_ = false;
+};
 
 }  // namespace hrik::test

@@ -471,26 +471,7 @@ TEST_P(Tracking, EveryStepOfRandomPathsIsWithinTheBoundOrFlagged) {
   }
 }
 
-// A deadline that counts its checks and passes from check number pass_after
-// + 1 on (never with a negative pass_after).
-class CountedDeadline final : public Deadline {
- public:
-  explicit CountedDeadline(int pass_after = -1) : pass_after_(pass_after) {}
-  bool passed() const override {
-    const bool past = pass_after_ >= 0 && checks_ >= pass_after_;
-    ++checks_;
-    checks_after_passing_ += past && passed_once_;
-    passed_once_ = passed_once_ || past;
-    return past;
-  }
-  int checks() const { return checks_; }
-  int checksAfterPassing() const { return checks_after_passing_; }  // after the first that said passed
-
- private:
-  int pass_after_;
-  mutable int checks_ = 0, checks_after_passing_ = 0;
-  mutable bool passed_once_ = false;
-};
+using test::CountedDeadline;
 
 // The anytime deadline reaches into the local search: along singular paths
 // (where the warm start often leaves the bound) a tracking solve asks it

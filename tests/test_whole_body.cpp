@@ -6,6 +6,9 @@
 #include <cstring>
 
 #include "hrik/solve/whole_body_solver.h"
+#include <random>
+#include "hrik/solve/solver.h"
+#include "hrik/workloads/tracking_paths.h"
 #include "test_support.h"
 
 namespace hrik {
@@ -205,6 +208,41 @@ TEST(WholeBodyIterative, BudgetCanOnlyBeLowered) {
   }
   EXPECT_LE(most, 2);
   EXPECT_GT(most, 0);  // some of 50 random guesses need a restart (60 % do without them)
+}
+
+// A cold solve's recovery rounds (further LM runs while nothing valid was
+// found) stop at the deadline after the first: with zero tolerances and the
+// largest configured counts, a deadline passed from its first check leaves
+// at most the first run and one round, where the same solves without one
+// run more.
+TEST(WholeBody, RecoveryRoundsStopAtTheDeadline) {
+  auto m = test::loadShipped("justin");
+  SolverSettings settings;
+  settings.whole_body.max_iterations = 100;
+  settings.whole_body.max_recovery_rounds = 100;
+  settings.whole_body.cost_change_tolerance = 0.0;
+  settings.whole_body.step_tolerance = 0.0;
+  Solver solver(*m, settings);
+  ASSERT_TRUE(solver.valid());
+  std::mt19937_64 rng(11);
+  const JointVector<double> home = workloads::validConfiguration(*m, rng);
+  int longer = 0;
+  for (int n = 0; n < 40; ++n) {
+    const JointVector<double> q = workloads::validConfiguration(*m, rng);
+    const auto poses = workloads::tcpPoses(*m, q);
+    const Pose<double>* t[kMaxArms] = {};
+    for (int a = 0; a < m->num_arms; ++a) t[a] = &poses[a];
+    const test::CountedDeadline passed(0);
+    solver.setBudget(SolveBudget{0, 0, &passed, false});
+    const SolveResult& cut = solver.solve(t, home.data());
+    EXPECT_LE(cut.iterations, 2 * settings.whole_body.max_iterations) << "case " << n;
+    const int cut_iterations = cut.iterations;
+    const test::CountedDeadline never;
+    solver.setBudget(SolveBudget{0, 0, &never, false});
+    longer += solver.solve(t, home.data()).iterations > std::max(cut_iterations, 2 * settings.whole_body.max_iterations);
+  }
+  std::printf("%d of 40 cold solves ran more than two LM runs without a deadline\n", longer);
+  EXPECT_GT(longer, 0) << "no case needed recovery rounds: the test shows nothing";
 }
 
 }  // namespace

@@ -13,6 +13,11 @@ using loader::ErrorSink;
 using loader::YamlReader;
 
 constexpr int kIntMax = std::numeric_limits<int>::max();
+// One LM run is a stage the deadline cannot cut (it is checked between
+// stages): these bound it. 100 iterations of Justin's whole body take about
+// 1 ms, half the IK task's default deadline.
+constexpr int kMaxLmIterations = 100;
+constexpr int kMaxRecoveryRounds = 100;
 
 bool readElbowPoints(YamlReader& r, const YAML::Node& map, SolverConfig& out) {
   const std::string element = "criteria.elbow_points";
@@ -96,8 +101,8 @@ bool readWholeBody(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
     return false;
   if (!n || n.IsNull()) return true;
   return readDerivatives(r, n, e, {Derivatives::kImplicit, Derivatives::kFiniteDifferences}, o.derivatives) &&
-         r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&
-         r.integer(n, e, "max_recovery_rounds", o.max_recovery_rounds, 0, kIntMax) &&
+         r.integer(n, e, "max_iterations", o.max_iterations, 1, kMaxLmIterations) &&
+         r.integer(n, e, "max_recovery_rounds", o.max_recovery_rounds, 0, kMaxRecoveryRounds) &&
          r.integer(n, e, "restoration_rounds", o.restoration_rounds, 0, 16) &&
          r.real(n, e, "cost_change_tolerance", o.cost_change_tolerance, 0.0, true, 1.0) &&
          r.real(n, e, "step_tolerance", o.step_tolerance, 0.0, true, 1.0) &&
@@ -116,7 +121,7 @@ bool readArm(YamlReader& r, const YAML::Node& n, SolverConfig& out) {
     return false;
   if (!n || n.IsNull()) return true;
   return readDerivatives(r, n, e, {Derivatives::kFiniteDifferences, Derivatives::kAutomatic}, o.derivatives) &&
-         r.integer(n, e, "max_iterations", o.max_iterations, 1, kIntMax) &&
+         r.integer(n, e, "max_iterations", o.max_iterations, 1, kMaxLmIterations) &&
          r.real(n, e, "difference_step", o.difference_step, 0.0, false, 0.1) &&
          r.integer(n, e, "search_levels", o.search_levels, 0, 16) &&
          r.integer(n, e, "acquisition_levels", o.acquisition_levels, 0, 16);

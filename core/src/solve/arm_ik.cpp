@@ -186,7 +186,7 @@ const ArmIkResult& ArmIkSolver::solve(const Pose<double>& target, const double* 
   if (!found) {
     r.searched = true;
     const ArmSearchResult sr = searchArmAngle(g, criteria_.base, target, criteria_.limits, search_start, own,
-                                             options_.search_levels);
+                                             options_.search_levels, &deadline_);
     r.evaluations = sr.samples;
     if (sr.found) {
       found = true;

@@ -64,7 +64,8 @@ bool firstWithinLimits(const SrsGeometry& g, const ArmTarget<double>& t, const E
 }
 
 ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
-                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels) {
+                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels,
+                               const Deadline* deadline) {
   ArmSearchResult out;
   levels = std::clamp(levels, 0, 16);
   // The stages the target alone fixes, once (prepareArmAngleTarget), and at
@@ -75,6 +76,7 @@ ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, c
   const ElbowChoices elbows = elbowChoices(g, t, limits, preferred.elbow);
   if (!elbows.within[0] && !elbows.within[1]) return out;
   for (int j = 0; j < (1 << levels); ++j) {
+    if (j > 0 && j % kSearchDeadlineStride == 0 && deadline != nullptr && deadline->passed()) break;
     const double value = wrapAngle(psi0 + 2.0 * kPi * bitReversed(j, levels) / (1 << levels));
     ++out.samples;
     for (int e = 0; e < 2; ++e) {

@@ -13,6 +13,7 @@
 #include <array>
 
 #include "hrik/criteria/penalty.h"
+#include "hrik/solve/budget.h"
 #include "hrik/solve/continuity.h"
 #include "hrik/solve/whole_body_state.h"
 #include "hrik/srs/analysis.h"
@@ -77,7 +78,9 @@ class WholeBodyProblem {
   // beyond its limits or an arm finds nothing within its limits.
   // Restart k's branch preferences: bits 3a..3a+2 of branch_flips flip arm
   // a's elbow, wrist and shoulder signs (0: the initial configuration's).
-  bool restartPoint(const JointVector<double>& torso_pose, int search_levels, int branch_flips, double* x);
+  // Each arm's search stops once `deadline` (if any) has passed.
+  bool restartPoint(const JointVector<double>& torso_pose, int search_levels, int branch_flips, double* x,
+                    const Deadline* deadline = nullptr);
   // The feasibility phase (torso_feasibility.cpp): LM over the torso
   // variables of torso_pose on the conditions a restart needs before any
   // arm search (each active wrist within the distances joint 4 allows,

@@ -10,6 +10,7 @@
 // (tools/experiments/parametrisation_search.cpp).
 #include <array>
 
+#include "hrik/solve/budget.h"
 #include "hrik/srs/closed_form.h"
 
 namespace hrik {
@@ -53,8 +54,12 @@ struct ArmSearchResult {
   int samples = 0;  // arm angles tried
 };
 // The arm angle from psi0 over the whole circle; stops at the first solution
-// within the limits.
+// within the limits, or (found false) once `deadline` has passed, asked every
+// kSearchDeadlineStride samples after the first (2^levels of them, up to
+// 65536: far beyond an IK period at the top levels).
+constexpr int kSearchDeadlineStride = 16;
 ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
-                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels);
+                               const ArmLimits& limits, double psi0, ArmBranch preferred, int levels,
+                               const Deadline* deadline = nullptr);
 
 }  // namespace hrik

@@ -89,7 +89,7 @@ bool WholeBodyProblem::torsoCanReach(const JointVector<double>& torso_pose) {
 }
 
 bool WholeBodyProblem::restartPoint(const JointVector<double>& torso_pose, int search_levels, int branch_flips,
-                                    double* x) {
+                                    double* x, const Deadline* deadline) {
   const whole_body::Structure& st = structure_;
   const Model& m = *st.model;
   JointVector<double> q = torso_pose;
@@ -108,7 +108,7 @@ bool WholeBodyProblem::restartPoint(const JointVector<double>& torso_pose, int s
     const ArmLimits limits = armLimitsAt(m, arm, q.data());
     const ArmSearchResult s = searchArmAngle(arm.geometry, scratch_.frames[arm.base_link], *data_.target[a], limits,
                                              psi, flipped(data_.branch[a], (branch_flips >> (3 * a)) & 7),
-                                             search_levels);
+                                             search_levels, deadline);
     if (!s.found) return false;
     psi = s.psi;
     branch[a] = s.branch;
@@ -139,7 +139,7 @@ void WholeBodySolver::restart(SolveResult& r) {
     }
     Variables x;
     const int flips = regions && k > 0 ? (k - 1) : 0;
-    if (p.restartPoint(torso, options_.restart_search_levels, flips, x.data())) runLm(x, true, r);
+    if (p.restartPoint(torso, options_.restart_search_levels, flips, x.data(), &deadline_)) runLm(x, true, r);
   }
 }
 

@@ -73,9 +73,12 @@ void WholeBodySolver::recover(Variables& x, SolveResult& r) {
   // Not yet valid (e.g. a wrist out of reach for the initial torso): go on
   // from the best point, a bounded number of rounds. A round that found no
   // better point leaves the next one starting where it started, and the
-  // solve is deterministic: it would only repeat itself, so stop.
+  // solve is deterministic: it would only repeat itself, so stop. The first
+  // round runs whatever the deadline (a bounded LM run), the others only
+  // before it.
   const whole_body::BestPoint& best = problem_.best();
   for (int round = 0; round < options_.max_recovery_rounds && !best.valid(); ++round) {
+    if (round > 0 && pastDeadline()) break;
     for (int i = 0; i < kMaxBodyParameters; ++i) x(i) = best.x[i];
     const int updates = best.updates;
     runLm(x, false, r);
