@@ -186,7 +186,10 @@ void Runtime::loopThread() {
 void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   const double dt = loop_period_ns_ * 1e-9;
   bool answered_now = false;
-  if (ik_output_.update()) {
+  // An answer to a target older than the watchdog (the IK task was late by
+  // that much) is not taken: the command keeps braking or holding, as for no
+  // answer at all, and the next target is answered afresh.
+  if (ik_output_.update() && now_ns - ik_output_.read().arrival_ns <= options_.watchdog_ns) {
     const IkOutput& out = ik_output_.read();
     answered_ = out;
     takeGoal(out);

@@ -456,6 +456,45 @@ TEST(TrackingRuntime, AWatchdogStopIsFollowedByAFlaggedAcquisition) {
   EXPECT_FALSE(d.commands.back().reconfiguring) << "still flagged 2 s later";
 }
 
+// An answer that comes later than the watchdog after its target arrived (an
+// IK task slower than the watchdog) does not restart the stopped command:
+// it stays at rest and holding until an answer to a fresh target.
+TEST(TrackingRuntime, AnAnswerOlderThanTheWatchdogIsNotMovedTo) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  const RuntimeOptions o = fakeClockOptions();
+  Driven d(*model, demo.home(), o);
+  streamDemo(d, demo, 0.0, 2000);
+  for (int i = 0; i < 400; ++i) d.step();  // the watchdog stops the command, which comes to rest
+  ASSERT_TRUE(d.commands.back().holding);
+  const JointVector<double> rest = d.commands.back().q;
+  for (int j = 0; j < model->num_joints; ++j) ASSERT_EQ(d.commands.back().v[j], 0.0);
+  // A target the IK task answers only now, 1.5 watchdogs after it arrived,
+  // far from where the command rests.
+  std::array<Pose<double>, kMaxArms> poses;
+  demo.targetsAt(1.0, poses.data());
+  TargetFrame& late = d.runtime.targetInput().writeSlot();
+  late = TargetFrame();
+  late.seq = ++d.seq;
+  late.arrival_ns = d.now() - 3 * o.watchdog_ns / 2;
+  for (int a = 0; a < model->num_arms; ++a) late.active[a] = true, late.pose[a] = poses[a];
+  d.runtime.targetInput().publish();
+  const std::int64_t late_seq = d.seq;
+  for (int i = 0; i < 200; ++i) {
+    const CommandFrame& c = d.step();
+    ASSERT_TRUE(c.holding) << "tick " << c.tick;
+    ASSERT_NE(c.target_seq, late_seq) << "the late answer was taken at tick " << c.tick;
+    for (int j = 0; j < model->num_joints; ++j) ASSERT_EQ(c.q[j], rest[j]) << "tick " << c.tick;
+  }
+  // A fresh target is acquired as after any stop.
+  const std::int64_t resumed = d.seq + 1;
+  streamDemo(d, demo, 1.0, 500);
+  const CommandFrame* answer = firstAnswer(d, resumed);
+  ASSERT_NE(answer, nullptr);
+  EXPECT_FALSE(answer->holding);
+  EXPECT_TRUE(answer->reconfiguring);
+}
+
 // An unreachable stretch holds the last goal (unflagged: nothing moves);
 // the next reachable target is acquired, flagged.
 TEST(TrackingRuntime, AnUnreachableStretchIsFollowedByAFlaggedAcquisition) {
