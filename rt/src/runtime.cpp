@@ -101,10 +101,10 @@ void Runtime::ikThread() {
       // After 10 ms asleep the first solve runs several times slower than
       // the next (docs/runtime.md); spend that on a throw-away solve, then
       // poll the clock to the deadline rather than risk a second wake-up.
-      waitUntil(deadline - warmup, options_.ik_thread.spin_ns);
+      if (!waitUntilWhile(deadline - warmup, options_.ik_thread.spin_ns, running_)) break;
       ik_.warmUp();
     }
-    waitUntil(deadline, options_.ik_thread.spin_ns + warmup);
+    if (!waitUntilWhile(deadline, options_.ik_thread.spin_ns + warmup, running_)) break;
     const std::int64_t woke = monotonicNs();
     stats_.ik_jitter.record(woke - deadline);
     solve_deadline.start(woke, deadline + ik_deadline_ns_);
@@ -167,7 +167,7 @@ void Runtime::loopThread() {
   if (options_.on_rt_thread_start) options_.on_rt_thread_start("hrik-loop");
   std::int64_t deadline = t0_ns_;
   for (std::int64_t tick = 0; running_.load(std::memory_order_relaxed); ++tick) {
-    waitUntil(deadline, options_.loop_thread.spin_ns);
+    if (!waitUntilWhile(deadline, options_.loop_thread.spin_ns, running_)) break;
     const std::int64_t woke = monotonicNs();
     stats_.loop_jitter.record(woke - deadline);
     loopCycle(tick, woke);

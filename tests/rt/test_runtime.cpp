@@ -4,6 +4,7 @@
 // targets hold the last valid command, and the watchdog holds and reports.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -255,6 +256,22 @@ TEST_F(RuntimeTest, WatchdogStopsALargeMotionUnderControlAndHolds) {
     const double v = std::abs(before.v[j]), a = limits.accelerationLimit(j);
     EXPECT_LE(std::abs(commands[rest].q[j] - before.q[j]), v * v / (2 * a) + v * 1e-3 + 1e-12) << "joint " << j;
   }
+}
+
+// A wait for a far deadline ends once running turns false, before the
+// deadline (an hour away here: a wait that ignored the flag would hang the
+// test), so a long loop or IK period does not hold a stop back.
+TEST(Clock, AWaitEndsOnceRunningTurnsFalse) {
+  std::atomic<bool> running{false};
+  EXPECT_FALSE(waitUntilWhile(monotonicNs() + 3600LL * 1000000000, 0, running));
+  running = true;
+  EXPECT_TRUE(waitUntilWhile(monotonicNs() - 1, 0, running)) << "a deadline passed already is reached";
+  std::thread stopper([&] {
+    sleepUntil(monotonicNs() + 2 * kStopCheckNs);
+    running = false;
+  });
+  EXPECT_FALSE(waitUntilWhile(monotonicNs() + 3600LL * 1000000000, 1000, running));
+  stopper.join();
 }
 
 }  // namespace

@@ -65,4 +65,22 @@ inline void waitUntil(std::int64_t deadline_ns, std::int64_t spin_ns) {
   }
 }
 
+// While asleep, `running` is looked at least this often.
+constexpr std::int64_t kStopCheckNs = 100000000;
+
+// As waitUntil, but false at once (the deadline not reached) when `running`
+// is false, looked at before the wait and every kStopCheckNs of it: a long
+// period (a slow loop rate, a large IK divider) does not hold a stop back by
+// a whole period. A wait shorter than kStopCheckNs is waitUntil's.
+inline bool waitUntilWhile(std::int64_t deadline_ns, std::int64_t spin_ns, const std::atomic<bool>& running) {
+  const std::int64_t wake = deadline_ns - (spin_ns > 0 ? spin_ns : 0);
+  for (std::int64_t now = monotonicNs();; now = monotonicNs()) {
+    if (!running.load(std::memory_order_relaxed)) return false;
+    if (now + kStopCheckNs >= wake) break;
+    sleepUntil(now + kStopCheckNs);
+  }
+  waitUntil(deadline_ns, spin_ns);
+  return true;
+}
+
 }  // namespace hrik::rt
