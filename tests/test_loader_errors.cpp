@@ -321,6 +321,19 @@ TEST_F(LoaderErrors, ZeroAxis) {
   expectError(u, config(), "robot.urdf", "joint 'joint_5'", "axis has zero length");
 }
 
+// A velocity limit of 0 would keep the joint still, a negative one means
+// nothing: neither may be read as "no limit" (the interpolator's default
+// speed would then move the joint).
+TEST_F(LoaderErrors, VelocityLimitNotPositive) {
+  for (const char* v : {"0", "-1", "-0"}) {  // (urdfdom itself refuses nan and inf)
+    SCOPED_TRACE(v);
+    Urdf u = srsArmUrdf();
+    u["joint_2"].limit = std::string(R"(<limit lower="-1" upper="1" effort="10" velocity=")") + v + R"("/>)";
+    expectError(u, config(), "robot.urdf", "joint 'joint_2'", "velocity limit");
+    expectError(u, config(), "robot.urdf", "joint 'joint_2'", "is not a positive finite number");
+  }
+}
+
 TEST_F(LoaderErrors, LowerLimitAboveUpper) {
   Urdf u = srsArmUrdf();
   u["joint_6"].limit = R"(<limit lower="1" upper="-1" effort="10" velocity="2"/>)";

@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <cstdio>
 #include <exception>
 
 #include "hrik/loader/text_file.h"
@@ -110,7 +111,17 @@ bool readUrdfTree(const std::string& path, Model& m, std::vector<MimicSpec>& mim
           j.upper = uj->limits->upper;
           if (!(j.lower <= j.upper)) return sink.fail(path, element, "lower limit above upper limit");
         }
-        if (uj->limits && uj->limits->velocity > 0.0) j.velocity = uj->limits->velocity;
+        if (uj->limits) {
+          // A limit of 0 or less would keep the joint still (or mean nothing):
+          // the interpolator's default speed in its place would move it.
+          const double v = uj->limits->velocity;
+          if (!(std::isfinite(v) && v > 0.0)) {
+            char text[64];
+            std::snprintf(text, sizeof text, "velocity limit %g is not a positive finite number (rad/s)", v);
+            return sink.fail(path, element, text);
+          }
+          j.velocity = v;
+        }
         if (uj->mimic) mimics.push_back({uj->name, uj->mimic->joint_name, uj->mimic->multiplier, uj->mimic->offset});
       } else if (uj->type == urdf::Joint::FIXED) {
         l.kind = JointKind::kFixed;
