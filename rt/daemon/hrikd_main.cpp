@@ -180,6 +180,7 @@ void parse(int argc, char** argv, Options& o) {
   p.text("--command-channel", &o.channels.command);
   p.text("--stats-channel", &o.channels.stats);
   p.parse(argc, argv);
+  if (const std::string problem = channelsProblem(o.channels); !problem.empty()) p.fail(problem);
   if (no_mlock) o.runtime.lock_memory = false;
   // The solve must end before the next IK cycle's warm-up.
   const std::int64_t ik_period_ns = 1000000000LL / o.runtime.loop_hz * o.runtime.ik_divider;

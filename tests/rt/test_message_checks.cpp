@@ -10,6 +10,7 @@
 #include "hrik_lcm/joint_command_t.hpp"
 #include "hrik_lcm/joint_state_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
+#include "hrik_rt/lcm_bridge.h"
 #include "hrik_rt/message_checks.h"
 
 namespace hrik::rt {
@@ -332,6 +333,30 @@ TEST_F(Gate, JointStateBeyondTheLimitsIsRejectedPastTheTolerance) {
   q[model->findJoint("torso_1")] = 3.0, q[model->findJoint("torso_2")] = 1.0;
   EXPECT_EQ(verdict(q, &f), JointStateVerdict::kOutOfLimits);
   EXPECT_EQ(f.q[0], 123.0);
+}
+
+// The daemon's channel options: names LCM subscribes to exactly, and four
+// distinct ones, or start-up fails naming the channel.
+TEST(Channels, ArePlainDistinctNames) {
+  EXPECT_EQ(channelsProblem(Channels()), "");
+  Channels slashes;
+  slashes.targets = "robot-1/targets_in";
+  EXPECT_EQ(channelsProblem(slashes), "");
+  for (const char* bad : {"", ".*", "A.B", "HRIK_TCP_TARGETS|X", "with space", "ÄRM", "[A]"}) {
+    Channels c;
+    c.targets = bad;
+    const std::string problem = channelsProblem(c);
+    EXPECT_NE(problem.find("targets channel"), std::string::npos) << "'" << bad << "': " << problem;
+  }
+  Channels too_long;
+  too_long.stats = std::string(64, 'S');
+  EXPECT_NE(channelsProblem(too_long).find("stats channel"), std::string::npos);
+  Channels echo;
+  echo.targets = echo.command;  // the daemon would read its own commands
+  EXPECT_NE(channelsProblem(echo).find("targets and command channels"), std::string::npos);
+  Channels twice;
+  twice.joint_state = twice.stats;
+  EXPECT_NE(channelsProblem(twice).find("joint state and stats channels"), std::string::npos);
 }
 
 }  // namespace

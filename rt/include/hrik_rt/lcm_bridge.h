@@ -26,6 +26,13 @@ struct Channels {
   std::string stats = "HRIK_RT_STATS";
 };
 
+// Empty if every channel is a name LCM subscribes to exactly (1 to 63 of
+// A-Z a-z 0-9 _ - /: LCM reads a subscription as a regular expression, so
+// ".*" would take in every channel, the daemon's own commands too) and the
+// four are distinct (the daemon must not read what it publishes); else what
+// is wrong, naming the channel.
+std::string channelsProblem(const Channels& c);
+
 // The default URL keeps every packet on this machine (ttl=0).
 constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
