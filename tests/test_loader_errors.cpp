@@ -176,7 +176,7 @@ TEST_F(LoaderErrors, BaselineArmLoads) {
 
 TEST_F(LoaderErrors, MissingConfigFile) {
   EXPECT_FALSE(loadModel(path("absent.yaml"), &error_));
-  checkError("absent.yaml", "file", "cannot open the config file");
+  checkError("absent.yaml", "file", "cannot open the model file");
 }
 
 TEST_F(LoaderErrors, InvalidYaml) {

@@ -230,6 +230,10 @@ int run(int argc, char** argv) {
       return 2;
     }
   }
+  if (model->num_arms == 0) {
+    std::fprintf(stderr, "hrikd: %s: arms: the model has no arm, nothing to solve\n", o.model.c_str());
+    return 2;
+  }
   const TrayDemo demo(*model);
   Runtime runtime(*model, settings, o.runtime, demo.home().data());
   if (!runtime.solverValid()) {
@@ -237,8 +241,24 @@ int run(int argc, char** argv) {
     return 2;
   }
   if (!runtime.valid()) {
-    std::fprintf(stderr, "hrikd: %s: the start configuration breaks a joint limit even clamped (a passive joint)\n",
-                 o.model.c_str());
+    // Clamping fixes an active joint; a passive one follows its coupling.
+    JointVector<double> start = demo.home();
+    for (int j = 0; j < model->num_joints; ++j)
+      if (!model->joints[j].passive) start[j] = std::clamp(start[j], model->joints[j].lower, model->joints[j].upper);
+    applyPassiveCouplings(*model, start.data());
+    std::string which = "a passive joint";
+    for (int j = 0; j < model->num_joints; ++j) {
+      const Joint& joint = model->joints[j];
+      if (joint.passive && !(start[j] >= joint.lower && start[j] <= joint.upper)) {
+        char text[256];
+        std::snprintf(text, sizeof text, "passive_joints '%s': its coupling puts it at %g, outside [%g, %g]",
+                      joint.name.c_str(), start[j], joint.lower, joint.upper);
+        which = text;
+        break;
+      }
+    }
+    std::fprintf(stderr, "hrikd: %s: the start configuration breaks a joint limit even clamped (%s)\n",
+                 o.model.c_str(), which.c_str());
     return 2;
   }
   LcmBridge bridge(runtime, o.url, o.channels, o.checks, o.receive_buffer_bytes);

@@ -89,7 +89,7 @@ bool readArms(YamlReader& r, const YAML::Node& list, Sidecar& out) {
 
 bool readSidecarDocument(const std::string& path, Sidecar& out, ErrorSink& sink) {
   YAML::Node root;
-  if (!loadYamlFile(path, "config file", sink, root)) return false;
+  if (!loadYamlFile(path, "model file", sink, root)) return false;
   YamlReader r(path, sink);
   if (!root || !root.IsMap()) return sink.fail(path, "document", "expected a mapping at the top level");
   if (!r.onlyKeys(root, "config", {"arms", "name", "passive_joints", "srs_tolerance", "urdf", "variable_limits"}))
