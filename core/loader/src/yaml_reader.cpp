@@ -1,5 +1,7 @@
 #include "yaml_reader.h"
 
+#include <utility>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -43,11 +45,17 @@ std::string YamlReader::join(const std::string& element, const std::string& key)
 
 bool YamlReader::onlyKeys(const YAML::Node& map, const std::string& element, const std::vector<std::string>& keys) {
   if (!map.IsMap()) return fail(element, map, "expected a mapping");
+  std::vector<std::pair<std::string, YAML::Node>> seen;  // a YAML parser keeps the first of a repeated key
   for (const auto& kv : map) {
     const std::string k = kv.first.as<std::string>();
     bool known = false;
     for (const std::string& s : keys) known = known || s == k;
     if (!known) return fail(join(element, k), kv.first, "unknown key (expected one of: " + list(keys) + ")");
+    for (const auto& [name, node] : seen)
+      if (name == k)
+        return fail(join(element, k), kv.first,
+                    "given twice (first on line " + std::to_string(node.Mark().line + 1) + "): which one is meant?");
+    seen.emplace_back(k, kv.first);
   }
   return true;
 }
