@@ -119,7 +119,9 @@ void parse(int argc, char** argv, Options& o) {
     p.custom(name, [=](const std::string& v, std::string* error) {
       double d;
       if (!tools::parseNumber(v, &d) || !(d >= lo && d <= hi)) {
-        *error = "a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+        char range[96];
+        std::snprintf(range, sizeof range, "a number in [%.10g, %.10g]", lo, hi);
+        *error = range;
         return false;
       }
       *out = static_cast<std::int64_t>(d * unit_ns);

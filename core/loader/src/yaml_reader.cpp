@@ -1,12 +1,11 @@
 #include "yaml_reader.h"
 
-#include <utility>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace hrik::loader {
 
