@@ -4,6 +4,8 @@
 // the right file, the element at fault and a meaningful message. A few
 // positive tests check that unusual but valid models still load.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <unistd.h>
 
 #include <cmath>
@@ -275,6 +277,23 @@ TEST_F(LoaderErrors, UrdfNotXml) {
   write("robot.yaml", config());
   EXPECT_FALSE(loadModel(path("robot.yaml"), &error_));
   checkError("robot.urdf", "robot", "not a valid URDF");
+}
+
+// A URDF that is not UTF-8 text is refused before its XML parser sees it
+// (which, on a file ending in a broken sequence, reads past its end): the
+// line and byte are named.
+TEST_F(LoaderErrors, UrdfNotUtf8Text) {
+  const std::string good = srsArmUrdf().text();
+  const std::string lines_before = std::to_string(1 + std::count(good.begin(), good.end(), '\n'));
+  for (const std::string& tail : {std::string("\xEE\xEE\n"), std::string("<!--\xC3-->"), std::string("a\0b", 3),
+                                  std::string("\xED\xA0\x80")}) {  // truncated, broken, NUL, a surrogate
+    write("robot.urdf", good + tail);
+    write("robot.yaml", config());
+    EXPECT_FALSE(loadModel(path("robot.yaml"), &error_));
+    checkError("robot.urdf", "line " + lines_before + ", byte", "not UTF-8 text");
+  }
+  write("robot.urdf", good + "<!-- \xC3\xA4 -->\n");  // UTF-8 is fine
+  EXPECT_TRUE(loadModel(path("robot.yaml"), &error_)) << error_.what();
 }
 
 // urdfdom's own complaint must reach the report (here: an unknown parent link).

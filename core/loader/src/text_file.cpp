@@ -44,6 +44,15 @@ std::string errnoText(int e) { return std::strerror(e); }
 
 }  // namespace
 
+std::size_t firstNonText(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const int n = utf8Length(s, i);
+    if (n == 0 || s[i] == '\0') return i;
+    i += n;
+  }
+  return std::string::npos;
+}
+
 std::string printablePath(const std::string& path) {
   std::string out;
   for (std::size_t i = 0; i < path.size();) {

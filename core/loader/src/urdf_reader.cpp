@@ -3,6 +3,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -43,6 +44,15 @@ bool readUrdfTree(const std::string& path, Model& m, std::vector<MimicSpec>& mim
   std::string text;
   LoadError error;
   if (!readTextFile(path, "URDF file", &text, &error)) return sink.fail(error);
+  // The XML parser urdfdom uses (TinyXML) steps over a UTF-8 sequence by its
+  // lead byte's length, past the end of the text when the file ends in a
+  // broken one: such a file is refused before it is parsed.
+  if (const std::size_t bad = firstNonText(text); bad != std::string::npos) {
+    const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + bad, '\n'));
+    char where[96];
+    std::snprintf(where, sizeof where, "line %zu, byte %zu", line, bad + 1);
+    return sink.fail(path, where, "not UTF-8 text (a NUL, or a broken UTF-8 sequence)");
+  }
 
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);

@@ -23,6 +23,10 @@ bool readTextFile(const std::string& path, const char* kind, std::string* text, 
 // larger than a description may be), with its own size limit.
 bool checkInputFile(const std::string& path, const char* kind, std::int64_t max_bytes, LoadError* error);
 
+// The offset of the first byte of s that does not begin a UTF-8 sequence
+// (a broken, overlong or truncated one) or is NUL; npos if s is all text.
+std::size_t firstNonText(const std::string& s);
+
 // The path as it can be printed: bytes that are not UTF-8 as \xNN.
 std::string printablePath(const std::string& path);
 
