@@ -187,15 +187,18 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   const double dt = loop_period_ns_ * 1e-9;
   bool answered_now = false;
   // An answer to a target older than the watchdog (the IK task was late by
-  // that much) is not taken: the command keeps braking or holding, as for no
-  // answer at all, and the next target is answered afresh.
-  if (ik_output_.update() && now_ns - ik_output_.read().arrival_ns <= options_.watchdog_ns) {
+  // that much) is not taken, but its arrival counts: the watchdog below trips
+  // on it as on silence (the first answer after start too), the command
+  // brakes or stays at rest, and the IK task acquires the next target afresh.
+  if (ik_output_.update()) {
     const IkOutput& out = ik_output_.read();
-    answered_ = out;
-    takeGoal(out);
+    if (now_ns - out.arrival_ns <= options_.watchdog_ns) {
+      answered_ = out;
+      takeGoal(out);
+      answered_now = true;
+    }
     last_arrival_ns_ = out.arrival_ns;
     any_target_ = true;
-    answered_now = true;
   }
   // Watchdog: targets stopped coming. Every joint brakes to rest within its
   // acceleration limit and holds there until a new valid solution.

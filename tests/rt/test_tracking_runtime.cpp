@@ -495,6 +495,44 @@ TEST(TrackingRuntime, AnAnswerOlderThanTheWatchdogIsNotMovedTo) {
   EXPECT_TRUE(answer->reconfiguring);
 }
 
+// The first answer after start, later than the watchdog: not taken, and a
+// watchdog stop (the command still at rest); the next target is acquired,
+// so the move to it is flagged, never an unflagged follow.
+TEST(TrackingRuntime, ALateFirstAnswerIsAStopAndTheNextTargetIsAcquired) {
+  const auto model = test::loadShipped("justin");
+  const TrayDemo demo(*model);
+  const RuntimeOptions o = fakeClockOptions();
+  Driven d(*model, demo.home(), o);
+  for (int i = 0; i < 5; ++i) d.step();
+  const auto far = posesAt(*model, farConfiguration(*model, demo.home(), 5));
+  TargetFrame& late = d.runtime.targetInput().writeSlot();
+  late = TargetFrame();
+  late.seq = ++d.seq;
+  late.arrival_ns = d.now() - 3 * o.watchdog_ns / 2;
+  for (int a = 0; a < model->num_arms; ++a) late.active[a] = true, late.pose[a] = far[a];
+  d.runtime.targetInput().publish();
+  for (int i = 0; i < 20; ++i) d.step();
+  EXPECT_EQ(d.runtime.stats().counters.get(Counter::kWatchdogTrips), 1);
+  EXPECT_TRUE(d.commands.back().holding);
+  EXPECT_EQ(d.commands.back().target_seq, -1) << "the late answer was reported";
+  const std::size_t from = d.commands.size();
+  d.stream(far, 2000);
+  // Every unflagged command either stands (before the acquisition) or has
+  // its TCPs on the target (the tracking solves may still move it in the
+  // null space): the way there is flagged.
+  int flagged = 0, unflagged_off_target = 0;
+  for (std::size_t i = from; i < d.commands.size(); ++i) {
+    const CommandFrame& c = d.commands[i];
+    double speed = 0;
+    for (int j = 0; j < model->num_joints; ++j) speed = std::max(speed, std::abs(c.v[j]));
+    if (c.reconfiguring) ++flagged;
+    else if (speed > 0 && d.tcpError(c, far) > 1e-3) ++unflagged_off_target;
+  }
+  EXPECT_GT(flagged, 0) << "the move to the first taken answer was not flagged";
+  EXPECT_EQ(unflagged_off_target, 0) << "the command moved toward the target unflagged";
+  EXPECT_LT(d.tcpError(d.commands.back(), far), 1e-6) << "the target was not reached";
+}
+
 // An unreachable stretch holds the last goal (unflagged: nothing moves);
 // the next reachable target is acquired, flagged.
 TEST(TrackingRuntime, AnUnreachableStretchIsFollowedByAFlaggedAcquisition) {
