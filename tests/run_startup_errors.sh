@@ -77,5 +77,23 @@ if [ -n "${tool[hrik_batch]:-}" ]; then
   shown[out_dir]="$out/a_directory"
   expect "hrik_batch --out" out_dir "${tool[hrik_batch]}" --model "$models/lwr.yaml" --make-targets 1 --out "$out/a_directory"
 fi
+# Models hrikd cannot start with, though they load: exit 2, the model file
+# named and what is wrong with it.
+if [ -n "${tool[hrikd]:-}" ]; then
+  cp "$models/lwr.urdf" "$models/justin.urdf" "$out/"
+  printf 'urdf: lwr.urdf\narms: []\n' >"$out/no_arm.yaml"
+  sed 's/^    offset: 0.0$/    offset: 100.0/' "$models/justin.yaml" >"$out/passive_outside.yaml"
+  declare -A said=([no_arm]="has no arm" [passive_outside]="joint 'torso_4' at")
+  for c in no_arm passive_outside; do
+    shown[$c]="$out/$c.yaml"
+    expect "hrikd --model ($c)" "$c" "${tool[hrikd]}" --model "$out/$c.yaml" --no-mlock --duration 0.1
+    err=$("${tool[hrikd]}" --model "$out/$c.yaml" --no-mlock --duration 0.1 2>&1 >/dev/null </dev/null)
+    runs=$((runs + 1))
+    if [[ "$err" != *"${said[$c]}"* ]]; then
+      failures=$((failures + 1))
+      printf 'FAIL hrikd --model (%s): the message does not say "%s"\n  stderr: %s\n' "$c" "${said[$c]}" "$err"
+    fi
+  done
+fi
 echo "$((runs - failures)) passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -190,6 +190,14 @@ void parse(int argc, char** argv, Options& o) {
   if (o.runtime.ik_deadline_ns > room_ns)
     p.fail("--ik-deadline-us " + std::to_string(o.runtime.ik_deadline_ns / 1000) +
            ": must be at most the IK period minus the warm-up (" + std::to_string(room_ns / 1000) + " us)");
+  // An answer reaches the loop up to an IK period (waiting for its cycle),
+  // the deadline and a loop period after its target: a shorter watchdog would
+  // refuse answers to a live stream as late.
+  const std::int64_t answer_delay_ns = ik_period_ns + o.runtime.ik_deadline_ns + 1000000000LL / o.runtime.loop_hz;
+  if (o.runtime.watchdog_ns <= answer_delay_ns)
+    p.fail("--watchdog-ms " + std::to_string(o.runtime.watchdog_ns / 1000000) +
+           ": must be more than an answer's longest delay, the IK period plus the IK deadline plus a loop period (" +
+           std::to_string(answer_delay_ns / 1000000) + " ms)");
 }
 
 // The built-in demo sender: a thread with its own LCM instance, so the
@@ -243,21 +251,24 @@ int run(int argc, char** argv) {
     return 2;
   }
   if (!runtime.valid()) {
-    // Clamping fixes an active joint; a passive one follows its coupling.
-    JointVector<double> start = demo.home();
-    for (int j = 0; j < model->num_joints; ++j)
-      if (!model->joints[j].passive) start[j] = std::clamp(start[j], model->joints[j].lower, model->joints[j].upper);
-    applyPassiveCouplings(*model, start.data());
-    std::string which = "a passive joint";
+    // The start clamped as the interpolator clamps it (variable limits
+    // included): the joint still outside is a passive one its coupling puts
+    // there, or one whose variable limit leaves no room.
+    const JointVector<double>& start = runtime.interpolator().position();
+    std::string which = "a joint";
     for (int j = 0; j < model->num_joints; ++j) {
       const Joint& joint = model->joints[j];
-      if (joint.passive && !(start[j] >= joint.lower && start[j] <= joint.upper)) {
-        char text[256];
-        std::snprintf(text, sizeof text, "passive_joints '%s': its coupling puts it at %g, outside [%g, %g]",
-                      joint.name.c_str(), start[j], joint.lower, joint.upper);
-        which = text;
-        break;
-      }
+      const JointRange r = jointLimits(*model, j, start.data());
+      if (start[j] >= r.lower && start[j] <= r.upper) continue;
+      const bool variable = r.lower != joint.lower || r.upper != joint.upper;
+      char text[320];
+      std::snprintf(text, sizeof text, "joint '%s' at %g, outside [%g, %g]: %s", joint.name.c_str(), start[j], r.lower,
+                    r.upper,
+                    joint.passive ? "a passive joint, where its coupling puts it"
+                    : variable    ? "its variable limit there leaves no room"
+                                  : "its limits");
+      which = text;
+      break;
     }
     std::fprintf(stderr, "hrikd: %s: the start configuration breaks a joint limit even clamped (%s)\n",
                  o.model.c_str(), which.c_str());
