@@ -222,6 +222,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "0 is out of range: must be in [1, 100]"},
         BadCase{"duplicate_key", "whole_body:\n  max_iterations: 3\n  max_iterations: 4\n",
                 "whole_body.max_iterations (line 3)", "given twice (first on line 2)"},
+        BadCase{"duplicate_elbow_point", "criteria:\n  elbow_points:\n    right: [0, 0, 1]\n    right: [0, 1, 0]\n",
+                "criteria.elbow_points.right (line 4)", "given twice (first on line 3)"},
         BadCase{"duplicate_section", "arm:\n  max_iterations: 3\narm:\n  search_levels: 4\n", "arm (line 3)",
                 "given twice (first on line 1)"},
         BadCase{"too_many_iterations", "whole_body:\n  max_iterations: 101\n", "whole_body.max_iterations (line 2)",

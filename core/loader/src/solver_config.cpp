@@ -23,6 +23,7 @@ bool readElbowPoints(YamlReader& r, const YAML::Node& map, SolverConfig& out) {
   const std::string element = "criteria.elbow_points";
   if (!map || map.IsNull()) return true;
   if (!map.IsMap()) return r.fail(element, map, "expected a mapping of arm name to [x, y, z]");
+  if (!r.distinctKeys(map, element)) return false;
   for (const auto& kv : map) {
     ElbowPointConfig p;
     p.arm = kv.first.as<std::string>();

@@ -44,12 +44,19 @@ std::string YamlReader::join(const std::string& element, const std::string& key)
 
 bool YamlReader::onlyKeys(const YAML::Node& map, const std::string& element, const std::vector<std::string>& keys) {
   if (!map.IsMap()) return fail(element, map, "expected a mapping");
-  std::vector<std::pair<std::string, YAML::Node>> seen;  // a YAML parser keeps the first of a repeated key
   for (const auto& kv : map) {
     const std::string k = kv.first.as<std::string>();
     bool known = false;
     for (const std::string& s : keys) known = known || s == k;
     if (!known) return fail(join(element, k), kv.first, "unknown key (expected one of: " + list(keys) + ")");
+  }
+  return distinctKeys(map, element);
+}
+
+bool YamlReader::distinctKeys(const YAML::Node& map, const std::string& element) {
+  std::vector<std::pair<std::string, YAML::Node>> seen;  // a YAML parser keeps one of a repeated key
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
     for (const auto& [name, node] : seen)
       if (name == k)
         return fail(join(element, k), kv.first,

@@ -26,6 +26,8 @@ class YamlReader {
 
   // A mapping whose keys are all in `keys` (listed in this order when one is not).
   bool onlyKeys(const YAML::Node& map, const std::string& element, const std::vector<std::string>& keys);
+  // No key of the mapping given twice (onlyKeys checks it too).
+  bool distinctKeys(const YAML::Node& map, const std::string& element);
   // The same, but a missing or empty section is fine: every key keeps its default.
   bool section(const YAML::Node& map, const std::string& element, const std::vector<std::string>& keys);
 
