@@ -423,8 +423,9 @@ TEST(ArmLocalSearch, ANaNJointIsNeitherWithinTheLimitsNorWithinTheBound) {
 }
 
 // The complete search over up to 65536 arm angles stops once the deadline
-// has passed: asked every kSearchDeadlineStride samples after the first, so
-// a deadline passed from its first check leaves one stride of samples.
+// has passed: asked every kSearchDeadlineStride samples from
+// kSearchUncutSamples on, so a deadline passed from its first check leaves
+// those first samples, one that passes at its fourth three strides more.
 TEST(ArmSearch, StopsOnceTheDeadlineHasPassed) {
   const auto model = test::loadShipped("lwr");
   const Model& m = *model;
@@ -444,7 +445,7 @@ TEST(ArmSearch, StopsOnceTheDeadlineHasPassed) {
     const test::CountedDeadline deadline(pass_after);
     const ArmSearchResult cut = searchArmAngle(g, base, target, none, 0.0, branch, kLevels, &deadline);
     EXPECT_FALSE(cut.found);
-    EXPECT_EQ(cut.samples, (pass_after + 1) * kSearchDeadlineStride);
+    EXPECT_EQ(cut.samples, kSearchUncutSamples + pass_after * kSearchDeadlineStride);
     EXPECT_EQ(deadline.checksAfterPassing(), 0);
   }
   // A deadline that never passes changes nothing.

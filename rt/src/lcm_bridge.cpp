@@ -12,23 +12,24 @@ namespace hrik::rt {
 std::string channelsProblem(const Channels& c) {
   constexpr std::size_t kMaxChannelLength = 63;  // LCM's
   const std::pair<const char*, const std::string*> named[] = {
-      {"targets", &c.targets}, {"joint state", &c.joint_state}, {"command", &c.command}, {"stats", &c.stats}};
+      {"--targets-channel", &c.targets}, {"--joint-state-channel", &c.joint_state}, {"--command-channel", &c.command},
+      {"--stats-channel", &c.stats}};
   for (const auto& [what, name] : named) {
     if (name->empty() || name->size() > kMaxChannelLength)
-      return std::string(what) + " channel '" + *name + "': must be 1 to 63 characters";
+      return std::string(what) + " '" + *name + "': must be 1 to 63 characters";
     for (const char ch : *name) {
       const bool plain = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
                          ch == '_' || ch == '-' || ch == '/';
       if (!plain)
-        return std::string(what) + " channel '" + *name + "': only letters, digits, '_', '-' and '/' (LCM reads a " +
+        return std::string(what) + " '" + *name + "': only letters, digits, '_', '-' and '/' (LCM reads a " +
                "subscription as a pattern)";
     }
   }
   for (std::size_t i = 0; i < 4; ++i)
     for (std::size_t k = i + 1; k < 4; ++k)
       if (*named[i].second == *named[k].second)
-        return std::string(named[i].first) + " and " + named[k].first + " channels are both '" + *named[i].second +
-               "': each must have its own";
+        return std::string(named[i].first) + " and " + named[k].first + " are both '" + *named[i].second +
+               "': each channel must have its own name";
   return {};
 }
 

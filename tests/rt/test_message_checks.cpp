@@ -346,17 +346,17 @@ TEST(Channels, ArePlainDistinctNames) {
     Channels c;
     c.targets = bad;
     const std::string problem = channelsProblem(c);
-    EXPECT_NE(problem.find("targets channel"), std::string::npos) << "'" << bad << "': " << problem;
+    EXPECT_NE(problem.find("--targets-channel"), std::string::npos) << "'" << bad << "': " << problem;
   }
   Channels too_long;
   too_long.stats = std::string(64, 'S');
-  EXPECT_NE(channelsProblem(too_long).find("stats channel"), std::string::npos);
+  EXPECT_NE(channelsProblem(too_long).find("--stats-channel"), std::string::npos);
   Channels echo;
   echo.targets = echo.command;  // the daemon would read its own commands
-  EXPECT_NE(channelsProblem(echo).find("targets and command channels"), std::string::npos);
+  EXPECT_NE(channelsProblem(echo).find("--targets-channel and --command-channel"), std::string::npos);
   Channels twice;
   twice.joint_state = twice.stats;
-  EXPECT_NE(channelsProblem(twice).find("joint state and stats channels"), std::string::npos);
+  EXPECT_NE(channelsProblem(twice).find("--joint-state-channel and --stats-channel"), std::string::npos);
 }
 
 }  // namespace

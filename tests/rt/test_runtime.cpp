@@ -259,18 +259,19 @@ TEST_F(RuntimeTest, WatchdogStopsALargeMotionUnderControlAndHolds) {
 }
 
 // A wait for a far deadline ends once running turns false, before the
-// deadline (an hour away here: a wait that ignored the flag would hang the
-// test), so a long loop or IK period does not hold a stop back.
+// deadline (20 s away here: a wait that ignored the flag would reach it and
+// say so), so a long loop or IK period does not hold a stop back.
 TEST(Clock, AWaitEndsOnceRunningTurnsFalse) {
+  constexpr std::int64_t kFar = 20LL * 1000000000;
   std::atomic<bool> running{false};
-  EXPECT_FALSE(waitUntilWhile(monotonicNs() + 3600LL * 1000000000, 0, running));
+  EXPECT_FALSE(waitUntilWhile(monotonicNs() + kFar, 0, running));
   running = true;
   EXPECT_TRUE(waitUntilWhile(monotonicNs() - 1, 0, running)) << "a deadline passed already is reached";
   std::thread stopper([&] {
     sleepUntil(monotonicNs() + 2 * kStopCheckNs);
     running = false;
   });
-  EXPECT_FALSE(waitUntilWhile(monotonicNs() + 3600LL * 1000000000, 1000, running));
+  EXPECT_FALSE(waitUntilWhile(monotonicNs() + kFar, 1000, running));
   stopper.join();
 }
 

@@ -76,7 +76,7 @@ ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, c
   const ElbowChoices elbows = elbowChoices(g, t, limits, preferred.elbow);
   if (!elbows.within[0] && !elbows.within[1]) return out;
   for (int j = 0; j < (1 << levels); ++j) {
-    if (j > 0 && j % kSearchDeadlineStride == 0 && deadline != nullptr && deadline->passed()) break;
+    if (j >= kSearchUncutSamples && j % kSearchDeadlineStride == 0 && deadline != nullptr && deadline->passed()) break;
     const double value = wrapAngle(psi0 + 2.0 * kPi * bitReversed(j, levels) / (1 << levels));
     ++out.samples;
     for (int e = 0; e < 2; ++e) {

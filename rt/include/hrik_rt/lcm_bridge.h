@@ -30,7 +30,7 @@ struct Channels {
 // A-Z a-z 0-9 _ - /: LCM reads a subscription as a regular expression, so
 // ".*" would take in every channel, the daemon's own commands too) and the
 // four are distinct (the daemon must not read what it publishes); else what
-// is wrong, naming the channel.
+// is wrong, naming the channel's hrikd option.
 std::string channelsProblem(const Channels& c);
 
 // The default URL keeps every packet on this machine (ttl=0).

@@ -171,9 +171,10 @@ class ArmIkSolver {
   // warm start and of the polish; the deadline stops the tracking local
   // search and an acquisition's scan (each then returns what it found);
   // acquire makes a cold solve an acquisition (acquisition_levels). The
-  // complete search, bounded by search_levels, always runs when nothing
-  // valid was found: it is what reaches a target from any guess (there are
-  // no restarts).
+  // complete search runs when nothing valid was found: it is what reaches a
+  // target from any guess (there are no restarts). Its first 256 arm angles
+  // (the default search_levels' all) run whatever the deadline; beyond them
+  // (search_levels above 8) it stops at the deadline (searchArmAngle).
   void setBudget(const SolveBudget& budget);
 
   const ArmIkOptions& options() const { return options_; }

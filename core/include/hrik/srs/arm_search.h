@@ -55,8 +55,12 @@ struct ArmSearchResult {
 };
 // The arm angle from psi0 over the whole circle; stops at the first solution
 // within the limits, or (found false) once `deadline` has passed, asked every
-// kSearchDeadlineStride samples after the first (2^levels of them, up to
-// 65536: far beyond an IK period at the top levels).
+// kSearchDeadlineStride samples from kSearchUncutSamples on (2^levels
+// samples, up to 65536: far beyond an IK period at the top levels). The
+// first kSearchUncutSamples, the default levels' whole search (a few
+// microseconds), always run: it is the single arm's last resort, where
+// nothing valid was found yet.
+constexpr int kSearchUncutSamples = 256;
 constexpr int kSearchDeadlineStride = 16;
 ArmSearchResult searchArmAngle(const SrsGeometry& g, const Pose<double>& base, const Pose<double>& target,
                                const ArmLimits& limits, double psi0, ArmBranch preferred, int levels,
