@@ -45,13 +45,13 @@ class Driven {
       : model(m), runtime(m, s, o, start.data()), limits(m, o.interpolator), acceleration(o.interpolator.acceleration) {}
 
   std::int64_t now() const { return kT0 + tick * kMs; }
-  // A target of every arm, arriving now.
-  void send(const std::array<Pose<double>, kMaxArms>& poses) {
+  // A target of every arm, arriving now (or `age_ns` ago: one the IK task answers late).
+  void send(const std::array<Pose<double>, kMaxArms>& poses, std::int64_t age_ns = 0) {
     TargetFrame& f = runtime.targetInput().writeSlot();
     f = TargetFrame();
     f.seq = ++seq;
     f.utime_us = realtimeUs();
-    f.arrival_ns = now();
+    f.arrival_ns = now() - age_ns;
     for (int a = 0; a < model.num_arms; ++a) f.active[a] = true, f.pose[a] = poses[a];
     runtime.targetInput().publish();
   }
@@ -473,12 +473,7 @@ TEST(TrackingRuntime, AnAnswerOlderThanTheWatchdogIsNotMovedTo) {
   // far from where the command rests.
   std::array<Pose<double>, kMaxArms> poses;
   demo.targetsAt(1.0, poses.data());
-  TargetFrame& late = d.runtime.targetInput().writeSlot();
-  late = TargetFrame();
-  late.seq = ++d.seq;
-  late.arrival_ns = d.now() - 3 * o.watchdog_ns / 2;
-  for (int a = 0; a < model->num_arms; ++a) late.active[a] = true, late.pose[a] = poses[a];
-  d.runtime.targetInput().publish();
+  d.send(poses, 3 * o.watchdog_ns / 2);
   const std::int64_t late_seq = d.seq;
   for (int i = 0; i < 200; ++i) {
     const CommandFrame& c = d.step();
@@ -505,12 +500,7 @@ TEST(TrackingRuntime, ALateFirstAnswerIsAStopAndTheNextTargetIsAcquired) {
   Driven d(*model, demo.home(), o);
   for (int i = 0; i < 5; ++i) d.step();
   const auto far = posesAt(*model, farConfiguration(*model, demo.home(), 5));
-  TargetFrame& late = d.runtime.targetInput().writeSlot();
-  late = TargetFrame();
-  late.seq = ++d.seq;
-  late.arrival_ns = d.now() - 3 * o.watchdog_ns / 2;
-  for (int a = 0; a < model->num_arms; ++a) late.active[a] = true, late.pose[a] = far[a];
-  d.runtime.targetInput().publish();
+  d.send(far, 3 * o.watchdog_ns / 2);  // answered 1.5 watchdogs after it arrived
   for (int i = 0; i < 20; ++i) d.step();
   EXPECT_EQ(d.runtime.stats().counters.get(Counter::kWatchdogTrips), 1);
   EXPECT_TRUE(d.commands.back().holding);
