@@ -31,6 +31,7 @@ add_executable(hrik_tests
   test_acquisition.cpp
   test_criteria.cpp
   test_options_file.cpp
+  test_arm_path_planner.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_tools_common Ceres::ceres
                       GTest::gtest_main)
@@ -63,6 +64,8 @@ if(HRIK_BUILD_BENCHMARKS)
            COMMAND hrik_bench_reconfiguration_policy --model ${HRIK_MODEL_DIR}/lwr.yaml --paths 1 --duration 2)
   add_test(NAME dead_end_viability_quick
            COMMAND hrik_dead_end_viability --model ${HRIK_MODEL_DIR}/lwr.yaml --paths 1 --duration 3)
+  add_test(NAME bench_arm_path_planner_quick
+           COMMAND hrik_bench_arm_path_planner --model ${HRIK_MODEL_DIR}/lwr.yaml --kinds tame --paths 1 --duration 2)
   add_test(NAME dead_end_viability_plan_quick
            COMMAND hrik_dead_end_viability --model ${HRIK_MODEL_DIR}/lwr.yaml --paths 1 --duration 3 --plan)
 endif()

@@ -18,6 +18,8 @@
 #include "hrik/solve/whole_body_problem.h"
 #include "hrik/solve/whole_body_solver.h"
 #include "hrik/model/kinematics.h"
+#include "hrik/plan/arm_path_planner.h"
+#include "hrik/workloads/tracking_paths.h"
 #include "hrik/solve/solver.h"
 #include "hrik/srs/analysis.h"
 #include "hrik/srs/arm_continuation.h"
@@ -307,6 +309,26 @@ void solveWithoutAllocating(const char* name, const SolverSettings& settings, in
   if (settings.variant == SolverVariant::kSubchainsIterative && !solver.singleArm()) {
     EXPECT_GT(restarts, 0);
   }
+}
+
+// Planning a path known ahead: the planner's storage is made at
+// construction, a plan (its refinement and smoothing too) allocates nothing.
+TEST(NoAllocation, ArmPathPlanner) {
+  auto m = test::loadShipped("lwr");
+  workloads::PathOptions o;
+  o.duration_s = 1.0;
+  const workloads::JointPath path(*m, o);
+  std::vector<Pose<double>> targets;
+  for (int k = 1; k < path.numSamples(); ++k) targets.push_back(workloads::tcpPoses(*m, path.sample(k))[0]);
+  const JointVector<double> start = path.sample(0);
+  ArmPathPlanner planner(static_cast<int>(targets.size()));
+  std::vector<ArmJoints> plan(targets.size());
+  AllocationGuard guard;
+  const ArmPathPlanResult r =
+      planner.plan(*m, 0, Continuity(), start.data(), true, targets.data(), static_cast<int>(targets.size()), plan.data());
+  EXPECT_EQ(guard.stop(), 0);
+  EXPECT_EQ(r.unreachable, 0);
+  EXPECT_EQ(r.flagged, 0);
 }
 
 TEST(NoAllocation, SolverOnIiwa14) { solveWithoutAllocating("iiwa14", SolverSettings(), 3000); }

@@ -85,6 +85,12 @@ if(HRIK_BUILD_BENCHMARKS)
   # (docs/tracking.md, "Looking ahead").
   add_executable(hrik_dead_end_viability tracking/dead_end_viability.cpp)
   target_link_libraries(hrik_dead_end_viability PRIVATE hrik_workloads hrik_loader hrik_tools_common)
+  # One arm planned along a whole path known ahead, against the stream
+  # (docs/tracking.md, "Planning a path known ahead").
+  add_executable(hrik_bench_arm_path_planner tracking/bench_arm_path_planner.cpp)
+  target_include_directories(hrik_bench_arm_path_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench ${CMAKE_CURRENT_SOURCE_DIR}/tracking)
+  target_link_libraries(hrik_bench_arm_path_planner PRIVATE hrik_workloads hrik_loader hrik_rt hrik_tools_common)
+  target_compile_definitions(hrik_bench_arm_path_planner PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 endif()
 
 # A user's program tracking a path through hrikd over LCM: streams targets,

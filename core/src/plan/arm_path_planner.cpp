@@ -1,0 +1,396 @@
+#include "hrik/plan/arm_path_planner.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hrik/model/kinematics.h"
+#include "hrik/solve/limit_room.h"
+#include "hrik/srs/closed_form.h"
+
+namespace hrik {
+
+namespace {
+
+// A step beyond the bound costs more than any sum of squared steps a plan
+// can collect (each step within the bound adds at most 7, each beyond it at
+// most 7 (2 pi / bound)^2, about 1e6 at a 0.017 rad bound): the fewest
+// flagged steps first.
+constexpr double kFlaggedCost = 1e9;
+
+// Neighbouring nodes of a branch further apart than this (the largest
+// joint's difference over its bound) get a node between them.
+constexpr double kRefinedSpacing = 0.5;
+
+double squaredStep(const ArmJoints& a, const ArmJoints& b, const ArmJoints& inv_bound, double* largest) {
+  double sum = 0.0, worst = 0.0;
+  for (int k = 0; k < kArmJoints; ++k) {
+    const double d = std::abs(a[k] - b[k]) * inv_bound[k];
+    sum += d * d;
+    worst = std::max(worst, d);
+  }
+  *largest = worst;
+  return sum;
+}
+
+// Every joint within its bound (withinStepBound of the largest). Joints 1
+// and 7 last: the candidates of connect() lie in their neighbouring cells.
+bool withinBound(const ArmJoints& a, const ArmJoints& b, const ArmJoints& inv_bound) {
+  constexpr int kOrder[kArmJoints] = {2, 4, 1, 5, 3, 0, 6};
+  for (const int k : kOrder)
+    if (!withinStepBound(std::abs(a[k] - b[k]) * inv_bound[k])) return false;
+  return true;
+}
+
+// The largest joint's difference over its bound, each difference taken
+// modulo a whole turn: the closed forms' spacing along a branch, where a
+// joint fitted into its limits by a whole turn is no gap.
+// (The closed form's joints lie within (-pi, pi], so one turn is enough.)
+double spacingOf(const ArmJoints& a, const ArmJoints& b, const ArmJoints& inv_bound) {
+  double worst = 0.0;
+  for (int k = 0; k < kArmJoints; ++k) {
+    double d = std::abs(a[k] - b[k]);
+    if (d > kPi) d = std::abs(d - 2.0 * kPi);
+    worst = std::max(worst, d * inv_bound[k]);
+  }
+  return worst;
+}
+
+}  // namespace
+
+struct ArmPathPlanner::Setting {
+  const Model* m;
+  const Arm* arm;
+  Pose<double> base;
+  ArmLimits limits;
+  ArmJoints inv_bound;
+  JointVector<double> context;  // q_context
+  double spacing;
+  int arm_angles;
+
+  double armAngle(int i) const { return -kPi + (i + 0.5) * spacing; }
+
+  // The cell of joints 1 and 7, one step bound wide each, offset by (d1, d7)
+  // cells: ordered by joint 1's cell, then joint 7's.
+  std::int64_t cellKey(const ArmJoints& q, int d1, int d7) const {
+    const std::int64_t c1 = static_cast<std::int64_t>(std::floor(q[0] * inv_bound[0])) + d1;
+    const std::int64_t c7 = static_cast<std::int64_t>(std::floor(q[6] * inv_bound[6])) + d7;
+    return c1 * (std::int64_t{1} << 32) + c7;
+  }
+
+  // sol reaches its target within the limits (fitted by whole turns), a
+  // variable limit checked at the configuration itself.
+  bool withinLimits(ArmSolution<double>& sol) const {
+    if (!reachesTarget(sol.status) || !fitArmToLimits(sol, limits)) return false;
+    if (m->num_variable_limits == 0) return true;
+    JointVector<double> full = context;
+    for (int k = 0; k < kArmJoints; ++k) full[arm->joint[k]] = sol.q[k];
+    for (int k = 0; k < kArmJoints; ++k) {
+      const JointRange r = jointLimits(*m, arm->joint[k], full.data());
+      if (!(sol.q[k] >= r.lower && sol.q[k] <= r.upper)) return false;
+    }
+    return true;
+  }
+};
+
+ArmPathPlanner::ArmPathPlanner(int max_targets, const ArmPathPlanOptions& options)
+    : options_(options), max_targets_(std::max(max_targets, 0)) {
+  options_.arm_angles = std::max(options_.arm_angles, 1);
+  options_.refined_arm_angles = std::max(options_.refined_arm_angles, 0);
+  options_.refinement_depth = std::clamp(options_.refinement_depth, 0, 40);
+  options_.smoothing_passes = std::max(options_.smoothing_passes, 0);
+  grid_nodes_ = options_.arm_angles * kNumArmBranches;
+  nodes_ = grid_nodes_ + options_.refined_arm_angles;
+  for (Layer& l : layers_) {
+    l.q.resize(nodes_);
+    l.valid.resize(nodes_);
+    l.order.resize(nodes_);
+    l.key.resize(nodes_);
+    l.order_key.resize(nodes_);
+    l.sorted_q.resize(nodes_);
+    l.cost.resize(nodes_);
+  }
+  parent_.resize(static_cast<std::size_t>(max_targets_) * nodes_);
+  chosen_.resize(max_targets_);
+  psi_.resize(max_targets_);
+  branch_.resize(max_targets_);
+}
+
+// Every node of one target, visited in the order of their ids:
+// visit(node, psi, branch, solution) for each, the solution as the closed
+// form gives it (before the limits' whole turns); a visit that returns
+// false stops the walk (forEachNode then returns false). The even arm
+// angles' nodes have ids index * 8 + branch; between two neighbours of a
+// branch that both reach the target but lie further apart than
+// kRefinedSpacing, nodes are added by bisection (ids from grid_nodes_ on,
+// in the order made), until every neighbour is within it, the depth is
+// reached or the target's share of added nodes is used up. Deterministic:
+// the same target gives the same nodes, so a node is found again by its id.
+template <class Visit>
+bool ArmPathPlanner::forEachNode(const Setting& s, const ArmAngleTarget<double>& at, Visit&& visit) const {
+  int added = grid_nodes_;
+  struct Interval {
+    double psi_a, psi_b;
+    ArmJoints qa, qb;
+    int depth;
+  };
+  // Depth first, the lower half last pushed: at most one pending interval per depth.
+  constexpr int kMaxPending = 41;
+  Interval pending[kMaxPending];
+  const auto refine = [&](int branch, double psi_a, double psi_b, const ArmJoints& qa, const ArmJoints& qb) {
+    int n = 0;
+    pending[n++] = {psi_a, psi_b, qa, qb, 0};
+    while (n > 0 && added < nodes_) {
+      const Interval in = pending[--n];
+      const double psi = 0.5 * (in.psi_a + in.psi_b);
+      const ArmSolution<double> sol = solveArmAtAngle(s.arm->geometry, at, psi, ArmBranch::fromIndex(branch));
+      if (!reachesTarget(sol.status)) continue;
+      if (!visit(added++, psi, branch, sol)) return false;
+      if (in.depth + 1 >= options_.refinement_depth) continue;
+      if (spacingOf(sol.q, in.qb, s.inv_bound) > kRefinedSpacing && n < kMaxPending)
+        pending[n++] = {psi, in.psi_b, sol.q, in.qb, in.depth + 1};
+      if (spacingOf(in.qa, sol.q, s.inv_bound) > kRefinedSpacing && n < kMaxPending)
+        pending[n++] = {in.psi_a, psi, in.qa, sol.q, in.depth + 1};
+    }
+    return true;
+  };
+  std::array<ArmSolution<double>, kNumArmBranches> sols, first, last;
+  for (int i = 0; i < s.arm_angles; ++i) {
+    solveArmAtAngleAllBranches(s.arm->geometry, at, s.armAngle(i), sols);
+    for (int b = 0; b < kNumArmBranches; ++b) {
+      const bool reaches = reachesTarget(sols[b].status);
+      if (i == 0)
+        first[b] = sols[b];
+      else if (reaches && reachesTarget(last[b].status) && spacingOf(last[b].q, sols[b].q, s.inv_bound) > kRefinedSpacing &&
+               !refine(b, s.armAngle(i - 1), s.armAngle(i), last[b].q, sols[b].q))
+        return false;
+      last[b] = sols[b];
+      if (!visit(i * kNumArmBranches + b, s.armAngle(i), b, sols[b])) return false;
+    }
+  }
+  for (int b = 0; b < kNumArmBranches; ++b)  // the circle closes: the last arm angle and the first
+    if (reachesTarget(first[b].status) && reachesTarget(last[b].status) &&
+        spacingOf(last[b].q, first[b].q, s.inv_bound) > kRefinedSpacing &&
+        !refine(b, s.armAngle(s.arm_angles - 1), s.armAngle(s.arm_angles - 1) + s.spacing, last[b].q, first[b].q))
+      return false;
+  return true;
+}
+
+// A target's node found again by its id: its arm angle and branch, and its
+// joints (within the limits' whole turns) into q; true where it reaches the
+// target within the limits.
+bool ArmPathPlanner::solveNode(const Setting& s, const Pose<double>& target, int node, double* psi, int* branch,
+                               ArmJoints& q) const {
+  const ArmAngleTarget<double> at = prepareArmAngleTarget(s.arm->geometry, s.base, target);
+  if (node < grid_nodes_) {
+    *psi = s.armAngle(node / kNumArmBranches);
+    *branch = node % kNumArmBranches;
+  } else {
+    forEachNode(s, at, [&](int id, double p, int b, const ArmSolution<double>&) {
+      if (id != node) return true;
+      *psi = p;
+      *branch = b;
+      return false;
+    });
+  }
+  ArmSolution<double> sol = solveArmAtAngle(s.arm->geometry, at, *psi, ArmBranch::fromIndex(*branch));
+  const bool ok = s.withinLimits(sol);
+  q = sol.q;
+  return ok;
+}
+
+void ArmPathPlanner::solveLayer(const Setting& s, const Pose<double>& target, Layer& layer) const {
+  const ArmAngleTarget<double> at = prepareArmAngleTarget(s.arm->geometry, s.base, target);
+  layer.num_nodes = grid_nodes_;
+  forEachNode(s, at, [&](int node, double, int, ArmSolution<double> sol) {
+    layer.valid[node] = s.withinLimits(sol);
+    layer.q[node] = sol.q;
+    layer.num_nodes = std::max(layer.num_nodes, node + 1);
+    return true;
+  });
+  layer.num_valid = 0;
+  for (int node = 0; node < layer.num_nodes; ++node)
+    if (layer.valid[node]) {
+      layer.key[node] = s.cellKey(layer.q[node], 0, 0);
+      layer.order[layer.num_valid++] = node;
+    }
+  std::sort(layer.order.begin(), layer.order.begin() + layer.num_valid,
+            [&layer](int a, int b) { return layer.key[a] < layer.key[b]; });
+  for (int v = 0; v < layer.num_valid; ++v) {
+    layer.order_key[v] = layer.key[layer.order[v]];
+    layer.sorted_q[v] = layer.q[layer.order[v]];
+  }
+}
+
+// Each valid node of `to`: its least cost over the nodes of `from` within
+// the bound (found among those whose joints 1 and 7 lie in a neighbouring
+// cell), or a flagged step from `from`'s best.
+void ArmPathPlanner::connect(const Setting& s, const Layer& from, Layer& to, std::int32_t* parent) const {
+  to.best = -1;
+  for (int v = 0; v < to.num_valid; ++v) {
+    const ArmJoints& q = to.sorted_q[v];
+    double largest;
+    double best_cost =
+        from.cost[from.best] + kFlaggedCost + squaredStep(q, from.sorted_q[from.best], s.inv_bound, &largest);
+    int best_parent = from.order[from.best];
+    for (int d1 = -1; d1 <= 1; ++d1) {
+      const std::int64_t lo = s.cellKey(q, d1, -1), hi = s.cellKey(q, d1, 1);
+      const std::int64_t* first = std::lower_bound(from.order_key.data(), from.order_key.data() + from.num_valid, lo);
+      for (int u = static_cast<int>(first - from.order_key.data()); u < from.num_valid && from.order_key[u] <= hi; ++u) {
+        if (!withinBound(q, from.sorted_q[u], s.inv_bound)) continue;
+        const double c = from.cost[u] + squaredStep(q, from.sorted_q[u], s.inv_bound, &largest);
+        if (c < best_cost) {
+          best_cost = c;
+          best_parent = from.order[u];
+        }
+      }
+    }
+    to.cost[v] = best_cost;
+    parent[to.order[v]] = best_parent;
+    if (to.best < 0 || best_cost < to.cost[to.best]) to.best = v;
+  }
+}
+
+// Smoothing passes over the planned arm angles (Gauss-Seidel): each
+// planned target's arm angle moved, by Gauss-Newton steps on its branch,
+// toward the configuration midway between its neighbours, which lowers the
+// joints' second differences (the goals' acceleration); a move is kept only
+// where it stays within the limits and within the bound of both neighbours.
+// A held target, or one whose neighbour is held, stays.
+void ArmPathPlanner::smooth(const Setting& s, const Pose<double>* targets, int n, const ArmJoints* start,
+                            ArmJoints* out) {
+  constexpr double kDifference = 1e-7;  // radians of arm angle, for the slope
+  const auto planned = [&](int t) { return t >= 0 && t < n && chosen_[t] >= 0; };
+  for (int pass = 0; pass < options_.smoothing_passes; ++pass) {
+    for (int t = 0; t < n; ++t) {
+      if (!planned(t) || !planned(t + 1) || !(planned(t - 1) || (t == 0 && start))) continue;
+      const ArmJoints& before = t == 0 ? *start : out[t - 1];
+      const ArmJoints& after = out[t + 1];
+      const ArmAngleTarget<double> at = prepareArmAngleTarget(s.arm->geometry, s.base, targets[t]);
+      const ArmBranch branch = ArmBranch::fromIndex(branch_[t]);
+      // The gap to the midpoint, each joint over its bound.
+      const auto gap = [&](const ArmJoints& q, ArmJoints& g) {
+        double sum = 0.0;
+        for (int k = 0; k < kArmJoints; ++k) {
+          g[k] = (q[k] - 0.5 * (before[k] + after[k])) * s.inv_bound[k];
+          sum += g[k] * g[k];
+        }
+        return sum;
+      };
+      ArmJoints g, g2;
+      const double now = gap(out[t], g);
+      ArmSolution<double> nudged = solveArmAtAngle(s.arm->geometry, at, psi_[t] + kDifference, branch);
+      if (!s.withinLimits(nudged)) continue;
+      double jg = 0.0, jj = 0.0;
+      for (int k = 0; k < kArmJoints; ++k) {
+        const double slope = (nudged.q[k] - out[t][k]) * s.inv_bound[k] / kDifference;
+        jg += slope * g[k];
+        jj += slope * slope;
+      }
+      if (!(jj > 0.0)) continue;
+      double move = std::clamp(-jg / jj, -0.5 * s.spacing, 0.5 * s.spacing);
+      for (int tries = 0; tries < 2; ++tries, move *= 0.5) {
+        ArmSolution<double> sol = solveArmAtAngle(s.arm->geometry, at, psi_[t] + move, branch);
+        if (!s.withinLimits(sol) || !withinBound(sol.q, before, s.inv_bound) || !withinBound(sol.q, after, s.inv_bound))
+          continue;
+        if (gap(sol.q, g2) >= now) continue;
+        out[t] = sol.q;
+        psi_[t] += move;
+        break;
+      }
+    }
+  }
+}
+
+ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Continuity& c, const double* q_context,
+                                       bool start_from_context, const Pose<double>* targets, int n, ArmJoints* out) {
+  ArmPathPlanResult result;
+  if (n <= 0) return result;
+  if (n > max_targets_ || arm_index < 0 || arm_index >= m.num_arms) {
+    result.unreachable = n;
+    return result;
+  }
+  const Arm& arm = m.arms[arm_index];
+  LinkFrames<double> frames;
+  forwardKinematics(m, q_context, frames.data());
+  Setting s{&m, &arm, frames[arm.base_link], armLimitsAt(m, arm, q_context), {}, {}, 2.0 * kPi / options_.arm_angles,
+            options_.arm_angles};
+  std::copy(q_context, q_context + m.num_joints, s.context.begin());
+  ArmJoints start;
+  for (int k = 0; k < kArmJoints; ++k) {
+    s.inv_bound[k] = 1.0 / stepBound(m, arm.joint[k], c);
+    start[k] = q_context[arm.joint[k]];
+  }
+
+  // Forward: the least cost of every node, target by target.
+  int cur = 0;  // layers_[cur]: the last target that had a valid node
+  bool any = false;
+  for (int t = 0; t < n; ++t) {
+    Layer& to = layers_[any ? 1 - cur : cur];
+    std::int32_t* parent = &parent_[static_cast<std::size_t>(t) * nodes_];
+    solveLayer(s, targets[t], to);
+    result.refinement_saturated += to.num_nodes >= nodes_;
+    chosen_[t] = to.num_valid > 0 ? 0 : -1;
+    if (to.num_valid == 0) continue;
+    if (!any) {
+      to.best = -1;
+      for (int v = 0; v < to.num_valid; ++v) {
+        double largest = 0.0, cost = 0.0;
+        if (start_from_context) {
+          cost = squaredStep(to.sorted_q[v], start, s.inv_bound, &largest);
+          if (!withinStepBound(largest)) cost += kFlaggedCost;
+        }
+        to.cost[v] = cost;
+        parent[to.order[v]] = -1;
+        if (to.best < 0 || cost < to.cost[to.best]) to.best = v;
+      }
+      any = true;
+      continue;
+    }
+    connect(s, layers_[cur], to, parent);
+    cur = 1 - cur;
+  }
+  if (!any) {
+    for (int t = 0; t < n; ++t) out[t] = start;
+    result.unreachable = n;
+    return result;
+  }
+
+  // Backward: the planned node of every target that has one.
+  int node = layers_[cur].order[layers_[cur].best];
+  for (int t = n - 1; t >= 0; --t) {
+    if (chosen_[t] < 0) continue;
+    chosen_[t] = node;
+    node = parent_[static_cast<std::size_t>(t) * nodes_ + node];
+  }
+
+  // The planned configurations, a held target repeating the one before it
+  // (before the first: the start, or the first planned).
+  int first_planned = -1;
+  for (int t = 0; t < n; ++t) {
+    if (chosen_[t] < 0) {
+      ++result.unreachable;
+      if (t > 0) out[t] = out[t - 1];
+      continue;
+    }
+    int branch;
+    solveNode(s, targets[t], chosen_[t], &psi_[t], &branch, out[t]);
+    branch_[t] = static_cast<std::int8_t>(branch);
+    if (first_planned < 0) {
+      first_planned = t;
+      for (int h = 0; h < t; ++h) out[h] = start_from_context ? start : out[t];
+    }
+  }
+  smooth(s, targets, n, start_from_context ? &start : nullptr, out);
+
+  // What the plan is, measured on its output.
+  for (int t = 0; t < n; ++t) {
+    if (t == 0 && !start_from_context) continue;
+    double largest;
+    squaredStep(out[t], t == 0 ? start : out[t - 1], s.inv_bound, &largest);
+    result.largest_step = std::max(result.largest_step, largest);
+    result.flagged += !withinStepBound(largest);
+  }
+  return result;
+}
+
+}  // namespace hrik

@@ -1,0 +1,181 @@
+// One arm planned along a whole path known ahead (hrik/plan/arm_path_planner.h):
+// where the stream's solves (each warm from the last) run into dead ends,
+// the plan passes with every step within its bound; every planned
+// configuration reaches its target exactly within the limits; a start off
+// the path is one flagged step, an unreachable target is held.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "hrik/plan/arm_path_planner.h"
+#include "hrik/solve/continuity.h"
+#include "hrik/solve/solver.h"
+#include "hrik/workloads/tracking_paths.h"
+#include "test_support.h"
+
+namespace hrik {
+namespace {
+
+using workloads::JointPath;
+using workloads::PathKind;
+using workloads::PathOptions;
+using workloads::tcpPoses;
+
+constexpr double kDuration = 3.0;  // seconds of path: 300 targets after the start
+
+struct Path {
+  JointPath joints;
+  std::vector<Pose<double>> targets;  // one per sample, the start's included
+};
+
+Path makePath(const Model& m, std::uint64_t seed) {
+  PathOptions o;
+  o.kind = PathKind::kTame;
+  o.duration_s = kDuration;
+  o.seed = seed;
+  Path p{JointPath(m, o), {}};
+  for (int k = 0; k < p.joints.numSamples(); ++k) p.targets.push_back(tcpPoses(m, p.joints.sample(k))[0]);
+  return p;
+}
+
+// Flagged steps of the stream: each target solved warm from the last
+// command (q_init its motion continued), from the path's first configuration.
+int streamFlagged(const Model& m, Solver& solver, const Path& p) {
+  JointVector<double> last = p.joints.sample(0), step{}, q_init{};
+  int flagged = 0;
+  for (std::size_t k = 1; k < p.targets.size(); ++k) {
+    const Pose<double>* now[1] = {&p.targets[k]};
+    const Pose<double>* before[1] = {&p.targets[k - 1]};
+    continueMotion(m, last.data(), step.data(), now, q_init.data());
+    const SolveResult& r = solver.solve(now, q_init.data(), last.data(), before);
+    if (!isValid(r.status)) continue;
+    flagged += r.status == SolveStatus::kReconfiguration;
+    for (int j = 0; j < m.num_joints; ++j) step[j] = r.q[j] - last[j];
+    last = r.q;
+  }
+  return flagged;
+}
+
+JointVector<double> withArm(const Model& m, JointVector<double> q, const ArmJoints& a) {
+  for (int k = 0; k < kArmJoints; ++k) q[m.arms[0].joint[k]] = a[k];
+  return q;
+}
+
+// Every planned configuration reaches its target within the limits.
+void expectExactWithinLimits(const Model& m, const JointVector<double>& context, const std::vector<Pose<double>>& targets,
+                             const std::vector<ArmJoints>& plan) {
+  for (std::size_t t = 0; t < plan.size(); ++t) {
+    const JointVector<double> q = withArm(m, context, plan[t]);
+    const Pose<double> tcp = tcpPoses(m, q)[0];
+    ASSERT_LT((tcp.p - targets[t].p).norm(), 1e-9) << "target " << t;
+    ASSERT_LT((tcp.R - targets[t].R).norm(), 1e-9) << "target " << t;
+    for (int k = 0; k < kArmJoints; ++k) {
+      const JointRange r = jointLimits(m, m.arms[0].joint[k], q.data());
+      ASSERT_TRUE(plan[t][k] >= r.lower && plan[t][k] <= r.upper) << "target " << t << " joint " << k;
+    }
+  }
+}
+
+class ArmPathPlannerOn : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ArmPathPlannerOn, PassesWhereTheStreamRunsIntoADeadEnd) {
+  auto m = test::loadShipped(GetParam());
+  ASSERT_TRUE(m);
+  Solver solver(*m, SolverSettings());
+  const Continuity& c = solver.settings().continuity;
+  // The first tame path whose stream flags a step: a dead end for a solver
+  // that sees one target at a time.
+  std::uint64_t seed = 1;
+  for (; seed <= 40; ++seed)
+    if (streamFlagged(*m, solver, makePath(*m, seed)) > 0) break;
+  ASSERT_LE(seed, 40u) << "no tame path of these where the stream flags a step";
+  const Path p = makePath(*m, seed);
+  const int n = static_cast<int>(p.targets.size()) - 1;
+  const JointVector<double> start = p.joints.sample(0);
+  const std::vector<Pose<double>> ahead(p.targets.begin() + 1, p.targets.end());
+
+  ArmPathPlanner planner(n);
+  std::vector<ArmJoints> plan(n);
+  const ArmPathPlanResult r = planner.plan(*m, 0, c, start.data(), true, ahead.data(), n, plan.data());
+  EXPECT_EQ(r.unreachable, 0);
+  EXPECT_EQ(r.flagged, 0) << "seed " << seed;
+  // The step bound, measured here on every step, the first from the start.
+  double largest = 0;
+  for (int t = 0; t < n; ++t) {
+    const JointVector<double> before = t == 0 ? start : withArm(*m, start, plan[t - 1]);
+    const double step = largestStep(*m, withArm(*m, start, plan[t]).data(), before.data(), c);
+    EXPECT_TRUE(withinStepBound(step)) << "seed " << seed << " step " << t << ": " << step;
+    largest = std::max(largest, step);
+  }
+  EXPECT_DOUBLE_EQ(r.largest_step, largest);
+  expectExactWithinLimits(*m, start, ahead, plan);
+}
+
+TEST_P(ArmPathPlannerOn, AStartOffThePathIsOneFlaggedStep) {
+  auto m = test::loadShipped(GetParam());
+  ASSERT_TRUE(m);
+  const Continuity c;
+  const Path p = makePath(*m, 3);
+  const int n = static_cast<int>(p.targets.size()) - 1;
+  const std::vector<Pose<double>> ahead(p.targets.begin() + 1, p.targets.end());
+  JointVector<double> home = p.joints.sample(0);
+  for (int k = 0; k < kArmJoints; ++k) home[m->arms[0].joint[k]] = 0.0;  // stretched, far from the path
+  ArmPathPlanner planner(n);
+  std::vector<ArmJoints> plan(n);
+  const ArmPathPlanResult r = planner.plan(*m, 0, c, home.data(), true, ahead.data(), n, plan.data());
+  EXPECT_EQ(r.flagged, 1);
+  EXPECT_GT(r.largest_step, 1.0);
+  EXPECT_FALSE(withinStepBound(largestStep(*m, withArm(*m, home, plan[0]).data(), home.data(), c)));
+  for (int t = 1; t < n; ++t)
+    ASSERT_TRUE(withinStepBound(
+        largestStep(*m, withArm(*m, home, plan[t]).data(), withArm(*m, home, plan[t - 1]).data(), c)))
+        << "step " << t;
+  expectExactWithinLimits(*m, home, ahead, plan);
+
+  // Without a start, the plan starts wherever suits the path: no step flagged.
+  const ArmPathPlanResult free = planner.plan(*m, 0, c, home.data(), false, ahead.data(), n, plan.data());
+  EXPECT_EQ(free.flagged, 0);
+  expectExactWithinLimits(*m, home, ahead, plan);
+}
+
+TEST_P(ArmPathPlannerOn, AnUnreachableTargetIsHeld) {
+  auto m = test::loadShipped(GetParam());
+  ASSERT_TRUE(m);
+  const Continuity c;
+  const Path p = makePath(*m, 5);
+  const int n = static_cast<int>(p.targets.size()) - 1;
+  std::vector<Pose<double>> ahead(p.targets.begin() + 1, p.targets.end());
+  const int far = n / 2;
+  ahead[far].p += Vec3<double>(10.0, 0.0, 0.0);  // 10 m away: beyond any arm's reach
+  const JointVector<double> start = p.joints.sample(0);
+  ArmPathPlanner planner(n);
+  std::vector<ArmJoints> plan(n);
+  const ArmPathPlanResult r = planner.plan(*m, 0, c, start.data(), true, ahead.data(), n, plan.data());
+  EXPECT_EQ(r.unreachable, 1);
+  EXPECT_EQ(r.flagged, 0);
+  EXPECT_EQ(plan[far], plan[far - 1]);
+  std::vector<Pose<double>> reached = ahead;
+  reached[far] = ahead[far - 1];
+  expectExactWithinLimits(*m, start, reached, plan);
+}
+
+INSTANTIATE_TEST_SUITE_P(SingleArms, ArmPathPlannerOn, ::testing::Values("lwr", "iiwa14"));
+
+TEST(ArmPathPlanner, MoreTargetsThanItsCapacityPlanNothing) {
+  auto m = test::loadShipped("lwr");
+  ASSERT_TRUE(m);
+  const Path p = makePath(*m, 1);
+  const JointVector<double> start = p.joints.sample(0);
+  ArmPathPlanner planner(10);
+  std::vector<ArmJoints> plan(11);
+  const ArmPathPlanResult r = planner.plan(*m, 0, Continuity(), start.data(), true, p.targets.data(), 11, plan.data());
+  EXPECT_EQ(r.unreachable, 11);
+  EXPECT_EQ(r.flagged, 0);
+  EXPECT_EQ(planner.plan(*m, 1, Continuity(), start.data(), true, p.targets.data(), 10, plan.data()).unreachable, 10)
+      << "an arm the model does not have";
+}
+
+}  // namespace
+}  // namespace hrik
