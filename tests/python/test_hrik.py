@@ -222,3 +222,24 @@ def test_closed_form_errors(justin):
     far[:3, 3] += 10.0
     assert justin.feasible_intervals(0, far, q) == []
     assert set(justin.closed_form(0, far, q, 0.0)["status"]) == {"out-of-reach"}
+
+
+def test_plan_arm_path_reaches_every_target_within_the_step_bound():
+    """One arm along a smooth path of its own TCP poses: every planned configuration reaches its
+    target, every step within the bound (the velocity limit over 10 ms, at most 0.1 rad)."""
+    lwr = hrik.Model(os.path.join(MODELS, "lwr.yaml"))
+    lower, upper = lwr.joint_limits.T
+    middle, half = (lower + upper) / 2, (upper - lower) / 2
+    t = np.arange(101) * 0.01
+    path = middle + 0.4 * half * np.sin(0.5 * t[:, None] + np.arange(lwr.num_joints)[None, :])
+    targets = np.array([lwr.forward_kinematics(q)[0] for q in path])
+    plan = hrik.plan_arm_path(lwr, "arm", targets[1:], path[0])
+    assert plan["q"].shape == (100, lwr.num_joints)
+    assert plan["flagged"] == 0 and plan["unreachable"] == 0
+    assert plan["largest_step"] <= 1.0 + 1e-9
+    for q, target in zip(plan["q"], targets[1:]):
+        assert np.allclose(lwr.forward_kinematics(q)[0], target, atol=1e-9)
+    with pytest.raises(ValueError):
+        hrik.plan_arm_path(lwr, "arm", targets[1:, :3], path[0])
+    with pytest.raises(ValueError):
+        hrik.plan_arm_path(lwr, "no-such-arm", targets[1:], path[0])

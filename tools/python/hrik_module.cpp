@@ -5,7 +5,8 @@
 // homogeneous matrices, one per arm in the model's arm order; an arm whose
 // matrix is all NaN is inactive (it holds its joints). Per arm: the closed
 // form on all eight branches and the feasible intervals of its redundancy
-// parameter. Loader errors become hrik.LoadError with the loader's message.
+// parameter, and one arm planned along a whole path of targets known ahead.
+// Loader errors become hrik.LoadError with the loader's message.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -19,6 +20,7 @@
 #include "hrik/loader/model_loader.h"
 #include "hrik/loader/solver_config.h"
 #include "hrik/model/kinematics.h"
+#include "hrik/plan/arm_path_planner.h"
 #include "hrik/solve/solver.h"
 #include "hrik/srs/analysis.h"
 #include "hrik/srs/closed_form.h"
@@ -255,6 +257,54 @@ py::tuple solveBatch(const PyModel& pm, const Array& targets, const Array& q_ini
   return py::make_tuple(status_out, q_out, error_out);
 }
 
+// One arm planned along targets (N x 4 x 4) known ahead, the rest of the
+// robot where q puts it (hrik/plan/arm_path_planner.h), without the GIL.
+py::dict planArmPath(const PyModel& pm, const py::object& arm, const Array& targets, const Array& q, bool start_at_q,
+                     const std::string& config, int arm_angles) {
+  const hrik::Model& m = *pm.model;
+  const int a = armIndex(m, arm);
+  const int n = m.num_joints;
+  if (targets.ndim() != 3) throw py::value_error("targets: expected shape (N, 4, 4)");
+  const py::ssize_t count = targets.shape(0);
+  checkShape(targets, {count, 4, 4}, "targets");
+  checkShape(q, {n}, "q");
+  if (arm_angles < 8 || arm_angles > 100000) throw py::value_error("arm_angles: in [8, 100000]");
+  const hrik::SolverSettings settings = loadSettings(m, config);
+  std::vector<hrik::Pose<double>> poses(static_cast<std::size_t>(count));
+  for (py::ssize_t i = 0; i < count; ++i) {
+    const double* h = targets.data() + 16 * i;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) poses[i].R(r, c) = h[4 * r + c];
+      poses[i].p[r] = h[4 * r + 3];
+    }
+    if (!poses[i].R.allFinite() || !poses[i].p.allFinite())
+      throw py::value_error("targets[" + std::to_string(i) + "]: not finite");
+  }
+  std::vector<hrik::ArmJoints> plan(static_cast<std::size_t>(count));
+  hrik::ArmPathPlanResult r;
+  {
+    py::gil_scoped_release release;
+    hrik::ArmPathPlanOptions o;
+    o.arm_angles = arm_angles;
+    hrik::ArmPathPlanner planner(static_cast<int>(count), o);
+    r = planner.plan(m, a, settings.continuity, q.data(), start_at_q, poses.data(), static_cast<int>(count),
+                     plan.data());
+  }
+  py::array_t<double> q_out({count, static_cast<py::ssize_t>(n)});
+  for (py::ssize_t i = 0; i < count; ++i) {
+    double* row = q_out.mutable_data() + i * n;
+    std::copy(q.data(), q.data() + n, row);
+    for (int k = 0; k < hrik::kArmJoints; ++k) row[m.arms[a].joint[k]] = plan[i][k];
+  }
+  py::dict d;
+  d["q"] = q_out;
+  d["flagged"] = r.flagged;
+  d["unreachable"] = r.unreachable;
+  d["largest_step"] = r.largest_step;
+  d["refinement_saturated"] = r.refinement_saturated;
+  return d;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(hrik, mod) {
@@ -393,6 +443,14 @@ PYBIND11_MODULE(hrik, mod) {
            "Solves the targets (num_arms x 4 x 4; an all-NaN matrix holds that arm) from q_init; given "
            "q_previous, tracks it (every joint within its step bound, or status 'reconfiguration').");
 
+  mod.def("plan_arm_path", &planArmPath, py::arg("model"), py::arg("arm"), py::arg("targets"), py::arg("q"),
+          py::arg("start_at_q") = true, py::arg("config") = "", py::arg("arm_angles") = 720,
+          "Plans one arm (name or index) along targets (N x 4 x 4, its TCP poses, known ahead), the rest of the "
+          "robot where q (num_joints) puts it: the joint path with the fewest steps beyond the step bound, then "
+          "the smoothest (docs/tracking.md, 'Planning a path known ahead'). With start_at_q the first step is "
+          "from q's arm joints. A dict: q (N x num_joints: q with the arm's joints planned), flagged (steps "
+          "beyond the bound), unreachable (targets held: no solution within the limits), largest_step (over its "
+          "bound), refinement_saturated. Seconds for thousands of targets: not for a real-time loop.");
   mod.def("solve_batch", &solveBatch, py::arg("model"), py::arg("targets"), py::arg("q_init"), py::arg("config") = "",
           py::arg("threads") = 0,
           "Solves targets[i] (N x num_arms x 4 x 4) from q_init[i] (N x num_joints, or one vector for all) on "
