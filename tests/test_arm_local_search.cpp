@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <random>
 
 #include "hrik/criteria/joint_limits.h"
 #include "hrik/solve/arm_ik.h"
@@ -420,6 +421,48 @@ TEST(ArmLocalSearch, ANaNJointIsNeitherWithinTheLimitsNorWithinTheBound) {
     EXPECT_FALSE(fitArmToLimits(bad_fitted, limits)) << "joint " << k + 1;
     EXPECT_FALSE(withinStepBound(armStep(bad, c))) << "joint " << k + 1;
   }
+}
+
+// armLimitViolations says which limits a solution breaks: no bit exactly
+// where fitArmToLimits accepts it, with the same whole turns; otherwise the
+// bits of the joints beyond their limits, on the side they are beyond.
+TEST(ArmLimitViolations, AgreeWithFitArmToLimitsAndNameTheSide) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> joint(-4.0, 4.0), width(0.5, 3.0);
+  int accepted = 0, refused = 0;
+  for (int n = 0; n < 20000; ++n) {
+    ArmLimits limits;
+    ArmSolution<double> s;
+    s.status = n % 50 == 0 ? ArmStatus::kOutOfReach : ArmStatus::kSolved;
+    for (int k = 0; k < kArmJoints; ++k) {
+      const double w = width(rng);
+      limits.lower[k] = -w, limits.upper[k] = w + (n % 3 == 0 ? 3.5 : 0.0);  // some ranges over a turn
+      s.q[k] = joint(rng);
+    }
+    if (n % 97 == 0) s.q[n % kArmJoints] = std::numeric_limits<double>::quiet_NaN();
+    ArmSolution<double> fitted = s, masked = s;
+    const bool within = fitArmToLimits(fitted, limits);
+    const unsigned mask = armLimitViolations(masked, limits);
+    ASSERT_EQ(within, mask == 0) << "case " << n;
+    if (!reachesTarget(s.status)) {
+      EXPECT_EQ(mask, ~0u);
+      continue;
+    }
+    (within ? accepted : refused)++;
+    for (int k = 0; k < kArmJoints; ++k) {
+      const unsigned bits = (mask >> (2 * k)) & 3u;
+      const double q = masked.q[k];
+      if (std::isnan(q)) {
+        EXPECT_EQ(bits, 3u) << "case " << n << " joint " << k + 1;
+      } else {
+        EXPECT_EQ(bits, (q < limits.lower[k] ? 1u : 0u) | (q > limits.upper[k] ? 2u : 0u))
+            << "case " << n << " joint " << k + 1;
+      }
+      if (within) EXPECT_EQ(masked.q[k], fitted.q[k]) << "the same whole turns";
+    }
+  }
+  EXPECT_GT(accepted, 100);
+  EXPECT_GT(refused, 100);
 }
 
 // The complete search over up to 65536 arm angles stops once the deadline

@@ -77,19 +77,22 @@ struct ArmPathPlanner::Setting {
     return c1 * (std::int64_t{1} << 32) + c7;
   }
 
-  // sol reaches its target within the limits (fitted by whole turns), a
-  // variable limit checked at the configuration itself.
-  bool withinLimits(ArmSolution<double>& sol) const {
-    if (!reachesTarget(sol.status) || !fitArmToLimits(sol, limits)) return false;
-    if (m->num_variable_limits == 0) return true;
+  // The limits sol breaks (armLimitViolations: 0 where it reaches its
+  // target within them, every joint fitted by whole turns), a variable
+  // limit checked at the configuration itself.
+  unsigned violations(ArmSolution<double>& sol) const {
+    unsigned mask = armLimitViolations(sol, limits);
+    if (mask != 0 || m->num_variable_limits == 0) return mask;
     JointVector<double> full = context;
     for (int k = 0; k < kArmJoints; ++k) full[arm->joint[k]] = sol.q[k];
     for (int k = 0; k < kArmJoints; ++k) {
       const JointRange r = jointLimits(*m, arm->joint[k], full.data());
-      if (!(sol.q[k] >= r.lower && sol.q[k] <= r.upper)) return false;
+      if (!(sol.q[k] >= r.lower)) mask |= 1u << (2 * k);
+      if (!(sol.q[k] <= r.upper)) mask |= 2u << (2 * k);
     }
-    return true;
+    return mask;
   }
+  bool withinLimits(ArmSolution<double>& sol) const { return violations(sol) == 0; }
 };
 
 ArmPathPlanner::ArmPathPlanner(int max_targets, const ArmPathPlanOptions& options)
@@ -116,62 +119,89 @@ ArmPathPlanner::ArmPathPlanner(int max_targets, const ArmPathPlanOptions& option
 }
 
 // Every node of one target, visited in the order of their ids:
-// visit(node, psi, branch, solution) for each, the solution as the closed
-// form gives it (before the limits' whole turns); a visit that returns
-// false stops the walk (forEachNode then returns false). The even arm
-// angles' nodes have ids index * 8 + branch; between two neighbours of a
-// branch that both reach the target but lie further apart than
-// kRefinedSpacing, nodes are added by bisection (ids from grid_nodes_ on,
-// in the order made), until every neighbour is within it, the depth is
-// reached or the target's share of added nodes is used up. Deterministic:
-// the same target gives the same nodes, so a node is found again by its id.
+// visit(node, psi, branch, q, valid) for each, q its joints fitted into the
+// limits by whole turns where that helps, valid whether it reaches the
+// target within the limits; a visit that returns false stops the walk
+// (forEachNode then returns false). The even arm angles' nodes have ids
+// index * 8 + branch. Between two neighbours of a branch that both reach
+// the target, nodes are added by bisection (ids from grid_nodes_ on, in the
+// order made): while the two lie further apart than kRefinedSpacing (up to
+// refinement_depth halvings), and then, where one is within the limits and
+// the other not (or each breaks a limit the other does not),
+// kBoundaryDepth halvings more (next to a limit the valid arm angles may be
+// fewer than the spacing allows for: joints riding their limits next to a
+// wrist singularity). Until the target's
+// share of added nodes is used up. Deterministic: the same target gives
+// the same nodes, so a node is found again by its id.
 template <class Visit>
 bool ArmPathPlanner::forEachNode(const Setting& s, const ArmAngleTarget<double>& at, Visit&& visit) const {
-  int added = grid_nodes_;
-  struct Interval {
-    double psi_a, psi_b;
-    ArmJoints qa, qb;
-    int depth;
+  constexpr int kBoundaryDepth = 5;
+  struct End {
+    double psi;
+    ArmJoints q;  // as the closed form gives them: the spacing is measured on these
+    unsigned violations;
   };
-  // Depth first, the lower half last pushed: at most one pending interval per depth.
-  constexpr int kMaxPending = 41;
+  struct Interval {
+    End a, b;
+    int depth, boundary_depth;
+  };
+  const auto needsRefining = [&](const Interval& in) {
+    if (spacingOf(in.a.q, in.b.q, s.inv_bound) > kRefinedSpacing) return in.depth < options_.refinement_depth;
+    // One within the limits and one not, or two that break different
+    // limits (a joint's upper one on one side, another's on the other): a
+    // valid interval may lie between.
+    return in.a.violations != in.b.violations && (in.a.violations & in.b.violations) == 0 &&
+           in.boundary_depth < kBoundaryDepth;
+  };
+  int added = grid_nodes_;
+  // Depth first, the lower half last pushed: at most one pending interval per level.
+  constexpr int kMaxPending = 2 * 41;
   Interval pending[kMaxPending];
-  const auto refine = [&](int branch, double psi_a, double psi_b, const ArmJoints& qa, const ArmJoints& qb) {
+  const auto refine = [&](int branch, const End& a, const End& b) {
     int n = 0;
-    pending[n++] = {psi_a, psi_b, qa, qb, 0};
+    pending[n++] = {a, b, 0, 0};
+    if (!needsRefining(pending[0])) return true;
     while (n > 0 && added < nodes_) {
       const Interval in = pending[--n];
-      const double psi = 0.5 * (in.psi_a + in.psi_b);
-      const ArmSolution<double> sol = solveArmAtAngle(s.arm->geometry, at, psi, ArmBranch::fromIndex(branch));
+      const double psi = 0.5 * (in.a.psi + in.b.psi);
+      ArmSolution<double> sol = solveArmAtAngle(s.arm->geometry, at, psi, ArmBranch::fromIndex(branch));
       if (!reachesTarget(sol.status)) continue;
-      if (!visit(added++, psi, branch, sol)) return false;
-      if (in.depth + 1 >= options_.refinement_depth) continue;
-      if (spacingOf(sol.q, in.qb, s.inv_bound) > kRefinedSpacing && n < kMaxPending)
-        pending[n++] = {psi, in.psi_b, sol.q, in.qb, in.depth + 1};
-      if (spacingOf(in.qa, sol.q, s.inv_bound) > kRefinedSpacing && n < kMaxPending)
-        pending[n++] = {in.psi_a, psi, in.qa, sol.q, in.depth + 1};
+      End mid{psi, sol.q, 0};
+      mid.violations = s.violations(sol);
+      if (!visit(added++, psi, branch, sol.q, mid.violations == 0)) return false;
+      const bool by_spacing = spacingOf(in.a.q, in.b.q, s.inv_bound) > kRefinedSpacing;
+      const int depth = in.depth + (by_spacing ? 1 : 0), boundary_depth = in.boundary_depth + (by_spacing ? 0 : 1);
+      const Interval upper{mid, in.b, depth, boundary_depth}, lower{in.a, mid, depth, boundary_depth};
+      if (needsRefining(upper) && n < kMaxPending) pending[n++] = upper;
+      if (needsRefining(lower) && n < kMaxPending) pending[n++] = lower;
     }
     return true;
   };
-  std::array<ArmSolution<double>, kNumArmBranches> sols, first, last;
+  std::array<ArmSolution<double>, kNumArmBranches> sols;
+  std::array<End, kNumArmBranches> first, last;
+  std::array<bool, kNumArmBranches> first_reaches{}, last_reaches{};
   for (int i = 0; i < s.arm_angles; ++i) {
     solveArmAtAngleAllBranches(s.arm->geometry, at, s.armAngle(i), sols);
     for (int b = 0; b < kNumArmBranches; ++b) {
       const bool reaches = reachesTarget(sols[b].status);
-      if (i == 0)
-        first[b] = sols[b];
-      else if (reaches && reachesTarget(last[b].status) && spacingOf(last[b].q, sols[b].q, s.inv_bound) > kRefinedSpacing &&
-               !refine(b, s.armAngle(i - 1), s.armAngle(i), last[b].q, sols[b].q))
+      End here{s.armAngle(i), sols[b].q, 0};
+      here.violations = s.violations(sols[b]);
+      if (i == 0) {
+        first[b] = here;
+        first_reaches[b] = reaches;
+      } else if (reaches && last_reaches[b] && !refine(b, last[b], here)) {
         return false;
-      last[b] = sols[b];
-      if (!visit(i * kNumArmBranches + b, s.armAngle(i), b, sols[b])) return false;
+      }
+      last[b] = here;
+      last_reaches[b] = reaches;
+      if (!visit(i * kNumArmBranches + b, here.psi, b, sols[b].q, here.violations == 0)) return false;
     }
   }
-  for (int b = 0; b < kNumArmBranches; ++b)  // the circle closes: the last arm angle and the first
-    if (reachesTarget(first[b].status) && reachesTarget(last[b].status) &&
-        spacingOf(last[b].q, first[b].q, s.inv_bound) > kRefinedSpacing &&
-        !refine(b, s.armAngle(s.arm_angles - 1), s.armAngle(s.arm_angles - 1) + s.spacing, last[b].q, first[b].q))
-      return false;
+  for (int b = 0; b < kNumArmBranches; ++b) {  // the circle closes: the last arm angle and the first
+    End wrapped = first[b];
+    wrapped.psi += 2.0 * kPi;
+    if (first_reaches[b] && last_reaches[b] && !refine(b, last[b], wrapped)) return false;
+  }
   return true;
 }
 
@@ -185,7 +215,7 @@ bool ArmPathPlanner::solveNode(const Setting& s, const Pose<double>& target, int
     *psi = s.armAngle(node / kNumArmBranches);
     *branch = node % kNumArmBranches;
   } else {
-    forEachNode(s, at, [&](int id, double p, int b, const ArmSolution<double>&) {
+    forEachNode(s, at, [&](int id, double p, int b, const ArmJoints&, bool) {
       if (id != node) return true;
       *psi = p;
       *branch = b;
@@ -201,9 +231,9 @@ bool ArmPathPlanner::solveNode(const Setting& s, const Pose<double>& target, int
 void ArmPathPlanner::solveLayer(const Setting& s, const Pose<double>& target, Layer& layer) const {
   const ArmAngleTarget<double> at = prepareArmAngleTarget(s.arm->geometry, s.base, target);
   layer.num_nodes = grid_nodes_;
-  forEachNode(s, at, [&](int node, double, int, ArmSolution<double> sol) {
-    layer.valid[node] = s.withinLimits(sol);
-    layer.q[node] = sol.q;
+  forEachNode(s, at, [&](int node, double, int, const ArmJoints& q, bool valid) {
+    layer.valid[node] = valid;
+    layer.q[node] = q;
     layer.num_nodes = std::max(layer.num_nodes, node + 1);
     return true;
   });

@@ -4,15 +4,34 @@
 
 namespace hrik {
 
+namespace {
+
+// One joint moved by a whole turn where that brings it inside; true if it
+// is then within (a NaN never is).
+bool fitJointToLimits(double& q, double lower, double upper) {
+  if (q < lower && q + 2.0 * kPi <= upper) q += 2.0 * kPi;
+  if (q > upper && q - 2.0 * kPi >= lower) q -= 2.0 * kPi;
+  return q >= lower && q <= upper;
+}
+
+}  // namespace
+
 bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits) {
   if (!reachesTarget(s.status)) return false;
+  for (int k = 0; k < kArmJoints; ++k)
+    if (!fitJointToLimits(s.q[k], limits.lower[k], limits.upper[k])) return false;
+  return true;
+}
+
+unsigned armLimitViolations(ArmSolution<double>& s, const ArmLimits& limits) {
+  if (!reachesTarget(s.status)) return ~0u;
+  unsigned mask = 0;
   for (int k = 0; k < kArmJoints; ++k) {
     double& q = s.q[k];
-    if (q < limits.lower[k] && q + 2.0 * kPi <= limits.upper[k]) q += 2.0 * kPi;
-    if (q > limits.upper[k] && q - 2.0 * kPi >= limits.lower[k]) q -= 2.0 * kPi;
-    if (!(q >= limits.lower[k] && q <= limits.upper[k])) return false;  // NaN too
+    if (fitJointToLimits(q, limits.lower[k], limits.upper[k])) continue;
+    mask |= (q > limits.upper[k] ? 2u : q < limits.lower[k] ? 1u : 3u) << (2 * k);
   }
-  return true;
+  return mask;
 }
 
 int bitReversed(int j, int levels) {

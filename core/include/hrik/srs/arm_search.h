@@ -25,6 +25,12 @@ struct ArmLimits {
 // is never within.
 bool fitArmToLimits(ArmSolution<double>& s, const ArmLimits& limits);
 
+// As fitArmToLimits, but every joint is fitted and the result says which
+// limits s breaks: bit 2k joint k below its lower limit, bit 2k + 1 above
+// its upper one (both for a NaN); 0 exactly where fitArmToLimits is true,
+// every bit set where s does not reach its target.
+unsigned armLimitViolations(ArmSolution<double>& s, const ArmLimits& limits);
+
 // Index j of 2^levels in bit-reversed order: the first samples spread over
 // the whole range, later ones fill the gaps (coarse to fine).
 int bitReversed(int j, int levels);
