@@ -163,6 +163,56 @@ TEST_P(ArmPathPlannerOn, AnUnreachableTargetIsHeld) {
 
 INSTANTIATE_TEST_SUITE_P(SingleArms, ArmPathPlannerOn, ::testing::Values("lwr", "iiwa14"));
 
+// On a torso (justin), each arm planned along a given torso path: every
+// planned configuration, with that target's torso, reaches its target
+// within the limits, every step within its bound.
+TEST(ArmPathPlanner, PlansEachArmAlongAGivenTorsoPath) {
+  auto m = test::loadShipped("justin");
+  ASSERT_TRUE(m);
+  const Continuity c;
+  PathOptions o;
+  o.kind = PathKind::kTame;
+  o.duration_s = 1.0;
+  o.seed = 2;
+  const JointPath path(*m, o);
+  const int n = path.numSamples() - 1;
+  std::vector<double> torso(static_cast<std::size_t>(n) * m->num_joints);
+  for (int t = 0; t < n; ++t) {
+    const JointVector<double> q = path.sample(t + 1);
+    std::copy(q.begin(), q.begin() + m->num_joints, &torso[static_cast<std::size_t>(t) * m->num_joints]);
+  }
+  const JointVector<double> start = path.sample(0);
+  ArmPathPlanner planner(n);
+  std::vector<ArmJoints> plan(n);
+  std::vector<Pose<double>> targets(n);
+  for (int a = 0; a < m->num_arms; ++a) {
+    const Arm& arm = m->arms[a];
+    for (int t = 0; t < n; ++t) targets[t] = tcpPoses(*m, path.sample(t + 1))[a];
+    const ArmPathPlanResult r = planner.plan(*m, a, c, start.data(), true, targets.data(), n, plan.data(), torso.data());
+    EXPECT_EQ(r.flagged, 0) << arm.name.c_str();
+    EXPECT_EQ(r.unreachable, 0) << arm.name.c_str();
+    for (int t = 0; t < n; ++t) {
+      JointVector<double> q = path.sample(t + 1);
+      for (int k = 0; k < kArmJoints; ++k) q[arm.joint[k]] = plan[t][k];
+      const Pose<double> tcp = tcpPoses(*m, q)[a];
+      ASSERT_LT((tcp.p - targets[t].p).norm(), 1e-9) << arm.name.c_str() << " target " << t;
+      ASSERT_LT((tcp.R - targets[t].R).norm(), 1e-9) << arm.name.c_str() << " target " << t;
+      for (int k = 0; k < kArmJoints; ++k) {
+        const JointRange lim = jointLimits(*m, arm.joint[k], q.data());
+        ASSERT_TRUE(plan[t][k] >= lim.lower && plan[t][k] <= lim.upper) << arm.name.c_str() << " target " << t;
+        const double before = t == 0 ? start[arm.joint[k]] : plan[t - 1][k];
+        ASSERT_LE(std::abs(plan[t][k] - before), stepBound(*m, arm.joint[k], c) * (1 + 1e-9))
+            << arm.name.c_str() << " target " << t << " joint " << k;
+      }
+    }
+    // The plan used the path's torso, not the start's: with the start's,
+    // the last planned arm joints put the TCP elsewhere.
+    JointVector<double> at_start = start;
+    for (int k = 0; k < kArmJoints; ++k) at_start[arm.joint[k]] = plan[n - 1][k];
+    EXPECT_GT((tcpPoses(*m, at_start)[a].p - targets[n - 1].p).norm(), 1e-3) << arm.name.c_str();
+  }
+}
+
 TEST(ArmPathPlanner, MoreTargetsThanItsCapacityPlanNothing) {
   auto m = test::loadShipped("lwr");
   ASSERT_TRUE(m);

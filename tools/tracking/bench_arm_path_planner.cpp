@@ -1,7 +1,9 @@
-// One arm along a whole target path known ahead (hrik/plan/arm_path_planner.h)
-// against the same path streamed to the solver one target at a time, each
-// solve warm from the last (q_init the motion continued), both from the
-// path's own first configuration. Per model and kind, over --paths paths:
+// Arms planned along a whole target path known ahead
+// (hrik/plan/arm_path_planner.h) against the same path streamed to the
+// solver one target at a time, each solve warm from the last (q_init the
+// motion continued), both from the path's own first configuration. With
+// several arms on a torso (justin), each arm is planned along the torso's
+// path as the stream solved it. Per model and kind, over --paths paths:
 //   - flagged steps (beyond the step bound), per minute, and the largest step
 //     over its bound (p99, max);
 //   - the goals' acceleration (second differences of the 100 Hz goals, the
@@ -85,7 +87,7 @@ Options parse(int argc, char** argv) {
 
 // One way of commanding a path, over every path of a row.
 struct Figures {
-  int steps = 0, flagged = 0, saturated = 0;
+  int steps = 0, flagged = 0, saturated = 0, held = 0;
   std::vector<double> step;          // largest step over its bound, per step
   std::vector<double> acceleration;  // the goals' largest second difference, rad/s^2
   std::vector<double> tcp_mm;        // every command's distance from the path
@@ -95,6 +97,7 @@ struct Figures {
     steps += f.steps;
     flagged += f.flagged;
     saturated += f.saturated;
+    held += f.held;
     step.insert(step.end(), f.step.begin(), f.step.end());
     acceleration.insert(acceleration.end(), f.acceleration.begin(), f.acceleration.end());
     tcp_mm.insert(tcp_mm.end(), f.tcp_mm.begin(), f.tcp_mm.end());
@@ -146,9 +149,8 @@ void onePath(const Model& m, const Options& o, PathKind kind, int p, Worker& w, 
   po.seed = o.seed + p;
   const JointPath path(m, po);
   const int n = path.numSamples();
-  const Arm& arm = m.arms[0];
-  std::vector<Pose<double>> targets(n);
-  for (int k = 0; k < n; ++k) targets[k] = tcpPoses(m, path.sample(k))[0];
+  std::vector<std::array<Pose<double>, kMaxArms>> targets(n);
+  for (int k = 0; k < n; ++k) targets[k] = tcpPoses(m, path.sample(k));
   const Continuity& c = w.solver->settings().continuity;
 
   // The stream: each target solved warm from the last command.
@@ -156,28 +158,37 @@ void onePath(const Model& m, const Options& o, PathKind kind, int p, Worker& w, 
   goals[0] = path.sample(0);
   JointVector<double> step{}, q_init{};
   for (int k = 1; k < n; ++k) {
-    const Pose<double>* now[1] = {&targets[k]};
-    const Pose<double>* before[1] = {&targets[k - 1]};
-    continueMotion(m, goals[k - 1].data(), step.data(), now, q_init.data());
+    std::array<const Pose<double>*, kMaxArms> now{}, before{};
+    for (int a = 0; a < m.num_arms; ++a) now[a] = &targets[k][a], before[a] = &targets[k - 1][a];
+    continueMotion(m, goals[k - 1].data(), step.data(), now.data(), q_init.data());
     const auto t0 = std::chrono::steady_clock::now();
-    const SolveResult& r = w.solver->solve(now, q_init.data(), goals[k - 1].data(), before);
+    const SolveResult& r = w.solver->solve(now.data(), q_init.data(), goals[k - 1].data(), before.data());
     stream.time_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     goals[k] = isValid(r.status) ? r.q : goals[k - 1];
     for (int j = 0; j < m.num_joints; ++j) step[j] = goals[k][j] - goals[k - 1][j];
   }
   measureGoals(m, c, path, goals, stream);
 
-  // The plan: the whole path at once, from the same start.
-  std::vector<ArmJoints> out(n - 1);
+  // The plan: each arm along the whole path at once, from the same start,
+  // the other joints (a torso) where the stream put them.
   const JointVector<double> start = path.sample(0);
-  const auto t0 = std::chrono::steady_clock::now();
-  const ArmPathPlanResult r = w.planner->plan(m, 0, c, start.data(), true, targets.data() + 1, n - 1, out.data());
-  planned.time_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-  planned.saturated += r.refinement_saturated;
-  for (int k = 1; k < n; ++k) {
-    goals[k] = start;
-    for (int i = 0; i < kArmJoints; ++i) goals[k][arm.joint[i]] = out[k - 1][i];
+  std::vector<double> placement(static_cast<std::size_t>(n - 1) * m.num_joints);
+  for (int k = 1; k < n; ++k) std::copy(goals[k].begin(), goals[k].begin() + m.num_joints, &placement[(k - 1) * m.num_joints]);
+  std::vector<ArmJoints> out(n - 1);
+  std::vector<Pose<double>> arm_targets(n - 1);
+  double us = 0;
+  for (int a = 0; a < m.num_arms; ++a) {
+    for (int k = 1; k < n; ++k) arm_targets[k - 1] = targets[k][a];
+    const auto t0 = std::chrono::steady_clock::now();
+    const ArmPathPlanResult r =
+        w.planner->plan(m, a, c, start.data(), true, arm_targets.data(), n - 1, out.data(), placement.data());
+    us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    planned.saturated += r.refinement_saturated;
+    planned.held += r.unreachable;
+    for (int k = 1; k < n; ++k)
+      for (int i = 0; i < kArmJoints; ++i) goals[k][m.arms[a].joint[i]] = out[k - 1][i];
   }
+  planned.time_us.push_back(us);
   measureGoals(m, c, path, goals, planned);
 }
 
@@ -198,7 +209,8 @@ std::string row(const std::string& model, const char* kind, const char* how, con
                   fmt("%.1f", a.p99) + " / " + fmt("%.0f", a.max) + " | " + fmt("%.1f %%", within) + " | " +
                   fmt("%.2f", d.p99) + " / " + fmt("%.1f", d.p999) + " / " + fmt("%.0f", d.max) + " | ";
   r += per_path_time ? fmt("%.0f ms a path (median), ", t.median / 1e3) + fmt("%.0f max", t.max / 1e3) +
-                           (f.saturated > 0 ? "; refinement used up at " + std::to_string(f.saturated) + " targets" : "")
+                           (f.saturated > 0 ? "; refinement used up at " + std::to_string(f.saturated) + " targets" : "") +
+                           (f.held > 0 ? "; " + std::to_string(f.held) + " arm targets held" : "")
                      : fmt("%.1f us a solve (median), ", t.median) + fmt("%.0f p99.9", t.p999);
   return r + " |\n";
 }
@@ -217,10 +229,6 @@ int run(int argc, char** argv) {
       return 2;
     }
     const Model& m = *model;
-    if (m.num_arms != 1) {
-      std::fprintf(stderr, "error: %s: the planner benchmark is for one arm on a fixed base\n", file.c_str());
-      return 2;
-    }
     const int workers = tools::workerCount(o.threads);
     const int n = static_cast<int>(std::lround(o.duration / kPeriod));
     ArmPathPlanOptions po;

@@ -63,9 +63,24 @@ struct ArmPathPlanner::Setting {
   Pose<double> base;
   ArmLimits limits;
   ArmJoints inv_bound;
-  JointVector<double> context;  // q_context
+  JointVector<double> context;  // the joints that place the arm (its own ignored)
   double spacing;
   int arm_angles;
+  const double* path = nullptr;  // per target, num_joints each, or null: context for every target
+
+  // The setting of target t: the arm's base, limits and context where the
+  // path's configuration of t puts them.
+  Setting at(int t) const {
+    if (path == nullptr) return *this;
+    Setting p = *this;
+    const double* q = path + static_cast<std::size_t>(t) * m->num_joints;
+    std::copy(q, q + m->num_joints, p.context.begin());
+    LinkFrames<double> frames;
+    forwardKinematics(*m, q, frames.data());
+    p.base = frames[arm->base_link];
+    p.limits = armLimitsAt(*m, *arm, q);
+    return p;
+  }
 
   double armAngle(int i) const { return -kPi + (i + 0.5) * spacing; }
 
@@ -295,7 +310,8 @@ void ArmPathPlanner::smooth(const Setting& s, const Pose<double>* targets, int n
       if (!planned(t) || !planned(t + 1) || !(planned(t - 1) || (t == 0 && start))) continue;
       const ArmJoints& before = t == 0 ? *start : out[t - 1];
       const ArmJoints& after = out[t + 1];
-      const ArmAngleTarget<double> at = prepareArmAngleTarget(s.arm->geometry, s.base, targets[t]);
+      const Setting st = s.at(t);
+      const ArmAngleTarget<double> at = prepareArmAngleTarget(st.arm->geometry, st.base, targets[t]);
       const ArmBranch branch = ArmBranch::fromIndex(branch_[t]);
       // The gap to the midpoint, each joint over its bound.
       const auto gap = [&](const ArmJoints& q, ArmJoints& g) {
@@ -309,7 +325,7 @@ void ArmPathPlanner::smooth(const Setting& s, const Pose<double>* targets, int n
       ArmJoints g, g2;
       const double now = gap(out[t], g);
       ArmSolution<double> nudged = solveArmAtAngle(s.arm->geometry, at, psi_[t] + kDifference, branch);
-      if (!s.withinLimits(nudged)) continue;
+      if (!st.withinLimits(nudged)) continue;
       double jg = 0.0, jj = 0.0;
       for (int k = 0; k < kArmJoints; ++k) {
         const double slope = (nudged.q[k] - out[t][k]) * s.inv_bound[k] / kDifference;
@@ -320,7 +336,7 @@ void ArmPathPlanner::smooth(const Setting& s, const Pose<double>* targets, int n
       double move = std::clamp(-jg / jj, -0.5 * s.spacing, 0.5 * s.spacing);
       for (int tries = 0; tries < 2; ++tries, move *= 0.5) {
         ArmSolution<double> sol = solveArmAtAngle(s.arm->geometry, at, psi_[t] + move, branch);
-        if (!s.withinLimits(sol) || !withinBound(sol.q, before, s.inv_bound) || !withinBound(sol.q, after, s.inv_bound))
+        if (!st.withinLimits(sol) || !withinBound(sol.q, before, s.inv_bound) || !withinBound(sol.q, after, s.inv_bound))
           continue;
         if (gap(sol.q, g2) >= now) continue;
         out[t] = sol.q;
@@ -332,7 +348,8 @@ void ArmPathPlanner::smooth(const Setting& s, const Pose<double>* targets, int n
 }
 
 ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Continuity& c, const double* q_context,
-                                       bool start_from_context, const Pose<double>* targets, int n, ArmJoints* out) {
+                                       bool start_from_context, const Pose<double>* targets, int n, ArmJoints* out,
+                                       const double* q_path) {
   ArmPathPlanResult result;
   if (n <= 0) return result;
   if (n > max_targets_ || arm_index < 0 || arm_index >= m.num_arms) {
@@ -345,6 +362,7 @@ ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Cont
   Setting s{&m, &arm, frames[arm.base_link], armLimitsAt(m, arm, q_context), {}, {}, 2.0 * kPi / options_.arm_angles,
             options_.arm_angles};
   std::copy(q_context, q_context + m.num_joints, s.context.begin());
+  s.path = q_path;
   ArmJoints start;
   for (int k = 0; k < kArmJoints; ++k) {
     s.inv_bound[k] = 1.0 / stepBound(m, arm.joint[k], c);
@@ -357,7 +375,7 @@ ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Cont
   for (int t = 0; t < n; ++t) {
     Layer& to = layers_[any ? 1 - cur : cur];
     std::int32_t* parent = &parent_[static_cast<std::size_t>(t) * nodes_];
-    solveLayer(s, targets[t], to);
+    solveLayer(s.at(t), targets[t], to);
     result.refinement_saturated += to.num_nodes >= nodes_;
     chosen_[t] = to.num_valid > 0 ? 0 : -1;
     if (to.num_valid == 0) continue;
@@ -403,7 +421,7 @@ ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Cont
       continue;
     }
     int branch;
-    solveNode(s, targets[t], chosen_[t], &psi_[t], &branch, out[t]);
+    solveNode(s.at(t), targets[t], chosen_[t], &psi_[t], &branch, out[t]);
     branch_[t] = static_cast<std::int8_t>(branch);
     if (first_planned < 0) {
       first_planned = t;

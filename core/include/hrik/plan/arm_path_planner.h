@@ -18,7 +18,8 @@
 //
 // Contract:
 // - The model's arm is an S-R-S arm; its base pose and any joint not in the
-//   arm come from q_context, which the plan does not move.
+//   arm come from q_context (or, per target, from a given path of those
+//   joints), which the plan does not move.
 // - Every target of a planned configuration is reached exactly (the closed
 //   form), within the joint limits at q_context (a variable limit read
 //   there, and checked again at the configuration itself).
@@ -76,10 +77,14 @@ class ArmPathPlanner {
   // out[0..n), one configuration of the arm's seven joints per target. With
   // start_from_context, the first configuration is a step from q_context's
   // arm joints (flagged if beyond the bound); without, the plan starts
-  // wherever suits the rest of the path. n at most max_targets; a larger n
-  // plans nothing and returns unreachable = n.
+  // wherever suits the rest of the path. The joints that are not the arm's
+  // (a torso's) place it: q_path's row t for target t (n rows of num_joints,
+  // the arm's own columns ignored: the torso's path, planned by other
+  // means), or q_context's for every target if q_path is null. n at most
+  // max_targets; a larger n plans nothing and returns unreachable = n.
   ArmPathPlanResult plan(const Model& m, int arm, const Continuity& c, const double* q_context,
-                         bool start_from_context, const Pose<double>* targets, int n, ArmJoints* out);
+                         bool start_from_context, const Pose<double>* targets, int n, ArmJoints* out,
+                         const double* q_path = nullptr);
 
   int maxTargets() const { return max_targets_; }
 
