@@ -78,6 +78,20 @@ void expectExactWithinLimits(const Model& m, const JointVector<double>& context,
   }
 }
 
+// The largest step of the plan, the first from `start`, each measured here;
+// from step `first` on, every one within its bound.
+double expectStepsWithinBound(const Model& m, const Continuity& c, const JointVector<double>& start,
+                              const std::vector<ArmJoints>& plan, int first) {
+  double largest = 0;
+  for (std::size_t t = 0; t < plan.size(); ++t) {
+    const JointVector<double> before = t == 0 ? start : withArm(m, start, plan[t - 1]);
+    const double step = largestStep(m, withArm(m, start, plan[t]).data(), before.data(), c);
+    if (static_cast<int>(t) >= first) EXPECT_TRUE(withinStepBound(step)) << "step " << t << ": " << step;
+    largest = std::max(largest, step);
+  }
+  return largest;
+}
+
 class ArmPathPlannerOn : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ArmPathPlannerOn, PassesWhereTheStreamRunsIntoADeadEnd) {
@@ -102,14 +116,7 @@ TEST_P(ArmPathPlannerOn, PassesWhereTheStreamRunsIntoADeadEnd) {
   EXPECT_EQ(r.unreachable, 0);
   EXPECT_EQ(r.flagged, 0) << "seed " << seed;
   // The step bound, measured here on every step, the first from the start.
-  double largest = 0;
-  for (int t = 0; t < n; ++t) {
-    const JointVector<double> before = t == 0 ? start : withArm(*m, start, plan[t - 1]);
-    const double step = largestStep(*m, withArm(*m, start, plan[t]).data(), before.data(), c);
-    EXPECT_TRUE(withinStepBound(step)) << "seed " << seed << " step " << t << ": " << step;
-    largest = std::max(largest, step);
-  }
-  EXPECT_DOUBLE_EQ(r.largest_step, largest);
+  EXPECT_DOUBLE_EQ(r.largest_step, expectStepsWithinBound(*m, c, start, plan, 0)) << "seed " << seed;
   expectExactWithinLimits(*m, start, ahead, plan);
 }
 
@@ -128,10 +135,7 @@ TEST_P(ArmPathPlannerOn, AStartOffThePathIsOneFlaggedStep) {
   EXPECT_EQ(r.flagged, 1);
   EXPECT_GT(r.largest_step, 1.0);
   EXPECT_FALSE(withinStepBound(largestStep(*m, withArm(*m, home, plan[0]).data(), home.data(), c)));
-  for (int t = 1; t < n; ++t)
-    ASSERT_TRUE(withinStepBound(
-        largestStep(*m, withArm(*m, home, plan[t]).data(), withArm(*m, home, plan[t - 1]).data(), c)))
-        << "step " << t;
+  expectStepsWithinBound(*m, c, home, plan, 1);
   expectExactWithinLimits(*m, home, ahead, plan);
 
   // Without a start, the plan starts wherever suits the path: no step flagged.

@@ -34,6 +34,7 @@
 #include "latency_stats.h"
 #include "main_guard.h"
 #include "options.h"
+#include "tracking_options.h"
 #include "parallel_for.h"
 #include "tracking_metrics.h"
 
@@ -65,14 +66,8 @@ constexpr const char* kUsage =
 Options parse(int argc, char** argv) {
   Options o;
   tools::Options cli("hrik_bench_arm_path_planner", kUsage);
-  cli.custom("--model", [&](const std::string& v, std::string*) {
-    o.models.push_back(v);
-    return true;
-  });
-  cli.custom("--kinds", [&](const std::string& v, std::string* error) {
-    std::string why;
-    return pathKindsFromList(v, &o.kinds, &why) || (*error = "a list of path kinds (" + why + ")", false);
-  });
+  tools::addModelsOption(cli, &o.models);
+  tools::addKindsOption(cli, &o.kinds);
   cli.integer("--paths", &o.paths, 1, 100000);
   cli.number("--duration", &o.duration, 1.0, 3600.0);
   cli.unsignedInteger("--seed", &o.seed);

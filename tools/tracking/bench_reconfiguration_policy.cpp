@@ -38,6 +38,7 @@
 #include "hrik_rt/runtime.h"
 #include "main_guard.h"
 #include "options.h"
+#include "tracking_options.h"
 #include "tracking_metrics.h"
 
 namespace {
@@ -66,14 +67,8 @@ constexpr const char* kUsage =
 Options parse(int argc, char** argv) {
   Options o;
   tools::Options cli("hrik_bench_reconfiguration_policy", kUsage);
-  cli.custom("--model", [&](const std::string& v, std::string*) {
-    o.models.push_back(v);
-    return true;
-  });
-  cli.custom("--kinds", [&](const std::string& v, std::string* error) {
-    std::string why;
-    return pathKindsFromList(v, &o.kinds, &why) || (*error = "a list of path kinds (" + why + ")", false);
-  });
+  tools::addModelsOption(cli, &o.models);
+  tools::addKindsOption(cli, &o.kinds);
   cli.integer("--paths", &o.paths, 1, 100000);
   cli.number("--duration", &o.duration, 1.0, 1e6);
   cli.custom("--policy", [&](const std::string& v, std::string* error) {

@@ -33,6 +33,7 @@
 #include "latency_stats.h"
 #include "main_guard.h"
 #include "options.h"
+#include "tracking_options.h"
 #include "hrik/loader/model_loader.h"
 #include "hrik/loader/solver_config.h"
 #include "tracking_metrics.h"
@@ -66,12 +67,8 @@ Options parse(int argc, char** argv) {
   Options o;
   tools::Options cli("hrik_bench_tracking", kUsage);
   bool quick = false, no_kdl = false;
-  std::string kinds;
-  cli.custom("--model", [&](const std::string& v, std::string*) {
-    o.models.push_back(v);
-    return true;
-  });
-  cli.text("--kinds", &kinds);
+  tools::addModelsOption(cli, &o.models);
+  tools::addKindsOption(cli, &o.kinds);
   cli.integer("--paths", &o.paths, 1, 100000);
   cli.number("--duration", &o.duration, 1.0, 1e6);
   cli.unsignedInteger("--seed", &o.seed);
@@ -83,8 +80,6 @@ Options parse(int argc, char** argv) {
   cli.parse(argc, argv);
   o.kdl = !no_kdl;
   if (quick) o.paths = 1, o.duration = 5;
-  std::string error;
-  if (cli.given("--kinds") && !pathKindsFromList(kinds, &o.kinds, &error)) cli.fail("--kinds: " + error);
   if (o.models.empty())
     for (const char* m : {"justin", "lwr", "iiwa14"}) o.models.push_back(std::string(HRIK_MODEL_DIR) + "/" + m + ".yaml");
   return o;
