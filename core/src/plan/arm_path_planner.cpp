@@ -222,7 +222,10 @@ bool ArmPathPlanner::forEachNode(const Setting& s, const ArmAngleTarget<double>&
 
 // A target's node found again by its id: its arm angle and branch, and its
 // joints (within the limits' whole turns) into q; true where it reaches the
-// target within the limits.
+// target within the limits. An added node is found by walking the target's
+// nodes again (a layer's work, once per planned target on a refined arm
+// angle): storing every added arm angle of every target would double the
+// planner's storage.
 bool ArmPathPlanner::solveNode(const Setting& s, const Pose<double>& target, int node, double* psi, int* branch,
                                ArmJoints& q) const {
   const ArmAngleTarget<double> at = prepareArmAngleTarget(s.arm->geometry, s.base, target);
