@@ -2,6 +2,7 @@
 #   -DTOOL=hrik_batch -DMODEL=model.yaml -DOUT=dir -DMODE=solve|malformed [-DCONFIG=solver.yaml] [-DN=targets]
 #   [-DINIT_NOISE=rad]: initial configurations within that of the targets' own (default: the tool's default)
 # solve:     every generated target solved, one result line each, exit 0.
+# plan:      a path the tool writes for ARM, planned with --plan-arm (below).
 # malformed: generated targets mixed with malformed lines: exit 1, stderr names
 #            each malformed line, which gets a 'malformed' result, and the
 #            good lines are still solved.
@@ -156,6 +157,58 @@ elseif(MODE STREQUAL "threads")
         message(FATAL_ERROR "--threads ${threads}: ${f} differ from --threads 1 (${OUT}/${f}_*.txt)")
       endif()
     endforeach()
+  endforeach()
+elseif(MODE STREQUAL "plan")
+  # A tame path the tool writes for the arm (ARM), planned at once: every
+  # target planned within the step bound, exit 0. Then the same path with
+  # lines the plan cannot take (malformed, '-' for the planned arm, a second
+  # 'init'): each reported by line with a 'malformed' result, the rest still
+  # planned, exit 1.
+  execute_process(COMMAND ${TOOL} --model ${MODEL} --make-path 2 --seed 4 --plan-arm ${ARM} --out ${OUT}/path.txt
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "hrik_batch --make-path failed with ${rc}: ${err}")
+  endif()
+  file(STRINGS ${OUT}/path.txt path REGEX "^[^#]")
+  list(LENGTH path count)
+  if(NOT count EQUAL 201)
+    message(FATAL_ERROR "--make-path 2 wrote ${count} targets, expected 201")
+  endif()
+  execute_process(COMMAND ${TOOL} --model ${MODEL} --plan-arm ${ARM} --in ${OUT}/path.txt --out ${OUT}/planned.txt
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "hrik_batch --plan-arm exited with ${rc}, expected 0: ${err}")
+  endif()
+  file(STRINGS ${OUT}/planned.txt results REGEX "^[^#]")
+  file(STRINGS ${OUT}/planned.txt planned REGEX "^[0-9]+ solved ")
+  list(LENGTH results count)
+  list(LENGTH planned solved)
+  if(NOT count EQUAL 201 OR NOT solved EQUAL 201)
+    message(FATAL_ERROR "${count} result lines, ${solved} planned within the bound, expected 201 each")
+  endif()
+  list(GET path 0 first)
+  list(GET path 1 second)
+  list(GET path 2 third)
+  list(GET path 3 fourth)
+  string(REGEX REPLACE " init .*" "" second_pose "${second}")
+  file(WRITE ${OUT}/mixed.txt "${first}\n0.4 abc 0.5 1 0 0 0\n${second}\n-\n${third} init ${second_pose}\n${fourth}\n")
+  execute_process(COMMAND ${TOOL} --model ${MODEL} --plan-arm ${ARM} --in ${OUT}/mixed.txt --out ${OUT}/mixed_planned.txt
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 1)
+    message(FATAL_ERROR "hrik_batch --plan-arm on bad lines exited with ${rc}, expected 1: ${err}")
+  endif()
+  foreach(line 2 4 5)
+    string(FIND "${err}" "mixed.txt line ${line}: " at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "stderr does not name line ${line}:\n${err}")
+    endif()
+  endforeach()
+  file(STRINGS ${OUT}/mixed_planned.txt results REGEX "^[^#]")
+  set(i 0)
+  foreach(status solved malformed solved malformed malformed solved)
+    math(EXPR line "${i} + 1")
+    expect_status("${results}" ${line} ${status})
+    math(EXPR i "${i} + 1")
   endforeach()
 else()
   message(FATAL_ERROR "unknown MODE '${MODE}'")

@@ -25,7 +25,7 @@ target_link_libraries(hrik_selfmotion PRIVATE hrik_loader hrik_tools_common)
 add_library(hrik_batch_lines batch/target_line.cpp)
 target_include_directories(hrik_batch_lines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/batch)
 target_link_libraries(hrik_batch_lines PUBLIC hrik_tools_common)
-add_executable(hrik_batch batch/batch_main.cpp)
+add_executable(hrik_batch batch/batch_main.cpp batch/batch_plan.cpp)
 target_link_libraries(hrik_batch PRIVATE hrik_batch_lines hrik_loader hrik_workloads)
 
 if(HRIK_BUILD_BENCHMARKS)

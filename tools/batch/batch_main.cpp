@@ -25,6 +25,7 @@
 #include "options.h"
 #include "parallel_for.h"
 #include "target_line.h"
+#include "batch_plan.h"
 #include "hrik/loader/text_file.h"
 
 namespace {
@@ -35,6 +36,8 @@ const char* kUsage =
     "usage: hrik_batch --model MODEL.yaml [--config SOLVER.yaml] [--in FILE|-] [--out FILE|-] [--threads N]\n"
     "                  [--no-times]\n"
     "       hrik_batch --model MODEL.yaml --make-targets N [--seed S] [--init-noise RAD] [--out FILE|-]\n"
+    "       hrik_batch --model MODEL.yaml --plan-arm ARM [--config SOLVER.yaml] [--in FILE|-] [--out FILE|-]\n"
+    "       hrik_batch --model MODEL.yaml --make-path SECONDS [--plan-arm ARM] [--seed S] [--out FILE|-]\n"
     "  --model         robot sidecar (YAML) to load (required)\n"
     "  --config        solver configuration (default: the built-in defaults, as in models/solver.yaml)\n"
     "  --in            targets, one per line (default -: standard input)\n"
@@ -46,6 +49,12 @@ const char* kUsage =
     "  --seed          seed of --make-targets (default 1)\n"
     "  --init-noise    with --make-targets: also write 'init', the generating configuration plus\n"
     "                  uniform noise in [-RAD, RAD] per active joint (as the experiment's guesses)\n"
+    "  --plan-arm      plan this arm (name) along the targets as one path, at the configuration's\n"
+    "                  period, instead of solving each: the fewest steps beyond the step bound\n"
+    "                  (status reconfiguration), the other arms '-' and held, 'init' only on the\n"
+    "                  first line (the start); not a real-time step (docs/batch.md)\n"
+    "  --make-path     write a tame path of SECONDS for the arm (--plan-arm, or the model's only\n"
+    "                  arm), the other joints held, its first configuration as the first 'init'\n"
     "\n"
     "Input line: per arm, in the model's arm order, either 'x y z qw qx qy qz' (position in metres\n"
     "in the root frame, unit quaternion to 1e-6) or '-' for an inactive arm (it holds its joints);\n"
@@ -67,6 +76,8 @@ struct Options {
   double init_noise = -1;  // radians; < 0: no 'init' written
   int threads = 0;         // 0: every core
   bool no_times = false;
+  std::string plan_arm;    // non-empty: plan this arm along the targets
+  double make_path = -1;   // seconds; < 0: no path written
 };
 
 [[noreturn]] void startupError(const std::string& message) {
@@ -89,12 +100,19 @@ Options parseOptions(int argc, char** argv) {
   p.number("--init-noise", &o.init_noise, 0.0, 10.0);
   p.integer("--threads", &o.threads, 1, 1024);
   p.flag("--no-times", &o.no_times);
+  p.text("--plan-arm", &o.plan_arm);
+  p.number("--make-path", &o.make_path, 0.0, 3600.0);
   p.parse(argc, argv);
   if (o.model.empty()) p.fail("--model is required");
   if (o.make_targets >= 0 && !o.config.empty()) p.fail("--config does not apply to --make-targets");
   if (o.make_targets >= 0 && o.in != "-") p.fail("--in does not apply to --make-targets");
   if (o.make_targets < 0 && o.init_noise >= 0) p.fail("--init-noise needs --make-targets");
   if (o.make_targets >= 0 && (o.threads > 0 || o.no_times)) p.fail("--threads and --no-times do not apply to --make-targets");
+  if (o.make_path >= 0 && (o.make_targets >= 0 || !o.config.empty() || o.in != "-" || o.threads > 0 || o.no_times ||
+                           o.init_noise >= 0))
+    p.fail("--make-path takes only --plan-arm, --seed and --out");
+  if (!o.plan_arm.empty() && o.make_path < 0 && (o.make_targets >= 0 || o.threads > 0 || o.no_times))
+    p.fail("--plan-arm plans one path on one thread: --make-targets, --threads and --no-times do not apply");
   return o;
 }
 
@@ -253,11 +271,49 @@ int solveAll(const Model& m, const Options& o) {
 
 }  // namespace
 
+// The arm --plan-arm names (or, with none given, the model's only arm).
+int plannedArm(const Model& m, const Options& o) {
+  if (o.plan_arm.empty()) {
+    if (m.num_arms != 1) startupError("model '" + std::string(m.name.view()) + "' has several arms: name one with --plan-arm");
+    return 0;
+  }
+  const int a = m.findArm(o.plan_arm);
+  if (a < 0) startupError("--plan-arm: '" + o.plan_arm + "' is not an arm of model '" + std::string(m.name.view()) + "'");
+  return a;
+}
+
+int planPath(const Model& m, const Options& o) {
+  const int arm = plannedArm(m, o);
+  const SolverSettings settings = settingsFor(m, o);
+  std::ifstream file;
+  if (o.in != "-") {
+    LoadError error;
+    if (!loader::checkInputFile(o.in, "targets file", kMaxTargetsFileBytes, &error)) startupError(error.what());
+    file.open(o.in);
+    if (!file) startupError(o.in + ": cannot open the targets file");
+  }
+  std::istream& in = o.in == "-" ? std::cin : file;
+  FILE* out = openOutput(o.out);
+  const int rc = batch::planArmPath(m, arm, settings.continuity, in, o.in == "-" ? "<stdin>" : o.in, out);
+  if (in.bad()) startupError((o.in == "-" ? "<stdin>" : o.in) + ": read error");
+  if ((out == stdout ? std::fflush(out) : std::fclose(out)) != 0) startupError(o.out + ": write error");
+  return rc;
+}
+
+int makePath(const Model& m, const Options& o) {
+  const int arm = plannedArm(m, o);
+  FILE* out = openOutput(o.out);
+  batch::makeArmPath(m, arm, Continuity(), o.make_path, o.seed, out);
+  return (out == stdout ? std::fflush(out) : std::fclose(out)) == 0 ? 0 : 2;
+}
+
 int run(int argc, char** argv) {
   const Options o = parseOptions(argc, argv);
   LoadError err;
   const std::unique_ptr<Model> model = loadModel(o.model, &err);
   if (!model) startupError(err.what());
+  if (o.make_path >= 0) return makePath(*model, o);
+  if (!o.plan_arm.empty()) return planPath(*model, o);
   return o.make_targets >= 0 ? makeTargets(*model, o) : solveAll(*model, o);
 }
 
