@@ -243,3 +243,23 @@ def test_plan_arm_path_reaches_every_target_within_the_step_bound():
         hrik.plan_arm_path(lwr, "arm", targets[1:, :3], path[0])
     with pytest.raises(ValueError):
         hrik.plan_arm_path(lwr, "no-such-arm", targets[1:], path[0])
+
+
+def test_plan_arm_path_along_a_torso_path(justin):
+    """Justin's left arm along a path whose torso moves: with q_path, every planned configuration
+    (q_path's torso, the planned arm) reaches its target."""
+    lower, upper = justin.joint_limits.T
+    solver = hrik.Solver(justin)
+    left = justin.arm_names.index("left")
+    t = np.arange(51) * 0.01
+    path = np.repeat(((lower + upper) / 2)[None, :], len(t), axis=0)
+    path[:, 0] += 0.2 * np.sin(t)  # the first torso joint moves
+    # Valid configurations along it (passive joints coupled), and their left TCPs.
+    configs = np.array([solver.solve(justin.forward_kinematics(q), q)["q"] for q in path])
+    targets = np.array([justin.forward_kinematics(q)[left] for q in configs])
+    plan = hrik.plan_arm_path(justin, "left", targets[1:], configs[0], q_path=configs[1:])
+    assert plan["unreachable"] == 0
+    for q, target in zip(plan["q"], targets[1:]):
+        assert np.allclose(justin.forward_kinematics(q)[left], target, atol=1e-9)
+    with pytest.raises(ValueError):
+        hrik.plan_arm_path(justin, "left", targets[1:], configs[0], q_path=configs)

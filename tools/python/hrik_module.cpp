@@ -260,7 +260,7 @@ py::tuple solveBatch(const PyModel& pm, const Array& targets, const Array& q_ini
 // One arm planned along targets (N x 4 x 4) known ahead, the rest of the
 // robot where q puts it (hrik/plan/arm_path_planner.h), without the GIL.
 py::dict planArmPath(const PyModel& pm, const py::object& arm, const Array& targets, const Array& q, bool start_at_q,
-                     const std::string& config, int arm_angles) {
+                     const std::string& config, int arm_angles, const py::object& q_path_arg) {
   const hrik::Model& m = *pm.model;
   const int a = armIndex(m, arm);
   const int n = m.num_joints;
@@ -269,6 +269,12 @@ py::dict planArmPath(const PyModel& pm, const py::object& arm, const Array& targ
   checkShape(targets, {count, 4, 4}, "targets");
   checkShape(q, {n}, "q");
   if (arm_angles < 8 || arm_angles > 100000) throw py::value_error("arm_angles: in [8, 100000]");
+  Array q_path;
+  if (!q_path_arg.is_none()) {
+    q_path = asArray(q_path_arg);
+    checkShape(q_path, {count, n}, "q_path");
+  }
+  const double* placement = q_path_arg.is_none() ? nullptr : q_path.data();
   const hrik::SolverSettings settings = loadSettings(m, config);
   std::vector<hrik::Pose<double>> poses(static_cast<std::size_t>(count));
   for (py::ssize_t i = 0; i < count; ++i) {
@@ -288,12 +294,13 @@ py::dict planArmPath(const PyModel& pm, const py::object& arm, const Array& targ
     o.arm_angles = arm_angles;
     hrik::ArmPathPlanner planner(static_cast<int>(count), o);
     r = planner.plan(m, a, settings.continuity, q.data(), start_at_q, poses.data(), static_cast<int>(count),
-                     plan.data());
+                     plan.data(), placement);
   }
   py::array_t<double> q_out({count, static_cast<py::ssize_t>(n)});
   for (py::ssize_t i = 0; i < count; ++i) {
     double* row = q_out.mutable_data() + i * n;
-    std::copy(q.data(), q.data() + n, row);
+    const double* place = placement ? placement + i * n : q.data();
+    std::copy(place, place + n, row);
     for (int k = 0; k < hrik::kArmJoints; ++k) row[m.arms[a].joint[k]] = plan[i][k];
   }
   py::dict d;
@@ -445,10 +452,13 @@ PYBIND11_MODULE(hrik, mod) {
 
   mod.def("plan_arm_path", &planArmPath, py::arg("model"), py::arg("arm"), py::arg("targets"), py::arg("q"),
           py::arg("start_at_q") = true, py::arg("config") = "", py::arg("arm_angles") = 720,
+          py::arg("q_path") = py::none(),
           "Plans one arm (name or index) along targets (N x 4 x 4, its TCP poses, known ahead), the rest of the "
-          "robot where q (num_joints) puts it: the joint path with the fewest steps beyond the step bound, then "
+          "robot where q (num_joints) puts it, or per target where q_path (N x num_joints, e.g. a torso's path; "
+          "the arm's own columns ignored) does: the joint path with the fewest steps beyond the step bound, then "
           "the smoothest (docs/tracking.md, 'Planning a path known ahead'). With start_at_q the first step is "
-          "from q's arm joints. A dict: q (N x num_joints: q with the arm's joints planned), flagged (steps "
+          "from q's arm joints. A dict: q (N x num_joints: q, or q_path's rows, with the arm's joints planned), "
+          "flagged (steps "
           "beyond the bound), unreachable (targets held: no solution within the limits), largest_step (over its "
           "bound), refinement_saturated. Seconds for thousands of targets: not for a real-time loop.");
   mod.def("solve_batch", &solveBatch, py::arg("model"), py::arg("targets"), py::arg("q_init"), py::arg("config") = "",
