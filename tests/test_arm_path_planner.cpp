@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -182,7 +183,9 @@ TEST(ArmPathPlanner, PlansEachArmAlongAGivenTorsoPath) {
   const int n = path.numSamples() - 1;
   std::vector<double> torso(static_cast<std::size_t>(n) * m->num_joints);
   for (int t = 0; t < n; ++t) {
-    const JointVector<double> q = path.sample(t + 1);
+    JointVector<double> q = path.sample(t + 1);
+    for (int a = 0; a < m->num_arms; ++a)  // the arms' columns are not read
+      for (int k = 0; k < kArmJoints; ++k) q[m->arms[a].joint[k]] = std::numeric_limits<double>::quiet_NaN();
     std::copy(q.begin(), q.begin() + m->num_joints, &torso[static_cast<std::size_t>(t) * m->num_joints]);
   }
   const JointVector<double> start = path.sample(0);
@@ -214,6 +217,69 @@ TEST(ArmPathPlanner, PlansEachArmAlongAGivenTorsoPath) {
     JointVector<double> at_start = start;
     for (int k = 0; k < kArmJoints; ++k) at_start[arm.joint[k]] = plan[n - 1][k];
     EXPECT_GT((tcpPoses(*m, at_start)[a].p - targets[n - 1].p).norm(), 1e-3) << arm.name.c_str();
+  }
+}
+
+// Held targets at the ends and everywhere: the first target held is the
+// start (or, without one, the first planned configuration); a path of
+// nothing but held targets is the start throughout; no targets, nothing;
+// a rotation that is not one is held like an unreachable target.
+TEST(ArmPathPlanner, HeldTargetsAtTheStartAndThroughout) {
+  auto m = test::loadShipped("lwr");
+  ASSERT_TRUE(m);
+  const Continuity c;
+  const Path p = makePath(*m, 2);
+  const int n = static_cast<int>(p.targets.size()) - 1;
+  std::vector<Pose<double>> ahead(p.targets.begin() + 1, p.targets.end());
+  ahead[0].p += Vec3<double>(10.0, 0.0, 0.0);
+  ahead[1].R(0, 0) += 0.5;  // not a rotation
+  const JointVector<double> start = p.joints.sample(0);
+  const ArmJoints start_arm = test::armJoints(m->arms[0], start);
+  ArmPathPlanner planner(n);
+  std::vector<ArmJoints> plan(n);
+  ArmPathPlanResult r = planner.plan(*m, 0, c, start.data(), true, ahead.data(), n, plan.data());
+  EXPECT_EQ(r.unreachable, 2);
+  EXPECT_EQ(r.flagged, 0);
+  EXPECT_EQ(plan[0], start_arm);
+  EXPECT_EQ(plan[1], start_arm);
+  r = planner.plan(*m, 0, c, start.data(), false, ahead.data(), n, plan.data());
+  EXPECT_EQ(r.unreachable, 2);
+  EXPECT_EQ(plan[0], plan[2]);
+  EXPECT_EQ(plan[1], plan[2]);
+
+  std::vector<Pose<double>> far(3, ahead[0]);
+  r = planner.plan(*m, 0, c, start.data(), true, far.data(), 3, plan.data());
+  EXPECT_EQ(r.unreachable, 3);
+  for (int t = 0; t < 3; ++t) EXPECT_EQ(plan[t], start_arm);
+  r = planner.plan(*m, 0, c, start.data(), true, far.data(), 0, plan.data());
+  EXPECT_EQ(r.unreachable, 0);
+  EXPECT_EQ(r.flagged, 0);
+}
+
+// The refinement reports a target whose added arm angles ran out before
+// every neighbour was within half a bound: not at the default share on a
+// path along the singularities, but with a share of 16.
+TEST(ArmPathPlanner, SaysWhereTheRefinementRanOut) {
+  auto m = test::loadShipped("lwr");
+  ASSERT_TRUE(m);
+  PathOptions o;
+  o.kind = PathKind::kSingular;
+  o.duration_s = 0.5;
+  const JointPath path(*m, o);
+  std::vector<Pose<double>> targets;
+  for (int k = 1; k < path.numSamples(); ++k) targets.push_back(tcpPoses(*m, path.sample(k))[0]);
+  const int n = static_cast<int>(targets.size());
+  const JointVector<double> start = path.sample(0);
+  std::vector<ArmJoints> plan(n);
+  for (const int added : {ArmPathPlanOptions().refined_arm_angles, 16}) {
+    ArmPathPlanOptions po;
+    po.refined_arm_angles = added;
+    ArmPathPlanner planner(n, po);
+    const ArmPathPlanResult r = planner.plan(*m, 0, Continuity(), start.data(), true, targets.data(), n, plan.data());
+    if (added == 16)
+      EXPECT_GT(r.refinement_saturated, 0);
+    else
+      EXPECT_EQ(r.refinement_saturated, 0);
   }
 }
 

@@ -4,18 +4,12 @@
 #include <cmath>
 
 #include "hrik/model/kinematics.h"
-#include "hrik/solve/limit_room.h"
+#include "hrik/model/validity.h"
 #include "hrik/srs/closed_form.h"
 
 namespace hrik {
 
 namespace {
-
-// A step beyond the bound costs more than any sum of squared steps a plan
-// can collect (each step within the bound adds at most 7, each beyond it at
-// most 7 (2 pi / bound)^2, about 1e6 at a 0.017 rad bound): the fewest
-// flagged steps first.
-constexpr double kFlaggedCost = 1e9;
 
 // Neighbouring nodes of a branch further apart than this (the largest
 // joint's difference over its bound) get a node between them.
@@ -68,18 +62,20 @@ struct ArmPathPlanner::Setting {
   int arm_angles;
   const double* path = nullptr;  // per target, num_joints each, or null: context for every target
 
-  // The setting of target t: the arm's base, limits and context where the
-  // path's configuration of t puts them.
+  // The setting of target t: the arm's base and context where the path's
+  // configuration of t puts them (its passive joints coupled).
   Setting at(int t) const {
     if (path == nullptr) return *this;
     Setting p = *this;
-    const double* q = path + static_cast<std::size_t>(t) * m->num_joints;
-    std::copy(q, q + m->num_joints, p.context.begin());
-    LinkFrames<double> frames;
-    forwardKinematics(*m, q, frames.data());
-    p.base = frames[arm->base_link];
-    p.limits = armLimitsAt(*m, *arm, q);
+    p.place(path + static_cast<std::size_t>(t) * m->num_joints);
     return p;
+  }
+  void place(const double* q) {
+    std::copy(q, q + m->num_joints, context.begin());
+    applyPassiveCouplings(*m, context.data());
+    LinkFrames<double> frames;
+    forwardKinematics(*m, context.data(), frames.data());
+    base = frames[arm->base_link];
   }
 
   double armAngle(int i) const { return -kPi + (i + 0.5) * spacing; }
@@ -93,8 +89,9 @@ struct ArmPathPlanner::Setting {
   }
 
   // The limits sol breaks (armLimitViolations: 0 where it reaches its
-  // target within them, every joint fitted by whole turns), a variable
-  // limit checked at the configuration itself.
+  // target within them, every joint fitted by whole turns): the static
+  // limits, then a variable one at the configuration itself (the context
+  // with the arm's joints replaced).
   unsigned violations(ArmSolution<double>& sol) const {
     unsigned mask = armLimitViolations(sol, limits);
     if (mask != 0 || m->num_variable_limits == 0) return mask;
@@ -149,7 +146,7 @@ ArmPathPlanner::ArmPathPlanner(int max_targets, const ArmPathPlanOptions& option
 // share of added nodes is used up. Deterministic: the same target gives
 // the same nodes, so a node is found again by its id.
 template <class Visit>
-bool ArmPathPlanner::forEachNode(const Setting& s, const ArmAngleTarget<double>& at, Visit&& visit) const {
+bool ArmPathPlanner::forEachNode(const Setting& s, const ArmAngleTarget<double>& at, Visit&& visit, bool* cut) const {
   constexpr int kBoundaryDepth = 5;
   struct End {
     double psi;
@@ -190,6 +187,7 @@ bool ArmPathPlanner::forEachNode(const Setting& s, const ArmAngleTarget<double>&
       if (needsRefining(upper) && n < kMaxPending) pending[n++] = upper;
       if (needsRefining(lower) && n < kMaxPending) pending[n++] = lower;
     }
+    if (n > 0 && cut != nullptr) *cut = true;  // the target's added nodes used up
     return true;
   };
   std::array<ArmSolution<double>, kNumArmBranches> sols;
@@ -249,12 +247,13 @@ bool ArmPathPlanner::solveNode(const Setting& s, const Pose<double>& target, int
 void ArmPathPlanner::solveLayer(const Setting& s, const Pose<double>& target, Layer& layer) const {
   const ArmAngleTarget<double> at = prepareArmAngleTarget(s.arm->geometry, s.base, target);
   layer.num_nodes = grid_nodes_;
+  layer.saturated = false;
   forEachNode(s, at, [&](int node, double, int, const ArmJoints& q, bool valid) {
     layer.valid[node] = valid;
     layer.q[node] = q;
     layer.num_nodes = std::max(layer.num_nodes, node + 1);
     return true;
-  });
+  }, &layer.saturated);
   layer.num_valid = 0;
   for (int node = 0; node < layer.num_nodes; ++node)
     if (layer.valid[node]) {
@@ -277,15 +276,18 @@ void ArmPathPlanner::connect(const Setting& s, const Layer& from, Layer& to, std
   for (int v = 0; v < to.num_valid; ++v) {
     const ArmJoints& q = to.sorted_q[v];
     double largest;
-    double best_cost =
-        from.cost[from.best] + kFlaggedCost + squaredStep(q, from.sorted_q[from.best], s.inv_bound, &largest);
+    // A flagged step from the best (not from the flagged parent nearest q:
+    // the squared steps after a flag are a tie-break among plans with as
+    // many flags, and that search would cost a pass over every parent).
+    PlanCost best_cost{from.cost[from.best].flagged + 1,
+                       from.cost[from.best].squares + squaredStep(q, from.sorted_q[from.best], s.inv_bound, &largest)};
     int best_parent = from.order[from.best];
     for (int d1 = -1; d1 <= 1; ++d1) {
       const std::int64_t lo = s.cellKey(q, d1, -1), hi = s.cellKey(q, d1, 1);
       const std::int64_t* first = std::lower_bound(from.order_key.data(), from.order_key.data() + from.num_valid, lo);
       for (int u = static_cast<int>(first - from.order_key.data()); u < from.num_valid && from.order_key[u] <= hi; ++u) {
         if (!withinBound(q, from.sorted_q[u], s.inv_bound)) continue;
-        const double c = from.cost[u] + squaredStep(q, from.sorted_q[u], s.inv_bound, &largest);
+        const PlanCost c{from.cost[u].flagged, from.cost[u].squares + squaredStep(q, from.sorted_q[u], s.inv_bound, &largest)};
         if (c < best_cost) {
           best_cost = c;
           best_parent = from.order[u];
@@ -360,16 +362,22 @@ ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Cont
     return result;
   }
   const Arm& arm = m.arms[arm_index];
-  LinkFrames<double> frames;
-  forwardKinematics(m, q_context, frames.data());
-  Setting s{&m, &arm, frames[arm.base_link], armLimitsAt(m, arm, q_context), {}, {}, 2.0 * kPi / options_.arm_angles,
-            options_.arm_angles};
-  std::copy(q_context, q_context + m.num_joints, s.context.begin());
+  Setting s{&m, &arm, {}, {}, {}, {}, 2.0 * kPi / options_.arm_angles, options_.arm_angles};
+  s.place(q_context);
   s.path = q_path;
   ArmJoints start;
+  bool bounded = true;
   for (int k = 0; k < kArmJoints; ++k) {
+    s.limits.lower[k] = m.joints[arm.joint[k]].lower;
+    s.limits.upper[k] = m.joints[arm.joint[k]].upper;
     s.inv_bound[k] = 1.0 / stepBound(m, arm.joint[k], c);
+    bounded = bounded && std::isfinite(s.inv_bound[k]) && s.inv_bound[k] > 0.0;
     start[k] = q_context[arm.joint[k]];
+  }
+  if (!bounded) {  // a step bound of 0 (or NaN): no step is within it
+    for (int t = 0; t < n; ++t) out[t] = start;
+    result.unreachable = n;
+    return result;
   }
 
   // Forward: the least cost of every node, target by target.
@@ -378,17 +386,23 @@ ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Cont
   for (int t = 0; t < n; ++t) {
     Layer& to = layers_[any ? 1 - cur : cur];
     std::int32_t* parent = &parent_[static_cast<std::size_t>(t) * nodes_];
-    solveLayer(s.at(t), targets[t], to);
-    result.refinement_saturated += to.num_nodes >= nodes_;
+    if (isValidTarget(targets[t])) {
+      solveLayer(s.at(t), targets[t], to);
+    } else {  // not a pose: held, as an unreachable one
+      to.num_valid = 0;
+      to.saturated = false;
+    }
+    result.refinement_saturated += to.saturated;
     chosen_[t] = to.num_valid > 0 ? 0 : -1;
     if (to.num_valid == 0) continue;
     if (!any) {
       to.best = -1;
       for (int v = 0; v < to.num_valid; ++v) {
-        double largest = 0.0, cost = 0.0;
+        double largest = 0.0;
+        PlanCost cost{0, 0.0};
         if (start_from_context) {
-          cost = squaredStep(to.sorted_q[v], start, s.inv_bound, &largest);
-          if (!withinStepBound(largest)) cost += kFlaggedCost;
+          cost.squares = squaredStep(to.sorted_q[v], start, s.inv_bound, &largest);
+          cost.flagged = withinStepBound(largest) ? 0 : 1;
         }
         to.cost[v] = cost;
         parent[to.order[v]] = -1;
@@ -418,13 +432,16 @@ ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Cont
   // (before the first: the start, or the first planned).
   int first_planned = -1;
   for (int t = 0; t < n; ++t) {
-    if (chosen_[t] < 0) {
+    int branch = 0;
+    psi_[t] = 0.0;
+    // (A node solved again that no longer fits the limits, by rounding at a
+    // limit, is held rather than output.)
+    if (chosen_[t] < 0 || !solveNode(s.at(t), targets[t], chosen_[t], &psi_[t], &branch, out[t])) {
+      chosen_[t] = -1;
       ++result.unreachable;
       if (t > 0) out[t] = out[t - 1];
       continue;
     }
-    int branch;
-    solveNode(s.at(t), targets[t], chosen_[t], &psi_[t], &branch, out[t]);
     branch_[t] = static_cast<std::int8_t>(branch);
     if (first_planned < 0) {
       first_planned = t;

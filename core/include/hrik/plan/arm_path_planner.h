@@ -19,13 +19,15 @@
 // Contract:
 // - The model's arm is an S-R-S arm; its base pose and any joint not in the
 //   arm come from q_context (or, per target, from a given path of those
-//   joints), which the plan does not move.
+//   joints), passive joints coupled, which the plan does not move.
 // - Every target of a planned configuration is reached exactly (the closed
-//   form), within the joint limits at q_context (a variable limit read
-//   there, and checked again at the configuration itself).
-// - A target no grid point reaches within the limits is held: the plan
-//   repeats the configuration before it (counted as unreachable), or, before
-//   any configuration, starts at the first target that has one.
+//   form), within the joint limits: the static ones, and a variable one
+//   checked at the configuration itself (the placing joints with the arm's
+//   planned).
+// - A target that is not a valid pose (isValidTarget), or that no grid
+//   point reaches within the limits, is held: the plan repeats the
+//   configuration before it (counted as unreachable), or, before any
+//   configuration, the start (or the first planned one, without a start).
 // - plan() allocates nothing and throws nothing: the planner's storage is
 //   made once, for at most max_targets targets (4 bytes per target and
 //   node: 180 MB for 2000 targets, 20 s at 100 Hz, at the defaults). Its time grows with
@@ -64,13 +66,22 @@ struct ArmPathPlanResult {
   int flagged = 0;      // steps beyond the bound (from the start too, if there is one)
   int unreachable = 0;  // targets held: no grid point reaches them within the limits
   double largest_step = 0.0;  // the largest step over its bound (largestStep's measure)
-  // Targets whose refinement used up refined_arm_angles: some branch next to
-  // a singular alignment may be sampled more coarsely than half a bound.
+  // Targets whose refinement ran out of refined_arm_angles with neighbours
+  // still to split: some branch next to a singular alignment (or a limit) is
+  // sampled more coarsely than it asks for.
   int refinement_saturated = 0;
 };
 
 class ArmPathPlanner {
  public:
+  // A plan's cost up to a node: its flagged steps first, then its squared
+  // steps (each over its bound).
+  struct PlanCost {
+    int flagged = 0;
+    double squares = 0.0;
+    bool operator<(const PlanCost& o) const { return flagged != o.flagged ? flagged < o.flagged : squares < o.squares; }
+  };
+
   ArmPathPlanner(int max_targets, const ArmPathPlanOptions& options = ArmPathPlanOptions());
 
   // Plans arm `arm` of m through targets[0..n) (the arm's TCP poses) into
@@ -81,7 +92,9 @@ class ArmPathPlanner {
   // (a torso's) place it: q_path's row t for target t (n rows of num_joints,
   // the arm's own columns ignored: the torso's path, planned by other
   // means), or q_context's for every target if q_path is null. n at most
-  // max_targets; a larger n plans nothing and returns unreachable = n.
+  // max_targets: a larger n, or an arm the model does not have, plans
+  // nothing (out unwritten) and returns unreachable = n; a step bound that is
+  // not positive holds every target at the start.
   ArmPathPlanResult plan(const Model& m, int arm, const Continuity& c, const double* q_context,
                          bool start_from_context, const Pose<double>* targets, int n, ArmJoints* out,
                          const double* q_path = nullptr);
@@ -100,13 +113,14 @@ class ArmPathPlanner {
     std::vector<int> order;
     std::vector<std::int64_t> key, order_key;
     std::vector<ArmJoints> sorted_q;
-    std::vector<double> cost;
+    std::vector<PlanCost> cost;
     int num_valid = 0;
-    int best = -1;  // the position in order of the least cost
+    int best = -1;           // the position in order of the least cost
+    bool saturated = false;  // the refinement used up the target's added nodes
   };
   struct Setting;
   template <class Visit>
-  bool forEachNode(const Setting& s, const ArmAngleTarget<double>& at, Visit&& visit) const;
+  bool forEachNode(const Setting& s, const ArmAngleTarget<double>& at, Visit&& visit, bool* cut = nullptr) const;
   void solveLayer(const Setting& s, const Pose<double>& target, Layer& layer) const;
   bool solveNode(const Setting& s, const Pose<double>& target, int node, double* psi, int* branch, ArmJoints& q) const;
   void connect(const Setting& s, const Layer& from, Layer& to, std::int32_t* parent) const;
