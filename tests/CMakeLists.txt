@@ -130,11 +130,11 @@ add_test(NAME batch_tool_threads_same_output
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_threads -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
 # One arm planned along a path (--make-path, --plan-arm): lwr, and Justin's left arm on a held torso.
 add_test(NAME batch_tool_plan_lwr
-         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/lwr.yaml -DARM=arm -DMODE=plan
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/lwr.yaml -DARM=arm -DNO_POSE=- -DMODE=plan
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_plan_lwr -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
 add_test(NAME batch_tool_plan_justin
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/justin.yaml -DARM=left
-                 -DMODE=plan -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_plan_justin
+                 "-DNO_POSE=- -" -DMODE=plan -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_plan_justin
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
 add_test(NAME batch_tool_malformed_lines
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml -DMODE=malformed

@@ -2,7 +2,8 @@
 #   -DTOOL=hrik_batch -DMODEL=model.yaml -DOUT=dir -DMODE=solve|malformed [-DCONFIG=solver.yaml] [-DN=targets]
 #   [-DINIT_NOISE=rad]: initial configurations within that of the targets' own (default: the tool's default)
 # solve:     every generated target solved, one result line each, exit 0.
-# plan:      a path the tool writes for ARM, planned with --plan-arm (below).
+# plan:      a path the tool writes for ARM, planned with --plan-arm (below);
+#            NO_POSE: a target line with every arm '-'.
 # malformed: generated targets mixed with malformed lines: exit 1, stderr names
 #            each malformed line, which gets a 'malformed' result, and the
 #            good lines are still solved.
@@ -190,25 +191,46 @@ elseif(MODE STREQUAL "plan")
   list(GET path 1 second)
   list(GET path 2 third)
   list(GET path 3 fourth)
-  string(REGEX REPLACE " init .*" "" second_pose "${second}")
-  file(WRITE ${OUT}/mixed.txt "${first}\n0.4 abc 0.5 1 0 0 0\n${second}\n-\n${third} init ${second_pose}\n${fourth}\n")
+  list(GET path 4 fifth)
+  string(REGEX MATCH " init .*" init_part "${first}")
+  # The planned arm's pose out of a line ('-' for the others), and a line
+  # with no arm posed (NO_POSE: one '-' per arm).
+  string(REGEX REPLACE "^ *- *| *- *$" "" pose "${second}")
+  set(bad_lines
+      "0.4 abc 0.5 1 0 0 0"                      # malformed
+      "${NO_POSE}"                               # no pose for the planned arm
+      "${third}${init_part}")                    # 'init' after the first target
+  set(bad_reasons "line 2: " "line 4: no pose for the planned arm" "line 5: 'init' after the first target")
+  set(other_arm "")
+  if(NOT NO_POSE STREQUAL "-")  # several arms: another arm given a pose
+    set(other_arm "${pose} ${pose}\n")
+    list(APPEND bad_reasons "line 7: a pose for arm")
+  endif()
+  list(GET bad_lines 0 bad0)
+  list(GET bad_lines 1 bad1)
+  list(GET bad_lines 2 bad2)
+  file(WRITE ${OUT}/mixed.txt "${first}\n${bad0}\n${second}\n${bad1}\n${bad2}\n${fourth}\n${other_arm}${fifth}\n")
   execute_process(COMMAND ${TOOL} --model ${MODEL} --plan-arm ${ARM} --in ${OUT}/mixed.txt --out ${OUT}/mixed_planned.txt
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc EQUAL 1)
     message(FATAL_ERROR "hrik_batch --plan-arm on bad lines exited with ${rc}, expected 1: ${err}")
   endif()
-  foreach(line 2 4 5)
-    string(FIND "${err}" "mixed.txt line ${line}: " at)
+  foreach(reason IN LISTS bad_reasons)
+    string(FIND "${err}" "mixed.txt ${reason}" at)
     if(at EQUAL -1)
-      message(FATAL_ERROR "stderr does not name line ${line}:\n${err}")
+      message(FATAL_ERROR "stderr does not say '${reason}':\n${err}")
     endif()
   endforeach()
   file(STRINGS ${OUT}/mixed_planned.txt results REGEX "^[^#]")
-  set(i 0)
-  foreach(status solved malformed solved malformed malformed solved)
-    math(EXPR line "${i} + 1")
+  set(statuses solved malformed solved malformed malformed solved)
+  if(other_arm)
+    list(APPEND statuses malformed)
+  endif()
+  list(APPEND statuses solved)
+  set(line 0)
+  foreach(status IN LISTS statuses)
+    math(EXPR line "${line} + 1")
     expect_status("${results}" ${line} ${status})
-    math(EXPR i "${i} + 1")
   endforeach()
 else()
   message(FATAL_ERROR "unknown MODE '${MODE}'")

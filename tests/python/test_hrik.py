@@ -243,6 +243,10 @@ def test_plan_arm_path_reaches_every_target_within_the_step_bound():
         hrik.plan_arm_path(lwr, "arm", targets[1:, :3], path[0])
     with pytest.raises(ValueError):
         hrik.plan_arm_path(lwr, "no-such-arm", targets[1:], path[0])
+    skewed = targets[1:].copy()
+    skewed[5, 0, 0] += 0.5  # not a rotation
+    with pytest.raises(ValueError, match="targets\\[5\\]"):
+        hrik.plan_arm_path(lwr, "arm", skewed, path[0])
 
 
 def test_plan_arm_path_along_a_torso_path(justin):

@@ -49,10 +49,11 @@ const char* kUsage =
     "  --seed          seed of --make-targets (default 1)\n"
     "  --init-noise    with --make-targets: also write 'init', the generating configuration plus\n"
     "                  uniform noise in [-RAD, RAD] per active joint (as the experiment's guesses)\n"
-    "  --plan-arm      plan this arm (name) along the targets as one path, at the configuration's\n"
-    "                  period, instead of solving each: the fewest steps beyond the step bound\n"
+    "  --plan-arm      plan this arm (name) along the targets as one path, one target per 10 ms,\n"
+    "                  instead of solving each: the fewest steps beyond the step bound\n"
     "                  (status reconfiguration), the other arms '-' and held, 'init' only on the\n"
-    "                  first line (the start); not a real-time step (docs/batch.md)\n"
+    "                  first line (the start; without, the plan starts where it suits the path);\n"
+    "                  at most 20000 targets; not a real-time step (docs/batch.md)\n"
     "  --make-path     write a tame path of SECONDS for the arm (--plan-arm, or the model's only\n"
     "                  arm), the other joints held, its first configuration as the first 'init'\n"
     "\n"
@@ -295,6 +296,7 @@ int planPath(const Model& m, const Options& o) {
   std::istream& in = o.in == "-" ? std::cin : file;
   FILE* out = openOutput(o.out);
   const int rc = batch::planArmPath(m, arm, settings.continuity, in, o.in == "-" ? "<stdin>" : o.in, out);
+  if (rc == 2) std::exit(2);
   if (in.bad()) startupError((o.in == "-" ? "<stdin>" : o.in) + ": read error");
   if ((out == stdout ? std::fflush(out) : std::fclose(out)) != 0) startupError(o.out + ": write error");
   return rc;

@@ -20,6 +20,10 @@ void writePose(FILE* out, const Pose<double>& p) {
                q.z());
 }
 
+// About 90 KB of planner storage per target: 20,000 targets (200 s at
+// 100 Hz) take about 1.8 GB.
+constexpr int kMaxPlannedTargets = 20000;
+
 struct PathLine {
   long line = 0;
   std::string error;  // non-empty: malformed, not part of the path
@@ -31,7 +35,7 @@ struct PathLine {
 int planArmPath(const Model& m, int arm, const Continuity& c, std::istream& in, const std::string& in_name, FILE* out) {
   std::vector<PathLine> lines;
   JointVector<double> start = workloads::midConfiguration(m);
-  bool first = true;
+  bool first = true, has_start = false;
   std::string text;
   for (long number = 1; std::getline(in, text); ++number) {
     if (isBlankOrComment(text)) continue;
@@ -49,7 +53,7 @@ int planArmPath(const Model& m, int arm, const Continuity& c, std::istream& in, 
     }
     if (l.error.empty()) {
       l.target = t.target[arm];
-      if (first && t.has_init) start = t.q_init;
+      if (first && t.has_init) start = t.q_init, has_start = true;
       first = false;
     }
     lines.push_back(l);
@@ -58,9 +62,15 @@ int planArmPath(const Model& m, int arm, const Continuity& c, std::istream& in, 
   for (const PathLine& l : lines)
     if (l.error.empty()) targets.push_back(l.target);
   const int n = static_cast<int>(targets.size());
+  if (n > kMaxPlannedTargets) {
+    std::cerr << "hrik_batch: " << in_name << ": " << n << " targets: at most " << kMaxPlannedTargets
+              << " are planned at once (the planner's storage grows with the path)\n";
+    return 2;
+  }
+  applyPassiveCouplings(m, start.data());  // as a solve's initial configuration
   std::vector<ArmJoints> plan(n);
   ArmPathPlanner planner(n);
-  const ArmPathPlanResult r = planner.plan(m, arm, c, start.data(), true, targets.data(), n, plan.data());
+  const ArmPathPlanResult r = planner.plan(m, arm, c, start.data(), has_start, targets.data(), n, plan.data());
 
   std::fprintf(out, "# hrik_batch: model %s, arm %s planned along %d targets: %d steps beyond the step bound, %d held\n",
                m.name.c_str(), m.arms[arm].name.c_str(), n, r.flagged, r.unreachable);

@@ -13,12 +13,15 @@
 namespace hrik::batch {
 
 // Plans arm `arm` along the target lines of `in` (named in_name in
-// messages) and writes one result line per target line to out, with
-// `header` first. Malformed lines (and lines that give another arm a pose,
-// no pose to the planned arm, or an 'init' after the first target) are
-// reported on standard error and get a 'malformed' result; they are not
-// part of the path. Returns 0 if every line was planned within the step
-// bound, 1 otherwise.
+// messages) and writes one result line per target line to out, after its
+// header. The first line's 'init' is the start (passive joints coupled):
+// the first step is from its arm joints; without one the plan starts where
+// it suits the path, the other joints at the middle configuration.
+// Malformed lines (and lines that give another arm a pose, no pose to the
+// planned arm, or an 'init' after the first target) are reported on
+// standard error and get a 'malformed' result; they are not part of the
+// path. Returns 0 if every line was planned within the step bound, 1
+// otherwise, 2 (nothing written) for more targets than are planned at once.
 int planArmPath(const Model& m, int arm, const Continuity& c, std::istream& in, const std::string& in_name, FILE* out);
 
 // Writes a tame path (hrik/workloads/tracking_paths.h) of `seconds` at the

@@ -20,6 +20,7 @@
 #include "hrik/loader/model_loader.h"
 #include "hrik/loader/solver_config.h"
 #include "hrik/model/kinematics.h"
+#include "hrik/model/validity.h"
 #include "hrik/plan/arm_path_planner.h"
 #include "hrik/solve/solver.h"
 #include "hrik/srs/analysis.h"
@@ -283,9 +284,11 @@ py::dict planArmPath(const PyModel& pm, const py::object& arm, const Array& targ
       for (int c = 0; c < 3; ++c) poses[i].R(r, c) = h[4 * r + c];
       poses[i].p[r] = h[4 * r + 3];
     }
-    if (!poses[i].R.allFinite() || !poses[i].p.allFinite())
-      throw py::value_error("targets[" + std::to_string(i) + "]: not finite");
+    if (!hrik::isValidTarget(poses[i]))
+      throw py::value_error("targets[" + std::to_string(i) + "]: not a pose (finite, a rotation to 1e-9)");
   }
+  for (int j = 0; j < n; ++j)
+    if (!std::isfinite(q.data()[j])) throw py::value_error("q: joint " + std::to_string(j) + " is not finite");
   std::vector<hrik::ArmJoints> plan(static_cast<std::size_t>(count));
   hrik::ArmPathPlanResult r;
   {

@@ -16,7 +16,8 @@
 //   - the time to plan a path, and the stream's solve times.
 //
 //   hrik_bench_arm_path_planner [--model FILE.yaml]... [--kinds tame,full-range,singular]
-//       [--paths N] [--duration S] [--seed S] [--arm-angles N] [--threads N] [--markdown FILE]
+//       [--paths N] [--duration S] [--seed S] [--arm-angles N] [--refined-arm-angles N]
+//       [--threads N] [--markdown FILE]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -61,7 +62,8 @@ struct Options {
 
 constexpr const char* kUsage =
     "usage: hrik_bench_arm_path_planner [--model FILE.yaml]... [--kinds tame,full-range,singular]\n"
-    "         [--paths N] [--duration S] [--seed S] [--arm-angles N] [--threads N] [--markdown FILE]\n";
+    "         [--paths N] [--duration S] [--seed S] [--arm-angles N] [--refined-arm-angles N] [--threads N]\n"
+    "         [--markdown FILE]\n";
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -203,7 +205,7 @@ std::string row(const std::string& model, const char* kind, const char* how, con
                   fmt("%.1f", f.flagged / minutes) + ") | " + fmt("%.2f", s.p99) + " / " + fmt("%.2f", s.max) + " | " +
                   fmt("%.1f", a.p99) + " / " + fmt("%.0f", a.max) + " | " + fmt("%.1f %%", within) + " | " +
                   fmt("%.2f", d.p99) + " / " + fmt("%.1f", d.p999) + " / " + fmt("%.0f", d.max) + " | ";
-  r += per_path_time ? fmt("%.0f ms a path (median), ", t.median / 1e3) + fmt("%.0f max", t.max / 1e3) +
+  r += per_path_time ? fmt("%.1f s a path (median), ", t.median / 1e6) + fmt("%.1f max", t.max / 1e6) +
                            (f.saturated > 0 ? "; refinement used up at " + std::to_string(f.saturated) + " targets" : "") +
                            (f.held > 0 ? "; " + std::to_string(f.held) + " arm targets held" : "")
                      : fmt("%.1f us a solve (median), ", t.median) + fmt("%.0f p99.9", t.p999);
