@@ -156,6 +156,17 @@ int makeTargets(const Model& m, const Options& o) {
   return (out == stdout ? std::fflush(out) : std::fclose(out)) == 0 ? 0 : 2;
 }
 
+// Standard input for "-", else the checked file opened into `file` (a
+// start-up error if it is not a readable regular file).
+std::istream& openTargets(const Options& o, std::ifstream& file) {
+  if (o.in == "-") return std::cin;
+  LoadError error;
+  if (!loader::checkInputFile(o.in, "targets file", kMaxTargetsFileBytes, &error)) startupError(error.what());
+  file.open(o.in);
+  if (!file) startupError(o.in + ": cannot open the targets file");
+  return file;
+}
+
 SolverSettings settingsFor(const Model& m, const Options& o) {
   SolverConfig config;
   LoadError err;
@@ -206,13 +217,7 @@ int solveAll(const Model& m, const Options& o) {
   const Solver& solver = *solvers.front();
   if (!solver.valid()) startupError("model '" + std::string(m.name.view()) + "': no solver covers this model");
   std::ifstream file;
-  if (o.in != "-") {
-    LoadError error;
-    if (!loader::checkInputFile(o.in, "targets file", kMaxTargetsFileBytes, &error)) startupError(error.what());
-    file.open(o.in);
-    if (!file) startupError(o.in + ": cannot open the targets file");
-  }
-  std::istream& in = o.in == "-" ? std::cin : file;
+  std::istream& in = openTargets(o, file);
   const std::string in_name = o.in == "-" ? "<stdin>" : o.in;
   FILE* out = openOutput(o.out);
 
@@ -287,13 +292,7 @@ int planPath(const Model& m, const Options& o) {
   const int arm = plannedArm(m, o);
   const SolverSettings settings = settingsFor(m, o);
   std::ifstream file;
-  if (o.in != "-") {
-    LoadError error;
-    if (!loader::checkInputFile(o.in, "targets file", kMaxTargetsFileBytes, &error)) startupError(error.what());
-    file.open(o.in);
-    if (!file) startupError(o.in + ": cannot open the targets file");
-  }
-  std::istream& in = o.in == "-" ? std::cin : file;
+  std::istream& in = openTargets(o, file);
   FILE* out = openOutput(o.out);
   const int rc = batch::planArmPath(m, arm, settings.continuity, in, o.in == "-" ? "<stdin>" : o.in, out);
   if (rc == 2) std::exit(2);
