@@ -256,6 +256,32 @@ TEST(ArmPathPlanner, HeldTargetsAtTheStartAndThroughout) {
   EXPECT_EQ(r.flagged, 0);
 }
 
+// A target whose wrist centre lies on joint 1's axis, inside a path: the arm
+// angle's closed form can return joints that miss it, and the plan never
+// outputs those: each planned configuration reaches its target, or repeats
+// the one before (held).
+TEST(ArmPathPlanner, NeverOutputsAConfigurationThatMissesItsTarget) {
+  auto m = test::loadShipped("lwr");
+  ASSERT_TRUE(m);
+  const Path p = makePath(*m, 4);
+  const int n = 30;
+  const JointVector<double> start = p.joints.sample(0);
+  ArmPathPlanner planner(n);
+  std::vector<ArmJoints> plan(n);
+  for (const int on_axis : {7, 8, 9}) {
+    std::vector<Pose<double>> ahead(p.targets.begin() + 1, p.targets.begin() + 1 + n);
+    ahead[on_axis] = Pose<double>{Mat3<double>::Identity(), Vec3<double>(0.0, 0.0, 1.1)};
+    planner.plan(*m, 0, Continuity(), start.data(), true, ahead.data(), n, plan.data());
+    for (int t = 0; t < n; ++t) {
+      const Pose<double> tcp = tcpPoses(*m, withArm(*m, start, plan[t]))[0];
+      const bool reached = (tcp.p - ahead[t].p).norm() < 1e-9 && (tcp.R - ahead[t].R).norm() < 1e-9;
+      EXPECT_TRUE(reached || plan[t] == (t == 0 ? test::armJoints(m->arms[0], start) : plan[t - 1]))
+          << "target " << on_axis << " on the axis: planned target " << t << " missed by "
+          << (tcp.p - ahead[t].p).norm() << " m";
+    }
+  }
+}
+
 // The refinement reports a target whose added arm angles ran out before
 // every neighbour was within half a bound: not at the default share on a
 // path along the singularities, but with a share of 16.

@@ -4,6 +4,8 @@
 // configurations), so there is always input to try.
 // Exit codes: 0 every line solved, 1 a line failed or was malformed,
 // 2 start-up errors (options, model or config file, unreadable files).
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
@@ -102,8 +104,10 @@ Options parseOptions(int argc, char** argv) {
   p.integer("--threads", &o.threads, 1, 1024);
   p.flag("--no-times", &o.no_times);
   p.text("--plan-arm", &o.plan_arm);
-  p.number("--make-path", &o.make_path, 0.0, 3600.0);
+  // At most 20,000 targets are planned at once: 199 s at 100 Hz.
+  p.number("--make-path", &o.make_path, 0.0, 199.0);
   p.parse(argc, argv);
+  if (p.given("--plan-arm") && o.plan_arm.empty()) p.fail("--plan-arm: an arm's name");
   if (o.model.empty()) p.fail("--model is required");
   if (o.make_targets >= 0 && !o.config.empty()) p.fail("--config does not apply to --make-targets");
   if (o.make_targets >= 0 && o.in != "-") p.fail("--in does not apply to --make-targets");
@@ -118,11 +122,22 @@ Options parseOptions(int argc, char** argv) {
 }
 
 // Standard output for "-", else the file (a start-up error if it cannot be created).
-FILE* openOutput(const std::string& path) {
+// Standard output for "-", else the file (a start-up error if it cannot be
+// created, or if it is the input file: writing it would empty the input).
+FILE* openOutput(const std::string& path, const std::string& in = "-") {
   if (path == "-") return stdout;
+  struct stat a, b;
+  if (in != "-" && ::stat(path.c_str(), &a) == 0 && ::stat(in.c_str(), &b) == 0 && a.st_dev == b.st_dev &&
+      a.st_ino == b.st_ino)
+    startupError(path + ": the output file is the input file");
   FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) startupError(path + ": cannot create the output file: " + std::strerror(errno));
   return f;
+}
+
+// Flushes or closes out; a start-up error naming the file if that fails.
+void finishOutput(FILE* out, const std::string& path) {
+  if ((out == stdout ? std::fflush(out) : std::fclose(out)) != 0) startupError(path + ": write error");
 }
 
 void printPose(FILE* out, const Pose<double>& p) {
@@ -153,7 +168,8 @@ int makeTargets(const Model& m, const Options& o) {
     }
     std::fprintf(out, "\n");
   }
-  return (out == stdout ? std::fflush(out) : std::fclose(out)) == 0 ? 0 : 2;
+  finishOutput(out, o.out);
+  return 0;
 }
 
 // Standard input for "-", else the checked file opened into `file` (a
@@ -219,7 +235,7 @@ int solveAll(const Model& m, const Options& o) {
   std::ifstream file;
   std::istream& in = openTargets(o, file);
   const std::string in_name = o.in == "-" ? "<stdin>" : o.in;
-  FILE* out = openOutput(o.out);
+  FILE* out = openOutput(o.out, o.in);
 
   if (solver.singleArm()) {
     std::fprintf(out, "# hrik_batch: model %s, single-arm solver\n", m.name.c_str());
@@ -293,11 +309,14 @@ int planPath(const Model& m, const Options& o) {
   const SolverSettings settings = settingsFor(m, o);
   std::ifstream file;
   std::istream& in = openTargets(o, file);
-  FILE* out = openOutput(o.out);
-  const int rc = batch::planArmPath(m, arm, settings.continuity, in, o.in == "-" ? "<stdin>" : o.in, out);
+  const std::string in_name = o.in == "-" ? "<stdin>" : o.in;
+  FILE* out = nullptr;
+  // The output is created once the input is read and taken: a refused path
+  // leaves an existing output file as it was.
+  const int rc = batch::planArmPath(m, arm, settings.continuity, in, in_name, [&] { return out = openOutput(o.out, o.in); });
+  if (in.bad()) startupError(in_name + ": read error");
   if (rc == 2) std::exit(2);
-  if (in.bad()) startupError((o.in == "-" ? "<stdin>" : o.in) + ": read error");
-  if ((out == stdout ? std::fflush(out) : std::fclose(out)) != 0) startupError(o.out + ": write error");
+  finishOutput(out, o.out);
   return rc;
 }
 
@@ -305,7 +324,8 @@ int makePath(const Model& m, const Options& o) {
   const int arm = plannedArm(m, o);
   FILE* out = openOutput(o.out);
   batch::makeArmPath(m, arm, Continuity(), o.make_path, o.seed, out);
-  return (out == stdout ? std::fflush(out) : std::fclose(out)) == 0 ? 0 : 2;
+  finishOutput(out, o.out);
+  return 0;
 }
 
 int run(int argc, char** argv) {

@@ -32,7 +32,8 @@ struct PathLine {
 
 }  // namespace
 
-int planArmPath(const Model& m, int arm, const Continuity& c, std::istream& in, const std::string& in_name, FILE* out) {
+int planArmPath(const Model& m, int arm, const Continuity& c, std::istream& in, const std::string& in_name,
+                const std::function<FILE*()>& open_output) {
   std::vector<PathLine> lines;
   JointVector<double> start = workloads::midConfiguration(m);
   bool first = true, has_start = false;
@@ -72,6 +73,7 @@ int planArmPath(const Model& m, int arm, const Continuity& c, std::istream& in, 
   ArmPathPlanner planner(n);
   const ArmPathPlanResult r = planner.plan(m, arm, c, start.data(), has_start, targets.data(), n, plan.data());
 
+  FILE* out = open_output();
   std::fprintf(out, "# hrik_batch: model %s, arm %s planned along %d targets: %d steps beyond the step bound, %d held\n",
                m.name.c_str(), m.arms[arm].name.c_str(), n, r.flagged, r.unreachable);
   std::fprintf(out, "# line status iterations restarts time_us position_error rotation_error");
@@ -96,10 +98,11 @@ int planArmPath(const Model& m, int arm, const Continuity& c, std::istream& in, 
     const double rotation_error = Eigen::AngleAxisd(Mat3<double>(tcp.R.transpose() * targets[t].R)).angle();
     // A held target is not reached; a step beyond the bound is a reconfiguration.
     const bool reached = position_error < 1e-6 && rotation_error < 1e-6;
-    const char* status = !reached ? toString(SolveStatus::kNoValidSolution)
-                         : withinStepBound(largestStep(m, q.data(), before.data(), c))
-                             ? toString(SolveStatus::kSolved)
-                             : toString(SolveStatus::kReconfiguration);
+    // Without a start the first configuration is where the plan begins: no step.
+    const bool step_within = (t == 0 && !has_start) || withinStepBound(largestStep(m, q.data(), before.data(), c));
+    const char* status = !reached      ? toString(SolveStatus::kNoValidSolution)
+                         : step_within ? toString(SolveStatus::kSolved)
+                                       : toString(SolveStatus::kReconfiguration);
     all = all && std::string(status) == toString(SolveStatus::kSolved);
     std::fprintf(out, "%ld %s 0 0 nan %.17g %.17g", l.line, status, position_error, rotation_error);
     for (int j = 0; j < m.num_joints; ++j) std::fprintf(out, " %.17g", q[j]);

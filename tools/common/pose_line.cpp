@@ -28,7 +28,7 @@ std::vector<std::string> lineTokens(const std::string& line) {
 bool parseNumberToken(const std::string& token, double* out, std::string* error) {
   char* end = nullptr;
   const double v = std::strtod(token.c_str(), &end);
-  if (end == token.c_str() || *end != '\0') {
+  if (end == token.c_str() || end != token.c_str() + token.size()) {  // a NUL inside ends strtod early
     *error = "'" + token + "' is not a number";
     return false;
   }

@@ -105,6 +105,19 @@ struct ArmPathPlanner::Setting {
     return mask;
   }
   bool withinLimits(ArmSolution<double>& sol) const { return violations(sol) == 0; }
+
+  // The arm's TCP at joints q (the context placing it) is the target, to
+  // kReached: a closed form can return joints that miss a target it cannot
+  // solve (the wrist centre on joint 1's axis) without saying so.
+  bool reaches(const ArmJoints& q, const Pose<double>& target) const {
+    constexpr double kReached = 1e-9;
+    JointVector<double> full = context;
+    for (int k = 0; k < kArmJoints; ++k) full[arm->joint[k]] = q[k];
+    LinkFrames<double> frames;
+    forwardKinematics(*m, full.data(), frames.data());
+    const Pose<double>& tcp = frames[arm->tcp_link];
+    return (tcp.p - target.p).norm() <= kReached && (tcp.R - target.R).norm() <= kReached;
+  }
 };
 
 ArmPathPlanner::ArmPathPlanner(int max_targets, const ArmPathPlanOptions& options)
@@ -341,7 +354,8 @@ void ArmPathPlanner::smooth(const Setting& s, const Pose<double>* targets, int n
       double move = std::clamp(-jg / jj, -0.5 * s.spacing, 0.5 * s.spacing);
       for (int tries = 0; tries < 2; ++tries, move *= 0.5) {
         ArmSolution<double> sol = solveArmAtAngle(s.arm->geometry, at, psi_[t] + move, branch);
-        if (!st.withinLimits(sol) || !withinBound(sol.q, before, s.inv_bound) || !withinBound(sol.q, after, s.inv_bound))
+        if (!st.withinLimits(sol) || !withinBound(sol.q, before, s.inv_bound) || !withinBound(sol.q, after, s.inv_bound) ||
+            !st.reaches(sol.q, targets[t]))
           continue;
         if (gap(sol.q, g2) >= now) continue;
         out[t] = sol.q;
@@ -435,8 +449,10 @@ ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Cont
     int branch = 0;
     psi_[t] = 0.0;
     // (A node solved again that no longer fits the limits, by rounding at a
-    // limit, is held rather than output.)
-    if (chosen_[t] < 0 || !solveNode(s.at(t), targets[t], chosen_[t], &psi_[t], &branch, out[t])) {
+    // limit, or that misses its target, is held rather than output.)
+    const Setting st = s.at(t);
+    if (chosen_[t] < 0 || !solveNode(st, targets[t], chosen_[t], &psi_[t], &branch, out[t]) ||
+        !st.reaches(out[t], targets[t])) {
       chosen_[t] = -1;
       ++result.unreachable;
       if (t > 0) out[t] = out[t - 1];
