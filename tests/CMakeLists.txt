@@ -32,6 +32,7 @@ add_executable(hrik_tests
   test_criteria.cpp
   test_options_file.cpp
   test_arm_path_planner.cpp
+  test_pose_line.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_tools_common Ceres::ceres
                       GTest::gtest_main)
