@@ -32,6 +32,8 @@ add_executable(hrik_tests
   test_criteria.cpp
   test_options_file.cpp
   test_arm_path_planner.cpp
+  test_placement_blend.cpp
+  test_whole_body_path_planner.cpp
   test_pose_line.cpp
 )
 target_link_libraries(hrik_tests PRIVATE hrik_loader hrik_kdl_bridge hrik_workloads hrik_tools_common Ceres::ceres
@@ -136,6 +138,10 @@ add_test(NAME batch_tool_plan_lwr
 add_test(NAME batch_tool_plan_justin
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/justin.yaml -DARM=left
                  "-DNO_POSE=- -" -DMODE=plan -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_plan_justin
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
+add_test(NAME batch_tool_plan_whole_justin
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/justin.yaml
+                 "-DNO_POSE=- -" -DMODE=plan -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_plan_whole_justin
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_batch_tool.cmake)
 add_test(NAME batch_tool_malformed_lines
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:hrik_batch> -DMODEL=${HRIK_MODEL_DIR}/iiwa14.yaml -DMODE=malformed

@@ -19,6 +19,7 @@
 #include "hrik/solve/whole_body_solver.h"
 #include "hrik/model/kinematics.h"
 #include "hrik/plan/arm_path_planner.h"
+#include "hrik/plan/whole_body_path_planner.h"
 #include "hrik/workloads/tracking_paths.h"
 #include "hrik/solve/solver.h"
 #include "hrik/srs/analysis.h"
@@ -329,6 +330,38 @@ TEST(NoAllocation, ArmPathPlanner) {
   EXPECT_EQ(guard.stop(), 0);
   EXPECT_EQ(r.unreachable, 0);
   EXPECT_EQ(r.flagged, 0);
+}
+
+// The whole body's plan: its stream, blends, smoothing, arm plans and
+// retries all run on storage made at construction.
+TEST(NoAllocation, WholeBodyPathPlanner) {
+  auto m = test::loadShipped("justin");
+  WholeBodyPathPlanner planner(*m, SolverSettings(), 100);
+  // Two 1 s tame paths: one whose stream holds or flags a row (a blend),
+  // one whose plan is placed again (a retry kept).
+  int blends = 0, retries = 0;
+  for (const std::uint64_t seed : {51, 59}) {
+    workloads::PathOptions o;
+    o.duration_s = 1.0;
+    o.seed = seed;
+    const workloads::JointPath path(*m, o);
+    std::vector<Pose<double>> targets;
+    for (int k = 1; k < path.numSamples(); ++k) {
+      const auto poses = workloads::tcpPoses(*m, path.sample(k));
+      for (int a = 0; a < m->num_arms; ++a) targets.push_back(poses[a]);
+    }
+    const int n = path.numSamples() - 1;
+    const JointVector<double> start = path.sample(0);
+    std::vector<double> rows(static_cast<std::size_t>(n) * m->num_joints);
+    AllocationGuard guard;
+    const WholeBodyPathPlanResult r = planner.plan(start.data(), true, targets.data(), n, rows.data());
+    EXPECT_EQ(guard.stop(), 0) << "seed " << seed;
+    EXPECT_EQ(r.held, 0);
+    blends += r.placement.blended;
+    retries += r.retries;
+  }
+  EXPECT_GT(blends, 0);  // the paths do what the test is for
+  EXPECT_GT(retries, 0);
 }
 
 TEST(NoAllocation, SolverOnIiwa14) { solveWithoutAllocating("iiwa14", SolverSettings(), 3000); }

@@ -366,6 +366,36 @@ void ArmPathPlanner::smooth(const Setting& s, const Pose<double>* targets, int n
   }
 }
 
+ArmPathPlanner::Setting ArmPathPlanner::setting(const Model& m, int arm_index, const Continuity& c,
+                                                const double* q_context, bool* bounded) const {
+  const Arm& arm = m.arms[arm_index];
+  Setting s{&m, &arm, {}, {}, {}, {}, 2.0 * kPi / options_.arm_angles, options_.arm_angles};
+  s.place(q_context);
+  *bounded = true;
+  for (int k = 0; k < kArmJoints; ++k) {
+    s.limits.lower[k] = m.joints[arm.joint[k]].lower;
+    s.limits.upper[k] = m.joints[arm.joint[k]].upper;
+    s.inv_bound[k] = 1.0 / stepBound(m, arm.joint[k], c);
+    *bounded = *bounded && std::isfinite(s.inv_bound[k]) && s.inv_bound[k] > 0.0;
+  }
+  return s;
+}
+
+bool ArmPathPlanner::reaches(const Model& m, int arm_index, const Continuity& c, const double* q_place,
+                             const Pose<double>& target) const {
+  if (arm_index < 0 || arm_index >= m.num_arms || !isValidTarget(target)) return false;
+  bool bounded = true;
+  const Setting s = setting(m, arm_index, c, q_place, &bounded);
+  if (!bounded) return false;
+  const ArmAngleTarget<double> at = prepareArmAngleTarget(s.arm->geometry, s.base, target);
+  bool found = false;
+  forEachNode(s, at, [&](int, double, int, const ArmJoints& q, bool valid) {
+    found = valid && s.reaches(q, target);
+    return !found;
+  });
+  return found;
+}
+
 ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Continuity& c, const double* q_context,
                                        bool start_from_context, const Pose<double>* targets, int n, ArmJoints* out,
                                        const double* q_path) {
@@ -376,18 +406,11 @@ ArmPathPlanResult ArmPathPlanner::plan(const Model& m, int arm_index, const Cont
     return result;
   }
   const Arm& arm = m.arms[arm_index];
-  Setting s{&m, &arm, {}, {}, {}, {}, 2.0 * kPi / options_.arm_angles, options_.arm_angles};
-  s.place(q_context);
+  bool bounded = true;
+  Setting s = setting(m, arm_index, c, q_context, &bounded);
   s.path = q_path;
   ArmJoints start;
-  bool bounded = true;
-  for (int k = 0; k < kArmJoints; ++k) {
-    s.limits.lower[k] = m.joints[arm.joint[k]].lower;
-    s.limits.upper[k] = m.joints[arm.joint[k]].upper;
-    s.inv_bound[k] = 1.0 / stepBound(m, arm.joint[k], c);
-    bounded = bounded && std::isfinite(s.inv_bound[k]) && s.inv_bound[k] > 0.0;
-    start[k] = q_context[arm.joint[k]];
-  }
+  for (int k = 0; k < kArmJoints; ++k) start[k] = q_context[arm.joint[k]];
   if (!bounded) {  // a step bound of 0 (or NaN): no step is within it
     for (int t = 0; t < n; ++t) out[t] = start;
     result.unreachable = n;

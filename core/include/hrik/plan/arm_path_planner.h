@@ -99,6 +99,12 @@ class ArmPathPlanner {
                          bool start_from_context, const Pose<double>* targets, int n, ArmJoints* out,
                          const double* q_path = nullptr);
 
+  // Whether some node of the plan's grid (its refinement included) reaches
+  // target within the limits, the arm placed by q_place's other joints
+  // (passive ones coupled): the test plan() holds a target by, stopping at
+  // the first node that passes. Allocates nothing.
+  bool reaches(const Model& m, int arm, const Continuity& c, const double* q_place, const Pose<double>& target) const;
+
   int maxTargets() const { return max_targets_; }
 
  private:
@@ -119,6 +125,7 @@ class ArmPathPlanner {
     bool saturated = false;  // the refinement used up the target's added nodes
   };
   struct Setting;
+  Setting setting(const Model& m, int arm, const Continuity& c, const double* q_context, bool* bounded) const;
   template <class Visit>
   bool forEachNode(const Setting& s, const ArmAngleTarget<double>& at, Visit&& visit, bool* cut = nullptr) const;
   void solveLayer(const Setting& s, const Pose<double>& target, Layer& layer) const;
