@@ -160,12 +160,19 @@ elseif(MODE STREQUAL "threads")
     endforeach()
   endforeach()
 elseif(MODE STREQUAL "plan")
-  # A tame path the tool writes for the arm (ARM), planned at once: every
-  # target planned within the step bound, exit 0. Then the same path with
-  # lines the plan cannot take (malformed, '-' for the planned arm, a second
-  # 'init'): each reported by line with a 'malformed' result, the rest still
-  # planned, exit 1.
-  execute_process(COMMAND ${TOOL} --model ${MODEL} --make-path 2 --seed 4 --plan-arm ${ARM} --out ${OUT}/path.txt
+  # A tame path the tool writes for the arm (ARM; without, every joint's for
+  # the whole robot), planned at once: every target planned within the step
+  # bound, exit 0. Then the same path with lines the plan cannot take
+  # (malformed, '-' for a planned arm, a second 'init'): each reported by
+  # line with a 'malformed' result, the rest still planned, exit 1.
+  if(ARM)
+    set(plan_args --plan-arm ${ARM})
+    set(no_pose_reason "no pose for the planned arm")
+  else()
+    set(plan_args --plan)
+    set(no_pose_reason "no pose for arm '")
+  endif()
+  execute_process(COMMAND ${TOOL} --model ${MODEL} --make-path 2 --seed 4 ${plan_args} --out ${OUT}/path.txt
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "hrik_batch --make-path failed with ${rc}: ${err}")
@@ -175,13 +182,13 @@ elseif(MODE STREQUAL "plan")
   if(NOT count EQUAL 201)
     message(FATAL_ERROR "--make-path 2 wrote ${count} targets, expected 201")
   endif()
-  execute_process(COMMAND ${TOOL} --model ${MODEL} --plan-arm ${ARM} --in ${OUT}/path.txt --out ${OUT}/planned.txt
+  execute_process(COMMAND ${TOOL} --model ${MODEL} ${plan_args} --in ${OUT}/path.txt --out ${OUT}/planned.txt
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "hrik_batch --plan-arm exited with ${rc}, expected 0: ${err}")
+    message(FATAL_ERROR "hrik_batch ${plan_args} exited with ${rc}, expected 0: ${err}")
   endif()
   # The input named as the output too: refused, the input left as it was.
-  execute_process(COMMAND ${TOOL} --model ${MODEL} --plan-arm ${ARM} --in ${OUT}/path.txt --out ${OUT}/path.txt
+  execute_process(COMMAND ${TOOL} --model ${MODEL} ${plan_args} --in ${OUT}/path.txt --out ${OUT}/path.txt
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
   file(STRINGS ${OUT}/path.txt kept REGEX "^[^#]")
   list(LENGTH kept kept_count)
@@ -206,11 +213,11 @@ elseif(MODE STREQUAL "plan")
   string(REGEX REPLACE "^ *- *| *- *$" "" pose "${second}")
   set(bad_lines
       "0.4 abc 0.5 1 0 0 0"                      # malformed
-      "${NO_POSE}"                               # no pose for the planned arm
+      "${NO_POSE}"                               # no pose for a planned arm
       "${third}${init_part}")                    # 'init' after the first target
-  set(bad_reasons "line 2: " "line 4: no pose for the planned arm" "line 5: 'init' after the first target")
+  set(bad_reasons "line 2: " "line 4: ${no_pose_reason}" "line 5: 'init' after the first target")
   set(other_arm "")
-  if(NOT NO_POSE STREQUAL "-")  # several arms: another arm given a pose
+  if(ARM AND NOT NO_POSE STREQUAL "-")  # one of several arms planned: another arm given a pose
     set(other_arm "${pose} ${pose}\n")
     list(APPEND bad_reasons "line 7: a pose for arm")
   endif()
@@ -218,10 +225,10 @@ elseif(MODE STREQUAL "plan")
   list(GET bad_lines 1 bad1)
   list(GET bad_lines 2 bad2)
   file(WRITE ${OUT}/mixed.txt "${first}\n${bad0}\n${second}\n${bad1}\n${bad2}\n${fourth}\n${other_arm}${fifth}\n")
-  execute_process(COMMAND ${TOOL} --model ${MODEL} --plan-arm ${ARM} --in ${OUT}/mixed.txt --out ${OUT}/mixed_planned.txt
+  execute_process(COMMAND ${TOOL} --model ${MODEL} ${plan_args} --in ${OUT}/mixed.txt --out ${OUT}/mixed_planned.txt
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc EQUAL 1)
-    message(FATAL_ERROR "hrik_batch --plan-arm on bad lines exited with ${rc}, expected 1: ${err}")
+    message(FATAL_ERROR "hrik_batch ${plan_args} on bad lines exited with ${rc}, expected 1: ${err}")
   endif()
   foreach(reason IN LISTS bad_reasons)
     string(FIND "${err}" "mixed.txt ${reason}" at)

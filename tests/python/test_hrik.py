@@ -249,6 +249,32 @@ def test_plan_arm_path_reaches_every_target_within_the_step_bound():
         hrik.plan_arm_path(lwr, "arm", skewed, path[0])
 
 
+def test_plan_path_moves_the_torso_and_both_arms_within_the_step_bound(justin):
+    """Justin's whole body along both hands' TCP poses of a smooth joint path: every planned row
+    reaches both targets, every step within the bound; malformed input is refused."""
+    lower, upper = justin.joint_limits.T
+    solver = hrik.Solver(justin)
+    t = np.arange(61) * 0.01
+    path = np.repeat(((lower + upper) / 2)[None, :], len(t), axis=0)
+    path += 0.2 * np.sin(0.7 * t[:, None] + np.arange(justin.num_joints)[None, :]) * (upper - lower) / 4
+    configs = np.array([solver.solve(justin.forward_kinematics(q), q)["q"] for q in path])
+    targets = np.array([justin.forward_kinematics(q) for q in configs])
+    plan = hrik.plan_path(justin, targets[1:], configs[0])
+    assert plan["q"].shape == (60, justin.num_joints)
+    assert plan["held"] == 0 and plan["flagged"] == 0
+    assert plan["largest_step"] <= 1.0 + 1e-9
+    for q, target in zip(plan["q"], targets[1:]):
+        assert np.allclose(justin.forward_kinematics(q), target, atol=1e-9)
+    with pytest.raises(ValueError):
+        hrik.plan_path(justin, targets[1:, 0], configs[0])
+    with pytest.raises(ValueError):
+        hrik.plan_path(justin, targets[1:], configs[0][:5])
+    skewed = targets[1:].copy()
+    skewed[7, 1, 0, 0] += 0.5  # not a rotation
+    with pytest.raises(ValueError, match="targets\\[7\\]\\[1\\]"):
+        hrik.plan_path(justin, skewed, configs[0])
+
+
 def test_plan_arm_path_along_a_torso_path(justin):
     """Justin's left arm along a path whose torso moves: with q_path, every planned configuration
     (q_path's torso, the planned arm) reaches its target."""

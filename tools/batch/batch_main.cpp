@@ -38,8 +38,8 @@ const char* kUsage =
     "usage: hrik_batch --model MODEL.yaml [--config SOLVER.yaml] [--in FILE|-] [--out FILE|-] [--threads N]\n"
     "                  [--no-times]\n"
     "       hrik_batch --model MODEL.yaml --make-targets N [--seed S] [--init-noise RAD] [--out FILE|-]\n"
-    "       hrik_batch --model MODEL.yaml --plan-arm ARM [--config SOLVER.yaml] [--in FILE|-] [--out FILE|-]\n"
-    "       hrik_batch --model MODEL.yaml --make-path SECONDS [--plan-arm ARM] [--seed S] [--out FILE|-]\n"
+    "       hrik_batch --model MODEL.yaml --plan | --plan-arm ARM [--config SOLVER.yaml] [--in FILE|-] [--out FILE|-]\n"
+    "       hrik_batch --model MODEL.yaml --make-path SECONDS [--plan | --plan-arm ARM] [--seed S] [--out FILE|-]\n"
     "  --model         robot sidecar (YAML) to load (required)\n"
     "  --config        solver configuration (default: the built-in defaults, as in models/solver.yaml)\n"
     "  --in            targets, one per line (default -: standard input)\n"
@@ -51,13 +51,15 @@ const char* kUsage =
     "  --seed          seed of --make-targets (default 1)\n"
     "  --init-noise    with --make-targets: also write 'init', the generating configuration plus\n"
     "                  uniform noise in [-RAD, RAD] per active joint (as the experiment's guesses)\n"
-    "  --plan-arm      plan this arm (name) along the targets as one path, one target per 10 ms,\n"
-    "                  instead of solving each: the fewest steps beyond the step bound\n"
-    "                  (status reconfiguration), the other arms '-' and held, 'init' only on the\n"
-    "                  first line (the start; without, the plan starts where it suits the path);\n"
-    "                  at most 20000 targets; not a real-time step (docs/batch.md)\n"
-    "  --make-path     write a tame path of SECONDS for the arm (--plan-arm, or the model's only\n"
-    "                  arm), the other joints held, its first configuration as the first 'init'\n"
+    "  --plan          plan the whole robot along the targets as one path, one target per 10 ms,\n"
+    "                  instead of solving each: every arm's pose on every line, the fewest steps\n"
+    "                  beyond the step bound (status reconfiguration), 'init' only on the first\n"
+    "                  line (the start; without, the plan starts where it suits the path); at\n"
+    "                  most 20000 targets; not a real-time step (docs/batch.md)\n"
+    "  --plan-arm      the same for this arm (name) alone: the other arms '-' and held\n"
+    "  --make-path     write a tame path of SECONDS: every joint moving (--plan), or the arm's\n"
+    "                  alone (--plan-arm, or the model's only arm), the other joints held; its\n"
+    "                  first configuration as the first 'init'\n"
     "\n"
     "Input line: per arm, in the model's arm order, either 'x y z qw qx qy qz' (position in metres\n"
     "in the root frame, unit quaternion to 1e-6) or '-' for an inactive arm (it holds its joints);\n"
@@ -79,6 +81,7 @@ struct Options {
   double init_noise = -1;  // radians; < 0: no 'init' written
   int threads = 0;         // 0: every core
   bool no_times = false;
+  bool plan = false;       // plan the whole robot along the targets
   std::string plan_arm;    // non-empty: plan this arm along the targets
   double make_path = -1;   // seconds; < 0: no path written
 };
@@ -103,11 +106,13 @@ Options parseOptions(int argc, char** argv) {
   p.number("--init-noise", &o.init_noise, 0.0, 10.0);
   p.integer("--threads", &o.threads, 1, 1024);
   p.flag("--no-times", &o.no_times);
+  p.flag("--plan", &o.plan);
   p.text("--plan-arm", &o.plan_arm);
   // At most 20,000 targets are planned at once: 199 s at 100 Hz.
   p.number("--make-path", &o.make_path, 0.0, 199.0);
   p.parse(argc, argv);
   if (p.given("--plan-arm") && o.plan_arm.empty()) p.fail("--plan-arm: an arm's name");
+  if (o.plan && p.given("--plan-arm")) p.fail("--plan plans every arm, --plan-arm one: give one of them");
   if (o.model.empty()) p.fail("--model is required");
   if (o.make_targets >= 0 && !o.config.empty()) p.fail("--config does not apply to --make-targets");
   if (o.make_targets >= 0 && o.in != "-") p.fail("--in does not apply to --make-targets");
@@ -115,9 +120,9 @@ Options parseOptions(int argc, char** argv) {
   if (o.make_targets >= 0 && (o.threads > 0 || o.no_times)) p.fail("--threads and --no-times do not apply to --make-targets");
   if (o.make_path >= 0 && (o.make_targets >= 0 || !o.config.empty() || o.in != "-" || o.threads > 0 || o.no_times ||
                            o.init_noise >= 0))
-    p.fail("--make-path takes only --plan-arm, --seed and --out");
-  if (!o.plan_arm.empty() && o.make_path < 0 && (o.make_targets >= 0 || o.threads > 0 || o.no_times))
-    p.fail("--plan-arm plans one path on one thread: --make-targets, --threads and --no-times do not apply");
+    p.fail("--make-path takes only --plan or --plan-arm, --seed and --out");
+  if ((o.plan || !o.plan_arm.empty()) && o.make_path < 0 && (o.make_targets >= 0 || o.threads > 0 || o.no_times))
+    p.fail("a plan is one path on one thread: --make-targets, --threads and --no-times do not apply");
   return o;
 }
 
@@ -293,10 +298,12 @@ int solveAll(const Model& m, const Options& o) {
 
 }  // namespace
 
-// The arm --plan-arm names (or, with none given, the model's only arm).
+// The arm --plan-arm names (or, with none given, the model's only arm);
+// -1 with --plan: the whole robot.
 int plannedArm(const Model& m, const Options& o) {
+  if (o.plan) return -1;
   if (o.plan_arm.empty()) {
-    if (m.num_arms != 1) startupError("model '" + std::string(m.name.view()) + "' has several arms: name one with --plan-arm");
+    if (m.num_arms != 1) startupError("model '" + std::string(m.name.view()) + "' has several arms: name one with --plan-arm, or plan them all with --plan");
     return 0;
   }
   const int a = m.findArm(o.plan_arm);
@@ -313,7 +320,7 @@ int planPath(const Model& m, const Options& o) {
   FILE* out = nullptr;
   // The output is created once the input is read and taken: a refused path
   // leaves an existing output file as it was.
-  const int rc = batch::planArmPath(m, arm, settings.continuity, in, in_name, [&] { return out = openOutput(o.out, o.in); });
+  const int rc = batch::planPath(m, settings, arm, in, in_name, [&] { return out = openOutput(o.out, o.in); });
   if (in.bad()) startupError(in_name + ": read error");
   if (rc == 2) std::exit(2);
   finishOutput(out, o.out);
@@ -323,7 +330,7 @@ int planPath(const Model& m, const Options& o) {
 int makePath(const Model& m, const Options& o) {
   const int arm = plannedArm(m, o);
   FILE* out = openOutput(o.out);
-  batch::makeArmPath(m, arm, Continuity(), o.make_path, o.seed, out);
+  batch::makePath(m, arm, Continuity(), o.make_path, o.seed, out);
   finishOutput(out, o.out);
   return 0;
 }
@@ -334,7 +341,7 @@ int run(int argc, char** argv) {
   const std::unique_ptr<Model> model = loadModel(o.model, &err);
   if (!model) startupError(err.what());
   if (o.make_path >= 0) return makePath(*model, o);
-  if (!o.plan_arm.empty()) return planPath(*model, o);
+  if (o.plan || !o.plan_arm.empty()) return planPath(*model, o);
   return o.make_targets >= 0 ? makeTargets(*model, o) : solveAll(*model, o);
 }
 

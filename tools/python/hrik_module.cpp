@@ -22,6 +22,7 @@
 #include "hrik/model/kinematics.h"
 #include "hrik/model/validity.h"
 #include "hrik/plan/arm_path_planner.h"
+#include "hrik/plan/whole_body_path_planner.h"
 #include "hrik/solve/solver.h"
 #include "hrik/srs/analysis.h"
 #include "hrik/srs/closed_form.h"
@@ -84,6 +85,16 @@ struct Targets {
   std::array<hrik::Pose<double>, hrik::kMaxArms> pose{};
   std::array<const hrik::Pose<double>*, hrik::kMaxArms> ptr{};
 };
+// A pose from a 4 x 4 homogeneous matrix, row-major.
+hrik::Pose<double> poseFromMatrix(const double* h) {
+  hrik::Pose<double> p;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p.R(r, c) = h[4 * r + c];
+    p.p[r] = h[4 * r + 3];
+  }
+  return p;
+}
+
 void readTargets(const hrik::Model& m, const double* t, Targets* out) {
   for (int a = 0; a < m.num_arms; ++a) {
     const double* h = t + 16 * a;
@@ -93,23 +104,14 @@ void readTargets(const hrik::Model& m, const double* t, Targets* out) {
       out->ptr[a] = nullptr;
       continue;
     }
-    hrik::Pose<double>& p = out->pose[a];
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) p.R(r, c) = h[4 * r + c];
-      p.p[r] = h[4 * r + 3];
-    }
-    out->ptr[a] = &p;
+    out->pose[a] = poseFromMatrix(h);
+    out->ptr[a] = &out->pose[a];
   }
 }
 
 hrik::Pose<double> readPose(const Array& h) {
   checkShape(h, {4, 4}, "target");
-  hrik::Pose<double> p;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) p.R(r, c) = h.at(r, c);
-    p.p[r] = h.at(r, 3);
-  }
-  return p;
+  return poseFromMatrix(h.data());
 }
 
 // An arm by name or index into arm_names.
@@ -279,11 +281,7 @@ py::dict planArmPath(const PyModel& pm, const py::object& arm, const Array& targ
   const hrik::SolverSettings settings = loadSettings(m, config);
   std::vector<hrik::Pose<double>> poses(static_cast<std::size_t>(count));
   for (py::ssize_t i = 0; i < count; ++i) {
-    const double* h = targets.data() + 16 * i;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) poses[i].R(r, c) = h[4 * r + c];
-      poses[i].p[r] = h[4 * r + 3];
-    }
+    poses[i] = poseFromMatrix(targets.data() + 16 * i);
     if (!hrik::isValidTarget(poses[i]))
       throw py::value_error("targets[" + std::to_string(i) + "]: not a pose (finite, a rotation to 1e-9)");
   }
@@ -311,6 +309,49 @@ py::dict planArmPath(const PyModel& pm, const py::object& arm, const Array& targ
   d["flagged"] = r.flagged;
   d["unreachable"] = r.unreachable;
   d["largest_step"] = r.largest_step;
+  d["refinement_saturated"] = r.refinement_saturated;
+  return d;
+}
+
+// The whole robot planned along targets (N x num_arms x 4 x 4) known ahead
+// (hrik/plan/whole_body_path_planner.h), without the GIL.
+py::dict planPath(const PyModel& pm, const Array& targets, const Array& q, bool start_at_q, const std::string& config,
+                  int arm_angles) {
+  const hrik::Model& m = *pm.model;
+  const int n = m.num_joints;
+  if (targets.ndim() != 4) throw py::value_error("targets: expected shape (N, num_arms, 4, 4)");
+  const py::ssize_t count = targets.shape(0);
+  checkShape(targets, {count, m.num_arms, 4, 4}, "targets");
+  checkShape(q, {n}, "q");
+  if (arm_angles < 8 || arm_angles > 100000) throw py::value_error("arm_angles: in [8, 100000]");
+  for (int j = 0; j < n; ++j)
+    if (!std::isfinite(q.data()[j])) throw py::value_error("q: joint " + std::to_string(j) + " is not finite");
+  const hrik::SolverSettings settings = loadSettings(m, config);
+  std::vector<hrik::Pose<double>> poses(static_cast<std::size_t>(count) * m.num_arms);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    poses[i] = poseFromMatrix(targets.data() + 16 * i);
+    if (!hrik::isValidTarget(poses[i]))
+      throw py::value_error("targets[" + std::to_string(i / m.num_arms) + "][" + std::to_string(i % m.num_arms) +
+                            "]: not a pose (finite, a rotation to 1e-9)");
+  }
+  py::array_t<double> q_out({count, static_cast<py::ssize_t>(n)});
+  double* out = q_out.mutable_data();
+  hrik::WholeBodyPathPlanResult r;
+  {
+    py::gil_scoped_release release;
+    hrik::WholeBodyPathPlanOptions o;
+    o.arm.arm_angles = arm_angles;
+    hrik::WholeBodyPathPlanner planner(m, settings, static_cast<int>(count), o);
+    r = planner.plan(q.data(), start_at_q, poses.data(), static_cast<int>(count), out);
+  }
+  py::dict d;
+  d["q"] = q_out;
+  d["flagged"] = r.flagged;
+  d["held"] = r.held;
+  d["largest_step"] = r.largest_step;
+  d["stream_held"] = r.stream_held;
+  d["placement_gaps"] = r.placement.gaps;
+  d["placement_blended"] = r.placement.blended;
   d["refinement_saturated"] = r.refinement_saturated;
   return d;
 }
@@ -464,6 +505,15 @@ PYBIND11_MODULE(hrik, mod) {
           "flagged (steps "
           "beyond the bound), unreachable (targets held: no solution within the limits), largest_step (over its "
           "bound), refinement_saturated. Seconds for thousands of targets: not for a real-time loop.");
+  mod.def("plan_path", &planPath, py::arg("model"), py::arg("targets"), py::arg("q"), py::arg("start_at_q") = true,
+          py::arg("config") = "", py::arg("arm_angles") = 720,
+          "Plans the whole robot along targets (N x num_arms x 4 x 4, every arm's TCP pose, known ahead): the "
+          "joints that place the arms (a torso) by a stream of solves blended across its holds and jumps, then "
+          "each arm along them as plan_arm_path does (docs/tracking.md, 'Planning a whole robot'). With "
+          "start_at_q the first step is from q; without, q is only the first guess. A dict: q (N x num_joints), "
+          "flagged (steps beyond the bound), held (arm targets held: no solution within the limits), "
+          "largest_step (over its bound), stream_held, placement_gaps, placement_blended, "
+          "refinement_saturated. Seconds for thousands of targets: not for a real-time loop.");
   mod.def("solve_batch", &solveBatch, py::arg("model"), py::arg("targets"), py::arg("q_init"), py::arg("config") = "",
           py::arg("threads") = 0,
           "Solves targets[i] (N x num_arms x 4 x 4) from q_init[i] (N x num_joints, or one vector for all) on "

@@ -1,9 +1,9 @@
-// Arms planned along a whole target path known ahead
-// (hrik/plan/arm_path_planner.h) against the same path streamed to the
-// solver one target at a time, each solve warm from the last (q_init the
-// motion continued), both from the path's own first configuration. With
-// several arms on a torso (justin), each arm is planned along the torso's
-// path as the stream solved it. Per model and kind, over --paths paths:
+// A whole target path known ahead, planned (hrik/plan/whole_body_path_planner.h:
+// the placing joints of a torso by a stream blended across its gaps, each
+// arm along them), against the same path streamed to the solver one target
+// at a time, each solve warm from the last (q_init the motion continued),
+// both from the path's own first configuration. Per model and kind, over
+// --paths paths:
 //   - flagged steps (beyond the step bound), per minute, and the largest step
 //     over its bound (p99, max);
 //   - the goals' acceleration (second differences of the 100 Hz goals, the
@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "hrik/loader/model_loader.h"
-#include "hrik/plan/arm_path_planner.h"
+#include "hrik/plan/whole_body_path_planner.h"
 #include "hrik/solve/continuity.h"
 #include "hrik/solve/solver.h"
 #include "hrik/workloads/tracking_paths.h"
@@ -84,7 +84,7 @@ Options parse(int argc, char** argv) {
 
 // One way of commanding a path, over every path of a row.
 struct Figures {
-  int steps = 0, flagged = 0, saturated = 0, held = 0;
+  int steps = 0, flagged = 0, saturated = 0, held = 0, gaps = 0, blended = 0, retries = 0, retries_kept = 0;
   std::vector<double> step;          // largest step over its bound, per step
   std::vector<double> acceleration;  // the goals' largest second difference, rad/s^2
   std::vector<double> tcp_mm;        // every command's distance from the path
@@ -95,6 +95,10 @@ struct Figures {
     flagged += f.flagged;
     saturated += f.saturated;
     held += f.held;
+    gaps += f.gaps;
+    blended += f.blended;
+    retries += f.retries;
+    retries_kept += f.retries_kept;
     step.insert(step.end(), f.step.begin(), f.step.end());
     acceleration.insert(acceleration.end(), f.acceleration.begin(), f.acceleration.end());
     tcp_mm.insert(tcp_mm.end(), f.tcp_mm.begin(), f.tcp_mm.end());
@@ -136,7 +140,7 @@ void measureGoals(const Model& m, const Continuity& c, const JointPath& path, co
 
 struct Worker {
   std::unique_ptr<Solver> solver;
-  std::unique_ptr<ArmPathPlanner> planner;
+  std::unique_ptr<WholeBodyPathPlanner> planner;
 };
 
 void onePath(const Model& m, const Options& o, PathKind kind, int p, Worker& w, Figures& stream, Figures& planned) {
@@ -166,25 +170,23 @@ void onePath(const Model& m, const Options& o, PathKind kind, int p, Worker& w, 
   }
   measureGoals(m, c, path, goals, stream);
 
-  // The plan: each arm along the whole path at once, from the same start,
-  // the other joints (a torso) where the stream put them.
+  // The plan: the whole path at once, from the same start (the placing
+  // joints by the stream blended across its gaps, each arm along them).
+  std::vector<Pose<double>> plan_targets(static_cast<std::size_t>(n - 1) * m.num_arms);
+  for (int k = 1; k < n; ++k)
+    for (int a = 0; a < m.num_arms; ++a) plan_targets[(k - 1) * m.num_arms + a] = targets[k][a];
+  std::vector<double> rows(static_cast<std::size_t>(n - 1) * m.num_joints);
   const JointVector<double> start = path.sample(0);
-  std::vector<double> placement(static_cast<std::size_t>(n - 1) * m.num_joints);
-  for (int k = 1; k < n; ++k) std::copy(goals[k].begin(), goals[k].begin() + m.num_joints, &placement[(k - 1) * m.num_joints]);
-  std::vector<ArmJoints> out(n - 1);
-  std::vector<Pose<double>> arm_targets(n - 1);
-  double us = 0;
-  for (int a = 0; a < m.num_arms; ++a) {
-    for (int k = 1; k < n; ++k) arm_targets[k - 1] = targets[k][a];
-    const auto t0 = std::chrono::steady_clock::now();
-    const ArmPathPlanResult r =
-        w.planner->plan(m, a, c, start.data(), true, arm_targets.data(), n - 1, out.data(), placement.data());
-    us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    planned.saturated += r.refinement_saturated;
-    planned.held += r.unreachable;
-    for (int k = 1; k < n; ++k)
-      for (int i = 0; i < kArmJoints; ++i) goals[k][m.arms[a].joint[i]] = out[k - 1][i];
-  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const WholeBodyPathPlanResult r = w.planner->plan(start.data(), true, plan_targets.data(), n - 1, rows.data());
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  planned.saturated += r.refinement_saturated;
+  planned.held += r.held;
+  planned.gaps += r.placement.gaps;
+  planned.blended += r.placement.blended;
+  planned.retries += r.retries;
+  planned.retries_kept += r.retries_kept;
+  for (int k = 1; k < n; ++k) std::copy(&rows[(k - 1) * m.num_joints], &rows[k * m.num_joints], goals[k].begin());
   planned.time_us.push_back(us);
   measureGoals(m, c, path, goals, planned);
 }
@@ -207,7 +209,9 @@ std::string row(const std::string& model, const char* kind, const char* how, con
                   fmt("%.2f", d.p99) + " / " + fmt("%.1f", d.p999) + " / " + fmt("%.0f", d.max) + " | ";
   r += per_path_time ? fmt("%.1f s a path (median), ", t.median / 1e6) + fmt("%.1f max", t.max / 1e6) +
                            (f.saturated > 0 ? "; refinement used up at " + std::to_string(f.saturated) + " targets" : "") +
-                           (f.held > 0 ? "; " + std::to_string(f.held) + " arm targets held" : "")
+                           (f.held > 0 ? "; " + std::to_string(f.held) + " arm targets held" : "") +
+                           (f.gaps > 0 ? "; placement gaps " + std::to_string(f.gaps) + ", blended " + std::to_string(f.blended) : "") +
+                           (f.retries > 0 ? "; other placements tried " + std::to_string(f.retries) + ", kept " + std::to_string(f.retries_kept) : "")
                      : fmt("%.1f us a solve (median), ", t.median) + fmt("%.0f p99.9", t.p999);
   return r + " |\n";
 }
@@ -234,7 +238,9 @@ int run(int argc, char** argv) {
     std::vector<Worker> w(workers);
     for (Worker& x : w) {
       x.solver = std::make_unique<Solver>(m, SolverSettings());
-      x.planner = std::make_unique<ArmPathPlanner>(n + 1, po);
+      WholeBodyPathPlanOptions wo;
+      wo.arm = po;
+      x.planner = std::make_unique<WholeBodyPathPlanner>(m, SolverSettings(), n + 1, wo);
     }
     for (const PathKind kind : o.kinds) {
       std::vector<Figures> stream(o.paths), planned(o.paths);
