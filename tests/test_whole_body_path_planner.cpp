@@ -68,6 +68,14 @@ int streamFlagged(const Model& m, Solver& solver, const Path& p, bool placing_on
   return flagged;
 }
 
+// The first tame path (seeds 1-60) whose stream flags a step (with
+// placing_only, one that moves the torso beyond its bound), or 0.
+std::uint64_t firstSeedWhereTheStreamFlags(const Model& m, Solver& solver, bool placing_only) {
+  for (std::uint64_t seed = 1; seed <= 60; ++seed)
+    if (streamFlagged(m, solver, makePath(m, seed), placing_only) > 0) return seed;
+  return 0;
+}
+
 // Every row valid for its targets, each step (the first from start) within
 // the bound: measured here, not taken from the result.
 void expectValidAndWithinBound(const Model& m, const Continuity& c, const JointVector<double>& start, const Path& p,
@@ -89,10 +97,8 @@ TEST(WholeBodyPathPlanner, PassesWhereTheStreamFlagsAStep) {
   ASSERT_TRUE(m);
   Solver solver(*m, SolverSettings());
   const Continuity& c = solver.settings().continuity;
-  std::uint64_t seed = 1;
-  for (; seed <= 60; ++seed)
-    if (streamFlagged(*m, solver, makePath(*m, seed)) > 0) break;
-  ASSERT_LE(seed, 60u) << "no tame path of these where the stream flags a step";
+  const std::uint64_t seed = firstSeedWhereTheStreamFlags(*m, solver, false);
+  ASSERT_NE(seed, 0u) << "no tame path of these where the stream flags a step";
   const Path p = makePath(*m, seed);
   const JointVector<double> start = p.joints.sample(0);
 
@@ -105,18 +111,16 @@ TEST(WholeBodyPathPlanner, PassesWhereTheStreamFlagsAStep) {
   expectValidAndWithinBound(*m, c, start, p, rows);
 }
 
-// Where the stream's torso jumps, streaming again from the plan's rows
-// (the arms where the plan put them) leaves fewer steps beyond the bound
-// than the first stream's blended torso alone, and never more.
-TEST(WholeBodyPathPlanner, StreamingAgainFromThePlanLeavesFewerFlaggedSteps) {
+// Where the stream's torso jumps, the retries (the rest of the path placed
+// again, kept only where that costs less) leave fewer steps beyond the
+// bound than the first placement alone.
+TEST(WholeBodyPathPlanner, RetriesLeaveFewerFlaggedSteps) {
   auto m = test::loadShipped("justin");
   ASSERT_TRUE(m);
   Solver solver(*m, SolverSettings());
   const Continuity& c = solver.settings().continuity;
-  std::uint64_t seed = 1;
-  for (; seed <= 60; ++seed)
-    if (streamFlagged(*m, solver, makePath(*m, seed), true) > 0) break;
-  ASSERT_LE(seed, 60u) << "no tame path of these where the stream's torso jumps";
+  const std::uint64_t seed = firstSeedWhereTheStreamFlags(*m, solver, true);
+  ASSERT_NE(seed, 0u) << "no tame path of these where the stream's torso jumps";
   const Path p = makePath(*m, seed);
   const JointVector<double> start = p.joints.sample(0);
   WholeBodyPathPlanOptions once;

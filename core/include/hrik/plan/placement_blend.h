@@ -112,28 +112,27 @@ PlacementBlendResult blendPlacement(const Model& m, const Continuity& c, const P
         out[j] = h00 * at(a)[j] + h10 * N * motion(a, -1, j) + h01 * at(b)[j] + h11 * N * motion(b, 1, j);
     applyPassiveCouplings(m, out);
   };
-  // Whether the blend between anchors a and b passes every test.
-  const auto fits = [&](int a, int b) {
+  // Each step of the blend between anchors a and b, into anchor b too:
+  // visit(i, row a + i, the row before it); false at the first that fails.
+  const auto everyStep = [&](int a, int b, const auto& visit) {
     std::copy(at(a), at(a) + nj, prev.begin());
     for (int i = 1; i <= b - a; ++i) {
       if (i < b - a)
         curve(a, b, i, here.data());
       else
         std::copy(at(b), at(b) + nj, here.begin());
-      if (!(placingStep(m, c, prev.data(), here.data()) <= o.share + 1e-9)) return false;
-      if (i < b - a && !placementWithinLimits(m, here.data())) return false;
-      prev = here;
-    }
-    std::copy(at(a), at(a) + nj, prev.begin());
-    for (int i = 1; i <= b - a; ++i) {
-      if (i < b - a)
-        curve(a, b, i, here.data());
-      else
-        std::copy(at(b), at(b) + nj, here.begin());
-      if (!continues(a + i, static_cast<const double*>(here.data()), static_cast<const double*>(prev.data()))) return false;
+      if (!visit(i, static_cast<const double*>(here.data()), static_cast<const double*>(prev.data()))) return false;
       prev = here;
     }
     return true;
+  };
+  // Whether the blend between anchors a and b passes every test (the cheap
+  // ones over every step first).
+  const auto fits = [&](int a, int b) {
+    return everyStep(a, b, [&](int i, const double* r, const double* before) {
+             return placingStep(m, c, before, r) <= o.share + 1e-9 && (i == b - a || placementWithinLimits(m, r));
+           }) &&
+           everyStep(a, b, [&](int i, const double* r, const double* before) { return continues(a + i, r, before); });
   };
 
   int floor_anchor = lowest;  // no blend reaches back before the last one's end
