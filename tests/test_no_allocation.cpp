@@ -339,7 +339,7 @@ TEST(NoAllocation, WholeBodyPathPlanner) {
   WholeBodyPathPlanner planner(*m, SolverSettings(), 100);
   // Two 1 s tame paths: one whose stream holds or flags a row (a blend),
   // one whose plan is placed again (a retry kept).
-  int blends = 0, retries = 0;
+  int blends = 0, retries_kept = 0;
   for (const std::uint64_t seed : {51, 59}) {
     workloads::PathOptions o;
     o.duration_s = 1.0;
@@ -358,10 +358,10 @@ TEST(NoAllocation, WholeBodyPathPlanner) {
     EXPECT_EQ(guard.stop(), 0) << "seed " << seed;
     EXPECT_EQ(r.held, 0);
     blends += r.placement.blended;
-    retries += r.retries;
+    retries_kept += r.retries_kept;
   }
   EXPECT_GT(blends, 0);  // the paths do what the test is for
-  EXPECT_GT(retries, 0);
+  EXPECT_GT(retries_kept, 0);
 }
 
 TEST(NoAllocation, SolverOnIiwa14) { solveWithoutAllocating("iiwa14", SolverSettings(), 3000); }

@@ -162,6 +162,21 @@ TEST(PlacementBlend, WithoutABlendAHoldRepeatsAndAJumpStays) {
   }
 }
 
+// No start and no kept row (a stream that never solved a target): nothing
+// to blend from or to, and the rows stay as the stream wrote them.
+TEST(PlacementBlend, WithoutAStartOrAKeptRowTheRowsStay) {
+  BlendCase s = makeBlendCase();
+  s.kept.assign(kRows, 0);
+  const std::vector<double> before = s.rows;
+  int asked = 0;
+  const PlacementBlendResult r = blendPlacement(*s.m, s.c, s.o, nullptr, s.rows.data(), s.kept.data(), kRows,
+                                                [&](int, const double*, const double*) { return ++asked, true; });
+  EXPECT_EQ(r.gaps, 1);
+  EXPECT_EQ(r.blended, 0);
+  EXPECT_EQ(asked, 0);
+  EXPECT_EQ(s.rows, before);
+}
+
 // A torso joint that zigzags by half a bound from row to row (a stream's
 // per-solve trade): smoothed where the arms follow, left where they do not.
 TEST(PlacementSmoothing, TakesOutTheJitterOnlyWhereTheArmsFollow) {

@@ -187,6 +187,29 @@ TEST(WholeBodyPathPlanner, HoldsATargetThatIsNotAPose) {
   }
 }
 
+// Targets no configuration reaches, planned without a start: every arm
+// target held, the rows q_start's (finite), nothing flagged.
+TEST(WholeBodyPathPlanner, HoldsEveryTargetOfAPathOutOfReach) {
+  auto m = test::loadShipped("justin");
+  ASSERT_TRUE(m);
+  Path p = makePath(*m, 2);
+  p.n = 30;
+  p.targets.resize(static_cast<std::size_t>(p.n) * m->num_arms);
+  for (Pose<double>& target : p.targets) target.p.x() += 10.0;  // 10 m away
+  const JointVector<double> start = p.joints.sample(0);
+  WholeBodyPathPlanner planner(*m, SolverSettings(), p.n);
+  std::vector<double> rows(static_cast<std::size_t>(p.n) * m->num_joints);
+  for (const bool from_start : {false, true}) {
+    const WholeBodyPathPlanResult r = planner.plan(start.data(), from_start, p.targets.data(), p.n, rows.data());
+    EXPECT_EQ(r.held, p.n * m->num_arms);
+    EXPECT_EQ(r.flagged, 0);
+    EXPECT_EQ(r.stream_held, p.n);
+    for (int t = 0; t < p.n; ++t)
+      for (int j = 0; j < m->num_joints; ++j)
+        ASSERT_EQ(rows[static_cast<std::size_t>(t) * m->num_joints + j], start[j]) << "row " << t << " joint " << j;
+  }
+}
+
 TEST(WholeBodyPathPlanner, RefusesAPathBeyondItsCapacity) {
   auto m = test::loadShipped("justin");
   ASSERT_TRUE(m);

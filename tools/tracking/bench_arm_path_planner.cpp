@@ -186,7 +186,8 @@ void onePath(const Model& m, const Options& o, PathKind kind, int p, Worker& w, 
   planned.blended += r.placement.blended;
   planned.retries += r.retries;
   planned.retries_kept += r.retries_kept;
-  for (int k = 1; k < n; ++k) std::copy(&rows[(k - 1) * m.num_joints], &rows[k * m.num_joints], goals[k].begin());
+  for (int k = 1; k < n; ++k)
+    std::copy(rows.data() + (k - 1) * m.num_joints, rows.data() + k * m.num_joints, goals[k].begin());
   planned.time_us.push_back(us);
   measureGoals(m, c, path, goals, planned);
 }

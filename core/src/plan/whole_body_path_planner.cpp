@@ -30,12 +30,21 @@ SolverSettings nearestSettings(SolverSettings s, double motion_weight) {
   return s;
 }
 
+// The options within range: counts not negative, windows of at most 2^20.
+WholeBodyPathPlanOptions withinRange(WholeBodyPathPlanOptions o) {
+  o.placement_smoothing_passes = std::clamp(o.placement_smoothing_passes, 0, 1 << 20);
+  o.retries = std::clamp(o.retries, 0, 1 << 20);
+  o.unsmoothed_window = std::clamp(o.unsmoothed_window, 0, 1 << 20);
+  o.acquisition_restarts = std::max(o.acquisition_restarts, 0);
+  return o;
+}
+
 }  // namespace
 
 WholeBodyPathPlanner::WholeBodyPathPlanner(const Model& model, const SolverSettings& settings, int max_targets,
                                            const WholeBodyPathPlanOptions& options)
     : model_(model),
-      options_(options),
+      options_(withinRange(options)),
       max_targets_(std::max(max_targets, 0)),
       solver_(model, settings),
       nearest_(model, nearestSettings(settings, options.nearest_motion_weight)),
@@ -184,7 +193,7 @@ int WholeBodyPathPlanner::planArmsSuffix(int t0, const double* from, bool from_r
   const Model& m = model_;
   const int nj = m.num_joints, na = m.num_arms;
   const Continuity& c = solver_.settings().continuity;
-  std::copy(&rows_[static_cast<std::size_t>(t0) * nj], &rows_[static_cast<std::size_t>(n) * nj],
+  std::copy(rows_.data() + static_cast<std::size_t>(t0) * nj, rows_.data() + static_cast<std::size_t>(n) * nj,
             out + static_cast<std::size_t>(t0) * nj);
   int saturated = 0;
   for (int a = 0; a < na; ++a) {

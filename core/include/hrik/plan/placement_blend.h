@@ -60,7 +60,10 @@ inline bool inArm(const Model& m, int j) { return !m.joints[j].passive && !isPla
 inline double placingStep(const Model& m, const Continuity& c, const double* a, const double* b) {
   double worst = 0.0;
   for (int j = 0; j < m.num_joints; ++j)
-    if (isPlacing(m, j)) worst = std::max(worst, std::abs(a[j] - b[j]) / stepBound(m, j, c));
+    if (isPlacing(m, j)) {
+      const double d = std::abs(a[j] - b[j]) / stepBound(m, j, c);
+      if (d > worst || std::isnan(d)) worst = d;  // a NaN step stays, as in largestStep
+    }
   return worst;
 }
 
@@ -82,6 +85,10 @@ PlacementBlendResult blendPlacement(const Model& m, const Continuity& c, const P
   using namespace placement_detail;
   PlacementBlendResult result;
   const int nj = m.num_joints;
+  // Options taken within range: a share in (0, 1] of the bound, windows of
+  // at most 2^20 targets a side.
+  const double share = o.share > 0.0 ? std::min(o.share, 1.0) : PlacementBlendOptions().share;
+  const int max_blend = std::clamp(o.max_blend, 0, 1 << 20);
   const auto row = [&](int t) -> double* { return rows + static_cast<std::size_t>(t) * nj; };
   // Row t, t = -1 the start.
   const auto at = [&](int t) -> const double* { return t < 0 ? start : row(t); };
@@ -97,7 +104,7 @@ PlacementBlendResult blendPlacement(const Model& m, const Continuity& c, const P
     const int u = t + dir;
     if (u < lowest || u >= n || !isKept(u) || !withinStepBound(placingStep(m, c, at(std::min(t, u)), at(std::max(t, u)))))
       return 0.0;
-    const double cap = o.share * stepBound(m, j, c);
+    const double cap = share * stepBound(m, j, c);
     return std::clamp((at(u)[j] - at(t)[j]) * dir, -cap, cap);
   };
   JointVector<double> prev{}, here{};
@@ -106,7 +113,7 @@ PlacementBlendResult blendPlacement(const Model& m, const Continuity& c, const P
     const int N = b - a;
     const double s = static_cast<double>(i) / N, s2 = s * s, s3 = s2 * s;
     const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-    std::copy(row(a + i), row(a + i) + nj, out);
+    if (out != row(a + i)) std::copy(row(a + i), row(a + i) + nj, out);
     for (int j = 0; j < nj; ++j)
       if (isPlacing(m, j))
         out[j] = h00 * at(a)[j] + h10 * N * motion(a, -1, j) + h01 * at(b)[j] + h11 * N * motion(b, 1, j);
@@ -130,7 +137,7 @@ PlacementBlendResult blendPlacement(const Model& m, const Continuity& c, const P
   // ones over every step first).
   const auto fits = [&](int a, int b) {
     return everyStep(a, b, [&](int i, const double* r, const double* before) {
-             return placingStep(m, c, before, r) <= o.share + 1e-9 && (i == b - a || placementWithinLimits(m, r));
+             return placingStep(m, c, before, r) <= share + 1e-9 && (i == b - a || placementWithinLimits(m, r));
            }) &&
            everyStep(a, b, [&](int i, const double* r, const double* before) { return continues(a + i, r, before); });
   };
@@ -150,7 +157,7 @@ PlacementBlendResult blendPlacement(const Model& m, const Continuity& c, const P
       // Each width three ways: around the gap, then all of it before the
       // gap or all after (a target next to it the arms reach only where
       // the path was is left out).
-      for (int w = 0; !done; w = w == 0 ? 1 : 2 * w) {
+      for (int w = 0; !done && w <= max_blend; w = w == 0 ? 1 : 2 * w) {
         for (int side = 0; side < 3 && !done; ++side) {
           if (w == 0 && side > 0) break;
           const int before = side == 0 ? w : side == 1 ? 2 * w : 0, after = 2 * w - before;
@@ -163,7 +170,6 @@ PlacementBlendResult blendPlacement(const Model& m, const Continuity& c, const P
           t = b + 1;
           done = true;
         }
-        if (w >= o.max_blend) break;
       }
     }
     if (done) {
@@ -171,9 +177,11 @@ PlacementBlendResult blendPlacement(const Model& m, const Continuity& c, const P
       continue;
     }
     // No blend: a hold repeats the row before it (the start's placement, or
-    // the first kept row's before any), a jump stays.
-    if (a0 < lowest && b0 < n) {
-      for (int u = 0; u < b0; ++u) std::copy(row(b0), row(b0) + nj, row(u));
+    // the first kept row's before any; with neither, the rows stay as they
+    // are), a jump stays.
+    if (a0 < lowest) {
+      if (b0 < n)
+        for (int u = 0; u < b0; ++u) std::copy(row(b0), row(b0) + nj, row(u));
     } else {
       for (int u = t; u < b0; ++u) std::copy(at(u - 1), at(u - 1) + nj, row(u));
     }

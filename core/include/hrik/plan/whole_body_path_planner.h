@@ -72,9 +72,12 @@ struct WholeBodyPathPlanResult {
   int flagged = 0;            // rows whose step from the row before (from the start too, if given) is beyond the bound
   double largest_step = 0.0;  // the largest step over its bound (largestStep's measure)
   int held = 0;               // arm targets held, over every arm
-  int stream_held = 0;        // targets the placing stream found no valid solution for
+  // The first placement's (a retry's stream and blends are not counted):
+  int stream_held = 0;             // targets its stream found no valid solution for
   PlacementBlendResult placement;  // its gaps, and how many a blend bridged
-  int refinement_saturated = 0;    // the arm planner's, over every arm
+  // The arm planner's, over every arm: of the first plan, plus those of the
+  // retries kept (a kept retry's suffix is counted again).
+  int refinement_saturated = 0;
   int retries = 0;       // other placements of the rest of the path tried, each planned again
   int retries_kept = 0;  // of those, kept (fewer steps beyond the bound, or as many and fewer held)
 };
@@ -82,7 +85,8 @@ struct WholeBodyPathPlanResult {
 class WholeBodyPathPlanner {
  public:
   // model must outlive the planner; settings as for Solver (their
-  // continuity is the step bound of the plan).
+  // continuity is the step bound of the plan); options taken within range
+  // (negative counts as 0, windows of at most 2^20 targets).
   WholeBodyPathPlanner(const Model& model, const SolverSettings& settings, int max_targets,
                        const WholeBodyPathPlanOptions& options = WholeBodyPathPlanOptions());
 
