@@ -218,6 +218,15 @@ class PySolver {
   hrik::Solver solver_;
 };
 
+// The rows of targets shaped N x num_arms x 4 x 4 (every arm's TCP pose
+// per row), or ValueError.
+py::ssize_t targetRows(const hrik::Model& m, const Array& targets) {
+  if (targets.ndim() != 4) throw py::value_error("targets: expected shape (N, num_arms, 4, 4)");
+  const py::ssize_t count = targets.shape(0);
+  checkShape(targets, {count, m.num_arms, 4, 4}, "targets");
+  return count;
+}
+
 // Solves targets[i] from q_init[i] (or one q_init for all) on `threads`
 // threads, one Solver each, without the GIL. Each solve depends only on its
 // own inputs, so the results are the same for any thread count.
@@ -225,9 +234,7 @@ py::tuple solveBatch(const PyModel& pm, const Array& targets, const Array& q_ini
                      int threads) {
   const hrik::Model& m = *pm.model;
   const int n = m.num_joints;
-  if (targets.ndim() != 4) throw py::value_error("targets: expected shape (N, num_arms, 4, 4)");
-  const py::ssize_t count = targets.shape(0);
-  checkShape(targets, {count, m.num_arms, 4, 4}, "targets");
+  const py::ssize_t count = targetRows(m, targets);
   const bool one_init = q_init.ndim() == 1;
   if (one_init) checkShape(q_init, {n}, "q_init"); else checkShape(q_init, {count, n}, "q_init");
   const hrik::SolverSettings settings = loadSettings(m, config);
@@ -319,9 +326,7 @@ py::dict planPath(const PyModel& pm, const Array& targets, const Array& q, bool 
                   int arm_angles) {
   const hrik::Model& m = *pm.model;
   const int n = m.num_joints;
-  if (targets.ndim() != 4) throw py::value_error("targets: expected shape (N, num_arms, 4, 4)");
-  const py::ssize_t count = targets.shape(0);
-  checkShape(targets, {count, m.num_arms, 4, 4}, "targets");
+  const py::ssize_t count = targetRows(m, targets);
   checkShape(q, {n}, "q");
   if (arm_angles < 8 || arm_angles > 100000) throw py::value_error("arm_angles: in [8, 100000]");
   for (int j = 0; j < n; ++j)
