@@ -4,7 +4,7 @@
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_package(LCM REQUIRED)  # cmake/FindLCM.cmake: LCM::lcm
 
-set(HRIK_LCM_TYPES tcp_targets_t joint_state_t joint_command_t latency_histogram_t rt_stats_t)
+set(HRIK_LCM_TYPES tcp_targets_t tcp_path_t joint_state_t joint_command_t latency_histogram_t rt_stats_t)
 set(lcm_files "")
 set(cpp_headers "")
 set(py_modules "")

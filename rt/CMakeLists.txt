@@ -17,6 +17,7 @@ add_library(hrik_rt
   src/demo_targets.cpp
   src/target_status.cpp
   src/target_message.cpp
+  src/path_planning.cpp
 )
 add_library(hrik::rt ALIAS hrik_rt)
 set_target_properties(hrik_rt PROPERTIES EXPORT_NAME rt)

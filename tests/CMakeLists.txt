@@ -92,6 +92,7 @@ add_executable(hrik_rt_tests
   rt/test_message_checks.cpp
   rt/test_runtime.cpp
   rt/test_tracking_runtime.cpp
+  rt/test_path_playing.cpp
   rt/test_forecast_deadline.cpp
 )
 target_link_libraries(hrik_rt_tests PRIVATE hrik_rt hrik_loader hrik_workloads GTest::gtest_main)

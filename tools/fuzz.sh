@@ -14,7 +14,7 @@ if [ "${1:-}" = "--seconds" ]; then
   seconds=$2
   shift 2
 fi
-all=(tcp_targets joint_state batch_line urdf sidecar solver_config)
+all=(tcp_targets tcp_path joint_state batch_line urdf sidecar solver_config)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 

@@ -1,8 +1,15 @@
 // hrikd: the real-time IK daemon. Receives TCP targets over LCM, solves them
 // in a 100 Hz IK task inside a 1 kHz loop, publishes joint commands and
 // latency statistics. --demo adds the built-in target stream (the tray held
-// while the base drives a circle), published over LCM like any sender.
+// while the base drives a circle), published over LCM like any sender. Paths
+// known ahead (tcp_path_t) are planned in a thread of their own, at normal
+// scheduling, and played by the IK task.
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +25,7 @@
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/latency_table.h"
 #include "hrik_rt/lcm_bridge.h"
+#include "hrik_rt/path_planning.h"
 #include "hrik_rt/target_message.h"
 #include "hrik/loader/model_loader.h"
 #include "hrik/loader/solver_config.h"
@@ -66,6 +74,7 @@ struct Options {
   ThreadSetup lcm_thread{0, -1, 0};  // the LCM I/O thread: normal scheduling by default
   int receive_buffer_bytes = kDefaultReceiveBufferBytes;
   std::string clock_offset_file;  // tests only: CLOCK_REALTIME steps, read every 20 ms
+  double path_seconds = 20;       // capacity of a path known ahead, at the IK rate; 0: no paths
 };
 
 std::string usage() {
@@ -106,9 +115,12 @@ std::string usage() {
          "  --lcm-priority P, --lcm-cpu N   the LCM I/O thread (default: normal scheduling, not pinned)\n"
          "  --receive-buffer-kb KB  kernel receive buffer of the LCM socket (default 16384: a burst of\n"
          "                        10,000 targets; 0: the system's default)\n"
+         "  --path-seconds S      longest path known ahead (tcp_path_t) the daemon plans and plays, in\n"
+         "                        seconds at the IK rate (default 20, at most 60; the planner's storage is\n"
+         "                        about 90 KB a target; 0: the path channel is not read)\n"
          "  --no-mlock            do not lock memory\n"
          "  --config FILE         solver configuration (docs/solver_config.md; default: built-in defaults)\n"
-         "  --targets-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n"
+         "  --targets-channel, --path-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n"
          "  --clock-offset-file F for tests: microseconds added to CLOCK_REALTIME, read from F every 20 ms\n";
 }
 
@@ -178,6 +190,8 @@ void parse(int argc, char** argv, Options& o) {
   p.text("--config", &o.config);
   p.text("--clock-offset-file", &o.clock_offset_file);
   p.text("--targets-channel", &o.channels.targets);
+  p.text("--path-channel", &o.channels.path);
+  p.number("--path-seconds", &o.path_seconds, 0, 60);
   p.text("--joint-state-channel", &o.channels.joint_state);
   p.text("--command-channel", &o.channels.command);
   p.text("--stats-channel", &o.channels.stats);
@@ -198,6 +212,10 @@ void parse(int argc, char** argv, Options& o) {
     p.fail("--watchdog-ms " + std::to_string(o.runtime.watchdog_ns / 1000000) +
            ": must be more than an answer's longest delay, the IK period plus the IK deadline plus a loop period (" +
            std::to_string(answer_delay_ns / 1000000) + " ms)");
+  o.runtime.path_capacity = static_cast<int>(std::floor(o.path_seconds * 1e9 / ik_period_ns + 1e-9));
+  if (o.runtime.path_capacity > kMaxPathTargets)
+    p.fail("--path-seconds: at most " + std::to_string(kMaxPathTargets) + " targets at the IK rate (" +
+           std::to_string(kMaxPathTargets * ik_period_ns / 1000000000LL) + " s at this one)");
 }
 
 // The built-in demo sender: a thread with its own LCM instance, so the
@@ -274,7 +292,10 @@ int run(int argc, char** argv) {
                  o.model.c_str(), which.c_str());
     return 2;
   }
-  LcmBridge bridge(runtime, o.url, o.channels, o.checks, o.receive_buffer_bytes);
+  // The planner's storage is made here, before the memory is locked.
+  std::unique_ptr<PathPlanning> paths;
+  if (runtime.pathCapacity() > 0) paths = std::make_unique<PathPlanning>(runtime);
+  LcmBridge bridge(runtime, o.url, o.channels, o.checks, o.receive_buffer_bytes, paths.get());
   if (!bridge.good()) {
     std::fprintf(stderr, "hrikd: LCM: cannot open '%s' (is there a multicast route? see docs/runtime.md)\n",
                  o.url.c_str());
@@ -294,6 +315,9 @@ int run(int argc, char** argv) {
   if (o.runtime.on_reconfiguration == ReconfigurationPolicy::kHold)
     std::printf(" for %g s, then acquire", o.runtime.hold_ns * 1e-9);
   std::printf("\n");
+  if (paths)
+    std::printf("hrikd: paths on %s, up to %d targets (%g s)\n", o.channels.path.c_str(), paths->capacity(),
+                paths->capacity() * runtime.ikPeriodNs() * 1e-9);
   std::vector<std::string> report;
   runtime.start(&report);
   for (const std::string& line : report) std::printf("hrikd: %s\n", line.c_str());
@@ -314,6 +338,15 @@ int run(int argc, char** argv) {
     guardedThread("LCM thread", [&] { bridge.run(bridge_stop, 1000000000); });
   });
   while (!lcm_ready) sleepUntil(monotonicNs() + 1000000);
+  std::atomic<bool> planning_stop{false}, planning_done{false};
+  std::thread planning_thread;
+  if (paths)
+    planning_thread = std::thread([&] {
+      // Below the LCM thread: planning takes seconds and must not delay the I/O.
+      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+      guardedThread("path planning", [&] { paths->run(planning_stop); });
+      planning_done = true;
+    });
   std::printf("hrikd: %s\n", lcm_report.c_str());
   std::fflush(stdout);
 
@@ -336,10 +369,26 @@ int run(int argc, char** argv) {
   runtime.stop();
   bridge_stop.store(true);
   bridge_thread.join();
+  planning_stop.store(true);
   hrik_lcm::rt_stats_t s;
   fillStats(runtime, monotonicNs() - start, s);
   std::printf("\n%s", latencyTable(s).c_str());
-  return g_thread_failed.load() ? 2 : 0;
+  const int code = g_thread_failed.load() ? 2 : 0;
+  if (planning_thread.joinable()) {
+    // A plan in progress cannot be interrupted (it may take a minute): the
+    // process ends without waiting for it, its path abandoned.
+    while (!planning_done.load()) {
+      if (paths->busy()) {
+        std::printf("hrikd: a path being planned was abandoned\n");
+        std::fflush(stdout);
+        std::fflush(stderr);
+        std::_Exit(code);
+      }
+      sleepUntil(monotonicNs() + 1000000);
+    }
+    planning_thread.join();
+  }
+  return code;
 }
 
 int main(int argc, char** argv) { return hrik::tools::guardedMain("hrikd", argc, argv, run); }

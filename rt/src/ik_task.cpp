@@ -208,6 +208,7 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   out.seq = target.seq;
   out.utime_us = target.utime_us;
   out.arrival_ns = target.arrival_ns;
+  out.path_row = -1;
   out.iterations = iterations;
   out.restarts = restarts;
   out.solve_time_us = (t1 - t0) * 1e-3;
@@ -248,6 +249,37 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
     have_last_targets_ = true;
   }
   out.q = last_;  // the goal the loop commands
+}
+
+void IkTask::play(const PlannedPath& path, int row, std::int64_t now_ns, IkOutput& out) {
+  const double* q = path.rowJoints(model_, row);
+  const PlannedRow& planned = path.row[row];
+  const double step = largestStep(model_, q, last_.data(), solver_.settings().continuity);
+  const bool in_step = withinStepBound(step);
+  out = IkOutput();
+  out.seq = path.seq;
+  out.utime_us = path.utime_us;
+  out.arrival_ns = now_ns;
+  out.path_row = row;
+  out.valid = planned.reached;
+  out.status = !in_step ? TargetStatus::kReconfiguration : planned.reached ? TargetStatus::kSolved
+                                                                           : TargetStatus::kUnreachable;
+  out.goal = in_step ? GoalChange::kFollow : step <= follow_steps_ ? GoalChange::kFollowFlagged : GoalChange::kMove;
+  out.near_miss_followed = out.goal == GoalChange::kFollowFlagged;
+  out.position_error = planned.position_error;
+  out.rotation_error = planned.rotation_error;
+  tracking_ = true;
+  held_ = false;
+  have_last_step_ = false;
+  have_last_targets_ = false;
+  double change = 0.0;
+  for (int j = 0; j < model_.num_joints; ++j) change = std::max(change, std::abs(q[j] - last_[j]));
+  if (change > kStillTolerance) {
+    for (int j = 0; j < model_.num_joints; ++j) last_[j] = q[j];
+  } else if (out.goal == GoalChange::kFollow) {
+    out.goal = GoalChange::kNone;  // the row repeats the goal: the command stays still
+  }
+  out.q = last_;
 }
 
 void IkTask::continueHold(const JointVector<double>& q, const TargetFrame& target) {

@@ -1,5 +1,6 @@
 #include "hrik_rt/lcm_bridge.h"
 
+#include <iterator>
 #include <utility>
 
 #include "hrik_lcm/joint_command_t.hpp"
@@ -12,8 +13,9 @@ namespace hrik::rt {
 std::string channelsProblem(const Channels& c) {
   constexpr std::size_t kMaxChannelLength = 63;  // LCM's
   const std::pair<const char*, const std::string*> named[] = {
-      {"--targets-channel", &c.targets}, {"--joint-state-channel", &c.joint_state}, {"--command-channel", &c.command},
-      {"--stats-channel", &c.stats}};
+      {"--targets-channel", &c.targets}, {"--path-channel", &c.path}, {"--joint-state-channel", &c.joint_state},
+      {"--command-channel", &c.command}, {"--stats-channel", &c.stats}};
+  constexpr std::size_t kNamed = std::size(named);
   for (const auto& [what, name] : named) {
     if (name->empty() || name->size() > kMaxChannelLength)
       return std::string(what) + " '" + *name + "': must be 1 to 63 characters";
@@ -25,8 +27,8 @@ std::string channelsProblem(const Channels& c) {
                "subscription as a pattern)";
     }
   }
-  for (std::size_t i = 0; i < 4; ++i)
-    for (std::size_t k = i + 1; k < 4; ++k)
+  for (std::size_t i = 0; i < kNamed; ++i)
+    for (std::size_t k = i + 1; k < kNamed; ++k)
       if (*named[i].second == *named[k].second)
         return std::string(named[i].first) + " and " + named[k].first + " are both '" + *named[i].second +
                "': each channel must have its own name";
@@ -34,14 +36,20 @@ std::string channelsProblem(const Channels& c) {
 }
 
 LcmBridge::LcmBridge(Runtime& runtime, const std::string& url, const Channels& channels, const TargetChecks& checks,
-                     int receive_buffer_bytes)
+                     int receive_buffer_bytes, PathPlanning* paths)
     : runtime_(runtime),
       sockets_before_(udpSocketsOnPort(lcmUrlPort(url))),
       lcm_(url),
       channels_(channels),
       gate_(runtime.model(), checks),
+      paths_(paths),
       start_ns_(monotonicNs()) {
   if (!lcm_.good()) return;
+  if (paths_ != nullptr) {
+    path_gate_ = std::make_unique<PathGate>(runtime.model(), checks, paths_->capacity(), runtime.ikPeriodNs() / 1000);
+    path_frame_.reserve(runtime.model(), paths_->capacity());
+    lcm_.subscribeFunction(channels_.path, &LcmBridge::onPath, this);
+  }
   // LCM drops a message silently when its subscription's queue is full (30
   // by default): room for a whole burst, so that only the kernel drops, and
   // is counted.
@@ -91,6 +99,19 @@ void LcmBridge::onTargets(const lcm::ReceiveBuffer* rbuf, const std::string&, Lc
   b->runtime_.targetInput().publish();
 }
 
+void LcmBridge::onPath(const lcm::ReceiveBuffer* rbuf, const std::string&, LcmBridge* b) {
+  Counters& c = b->runtime_.stats().counters;
+  c.bump(Counter::kPathsReceived);
+  TargetStatus reason = TargetStatus::kNoTarget;
+  if (!b->path_gate_->admit(rbuf->data, static_cast<int>(rbuf->data_size), realtimeUs(), monotonicNs(),
+                            &b->path_frame_, &reason)) {
+    c.bump(counterFor(reason));
+    return;
+  }
+  c.bump(Counter::kPathsAccepted);
+  b->paths_->submit(b->path_frame_);
+}
+
 void LcmBridge::onJointState(const lcm::ReceiveBuffer* rbuf, const std::string&, LcmBridge* b) {
   Counters& c = b->runtime_.stats().counters;
   c.bump(Counter::kJointStatesReceived);
@@ -122,6 +143,7 @@ void LcmBridge::publishCommands() {
     for (int j = 0; j < m.num_joints; ++j) msg.joint_position[j] = c.q[j], msg.joint_velocity[j] = c.v[j];
     msg.target_seq = c.target_seq;
     msg.target_utime = c.target_utime_us;
+    msg.path_row = c.path_row;
     msg.status = static_cast<int8_t>(c.status);
     msg.holding = c.holding;
     msg.reconfiguring = c.reconfiguring;

@@ -17,6 +17,7 @@ const char* toString(TargetStatus s) {
     case TargetStatus::kMalformed: return "malformed";
     case TargetStatus::kForeign: return "foreign";
     case TargetStatus::kReconfiguration: return "reconfiguration";
+    case TargetStatus::kUnplayablePath: return "unplayable-path";
   }
   return "?";
 }
@@ -48,6 +49,15 @@ const char* counterName(Counter c) {
     case Counter::kWatchdogTrips: return "watchdog_trips";
     case Counter::kCommandsPublished: return "commands_published";
     case Counter::kCommandsDropped: return "commands_dropped";
+    case Counter::kPathsReceived: return "paths_received";
+    case Counter::kPathsAccepted: return "paths_accepted";
+    case Counter::kPathsUnplayable: return "paths_unplayable";
+    case Counter::kPathsPlanned: return "paths_planned";
+    case Counter::kPathsSuperseded: return "paths_superseded";
+    case Counter::kPathsPlayed: return "paths_played";
+    case Counter::kPathsPreempted: return "paths_preempted";
+    case Counter::kPathRowsFlagged: return "path_rows_flagged";
+    case Counter::kPathRowsHeld: return "path_rows_held";
     case Counter::kIkOverruns: return "ik_overruns";
     case Counter::kLoopOverruns: return "loop_overruns";
     case Counter::kCount: break;

@@ -46,6 +46,18 @@ Runtime::Runtime(const Model& model, const SolverSettings& solver, const Runtime
       interpolator_(model, options.interpolator) {
   start_valid_ = interpolator_.reset(ik_.lastSolution().data());
   answered_.q = interpolator_.position();
+  goals_.writeSlot() = ik_.lastSolution();
+  goals_.publish();
+  path_capacity_ = std::clamp(options.path_capacity, 0, kMaxPathTargets);
+  if (path_capacity_ > 0) {
+    plans_ = std::make_unique<LatestValue<PlannedPath>>();
+    plans_->forEachSlot([&](PlannedPath& p) { p.reserve(model_, path_capacity_); });
+  }
+}
+
+JointVector<double> Runtime::goalForPlanning() {
+  goals_.update();
+  return goals_.read();
 }
 
 Runtime::~Runtime() { stop(); }
@@ -130,13 +142,42 @@ void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
     stops_seen_ = stops;
     ik_.reacquire();
   }
-  if (!targets_.update()) return;  // no target the IK task has not seen
+  const bool fresh = targets_.update();
+  if (fresh) newest_target_arrival_ns_ = targets_.read().arrival_ns;
+  if (plans_ && plans_->update()) {
+    // A plan of a path sent before the newest streamed target is not played:
+    // the stream has moved the robot on.
+    playing_ = plans_->read().arrival_ns > newest_target_arrival_ns_;
+    play_row_ = 0;
+    if (!playing_) stats_.counters.bump(Counter::kPathsPreempted);
+  }
+  if (playing_) {
+    const PlannedPath& p = plans_->read();
+    if (fresh && targets_.read().arrival_ns > p.arrival_ns) {
+      // A streamed target after the path: the stream takes over.
+      playing_ = false;
+      stats_.counters.bump(Counter::kPathsPreempted);
+    } else {
+      IkOutput& out = ik_output_.writeSlot();
+      ik_.play(p, play_row_, woke, out);
+      if (out.status == TargetStatus::kReconfiguration) stats_.counters.bump(Counter::kPathRowsFlagged);
+      if (!p.row[play_row_].reached) stats_.counters.bump(Counter::kPathRowsHeld);
+      ik_output_.publish();
+      publishGoal();
+      if (++play_row_ >= p.n) {
+        playing_ = false;
+        stats_.counters.bump(Counter::kPathsPlayed);
+      }
+      return;
+    }
+  }
+  if (!fresh) return;  // no target the IK task has not seen
   const TargetFrame& t = targets_.read();
   joint_states_.update();
   const JointStateFrame& js = joint_states_.read();
-  const bool fresh = js.arrival_ns > 0 && woke - js.arrival_ns <= options_.joint_state_max_age_ns;
+  const bool measured = js.arrival_ns > 0 && woke - js.arrival_ns <= options_.joint_state_max_age_ns;
   IkOutput& out = ik_output_.writeSlot();
-  ik_.run(t, fresh ? &js : nullptr, deadline, out);
+  ik_.run(t, measured ? &js : nullptr, deadline, out);
   stats_.ik_compute.record(static_cast<std::int64_t>(out.solve_time_us * 1e3));
   stats_.counters.bump(!out.valid                                        ? Counter::kUnreachable
                        : out.status == TargetStatus::kReconfiguration ? Counter::kReconfigurations
@@ -145,6 +186,12 @@ void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
   if (out.near_miss_followed) stats_.counters.bump(Counter::kNearMissesFollowed);
   if (out.cut_short) stats_.counters.bump(Counter::kSearchesCutShort);
   ik_output_.publish();
+  publishGoal();
+}
+
+void Runtime::publishGoal() {
+  goals_.writeSlot() = ik_.lastSolution();
+  goals_.publish();
 }
 
 void Runtime::runCycle(std::int64_t tick, std::int64_t now_ns, const Deadline& ik_deadline) {
@@ -238,6 +285,7 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   c.v = interpolator_.velocity();
   c.target_seq = answered_.seq;
   c.target_utime_us = answered_.utime_us;
+  c.path_row = answered_.path_row;
   c.status = answered_.status;
   c.holding = stale;
   c.reconfiguring = reconfiguring_;
@@ -247,7 +295,8 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   c.position_error = toReportedFloat(answered_.position_error);
   c.rotation_error = toReportedFloat(answered_.rotation_error);
   if (!commands_.push(c)) stats_.counters.bump(Counter::kCommandsDropped);
-  if (answered_now) stats_.end_to_end.record((manual_ ? now_ns : monotonicNs()) - answered_.arrival_ns);
+  // A path's row is no target's answer: its latency is the planning's.
+  if (answered_now && answered_.path_row < 0) stats_.end_to_end.record((manual_ ? now_ns : monotonicNs()) - answered_.arrival_ns);
 }
 
 bool Runtime::inStep() const {

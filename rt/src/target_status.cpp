@@ -19,6 +19,7 @@ static_assert(mirrors(TargetStatus::kOutOfOrder, Command::STATUS_OUT_OF_ORDER));
 static_assert(mirrors(TargetStatus::kMalformed, Command::STATUS_MALFORMED));
 static_assert(mirrors(TargetStatus::kForeign, Command::STATUS_FOREIGN));
 static_assert(mirrors(TargetStatus::kReconfiguration, Command::STATUS_RECONFIGURATION));
+static_assert(mirrors(TargetStatus::kUnplayablePath, Command::STATUS_UNPLAYABLE_PATH));
 
 }  // namespace
 

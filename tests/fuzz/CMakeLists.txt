@@ -24,7 +24,7 @@ target_link_libraries(hrik_fuzz_subjects PUBLIC hrik_loader hrik_lcmtypes)
 target_compile_definitions(hrik_fuzz_subjects PRIVATE HRIK_MODEL_DIR="${HRIK_MODEL_DIR}")
 target_compile_options(hrik_fuzz_subjects PRIVATE ${fuzz_flags})
 
-set(HRIK_FUZZ_TARGETS tcp_targets=tcpTargets joint_state=jointState batch_line=batchLine urdf=urdf sidecar=sidecar
+set(HRIK_FUZZ_TARGETS tcp_targets=tcpTargets tcp_path=tcpPath joint_state=jointState batch_line=batchLine urdf=urdf sidecar=sidecar
     solver_config=solverConfig)
 foreach(pair ${HRIK_FUZZ_TARGETS})
   string(REPLACE "=" ";" parts ${pair})

@@ -10,9 +10,11 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hrik/model/kinematics.h"
 #include "hrik_lcm/joint_state_t.hpp"
+#include "hrik_lcm/tcp_path_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
 #include "hrik_rt/message_checks.h"
 #include "hrik_rt/wire_messages.h"
@@ -114,6 +116,56 @@ int tcpTargets(const std::uint8_t* data, std::size_t size) {
         if (!f.active[a]) continue;
         require(finite(f.pose[a]), "admitted poses finite");
         require((f.pose[a].R * f.pose[a].R.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-9,
+                "admitted rotations orthonormal");
+      }
+    } else {
+      require(reason != rt::TargetStatus::kNoTarget && reason != rt::TargetStatus::kSolved, "a rejection status");
+    }
+  }
+  return 0;
+}
+
+int tcpPath(const std::uint8_t* data, std::size_t size) {
+  const Model& m = shipped("justin");
+  if (size > 1 << 20) return 0;
+  constexpr int kCapacity = 64;
+  constexpr std::int64_t kPeriodUs = 10000;
+  std::vector<double> position(kCapacity * rt::TcpPathWire::kArmCapacity * 3),
+      orientation(kCapacity * rt::TcpPathWire::kArmCapacity * 4);
+  rt::TcpPathWire w;
+  w.target_capacity = kCapacity, w.position = position.data(), w.orientation = orientation.data();
+  const rt::WireResult r = rt::decodeTcpPath(data, static_cast<int>(size), &w);
+  if (r == rt::WireResult::kOk && w.num_arms <= rt::TcpPathWire::kArmCapacity && w.num_targets <= kCapacity) {
+    // Differential: lcm-gen's encoder writes exactly the bytes we decoded.
+    hrik_lcm::tcp_path_t t;
+    t.utime = w.utime, t.seq = w.seq, t.period_us = w.period_us, t.num_arms = static_cast<int8_t>(w.num_arms);
+    for (int i = 0; i < w.num_arms; ++i) t.arm_name.push_back(std::string(w.arm_name[i]));
+    t.num_targets = w.num_targets;
+    t.position.assign(w.num_targets, std::vector<std::vector<double>>(w.num_arms, std::vector<double>(3)));
+    t.orientation.assign(w.num_targets, std::vector<std::vector<double>>(w.num_arms, std::vector<double>(4)));
+    for (int k = 0; k < w.num_targets; ++k)
+      for (int i = 0; i < w.num_arms; ++i) {
+        const std::size_t at = static_cast<std::size_t>(k) * rt::TcpPathWire::kArmCapacity + i;
+        for (int c = 0; c < 3; ++c) t.position[k][i][c] = position[at * 3 + c];
+        for (int c = 0; c < 4; ++c) t.orientation[k][i][c] = orientation[at * 4 + c];
+      }
+    std::string bytes(t.getEncodedSize(), '\0');
+    require(t.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(size), "re-encoded size");
+    require(bytes.compare(0, size, reinterpret_cast<const char*>(data), size) == 0, "re-encoded bytes");
+  }
+  // Twice through one gate: the second sees the first's sequence state.
+  rt::PathGate gate(m, rt::TargetChecks{}, kCapacity, kPeriodUs);
+  rt::PathFrame f;
+  f.reserve(m, kCapacity);
+  for (int k = 0; k < 2; ++k) {
+    rt::TargetStatus reason = rt::TargetStatus::kNoTarget;
+    const std::int64_t now = std::min<std::int64_t>(std::max<std::int64_t>(w.utime, 0), 4000000000000000);
+    if (gate.admit(data, static_cast<int>(size), now, 1, &f, &reason)) {
+      require(r == rt::WireResult::kOk, "admitted only what decodes");
+      require(f.n >= 1 && f.n <= kCapacity && w.period_us == kPeriodUs, "admitted paths playable");
+      for (int i = 0; i < f.n * m.num_arms; ++i) {
+        require(finite(f.pose[i]), "admitted poses finite");
+        require((f.pose[i].R * f.pose[i].R.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-9,
                 "admitted rotations orthonormal");
       }
     } else {

@@ -11,6 +11,8 @@ namespace hrik::fuzz {
 
 // tcp_targets_t packets through our decoder and TargetGate::admit (Justin).
 int tcpTargets(const std::uint8_t* data, std::size_t size);
+// tcp_path_t packets through our decoder and PathGate::admit (Justin).
+int tcpPath(const std::uint8_t* data, std::size_t size);
 // joint_state_t packets through our decoder and admitJointState (Justin).
 int jointState(const std::uint8_t* data, std::size_t size);
 // hrik_batch target lines (and so the tools' pose-line parser), Justin and lwr.
@@ -26,7 +28,8 @@ struct Target {
   const char* name;  // also the corpus directory's
   int (*run)(const std::uint8_t*, std::size_t);
 };
-inline constexpr Target kTargets[] = {{"tcp_targets", tcpTargets}, {"joint_state", jointState},
+inline constexpr Target kTargets[] = {{"tcp_targets", tcpTargets}, {"tcp_path", tcpPath},
+                                      {"joint_state", jointState},
                                       {"batch_line", batchLine},   {"urdf", urdf},
                                       {"sidecar", sidecar},         {"solver_config", solverConfig}};
 

@@ -6,7 +6,8 @@
 // headers claiming huge messages cost no memory, the first
 // target is acquired as a flagged move and a jump is reported as a
 // reconfiguration (held, or moved to flagged), the watchdog holds when the
-// sender is killed, and SIGTERM shuts down cleanly.
+// sender is killed, SIGTERM shuts down cleanly, and a path known ahead is
+// planned and played row by row while each kind of bad path is counted.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
@@ -32,9 +33,12 @@
 #include "hrik_lcm/joint_command_t.hpp"
 #include "hrik_lcm/joint_state_t.hpp"
 #include "hrik_lcm/rt_stats_t.hpp"
+#include "hrik_lcm/tcp_path_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
+#include "hrik/workloads/tracking_paths.h"
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
+#include "hrik_rt/target_message.h"
 
 namespace hrik {
 namespace {
@@ -690,6 +694,145 @@ TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
   }
 }
 
+
+// A tame path of 0.6 s, its first target acquired by a stream first: each
+// bad path packet is counted and changes nothing, then the good one is
+// planned and played, every row once, in order, and the command stops after
+// it under the watchdog.
+TEST_F(DaemonOverLcm, APathKnownAheadIsPlayedRowByRowAndBadPathsAreCounted) {
+  restartDaemon({"--path-seconds", "1", "--watchdog-ms", "300"});
+  workloads::PathOptions po;
+  po.kind = workloads::PathKind::kTame;
+  po.duration_s = 0.6;
+  po.seed = 3;
+  const workloads::JointPath path(*model, po);
+  const int n = path.numSamples(), na = model->num_arms;
+  std::vector<Pose<double>> poses(static_cast<std::size_t>(n) * na);
+  for (int t = 0; t < n; ++t) {
+    const auto at = workloads::tcpPoses(*model, path.sample(t));
+    for (int a = 0; a < na; ++a) poses[static_cast<std::size_t>(t) * na + a] = at[a];
+  }
+  lcm::LCM& lcm = listener.lcm();
+  std::int64_t seq = 0;
+  stream(lcm, seq, poses.data(), 2.0);
+  usleep(400000);  // the watchdog stops the command there
+
+  auto pathMessage = [&](std::int64_t path_seq, int targets) {
+    hrik_lcm::tcp_path_t m;
+    rt::encodePath(*model, poses.data(), targets, path_seq, realtimeUs(), 10000, m);
+    return m;
+  };
+  auto bytes = [](const hrik_lcm::tcp_path_t& m) {
+    std::vector<unsigned char> b(m.getEncodedSize());
+    m.encode(b.data(), 0, static_cast<int>(b.size()));
+    return b;
+  };
+  using Packets = std::vector<std::vector<unsigned char>>;
+  struct Case {
+    const char* counter;
+    std::function<Packets()> make;
+  };
+  std::int64_t path_seq = 10;
+  const std::vector<Case> cases = {
+      {"invalid_number",
+       [&] {
+         auto m = pathMessage(++path_seq, n);
+         m.position[n / 2][1][0] = NAN;
+         return Packets{bytes(m)};
+       }},
+      {"invalid_quaternion",
+       [&] {
+         auto m = pathMessage(++path_seq, n);
+         m.orientation[n - 1][0] = {0.5, 0.0, 0.0, 0.0};
+         return Packets{bytes(m)};
+       }},
+      {"unknown_arm",
+       [&] {
+         auto m = pathMessage(++path_seq, n);
+         m.arm_name[1] = "third_arm";
+         return Packets{bytes(m)};
+       }},
+      {"paths_unplayable", [&] { return Packets{bytes(pathMessage(++path_seq, 0))}; }},
+      {"paths_unplayable",
+       [&] {
+         auto m = pathMessage(++path_seq, n);
+         m.period_us = 1000;
+         return Packets{bytes(m)};
+       }},
+      {"paths_unplayable",  // 1 s at 100 Hz is the capacity
+       [&] {
+         std::vector<Pose<double>> longer(101 * static_cast<std::size_t>(na), poses[0]);
+         hrik_lcm::tcp_path_t m;
+         rt::encodePath(*model, longer.data(), 101, ++path_seq, realtimeUs(), 10000, m);
+         return Packets{bytes(m)};
+       }},
+      {"stale",
+       [&] {
+         auto m = pathMessage(++path_seq, n);
+         m.utime -= 5000000;
+         return Packets{bytes(m)};
+       }},
+      {"malformed",
+       [&] {
+         auto b = bytes(pathMessage(++path_seq, n));
+         b.resize(b.size() - 3);
+         return Packets{b};
+       }},
+      {"malformed",  // 2^31 - 1 targets claimed
+       [&] {
+         auto b = bytes(pathMessage(++path_seq, n));
+         const std::size_t count_at = b.size() - static_cast<std::size_t>(n) * na * 7 * 8 - 4;
+         b[count_at] = 0x7f, b[count_at + 1] = b[count_at + 2] = b[count_at + 3] = 0xff;
+         return Packets{b};
+       }},
+      {"foreign",  // a target on the path channel
+       [&] {
+         const auto t = targets(1, poses.data());
+         std::vector<unsigned char> b(t.getEncodedSize());
+         t.encode(b.data(), 0, static_cast<int>(b.size()));
+         return Packets{b};
+       }},
+  };
+  // All sent at once, each counted once (a counter bumped by another packet
+  // too would overshoot).
+  const hrik_lcm::rt_stats_t before = listener.nextStats();
+  std::map<std::string, std::int64_t> expected_counts;
+  for (const Case& c : cases) {
+    for (int i = 0; i < before.num_counters; ++i)
+      if (before.counter_name[i] == c.counter) expected_counts.emplace(c.counter, before.counter_value[i]);
+    ++expected_counts[c.counter];
+    for (const auto& b : c.make()) lcm.publish("HRIK_TCP_PATH", b.data(), static_cast<unsigned>(b.size()));
+  }
+  for (const auto& [counter, count] : expected_counts)
+    EXPECT_EQ(listener.counterReaching(counter, count), count) << counter;
+  EXPECT_EQ(listener.counterAfterNextStats("paths_received"), static_cast<std::int64_t>(cases.size()));
+  EXPECT_EQ(listener.counterAfterNextStats("paths_accepted"), 0);
+
+  listener.clearCommands();
+  auto good = pathMessage(++path_seq, n);
+  lcm.publish("HRIK_TCP_PATH", &good);
+  // Planned (seconds, more in a sanitized build), played, then stopped.
+  for (int i = 0; i < 120 && listener.counterAfterNextStats("paths_played") < 1; ++i) {
+  }
+  usleep(600000);
+  const auto cs = listener.commands();
+  expectSafe(cs);
+  std::vector<int> rows;
+  for (const auto& c : cs) {
+    if (c.path_row < 0) continue;
+    ASSERT_EQ(c.target_seq, good.seq);
+    if (rows.empty() || rows.back() != c.path_row) rows.push_back(c.path_row);
+  }
+  std::vector<int> expected(n);
+  for (int t = 0; t < n; ++t) expected[t] = t;
+  EXPECT_EQ(rows, expected);
+  EXPECT_EQ(listener.counterAfterNextStats("paths_planned"), 1);
+  EXPECT_EQ(listener.counterAfterNextStats("paths_played"), 1);
+  ASSERT_FALSE(cs.empty());
+  EXPECT_TRUE(cs.back().holding) << "still moving after the path";
+  for (int j = 0; j < cs.back().num_joints; ++j) EXPECT_EQ(cs.back().joint_velocity[j], 0.0);
+  EXPECT_EQ(waitpid(daemon, nullptr, WNOHANG), 0) << "the daemon died";
+}
 
 }  // namespace
 }  // namespace hrik

@@ -20,6 +20,7 @@
 #include "hrik_lcm/joint_state_t.hpp"
 #include "hrik_lcm/latency_histogram_t.hpp"
 #include "hrik_lcm/rt_stats_t.hpp"
+#include "hrik_lcm/tcp_path_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
 #include "hrik_rt/demo_targets.h"
 #include "hrik_rt/target_message.h"
@@ -145,6 +146,23 @@ int main(int argc, char** argv) {
     f.add("restarts", m.restarts);
     ok = write(dir, "tcp_targets_t", m, f) && ok;
   }
+  {  // Three targets of the demo, 10 ms apart, every arm.
+    const rt::TrayDemo demo(*model);
+    std::vector<Pose<double>> poses(3 * static_cast<std::size_t>(model->num_arms));
+    for (int t = 0; t < 3; ++t) demo.targetsAt(0.5 + 0.01 * t, &poses[static_cast<std::size_t>(t) * model->num_arms]);
+    hrik_lcm::tcp_path_t m;
+    rt::encodePath(*model, poses.data(), 3, 77, 1766300000654321, 10000, m);
+    Fields f;
+    f.add("utime", m.utime);
+    f.add("seq", m.seq);
+    f.add("period_us", m.period_us);
+    f.add("num_arms", m.num_arms);
+    f.add("arm_name", m.arm_name);
+    f.add("num_targets", m.num_targets);
+    f.add("position", m.position);
+    f.add("orientation", m.orientation);
+    ok = write(dir, "tcp_path_t", m, f) && ok;
+  }
   {
     hrik_lcm::joint_state_t m;
     m.utime = -17;
@@ -172,6 +190,7 @@ int main(int argc, char** argv) {
     m.joint_velocity = {1.5, -2.75};
     m.target_seq = -1;
     m.target_utime = 1766300000000001;
+    m.path_row = 1999;
     m.status = hrik_lcm::joint_command_t::STATUS_RECONFIGURATION;
     m.holding = false;
     m.reconfiguring = true;
@@ -189,6 +208,7 @@ int main(int argc, char** argv) {
     f.add("joint_velocity", m.joint_velocity);
     f.add("target_seq", m.target_seq);
     f.add("target_utime", m.target_utime);
+    f.add("path_row", m.path_row);
     f.add("status", m.status);
     f.add("holding", static_cast<bool>(m.holding));
     f.add("reconfiguring", static_cast<bool>(m.reconfiguring));

@@ -1,7 +1,8 @@
-// Every kind of bad input on the targets channel gets its own status, and a
-// good target comes through with its poses intact.
+// Every kind of bad input on the targets and path channels gets its own
+// status, and a good target or path comes through with its poses intact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -9,9 +10,11 @@
 #include "../test_support.h"
 #include "hrik_lcm/joint_command_t.hpp"
 #include "hrik_lcm/joint_state_t.hpp"
+#include "hrik_lcm/tcp_path_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
 #include "hrik_rt/lcm_bridge.h"
 #include "hrik_rt/message_checks.h"
+#include "hrik_rt/target_message.h"
 
 namespace hrik::rt {
 namespace {
@@ -125,6 +128,102 @@ TEST_F(Gate, EachBadInputHasItsStatus) {
   // After all that, the next good target still comes through.
   EXPECT_EQ(check(g, encode(goodTargets(*model, 11))), TargetStatus::kSolved);
   EXPECT_EQ(last.seq, 11);
+}
+
+// A path of n targets, arm a's target t at x = 0.5 + 0.01 t, y = 0.1 a, the
+// arms listed in the model's order or reversed.
+hrik_lcm::tcp_path_t goodPath(const Model& m, std::int64_t seq, int n, bool reversed = false) {
+  std::vector<Pose<double>> poses(static_cast<std::size_t>(n) * m.num_arms);
+  for (int t = 0; t < n; ++t)
+    for (int a = 0; a < m.num_arms; ++a) {
+      Pose<double>& p = poses[static_cast<std::size_t>(t) * m.num_arms + a];
+      p.p = Eigen::Vector3d(0.5 + 0.01 * t, 0.1 * a, 0.3);
+      p.R = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    }
+  hrik_lcm::tcp_path_t msg;
+  encodePath(m, poses.data(), n, seq, kNow - 1000, 10000, msg);
+  if (reversed) {
+    std::reverse(msg.arm_name.begin(), msg.arm_name.end());
+    for (auto& row : msg.position) std::reverse(row.begin(), row.end());
+    for (auto& row : msg.orientation) std::reverse(row.begin(), row.end());
+  }
+  return msg;
+}
+
+class PathGateTest : public Gate {
+ protected:
+  static constexpr int kCapacity = 50;
+  TargetStatus check(PathGate& g, const std::vector<unsigned char>& b) {
+    TargetStatus s = TargetStatus::kNoTarget;
+    return g.admit(b.data(), static_cast<int>(b.size()), kNow, 42, &frame, &s) ? TargetStatus::kSolved : s;
+  }
+  PathFrame frame;
+  void SetUp() override {
+    Gate::SetUp();
+    frame.reserve(*model, kCapacity);
+  }
+};
+
+TEST_F(PathGateTest, AGoodPathIsAdmittedWithItsPosesInTheModelsArmOrder) {
+  PathGate g(*model, TargetChecks{}, kCapacity, 10000);
+  for (const bool reversed : {false, true}) {
+    ASSERT_EQ(check(g, encode(goodPath(*model, reversed ? 2 : 1, 30, reversed))), TargetStatus::kSolved);
+    EXPECT_EQ(frame.n, 30);
+    EXPECT_EQ(frame.seq, reversed ? 2 : 1);
+    EXPECT_EQ(frame.arrival_ns, 42);
+    for (int t = 0; t < frame.n; ++t)
+      for (int a = 0; a < model->num_arms; ++a) {
+        const Pose<double>& p = frame.pose[static_cast<std::size_t>(t) * model->num_arms + a];
+        EXPECT_NEAR(p.p.x(), 0.5 + 0.01 * t, 1e-15);
+        EXPECT_NEAR(p.p.y(), 0.1 * a, 1e-15);
+        EXPECT_NEAR(p.R(1, 1), std::cos(0.4), 1e-15);
+      }
+  }
+}
+
+TEST_F(PathGateTest, EachBadPathHasItsStatus) {
+  PathGate g(*model, TargetChecks{}, kCapacity, 10000);
+  ASSERT_EQ(check(g, encode(goodPath(*model, 10, 5))), TargetStatus::kSolved);
+  auto t = goodPath(*model, 11, 5);
+  t.position[3][1][2] = std::nan("");
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kInvalidNumber);
+  t = goodPath(*model, 11, 5);
+  t.orientation[4][0] = {1.0, 0.1, 0.0, 0.0};
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kInvalidQuaternion);
+  t = goodPath(*model, 11, 5);
+  t.arm_name[1] = "tail";
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kUnknownArm);
+  t.arm_name[1] = t.arm_name[0];
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kUnknownArm);
+  // Not every arm, no target, too many, another period: not playable.
+  t = goodPath(*model, 11, 5);
+  t.num_arms = 1;
+  t.arm_name.resize(1);
+  for (auto& row : t.position) row.resize(1);
+  for (auto& row : t.orientation) row.resize(1);
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kUnplayablePath);
+  EXPECT_EQ(check(g, encode(goodPath(*model, 11, 0))), TargetStatus::kUnplayablePath);
+  EXPECT_EQ(check(g, encode(goodPath(*model, 11, kCapacity + 1))), TargetStatus::kUnplayablePath);
+  EXPECT_EQ(check(g, encode(goodPath(*model, 11, kCapacity))), TargetStatus::kSolved);
+  t = goodPath(*model, 12, 5);
+  t.period_us = 5000;
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kUnplayablePath);
+  t = goodPath(*model, 12, 5);
+  t.utime = kNow - 500000;
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kStale);
+  EXPECT_EQ(check(g, encode(goodPath(*model, 11, 5))), TargetStatus::kOutOfOrder);
+  std::vector<unsigned char> b = encode(goodPath(*model, 12, 5));
+  b.resize(b.size() - 5);
+  EXPECT_EQ(check(g, b), TargetStatus::kMalformed);
+  b = encode(goodPath(*model, 12, 5));
+  b.push_back(0);
+  EXPECT_EQ(check(g, b), TargetStatus::kMalformed);
+  EXPECT_EQ(check(g, encode(goodTargets(*model, 12))), TargetStatus::kForeign);
+  EXPECT_EQ(check(g, std::vector<unsigned char>(3, 0)), TargetStatus::kMalformed);
+  // After all that, the next good path still comes through.
+  EXPECT_EQ(check(g, encode(goodPath(*model, 12, 5))), TargetStatus::kSolved);
+  EXPECT_EQ(frame.seq, 12);
+  EXPECT_EQ(counterFor(TargetStatus::kUnplayablePath), Counter::kPathsUnplayable);
 }
 
 TEST_F(Gate, SmallQuaternionErrorIsNormalisedAndInactiveArmsHold) {
@@ -354,6 +453,9 @@ TEST(Channels, ArePlainDistinctNames) {
   Channels echo;
   echo.targets = echo.command;  // the daemon would read its own commands
   EXPECT_NE(channelsProblem(echo).find("--targets-channel and --command-channel"), std::string::npos);
+  Channels path_twice;
+  path_twice.path = path_twice.targets;
+  EXPECT_NE(channelsProblem(path_twice).find("--targets-channel and --path-channel"), std::string::npos);
   Channels twice;
   twice.joint_state = twice.stats;
   EXPECT_NE(channelsProblem(twice).find("--joint-state-channel and --stats-channel"), std::string::npos);

@@ -1,7 +1,8 @@
 // The real-time threads allocate nothing after start-up: counts every
 // operator new made on the loop and IK threads over thousands of cycles
 // (acquisitions, tracking, an unreachable target, a reconfiguration under
-// either policy, a hold that runs out and acquires, the watchdog tripping).
+// either policy, a hold that runs out and acquires, the watchdog tripping;
+// paths known ahead played, to their end and cut short by a stream).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "../test_support.h"
 #include "hrik_rt/clock.h"
 #include "hrik_rt/demo_targets.h"
+#include "hrik_rt/path_planning.h"
 #include "hrik_rt/runtime.h"
 #include "hrik/workloads/tracking_paths.h"
 
@@ -96,6 +98,74 @@ TEST(RealTimeThreads, AllocateNothingOverThousandsOfCyclesHoldingReconfiguration
 
 TEST(RealTimeThreads, AllocateNothingOverThousandsOfCyclesMovingToReconfigurations) {
   runWithoutAllocating(ReconfigurationPolicy::kMove);
+}
+
+// Two planned paths played (planned in this thread, which does not count): the
+// first cut short by a streamed target, the second to its end and the
+// watchdog's stop after it.
+TEST(RealTimeThreads, AllocateNothingPlayingPaths) {
+  const auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  workloads::PathOptions po;
+  po.kind = workloads::PathKind::kTame;
+  po.duration_s = 1.0;
+  const workloads::JointPath path(m, po);
+  const int n = path.numSamples();
+  RuntimeOptions o;
+  o.loop_thread.priority = 0;
+  o.ik_thread.priority = 0;
+  o.lock_memory = false;
+  o.watchdog_ns = 50000000;
+  o.path_capacity = n;
+  o.on_rt_thread_start = [](const char*) { t_counting = true; };
+  Runtime runtime(m, SolverSettings(), o, path.sample(0).data());
+  PathPlanning planning(runtime);
+  PathFrame frame;
+  frame.reserve(m, n);
+  frame.n = n;
+  for (int t = 0; t < n; ++t) {
+    const auto poses = workloads::tcpPoses(m, path.sample(t));
+    for (int a = 0; a < m.num_arms; ++a) frame.pose[static_cast<std::size_t>(t) * m.num_arms + a] = poses[a];
+  }
+  g_counted_allocations = 0;
+  runtime.start(nullptr);
+  long commands = 0, rows = 0;
+  CommandFrame c;
+  const auto drain = [&] {
+    while (runtime.popCommand(c)) ++commands, rows += c.path_row >= 0;
+  };
+  const auto playPath = [&](std::int64_t seq) {
+    frame.seq = seq;
+    frame.arrival_ns = monotonicNs();
+    planning.submit(frame);
+    ASSERT_TRUE(planning.planPending());
+  };
+  playPath(1);
+  sleepUntil(monotonicNs() + 500000000);
+  drain();
+  TargetFrame& f = runtime.targetInput().writeSlot();
+  f.seq = 1;
+  f.arrival_ns = monotonicNs();
+  const auto poses = workloads::tcpPoses(m, path.sample(n / 2));
+  f.active[0] = true, f.pose[0] = poses[0];
+  runtime.targetInput().publish();
+  sleepUntil(monotonicNs() + 300000000);
+  drain();
+  playPath(2);
+  // Until the second path has played out (bounded by a count, not a time).
+  for (int k = 0; k < 1000 && runtime.stats().counters.get(Counter::kPathsPlayed) == 0; ++k) {
+    sleepUntil(monotonicNs() + 10000000);
+    drain();
+  }
+  sleepUntil(monotonicNs() + 200000000);  // and the watchdog's stop after it
+  runtime.stop();
+  drain();
+  EXPECT_GT(rows, n);
+  EXPECT_EQ(runtime.stats().counters.get(Counter::kPathsPlanned), 2);
+  EXPECT_EQ(runtime.stats().counters.get(Counter::kPathsPreempted), 1);
+  EXPECT_EQ(runtime.stats().counters.get(Counter::kPathsPlayed), 1);
+  EXPECT_GE(runtime.stats().counters.get(Counter::kWatchdogTrips), 1);
+  EXPECT_EQ(g_counted_allocations.load(), 0);
 }
 
 }  // namespace

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
 #include "hrik_lcm/joint_command_t.hpp"
 #include "hrik_lcm/joint_state_t.hpp"
+#include "hrik_lcm/tcp_path_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
 #include "hrik_rt/wire_messages.h"
 
@@ -70,6 +72,35 @@ hrik_lcm::joint_state_t randomJointState(std::mt19937_64& rng) {
   return s;
 }
 
+// Paths of up to kPathCapacity + 1 targets (above it: walked over, not stored).
+constexpr int kPathCapacity = 6;
+
+hrik_lcm::tcp_path_t randomPath(std::mt19937_64& rng) {
+  hrik_lcm::tcp_path_t t{};
+  t.utime = static_cast<std::int64_t>(rng());
+  t.seq = static_cast<std::int64_t>(rng());
+  t.period_us = static_cast<std::int32_t>(rng());
+  t.num_arms = static_cast<int8_t>(std::uniform_int_distribution<int>(0, TcpPathWire::kArmCapacity + 1)(rng));
+  for (int a = 0; a < t.num_arms; ++a) t.arm_name.push_back(randomName(rng));
+  t.num_targets = std::uniform_int_distribution<int>(0, kPathCapacity + 1)(rng);
+  t.position.resize(t.num_targets);
+  t.orientation.resize(t.num_targets);
+  for (int k = 0; k < t.num_targets; ++k)
+    for (int a = 0; a < t.num_arms; ++a) {
+      t.position[k].push_back({randomDouble(rng), randomDouble(rng), randomDouble(rng)});
+      t.orientation[k].push_back({randomDouble(rng), randomDouble(rng), randomDouble(rng), randomDouble(rng)});
+    }
+  return t;
+}
+
+// A path's wire view with its own arrays (not to be copied: it points into them).
+struct PathWire {
+  PathWire() : position(kPathCapacity * TcpPathWire::kArmCapacity * 3), orientation(kPathCapacity * TcpPathWire::kArmCapacity * 4) {}
+  PathWire(const PathWire&) = delete;
+  TcpPathWire w;
+  std::vector<double> position, orientation;
+};
+
 // The generated message back from what our decoder stored; only possible
 // when every entry fitted the capacity.
 bool reencode(const TcpTargetsWire& w, Bytes* out) {
@@ -100,8 +131,33 @@ bool reencode(const JointStateWire& w, Bytes* out) {
   return true;
 }
 
+bool reencode(const PathWire& p, Bytes* out) {
+  const TcpPathWire& w = p.w;
+  if (w.num_arms > TcpPathWire::kArmCapacity || w.num_targets > kPathCapacity) return false;
+  hrik_lcm::tcp_path_t t{};
+  t.utime = w.utime, t.seq = w.seq, t.period_us = w.period_us, t.num_arms = static_cast<int8_t>(w.num_arms);
+  for (int a = 0; a < w.num_arms; ++a) t.arm_name.emplace_back(w.arm_name[a]);
+  t.num_targets = w.num_targets;
+  t.position.resize(w.num_targets);
+  t.orientation.resize(w.num_targets);
+  for (int k = 0; k < w.num_targets; ++k)
+    for (int a = 0; a < w.num_arms; ++a) {
+      const std::size_t at = static_cast<std::size_t>(k) * TcpPathWire::kArmCapacity + a;
+      t.position[k].emplace_back(&p.position[at * 3], &p.position[at * 3 + 3]);
+      t.orientation[k].emplace_back(&p.orientation[at * 4], &p.orientation[at * 4 + 4]);
+    }
+  *out = encode(t);
+  return true;
+}
+
 WireResult decode(const Bytes& b, TcpTargetsWire* w) { return decodeTcpTargets(b.data(), static_cast<int>(b.size()), w); }
 WireResult decode(const Bytes& b, JointStateWire* w) { return decodeJointState(b.data(), static_cast<int>(b.size()), w); }
+WireResult decode(const Bytes& b, PathWire* p) {
+  p->w.target_capacity = kPathCapacity;
+  p->w.position = p->position.data();
+  p->w.orientation = p->orientation.data();
+  return decodeTcpPath(b.data(), static_cast<int>(b.size()), &p->w);
+}
 
 // The properties, for either message type.
 template <class Wire, class Random>
@@ -150,6 +206,36 @@ TEST(WireMessages, JointStatesDecodeAsEncodedAndNoMutationEscapes) {
 
 // The packets that crashed the daemon: the first string length 0x80000000
 // (INT32_MIN), which the generated decoder's check lets through.
+TEST(WireMessages, PathsDecodeAsEncodedAndNoMutationEscapes) { checkDecoder<PathWire>(randomPath); }
+
+// A path's counts are checked against the bytes that follow before they are
+// walked: more targets than the packet holds is malformed, and no arms
+// (an empty array) decodes at once, however many targets it claims.
+TEST(WireMessages, APathsCountsAreCheckedBeforeTheyAreWalked) {
+  std::mt19937_64 rng(3);
+  hrik_lcm::tcp_path_t t = randomPath(rng);
+  t.num_arms = 0;
+  t.arm_name.clear();
+  t.num_targets = std::numeric_limits<std::int32_t>::max();
+  t.position.assign(0, {});
+  t.orientation.assign(0, {});
+  // lcm-gen's encoder walks the (empty) rows it is given; the count is ours.
+  t.num_targets = 0;
+  Bytes b = encode(t);
+  const std::size_t count_at = b.size() - 4;
+  for (int i = 0; i < 4; ++i) b[count_at + i] = i == 0 ? 0x7f : 0xff;
+  PathWire p;
+  ASSERT_EQ(decode(b, &p), WireResult::kOk);
+  EXPECT_EQ(p.w.num_targets, std::numeric_limits<std::int32_t>::max());
+  // One arm: a count beyond what follows is malformed.
+  t = randomPath(rng);
+  while (t.num_arms == 0 || t.num_targets == 0) t = randomPath(rng);
+  Bytes one = encode(t);
+  const std::size_t targets_at = one.size() - static_cast<std::size_t>(t.num_targets) * t.num_arms * 7 * 8 - 4;
+  one[targets_at] = 0x10;  // 2^28 targets and more
+  EXPECT_EQ(decode(one, &p), WireResult::kMalformed);
+}
+
 TEST(WireMessages, NegativeStringLengthIsMalformed) {
   hrik_lcm::tcp_targets_t t{};
   t.num_arms = 2;

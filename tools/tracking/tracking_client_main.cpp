@@ -11,8 +11,12 @@
 // the path, every arm at the same instant, over the unflagged commands and
 // over every command. Also checks every command's limits.
 //
+// With --ahead the path is sent as one message (tcp_path_t) instead: the
+// daemon plans it, then plays it one target per IK period. Times then count
+// from the first command playing it; the time before (planning) is reported.
+//
 //   hrik_tracking_client [--model FILE] [--kind tame|full-range|singular] [--seed S]
-//       [--duration S] [--lcm-url URL] [--settle S] [--markdown FILE] [--label TEXT]
+//       [--duration S] [--lcm-url URL] [--settle S] [--ahead [--plan-timeout S]] [--markdown FILE] [--label TEXT]
 #include <lcm/lcm-cpp.hpp>
 
 #include <algorithm>
@@ -28,9 +32,11 @@
 #include <vector>
 
 #include "hrik_lcm/joint_command_t.hpp"
+#include "hrik_lcm/tcp_path_t.hpp"
 #include "hrik_lcm/tcp_targets_t.hpp"
 #include "hrik_rt/clock.h"
 #include "hrik_rt/lcm_bridge.h"
+#include "hrik_rt/target_message.h"
 #include "latency_stats.h"
 #include "main_guard.h"
 #include "model_dir.h"
@@ -50,12 +56,15 @@ struct Options {
   PathKind kind = PathKind::kTame;
   std::uint64_t seed = 1;
   double duration = 60, settle = 1.0, window = 0.5;
+  bool ahead = false;
+  double plan_timeout = 600;
   std::string url = rt::kDefaultLcmUrl, markdown, label;
 };
 
 constexpr const char* kUsage =
     "usage: hrik_tracking_client [--model FILE] [--kind tame|full-range|singular] [--seed S]\n"
-    "         [--duration S] [--lcm-url URL] [--settle S] [--markdown FILE] [--label TEXT]\n";
+    "         [--duration S] [--lcm-url URL] [--settle S] [--ahead [--plan-timeout S]] [--markdown FILE]\n"
+    "         [--label TEXT]\n";
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -70,6 +79,8 @@ Options parse(int argc, char** argv) {
   cli.number("--duration", &o.duration, 1.0, 1e6);
   cli.number("--settle", &o.settle, 0.0, 60.0);
   cli.text("--lcm-url", &o.url);
+  cli.flag("--ahead", &o.ahead);
+  cli.number("--plan-timeout", &o.plan_timeout, 1.0, 1e5);
   cli.text("--markdown", &o.markdown);
   cli.text("--label", &o.label);
   cli.parse(argc, argv);
@@ -80,6 +91,7 @@ struct Command {
   std::int64_t utime, tick;
   JointVector<double> q, v;
   std::int64_t target_seq;
+  int path_row;
   int status;
   bool holding, reconfiguring;
 };
@@ -90,7 +102,7 @@ class Recorder {
     hrik_lcm::joint_command_t c;
     const int size = static_cast<int>(rbuf->data_size);
     if (c.decode(rbuf->data, 0, size) != size) return;
-    Command k{c.utime, c.tick, {}, {}, c.target_seq, c.status, c.holding != 0, c.reconfiguring != 0};
+    Command k{c.utime, c.tick, {}, {}, c.target_seq, c.path_row, c.status, c.holding != 0, c.reconfiguring != 0};
     for (int j = 0; j < c.num_joints && j < kMaxJoints; ++j) k.q[j] = c.joint_position[j], k.v[j] = c.joint_velocity[j];
     std::lock_guard<std::mutex> l(self->m_);
     self->commands_.push_back(k);
@@ -102,6 +114,13 @@ class Recorder {
   std::size_t count() {
     std::lock_guard<std::mutex> l(m_);
     return commands_.size();
+  }
+  // The highest path row a command answered (-1: none).
+  int lastRow() {
+    std::lock_guard<std::mutex> l(m_);
+    int row = -1;
+    for (auto it = commands_.rbegin(); it != commands_.rend() && row < 0; ++it) row = it->path_row;
+    return row;
   }
 
  private:
@@ -164,7 +183,30 @@ int run(int argc, char** argv) {
   std::vector<std::int64_t> sent_utime(n);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / po.rate_hz);
   const std::int64_t t0 = rt::monotonicNs() + 20000000;
-  for (int k = 0; k < n; ++k) {
+  double planning_s = -1;  // --ahead: from sending the path to its first row's command
+  if (o.ahead) {
+    std::vector<Pose<double>> poses(static_cast<std::size_t>(n) * m.num_arms);
+    for (int k = 0; k < n; ++k) {
+      const auto at = tcpPoses(m, path.sample(k));
+      for (int a = 0; a < m.num_arms; ++a) poses[static_cast<std::size_t>(k) * m.num_arms + a] = at[a];
+    }
+    hrik_lcm::tcp_path_t whole;
+    const std::int64_t sent = rt::realtimeUs();
+    rt::encodePath(m, poses.data(), n, 1, sent, static_cast<std::int32_t>(period_ns / 1000), whole);
+    sender.publish("HRIK_TCP_PATH", &whole);
+    // Planned and played: wait for the last row, then settle.
+    const std::int64_t give_up = rt::monotonicNs() + static_cast<std::int64_t>(o.plan_timeout * 1e9);
+    while (recorder.lastRow() < n - 1 && rt::monotonicNs() < give_up) rt::sleepUntil(rt::monotonicNs() + 10000000);
+    for (const Command& c : recorder.take())
+      if (c.path_row == 0) {
+        // Row k's goal is commanded from then on, as target k of a stream sent one IK period before.
+        for (int k = 0; k < n; ++k) sent_utime[k] = c.utime - period_ns / 1000 + k * (period_ns / 1000);
+        planning_s = (c.utime - sent) * 1e-6;
+        break;
+      }
+    if (planning_s < 0) std::fprintf(stderr, "hrik_tracking_client: the path was not played within %g s\n", o.plan_timeout);
+  }
+  for (int k = 0; k < n && !o.ahead; ++k) {
     rt::sleepUntil(t0 + k * period_ns);
     const auto poses = tcpPoses(m, path.sample(k));
     for (int a = 0; a < m.num_arms; ++a) {
@@ -188,10 +230,13 @@ int run(int argc, char** argv) {
   std::map<std::int64_t, int> status_of;
   std::int64_t acquired_utime = -1, in_step_utime = -1;
   int flagged_commands = 0;
+  std::size_t considered = 0;
   for (const Command& c : commands) {
+    if (o.ahead && c.path_row < 0) continue;  // before the path: the daemon's start
+    ++considered;
     flagged_commands += c.reconfiguring;
     if (c.target_seq < 1) continue;
-    status_of[c.target_seq] = c.status;
+    status_of[o.ahead ? c.path_row + 1 : c.target_seq] = c.status;
     if (acquired_utime < 0 && c.status == C::STATUS_SOLVED) acquired_utime = c.utime;
     if (acquired_utime >= 0 && in_step_utime < 0 && !c.reconfiguring) in_step_utime = c.utime;
   }
@@ -237,6 +282,7 @@ int run(int argc, char** argv) {
   double worst_speed = 0, worst_limit = 0;
   int over_1mm = 0, over_20mm = 0;
   for (const Command& c : commands) {
+    if (o.ahead && (planning_s < 0 || c.utime < sent_utime[0])) continue;
     for (int j = 0; j < m.num_joints; ++j) {
       const double vmax = m.joints[j].velocity;
       if (std::isfinite(vmax) && vmax > 0) worst_speed = std::max(worst_speed, std::abs(c.v[j]) / vmax);
@@ -270,7 +316,7 @@ int run(int argc, char** argv) {
       "| " + (o.label.empty() ? std::string(m.name.c_str()) : o.label) + " | " + toString(o.kind) + " " +
       std::to_string(o.seed) + " | " + std::to_string(n) + " | " + fmt("%.2f %%", 100.0 * solved / std::max(1, n)) +
       " | " + std::to_string(reconfiguration) + " | " + std::to_string(unreachable) + " | " + seconds(acquired_utime) +
-      " | " + seconds(in_step_utime) + " | " + share(flagged_commands, commands.size()) + " | " +
+      " | " + seconds(in_step_utime) + " | " + share(flagged_commands, considered) + " | " +
       std::to_string(flagged_jumps) + " / " + std::to_string(unflagged_jumps) + " | " + distances(unflagged_mm) +
       " | " + share(over_1mm, unflagged_mm.size()) + " | " + share(over_20mm, unflagged_mm.size()) + " | " +
       distances(all_mm) + " | " + distances(tracking_mm) + " | " + fmt("%.3f", worst_speed) + " | " + fmt("%.1e", worst_limit) + " |\n";
@@ -288,7 +334,9 @@ int run(int argc, char** argv) {
     if (fresh) f << header;
     f << row;
   }
-  std::fprintf(stderr, "hrik_tracking_client: %zu commands, %d targets answered\n", commands.size(), answered);
+  std::fprintf(stderr, "hrik_tracking_client: %zu commands, %d targets answered", commands.size(), answered);
+  if (o.ahead) std::fprintf(stderr, ", the path's first row commanded %.2f s after it was sent", planning_s);
+  std::fprintf(stderr, "\n");
   return 0;
 }
 

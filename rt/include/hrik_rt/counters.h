@@ -34,6 +34,15 @@ enum class Counter : int {
   kWatchdogTrips,        // targets went stale: the last command is held
   kCommandsPublished,
   kCommandsDropped,      // the LCM thread fell behind the loop
+  kPathsReceived,        // packets on the path channel
+  kPathsAccepted,        // passed every check, handed to the planning thread (rejections: the counters above)
+  kPathsUnplayable,      // no target, more than the capacity, another period, or an arm not listed
+  kPathsPlanned,         // planned and handed to the IK task
+  kPathsSuperseded,      // a newer path arrived before this one was played: dropped
+  kPathsPlayed,          // played to its last row
+  kPathsPreempted,       // a streamed target arrived after the path: its playing ended there (or never began)
+  kPathRowsFlagged,      // rows played whose step from the last goal is beyond the bound: moved to, flagged
+  kPathRowsHeld,         // rows played where the plan holds an arm (its target not reached)
   kIkOverruns,           // IK task over its period
   kLoopOverruns,         // loop cycle over its period
   kCount

@@ -40,6 +40,7 @@
 //   hrik/solve/limit_room.h) than the nearest. The task tracks on from there.
 #include "hrik/solve/solver.h"
 #include "hrik_rt/messages.h"
+#include "hrik_rt/path_frames.h"
 
 namespace hrik::rt {
 
@@ -111,6 +112,15 @@ class IkTask {
   // passes, checked between its stages; the warm start always runs.
   void run(const TargetFrame& target, const JointStateFrame* measured, const Deadline& deadline, IkOutput& out);
 
+  // Row `row` of a planned path is the goal, as of now_ns (the answer's
+  // arrival, for the watchdog): followed where its step from the last goal
+  // is within the bound (status solved, or unreachable where the plan holds
+  // an arm), followed flagged within `follow_steps`, else moved to, flagged
+  // (status reconfiguration). The task tracks on from it; the motion before
+  // it is not continued (a streamed target after a path is solved from the
+  // row, as after a hold).
+  void play(const PlannedPath& path, int row, std::int64_t now_ns, IkOutput& out);
+
   // Solves the last solved target again from the last goal (warm start only)
   // and drops the result: run shortly before a cycle's solve, it brings the
   // solver's code and data back into the caches and predictors a 10 ms sleep
@@ -126,6 +136,7 @@ class IkTask {
   void restartFrom(const double* q);
 
   const JointVector<double>& lastSolution() const { return last_; }
+  const SolverSettings& settings() const { return solver_.settings(); }
   // Whether the next solve continues the last goal (else it acquires).
   bool tracking() const { return tracking_; }
   // Whether the last goal is a held reconfiguration's (the hold not over).

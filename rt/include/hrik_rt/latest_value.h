@@ -29,6 +29,12 @@ class LatestValue {
   }
   const T& read() const { return slots_[front_]; }
 
+  // Before either side runs: each slot once (e.g. to size its storage).
+  template <class F>
+  void forEachSlot(F f) {
+    for (T& s : slots_) f(s);
+  }
+
  private:
   static constexpr std::uint8_t kIndex = 3, kFresh = 4;
   static_assert(std::atomic<std::uint8_t>::is_always_lock_free);

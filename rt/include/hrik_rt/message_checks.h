@@ -10,6 +10,7 @@
 
 #include "hrik_rt/counters.h"
 #include "hrik_rt/messages.h"
+#include "hrik_rt/path_frames.h"
 
 namespace hrik::rt {
 
@@ -34,9 +35,36 @@ constexpr std::int64_t kMaxSeqGap = 1000000;
 // The counter that goes with a rejection status.
 Counter counterFor(TargetStatus s);
 
+// Whether a stamped, numbered input continues a sender's order: its seq above
+// the last accepted one's, unless the sender restarted. One rule for the
+// targets and the paths.
+class SeqOrder {
+ public:
+  // A lower seq this much newer than the last accepted input (its utime), or
+  // arriving this long after it (the daemon's monotonic clock): a restarted sender.
+  explicit SeqOrder(std::int64_t restart_us) : restart_us_(restart_us) {}
+  // In order, or the sender restarted (*restarted, when given).
+  bool admits(std::int64_t seq, std::int64_t utime_us, std::int64_t arrival_ns, bool* restarted = nullptr) const;
+  void accept(std::int64_t seq, std::int64_t utime_us, std::int64_t arrival_ns);
+  bool any() const { return any_; }
+  std::int64_t lastSeq() const { return last_seq_; }
+
+ private:
+  std::int64_t restart_us_;
+  bool any_ = false;
+  std::int64_t last_seq_ = 0, last_utime_us_ = 0, last_arrival_ns_ = 0;
+};
+
+// One arm's pose from the wire: finite numbers (else kInvalidNumber), a
+// quaternion (w, x, y, z) within the tolerance of unit length (else
+// kInvalidQuaternion), normalised.
+bool poseFromWire(const double* position, const double* orientation, double quaternion_tolerance, Pose<double>* out,
+                  TargetStatus* reason);
+
 class TargetGate {
  public:
-  TargetGate(const Model& model, const TargetChecks& checks) : model_(model), checks_(checks) {}
+  TargetGate(const Model& model, const TargetChecks& checks)
+      : model_(model), checks_(checks), order_(checks.stream_restart_us) {}
 
   // True when the packet is a target to solve (filled into *out); otherwise
   // *reason says why not.
@@ -49,8 +77,33 @@ class TargetGate {
  private:
   const Model& model_;
   TargetChecks checks_;
-  bool any_ = false;
-  std::int64_t last_seq_ = 0, last_utime_us_ = 0, last_arrival_ns_ = 0, last_seq_gap_ = 0;
+  SeqOrder order_;
+  std::int64_t last_seq_gap_ = 0;
+};
+
+// The paths' gate (tcp_path_t): as the targets' (decoded, every pose checked,
+// stale, out of order), and a path the daemon cannot play is
+// kUnplayablePath: no target, more than `capacity`, a period other than
+// period_us, or not every arm of the model listed (an arm unknown or listed
+// twice is kUnknownArm). Its decoding buffers are made here, once.
+class PathGate {
+ public:
+  PathGate(const Model& model, const TargetChecks& checks, int capacity, std::int64_t period_us);
+
+  // True when the packet is a path to plan (filled into *out, whose capacity
+  // must be at least this gate's); otherwise *reason says why not (and *out's
+  // poses may have been written).
+  bool admit(const void* data, int size, std::int64_t now_realtime_us, std::int64_t arrival_ns, PathFrame* out,
+             TargetStatus* reason);
+  int capacity() const { return capacity_; }
+
+ private:
+  const Model& model_;
+  TargetChecks checks_;
+  int capacity_;
+  std::int64_t period_us_;
+  SeqOrder order_;
+  std::vector<double> position_, orientation_;  // capacity x TcpPathWire::kArmCapacity poses
 };
 
 enum class JointStateVerdict : std::int8_t {

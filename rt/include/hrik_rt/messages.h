@@ -24,6 +24,7 @@ enum class TargetStatus : std::int8_t {
   kMalformed = 8,
   kForeign = 9,
   kReconfiguration = 10,
+  kUnplayablePath = 11,
 };
 const char* toString(TargetStatus s);
 // What the robot program is told of a solve's outcome: the one place the
@@ -73,6 +74,7 @@ struct IkOutput {
   int iterations = 0, restarts = 0;
   double solve_time_us = 0;
   double position_error = 0, rotation_error = 0;
+  int path_row = -1;            // playing a path (seq its seq): the row played; -1: a streamed target's answer
 };
 
 // One command of the loop (loop -> LCM thread).
@@ -81,6 +83,7 @@ struct CommandFrame {
   std::int64_t utime_us = 0;
   JointVector<double> q{}, v{};
   std::int64_t target_seq = -1, target_utime_us = 0;
+  int path_row = -1;
   TargetStatus status = TargetStatus::kNoTarget;
   bool holding = false;
   bool reconfiguring = false;   // moving off the path to an acquired or reconfigured goal

@@ -17,6 +17,7 @@
 #include "hrik_rt/ik_task.h"
 #include "hrik_rt/joint_interpolator.h"
 #include "hrik_rt/latest_value.h"
+#include "hrik_rt/path_frames.h"
 #include "hrik_rt/realtime_setup.h"
 #include "hrik_rt/rt_stats.h"
 #include "hrik_rt/spsc_ring.h"
@@ -41,6 +42,9 @@ struct RuntimeOptions {
   // held or moved to (1: none is; at most kMaxFollowSteps).
   double follow_steps = kDefaultFollowSteps;
   HoldEnd hold_end = HoldEnd::kRoomiest;  // where a hold that is over moves to (ik_task.h)
+  // Targets of a path known ahead the runtime can play (path_planning.h
+  // plans them), at most kMaxPathTargets; 0: no paths.
+  int path_capacity = 0;
   ThreadSetup loop_thread{80, -1, 200000};
   ThreadSetup ik_thread{70, -1, 200000};
   bool lock_memory = true;
@@ -88,6 +92,13 @@ class Runtime {
   // The LCM bridge's side (one writer each).
   LatestValue<TargetFrame>& targetInput() { return targets_; }
   LatestValue<JointStateFrame>& jointStateInput() { return joint_states_; }
+  // The planning thread's side (path_planning.h): plans in, sized for
+  // pathCapacity() (null when 0); and where the IK task's goal stands (its
+  // one reader).
+  LatestValue<PlannedPath>* plannedPaths() { return plans_.get(); }
+  int pathCapacity() const { return path_capacity_; }
+  JointVector<double> goalForPlanning();
+  const SolverSettings& solverSettings() const { return ik_.settings(); }
   bool popCommand(CommandFrame& c) { return commands_.pop(c); }
 
   RtStats& stats() { return stats_; }
@@ -102,12 +113,14 @@ class Runtime {
   bool realtimeScheduling() const { return fifo_loop_.load() && fifo_ik_.load(); }
   bool memoryLocked() const { return memory_locked_; }
   std::int64_t loopPeriodNs() const { return loop_period_ns_; }
+  std::int64_t ikPeriodNs() const { return ik_period_ns_; }
 
  private:
   void loopThread();
   void ikThread();
   void loopCycle(std::int64_t tick, std::int64_t now_ns);
   void ikCycle(std::int64_t woke_ns, const Deadline& deadline);
+  void publishGoal();  // the IK task's goal, for the planning thread
   // The loop takes an IK result's goal (GoalChange).
   void takeGoal(const IkOutput& out);
   // A flagged move to goal: point to point, or chasing it where it continues
@@ -130,6 +143,14 @@ class Runtime {
   LatestValue<IkOutput> ik_output_;
   LatestValue<JointVector<double>> rest_after_stop_;  // loop -> IK task
   CommandRing commands_;
+  int path_capacity_ = 0;
+  std::unique_ptr<LatestValue<PlannedPath>> plans_;   // planning thread -> IK task
+  LatestValue<JointVector<double>> goals_;             // IK task -> planning thread
+
+  // Playing a path (IK task only).
+  bool playing_ = false;
+  int play_row_ = 0;
+  std::int64_t newest_target_arrival_ns_ = 0;  // of the streamed targets the IK task took
 
   // Loop state (loop thread only).
   IkOutput answered_{};               // the IK output the commands answer

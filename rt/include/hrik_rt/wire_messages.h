@@ -43,7 +43,28 @@ struct JointStateWire {
   std::array<double, kCapacity> position{}, velocity{};
 };
 
+// A path (tcp_path_t). Its targets are stored in the caller's arrays, for
+// targets below target_capacity and arms below kArmCapacity, target t of arm
+// a at position[(t * kArmCapacity + a) * 3] and orientation[(t *
+// kArmCapacity + a) * 4]; the rest is walked over. The arrays' counts are
+// checked against the bytes left before they are walked, so an empty
+// dimension cannot make a loop of 2^31 turns.
+struct TcpPathWire {
+  static constexpr int kArmCapacity = kMaxArms;
+  std::int64_t utime = 0, seq = 0;
+  int period_us = 0;
+  int num_arms = 0;     // as sent
+  std::array<std::string_view, kArmCapacity> arm_name{};
+  int num_targets = 0;  // as sent
+  int target_capacity = 0;
+  double* position = nullptr;     // target_capacity * kArmCapacity * 3, the caller's
+  double* orientation = nullptr;  // target_capacity * kArmCapacity * 4
+};
+
 WireResult decodeTcpTargets(const void* data, int size, TcpTargetsWire* out);
 WireResult decodeJointState(const void* data, int size, JointStateWire* out);
+// out's arrays and target_capacity are the caller's; the rest is written
+// only when the result is kOk (the arrays may be written either way).
+WireResult decodeTcpPath(const void* data, int size, TcpPathWire* out);
 
 }  // namespace hrik::rt

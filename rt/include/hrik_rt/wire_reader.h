@@ -18,6 +18,9 @@ class WireReader {
       : p_(static_cast<const unsigned char*>(data)), left_(data == nullptr || size < 0 ? -1 : size) {}
 
   bool ok() const { return left_ >= 0; }
+  // At least `bytes` left to read (a count from the packet checked before a
+  // loop over it; false for a negative one, and once a read failed).
+  bool holds(std::int64_t bytes) const { return bytes >= 0 && left_ >= bytes; }
   // All bytes consumed and no read failed: a whole message, nothing trailing.
   bool done() const { return left_ == 0; }
 

@@ -1,0 +1,88 @@
+#include "hrik_rt/path_planning.h"
+
+#include <algorithm>
+#include <chrono>
+#include <utility>
+
+#include "hrik/model/validity.h"
+
+namespace hrik::rt {
+
+bool PathFrame::assign(const Model& m, const PathFrame& from) {
+  if (from.n > capacity(m) || from.n > from.capacity(m)) return false;
+  seq = from.seq, utime_us = from.utime_us, arrival_ns = from.arrival_ns, n = from.n;
+  std::copy_n(from.pose.begin(), static_cast<std::size_t>(n) * m.num_arms, pose.begin());
+  return true;
+}
+
+PathPlanning::PathPlanning(Runtime& runtime, const WholeBodyPathPlanOptions& options)
+    : runtime_(runtime),
+      model_(runtime.model()),
+      planner_(runtime.model(), runtime.solverSettings(), std::max(1, runtime.pathCapacity()), options) {
+  incoming_.reserve(model_, planner_.maxTargets());
+  working_.reserve(model_, planner_.maxTargets());
+}
+
+void PathPlanning::submit(const PathFrame& path) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!incoming_.assign(model_, path)) return;  // the gate lets no longer path through
+    pending_ = true;
+  }
+  wake_.notify_one();
+}
+
+bool PathPlanning::planPending() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!pending_) return false;
+    std::swap(incoming_, working_);  // swaps the buffers, copies nothing
+    pending_ = false;
+    busy_ = true;
+  }
+  LatestValue<PlannedPath>* plans = runtime_.plannedPaths();
+  const Model& m = model_;
+  PlannedPath& out = plans->writeSlot();
+  const JointVector<double> start = runtime_.goalForPlanning();
+  last_result_ = planner_.plan(start.data(), true, working_.pose.data(), working_.n, out.q.data());
+  out.seq = working_.seq;
+  out.utime_us = working_.utime_us;
+  out.arrival_ns = working_.arrival_ns;
+  out.n = working_.n;
+  out.flagged = last_result_.flagged;
+  LinkFrames<double> frames;
+  const ValidityTolerances tolerances;  // the solvers' defaults: a reached row is exact to 1e-9
+  for (int t = 0; t < out.n; ++t) {
+    const Pose<double>* targets[kMaxArms] = {};
+    for (int a = 0; a < m.num_arms; ++a) targets[a] = &working_.pose[static_cast<std::size_t>(t) * m.num_arms + a];
+    const ValidityReport r = checkValidity(m, out.rowJoints(m, t), targets, tolerances, frames);
+    out.row[t] = PlannedRow{r.valid, r.position_error, r.rotation_error};
+  }
+  bool superseded;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    superseded = pending_;
+  }
+  Counters& c = runtime_.stats().counters;
+  if (superseded) {
+    c.bump(Counter::kPathsSuperseded);
+  } else {
+    plans->publish();
+    c.bump(Counter::kPathsPlanned);
+  }
+  busy_ = false;
+  return true;
+}
+
+void PathPlanning::run(const std::atomic<bool>& stop) {
+  while (!stop.load()) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(50), [&] { return pending_; });
+    }
+    if (stop.load()) break;
+    planPending();
+  }
+}
+
+}  // namespace hrik::rt

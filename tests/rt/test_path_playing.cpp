@@ -1,0 +1,213 @@
+// Paths known ahead through the runtime on the test's clock: PathPlanning
+// plans a path submitted to it, the IK task plays the plan one row per IK
+// period. Every row is answered in order, on the path, and then the command
+// stops under control; a streamed target after the path takes over; a plan
+// the stream has overtaken is not played; from elsewhere, the first row is
+// a flagged move. Every command is checked against every limit.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "driven_runtime.h"
+#include "hrik_rt/demo_targets.h"
+#include "hrik_rt/path_planning.h"
+
+namespace hrik::rt {
+namespace {
+
+using namespace test_driven;
+
+constexpr std::int64_t kPathSeq = 1000;  // above every streamed seq of these tests
+
+RuntimeOptions pathOptions(int capacity) {
+  RuntimeOptions o = fakeClockOptions();
+  o.path_capacity = capacity;
+  return o;
+}
+
+workloads::JointPath tamePath(const Model& m, double seconds, std::uint64_t seed) {
+  workloads::PathOptions po;
+  po.kind = workloads::PathKind::kTame;
+  po.duration_s = seconds;
+  po.seed = seed;
+  return workloads::JointPath(m, po);
+}
+
+// The path's targets as the LCM thread hands them on, arriving at arrival_ns.
+PathFrame frameOf(const Model& m, const workloads::JointPath& path, std::int64_t seq, std::int64_t arrival_ns) {
+  PathFrame f;
+  f.reserve(m, path.numSamples());
+  f.seq = seq;
+  f.arrival_ns = arrival_ns;
+  f.n = path.numSamples();
+  for (int t = 0; t < f.n; ++t) {
+    const auto poses = posesAt(m, path.sample(t));
+    for (int a = 0; a < m.num_arms; ++a) f.pose[static_cast<std::size_t>(t) * m.num_arms + a] = poses[a];
+  }
+  return f;
+}
+
+std::int64_t counter(const Runtime& r, Counter c) { return r.stats().counters.get(c); }
+
+// The rows the commands answered, in the order they first did.
+std::vector<int> rowsAnswered(const std::vector<CommandFrame>& commands) {
+  std::vector<int> rows;
+  for (const CommandFrame& c : commands)
+    if (c.path_row >= 0 && (rows.empty() || rows.back() != c.path_row)) rows.push_back(c.path_row);
+  return rows;
+}
+
+// From the path's own first configuration: every row answered once, in
+// order, solved and unflagged; the commanded TCPs stay on the path (lag
+// excluded); after the last row the watchdog brakes the command to rest.
+void playsEveryRowOnThePath(const char* model_name, double seconds, double on_path_m) {
+  const auto model = test::loadShipped(model_name);
+  const Model& m = *model;
+  const workloads::JointPath path = tamePath(m, seconds, 1);
+  const int n = path.numSamples();
+  Driven d(m, path.sample(0), pathOptions(n));
+  PathPlanning planning(d.runtime);
+  while (d.tick % 10 != 5) d.step();
+  planning.submit(frameOf(m, path, kPathSeq, d.now()));
+  ASSERT_TRUE(planning.planPending());
+  EXPECT_FALSE(planning.planPending()) << "one path, planned once";
+  EXPECT_EQ(planning.lastResult().flagged, 0);
+  EXPECT_EQ(planning.lastResult().held, 0);
+  const std::int64_t first_tick = d.tick + 5;  // the first IK cycle after the plan plays row 0
+  for (int i = 0; i < 10 * n + 500; ++i) d.step();
+
+  std::vector<int> expected(n);
+  for (int t = 0; t < n; ++t) expected[t] = t;
+  EXPECT_EQ(rowsAnswered(d.commands), expected);
+  double worst = 0;
+  int worst_row = -1;
+  for (const CommandFrame& c : d.commands) {
+    if (c.path_row < 0) continue;
+    ASSERT_EQ(c.target_seq, kPathSeq);
+    ASSERT_EQ(c.status, TargetStatus::kSolved) << "row " << c.path_row;
+    ASSERT_FALSE(c.reconfiguring) << "row " << c.path_row;
+    // While the command catches up with the path's speed from rest, and
+    // once it must stop from that speed after the last row, it leaves the
+    // path: measured from row 50 (0.5 s) to the row before the last.
+    if (c.path_row < 50 || c.path_row >= n - 1) continue;
+    const double e = distanceFromPath(m, path, c.q, (c.tick - first_tick) * 1e-3, 0.5);
+    if (e > worst) worst = e, worst_row = c.path_row;
+  }
+  std::printf("%s: %d rows, commanded TCPs within %.3f mm of the path (the worst at row %d)\n", model_name, n,
+              worst * 1e3, worst_row);
+  EXPECT_LT(worst, on_path_m);
+  const CommandFrame& last = d.commands.back();
+  EXPECT_TRUE(last.holding) << "the targets stopped with the path";
+  for (int j = 0; j < m.num_joints; ++j) EXPECT_EQ(last.v[j], 0.0) << "joint " << j;
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlanned), 1);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 1);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathRowsFlagged), 0);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathRowsHeld), 0);
+  EXPECT_EQ(counter(d.runtime, Counter::kWatchdogTrips), 1);
+}
+
+TEST(PathPlaying, OneArmPlaysEveryRowInOrderOnThePathThenStops) { playsEveryRowOnThePath("lwr", 4.0, 1e-3); }
+
+TEST(PathPlaying, TheWholeBodyPlaysEveryRowInOrderOnThePathThenStops) {
+  playsEveryRowOnThePath("justin", 2.0, 1e-3);
+}
+
+TEST(PathPlaying, AStreamedTargetAfterThePathTakesOver) {
+  const auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  const workloads::JointPath path = tamePath(m, 2.0, 2);
+  Driven d(m, path.sample(0), pathOptions(path.numSamples()));
+  PathPlanning planning(d.runtime);
+  while (d.tick % 10 != 5) d.step();
+  planning.submit(frameOf(m, path, kPathSeq, d.now()));
+  ASSERT_TRUE(planning.planPending());
+  for (int i = 0; i < 500; ++i) d.step();  // 50 rows
+  const std::size_t before = d.commands.size();
+  d.stream(posesAt(m, path.sample(52)), 300);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsPreempted), 1);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 0);
+  // From the first answer to the stream on, no row is played.
+  std::size_t i = before;
+  while (i < d.commands.size() && d.commands[i].path_row >= 0) ++i;
+  ASSERT_LT(i, d.commands.size()) << "the stream was never answered";
+  EXPECT_LE(i - before, 20u) << "rows played on after the streamed target";
+  for (; i < d.commands.size(); ++i) {
+    ASSERT_EQ(d.commands[i].path_row, -1);
+    ASSERT_GT(d.commands[i].target_seq, 0);
+    ASSERT_NE(d.commands[i].target_seq, kPathSeq);
+  }
+  EXPECT_EQ(d.commands.back().status, TargetStatus::kSolved) << toString(d.commands.back().status);
+  EXPECT_LT(d.tcpError(d.commands.back(), posesAt(m, path.sample(52))), 1e-6);
+}
+
+TEST(PathPlaying, APlanOfAPathOlderThanTheNewestStreamedTargetIsNotPlayed) {
+  const auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  const workloads::JointPath path = tamePath(m, 1.0, 3);
+  Driven d(m, path.sample(0), pathOptions(path.numSamples()));
+  PathPlanning planning(d.runtime);
+  planning.submit(frameOf(m, path, kPathSeq, d.now()));
+  d.stream(posesAt(m, path.sample(0)), 100);  // while the path is planned
+  ASSERT_TRUE(planning.planPending());
+  d.stream(posesAt(m, path.sample(0)), 300);
+  for (const CommandFrame& c : d.commands) ASSERT_EQ(c.path_row, -1) << "tick " << c.tick;
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlanned), 1);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsPreempted), 1);
+}
+
+TEST(PathPlaying, ANewerPathSubmittedBeforePlanningReplacesTheOlder) {
+  const auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  const workloads::JointPath older = tamePath(m, 1.0, 4), newer = tamePath(m, 0.5, 5);
+  Driven d(m, older.sample(0), pathOptions(older.numSamples()));
+  PathPlanning planning(d.runtime);
+  planning.submit(frameOf(m, older, kPathSeq, d.now()));
+  planning.submit(frameOf(m, newer, kPathSeq + 1, d.now()));
+  ASSERT_TRUE(planning.planPending());
+  EXPECT_FALSE(planning.planPending());
+  for (int i = 0; i < 10 * newer.numSamples() + 100; ++i) d.step();
+  const std::vector<int> rows = rowsAnswered(d.commands);
+  ASSERT_EQ(static_cast<int>(rows.size()), newer.numSamples());
+  for (const CommandFrame& c : d.commands)
+    if (c.path_row >= 0) ASSERT_EQ(c.target_seq, kPathSeq + 1);
+}
+
+// From the start configuration of the daemon, not the path's: the plan
+// begins with a step beyond the bound, moved to flagged (its status
+// reconfiguration); the rows after it are followed once the command has
+// caught up, unflagged, to the path's end.
+TEST(PathPlaying, FromElsewhereTheFirstRowIsAFlaggedMoveThenTheRowsAreFollowed) {
+  const auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  const workloads::JointPath path = tamePath(m, 4.0, 6);
+  const TrayDemo demo(m);
+  Driven d(m, demo.home(), pathOptions(path.numSamples()));
+  PathPlanning planning(d.runtime);
+  while (d.tick % 10 != 5) d.step();
+  planning.submit(frameOf(m, path, kPathSeq, d.now()));
+  ASSERT_TRUE(planning.planPending());
+  EXPECT_GE(planning.lastResult().flagged, 1);
+  for (int i = 0; i < 10 * path.numSamples() + 100; ++i) d.step();
+  const CommandFrame* first = nullptr;
+  for (const CommandFrame& c : d.commands)
+    if (c.path_row == 0) {
+      first = &c;
+      break;
+    }
+  ASSERT_NE(first, nullptr);
+  EXPECT_EQ(first->status, TargetStatus::kReconfiguration);
+  EXPECT_TRUE(first->reconfiguring);
+  EXPECT_GE(counter(d.runtime, Counter::kPathRowsFlagged), 1);
+  // In step again before the end, and from there on.
+  const CommandFrame* last_row = nullptr;
+  for (const CommandFrame& c : d.commands)
+    if (c.path_row == path.numSamples() - 1 && !c.holding) last_row = &c;
+  ASSERT_NE(last_row, nullptr);
+  EXPECT_FALSE(last_row->reconfiguring) << "still moving to the path at its end";
+  EXPECT_EQ(last_row->status, TargetStatus::kSolved);
+}
+
+}  // namespace
+}  // namespace hrik::rt
