@@ -116,8 +116,8 @@ std::string usage() {
          "  --receive-buffer-kb KB  kernel receive buffer of the LCM socket (default 16384: a burst of\n"
          "                        10,000 targets; 0: the system's default)\n"
          "  --path-seconds S      longest path known ahead (tcp_path_t) the daemon plans and plays, in\n"
-         "                        seconds at the IK rate (default 20, at most 60; the planner's storage is\n"
-         "                        about 90 KB a target; 0: the path channel is not read)\n"
+         "                        seconds at the IK rate (default 20: 2001 targets; at most 60 at 100 Hz;\n"
+         "                        the planner's storage is about 90 KB a target; 0: the path channel is not read)\n"
          "  --no-mlock            do not lock memory\n"
          "  --config FILE         solver configuration (docs/solver_config.md; default: built-in defaults)\n"
          "  --targets-channel, --path-channel, --joint-state-channel, --command-channel, --stats-channel NAME\n"
@@ -212,7 +212,9 @@ void parse(int argc, char** argv, Options& o) {
     p.fail("--watchdog-ms " + std::to_string(o.runtime.watchdog_ns / 1000000) +
            ": must be more than an answer's longest delay, the IK period plus the IK deadline plus a loop period (" +
            std::to_string(answer_delay_ns / 1000000) + " ms)");
-  o.runtime.path_capacity = static_cast<int>(std::floor(o.path_seconds * 1e9 / ik_period_ns + 1e-9));
+  // S seconds of path: a target at each end, one every IK period between.
+  o.runtime.path_capacity =
+      o.path_seconds > 0 ? static_cast<int>(std::floor(o.path_seconds * 1e9 / ik_period_ns + 1e-9)) + 1 : 0;
   if (o.runtime.path_capacity > kMaxPathTargets)
     p.fail("--path-seconds: at most " + std::to_string(kMaxPathTargets) + " targets at the IK rate (" +
            std::to_string(kMaxPathTargets * ik_period_ns / 1000000000LL) + " s at this one)");
@@ -317,7 +319,7 @@ int run(int argc, char** argv) {
   std::printf("\n");
   if (paths)
     std::printf("hrikd: paths on %s, up to %d targets (%g s)\n", o.channels.path.c_str(), paths->capacity(),
-                paths->capacity() * runtime.ikPeriodNs() * 1e-9);
+                (paths->capacity() - 1) * runtime.ikPeriodNs() * 1e-9);
   std::vector<std::string> report;
   runtime.start(&report);
   for (const std::string& line : report) std::printf("hrikd: %s\n", line.c_str());
@@ -373,7 +375,6 @@ int run(int argc, char** argv) {
   hrik_lcm::rt_stats_t s;
   fillStats(runtime, monotonicNs() - start, s);
   std::printf("\n%s", latencyTable(s).c_str());
-  const int code = g_thread_failed.load() ? 2 : 0;
   if (planning_thread.joinable()) {
     // A plan in progress cannot be interrupted (it may take a minute): the
     // process ends without waiting for it, its path abandoned.
@@ -382,13 +383,13 @@ int run(int argc, char** argv) {
         std::printf("hrikd: a path being planned was abandoned\n");
         std::fflush(stdout);
         std::fflush(stderr);
-        std::_Exit(code);
+        std::_Exit(g_thread_failed.load() ? 2 : 0);
       }
       sleepUntil(monotonicNs() + 1000000);
     }
     planning_thread.join();
   }
-  return code;
+  return g_thread_failed.load() ? 2 : 0;
 }
 
 int main(int argc, char** argv) { return hrik::tools::guardedMain("hrikd", argc, argv, run); }

@@ -48,7 +48,9 @@ LcmBridge::LcmBridge(Runtime& runtime, const std::string& url, const Channels& c
   if (paths_ != nullptr) {
     path_gate_ = std::make_unique<PathGate>(runtime.model(), checks, paths_->capacity(), runtime.ikPeriodNs() / 1000);
     path_frame_.reserve(runtime.model(), paths_->capacity());
-    lcm_.subscribeFunction(channels_.path, &LcmBridge::onPath, this);
+    // Paths come one at a time: a queue of a few (LCM's own drop beyond it
+    // is not counted) keeps a burst of large ones from piling up in memory.
+    lcm_.subscribeFunction(channels_.path, &LcmBridge::onPath, this)->setQueueCapacity(kPathBurst);
   }
   // LCM drops a message silently when its subscription's queue is full (30
   // by default): room for a whole burst, so that only the kernel drops, and

@@ -159,7 +159,10 @@ bool PathGate::admit(const void* data, int size, std::int64_t now_realtime_us, s
         return false;
     }
   if (isStale(m.utime, now_realtime_us, checks_.max_age_us)) return reject(TargetStatus::kStale);
-  if (!order_.admits(m.seq, m.utime, arrival_ns)) return reject(TargetStatus::kOutOfOrder);
+  // Paths come seconds apart, so nearly every one looks like a restarted
+  // sender's; the same seq again is a path sent twice all the same.
+  if (!order_.admits(m.seq, m.utime, arrival_ns) || (order_.any() && m.seq == order_.lastSeq()))
+    return reject(TargetStatus::kOutOfOrder);
   order_.accept(m.seq, m.utime, arrival_ns);
   out->seq = m.seq;
   out->utime_us = m.utime;

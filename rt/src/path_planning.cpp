@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <utility>
 
 #include "hrik/model/validity.h"
@@ -24,11 +25,14 @@ PathPlanning::PathPlanning(Runtime& runtime, const WholeBodyPathPlanOptions& opt
 }
 
 void PathPlanning::submit(const PathFrame& path) {
+  bool replaced;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (!incoming_.assign(model_, path)) return;  // the gate lets no longer path through
+    replaced = pending_;
     pending_ = true;
   }
+  if (replaced) runtime_.stats().counters.bump(Counter::kPathsSuperseded);
   wake_.notify_one();
 }
 
@@ -41,6 +45,7 @@ bool PathPlanning::planPending() {
     busy_ = true;
   }
   LatestValue<PlannedPath>* plans = runtime_.plannedPaths();
+  if (plans == nullptr) return busy_ = false, false;  // a runtime without paths: nothing to hand the plan to
   const Model& m = model_;
   PlannedPath& out = plans->writeSlot();
   const JointVector<double> start = runtime_.goalForPlanning();
@@ -58,13 +63,19 @@ bool PathPlanning::planPending() {
     const ValidityReport r = checkValidity(m, out.rowJoints(m, t), targets, tolerances, frames);
     out.row[t] = PlannedRow{r.valid, r.position_error, r.rotation_error};
   }
+  // The planner's contract says every row is within the limits; a row that
+  // is not even finite would be a bug, and no command of it is ever made.
+  bool finite = true;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(out.n) * m.num_joints; ++k) finite = finite && std::isfinite(out.q[k]);
   bool superseded;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     superseded = pending_;
   }
   Counters& c = runtime_.stats().counters;
-  if (superseded) {
+  if (!finite) {
+    c.bump(Counter::kPathsUnplayable);
+  } else if (superseded) {
     c.bump(Counter::kPathsSuperseded);
   } else {
     plans->publish();

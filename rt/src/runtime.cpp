@@ -135,7 +135,10 @@ void Runtime::ikThread() {
 void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
   // The command came to rest after a watchdog stop: solve on from there,
   // not from a goal it never reached.
-  if (rest_after_stop_.update()) ik_.restartFrom(rest_after_stop_.read().data());
+  if (rest_after_stop_.update()) {
+    ik_.restartFrom(rest_after_stop_.read().data());
+    publishGoal();  // a path is planned from where the command came to rest
+  }
   // The watchdog stopped the command (maybe not at rest yet): acquire anew.
   const std::int64_t stops = watchdog_stops_.load(std::memory_order_acquire);
   if (stops != stops_seen_) {
@@ -145,6 +148,7 @@ void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
   const bool fresh = targets_.update();
   if (fresh) newest_target_arrival_ns_ = targets_.read().arrival_ns;
   if (plans_ && plans_->update()) {
+    if (playing_) stats_.counters.bump(Counter::kPathsSuperseded);  // the one playing: replaced
     // A plan of a path sent before the newest streamed target is not played:
     // the stream has moved the robot on.
     playing_ = plans_->read().arrival_ns > newest_target_arrival_ns_;

@@ -239,7 +239,10 @@ class Soak {
     const std::string at = "generation " + std::to_string(s.generation) + " stats: ";
     const std::int64_t rejected = c["invalid_number"] + c["invalid_quaternion"] + c["unknown_arm"] + c["stale"] +
                                   c["out_of_order"] + c["malformed"] + c["foreign"];
-    if (c["targets_received"] != c["targets_accepted"] + rejected) violation(at + "targets received != accepted + rejected");
+    // The rejection counters count the targets' and the paths' alike.
+    if (c["targets_received"] + c["paths_received"] !=
+        c["targets_accepted"] + c["paths_accepted"] + rejected + c["paths_unplayable"])
+      violation(at + "targets and paths received != accepted + rejected");
     if (c["joint_states_received"] !=
         c["joint_states_accepted"] + c["joint_states_rejected"] + c["joint_states_out_of_limits"] +
             c["joint_states_stale"])

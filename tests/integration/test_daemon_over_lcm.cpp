@@ -759,11 +759,11 @@ TEST_F(DaemonOverLcm, APathKnownAheadIsPlayedRowByRowAndBadPathsAreCounted) {
          m.period_us = 1000;
          return Packets{bytes(m)};
        }},
-      {"paths_unplayable",  // 1 s at 100 Hz is the capacity
+      {"paths_unplayable",  // 1 s at 100 Hz (101 targets) is the capacity
        [&] {
-         std::vector<Pose<double>> longer(101 * static_cast<std::size_t>(na), poses[0]);
+         std::vector<Pose<double>> longer(102 * static_cast<std::size_t>(na), poses[0]);
          hrik_lcm::tcp_path_t m;
-         rt::encodePath(*model, longer.data(), 101, ++path_seq, realtimeUs(), 10000, m);
+         rt::encodePath(*model, longer.data(), 102, ++path_seq, realtimeUs(), 10000, m);
          return Packets{bytes(m)};
        }},
       {"stale",

@@ -153,9 +153,9 @@ hrik_lcm::tcp_path_t goodPath(const Model& m, std::int64_t seq, int n, bool reve
 class PathGateTest : public Gate {
  protected:
   static constexpr int kCapacity = 50;
-  TargetStatus check(PathGate& g, const std::vector<unsigned char>& b) {
+  TargetStatus check(PathGate& g, const std::vector<unsigned char>& b, std::int64_t arrival_ns = 42) {
     TargetStatus s = TargetStatus::kNoTarget;
-    return g.admit(b.data(), static_cast<int>(b.size()), kNow, 42, &frame, &s) ? TargetStatus::kSolved : s;
+    return g.admit(b.data(), static_cast<int>(b.size()), kNow, arrival_ns, &frame, &s) ? TargetStatus::kSolved : s;
   }
   PathFrame frame;
   void SetUp() override {
@@ -212,6 +212,23 @@ TEST_F(PathGateTest, EachBadPathHasItsStatus) {
   t.utime = kNow - 500000;
   EXPECT_EQ(check(g, encode(t)), TargetStatus::kStale);
   EXPECT_EQ(check(g, encode(goodPath(*model, 11, 5))), TargetStatus::kOutOfOrder);
+  // The same seq again, however much later it comes (paths come seconds apart).
+  EXPECT_EQ(check(g, encode(goodPath(*model, 11, 5)), 42 + 5000000000LL), TargetStatus::kOutOfOrder);
+  // More arms than the model has, or than any model may.
+  t = goodPath(*model, 12, 5);
+  t.num_arms = 3;
+  t.arm_name.push_back("third");
+  for (auto& row : t.position) row.push_back({0.0, 0.0, 0.0});
+  for (auto& row : t.orientation) row.push_back({1.0, 0.0, 0.0, 0.0});
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kUnknownArm);
+  t.num_arms = 7;
+  for (int k = 3; k < 7; ++k) {
+    t.arm_name.push_back("arm" + std::to_string(k));
+    for (auto& row : t.position) row.push_back({0.0, 0.0, 0.0});
+    for (auto& row : t.orientation) row.push_back({1.0, 0.0, 0.0, 0.0});
+  }
+  t.arm_name.resize(7);
+  EXPECT_EQ(check(g, encode(t)), TargetStatus::kUnknownArm);
   std::vector<unsigned char> b = encode(goodPath(*model, 12, 5));
   b.resize(b.size() - 5);
   EXPECT_EQ(check(g, b), TargetStatus::kMalformed);

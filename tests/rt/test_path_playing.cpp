@@ -167,11 +167,94 @@ TEST(PathPlaying, ANewerPathSubmittedBeforePlanningReplacesTheOlder) {
   planning.submit(frameOf(m, newer, kPathSeq + 1, d.now()));
   ASSERT_TRUE(planning.planPending());
   EXPECT_FALSE(planning.planPending());
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsSuperseded), 1);
   for (int i = 0; i < 10 * newer.numSamples() + 100; ++i) d.step();
   const std::vector<int> rows = rowsAnswered(d.commands);
   ASSERT_EQ(static_cast<int>(rows.size()), newer.numSamples());
   for (const CommandFrame& c : d.commands)
     if (c.path_row >= 0) ASSERT_EQ(c.target_seq, kPathSeq + 1);
+}
+
+// A plan that arrives while another plays replaces it from its first row on.
+TEST(PathPlaying, APlanArrivingWhileAnotherPlaysReplacesIt) {
+  const auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  const workloads::JointPath path = tamePath(m, 1.0, 8);
+  Driven d(m, path.sample(0), pathOptions(path.numSamples()));
+  PathPlanning planning(d.runtime);
+  planning.submit(frameOf(m, path, kPathSeq, d.now()));
+  ASSERT_TRUE(planning.planPending());
+  for (int i = 0; i < 300; ++i) d.step();
+  planning.submit(frameOf(m, path, kPathSeq + 1, d.now()));
+  ASSERT_TRUE(planning.planPending());
+  for (int i = 0; i < 10 * path.numSamples() + 100; ++i) d.step();
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsSuperseded), 1);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 1);
+  int first_rows_of_second = 0;
+  for (const CommandFrame& c : d.commands) first_rows_of_second += c.target_seq == kPathSeq + 1 && c.path_row == 0;
+  EXPECT_GT(first_rows_of_second, 0) << "the second path did not start at its first row";
+}
+
+// After the watchdog stopped a stream short of its goal, a path is planned
+// from where the command came to rest, not from that goal: a path that
+// holds the TCPs where they rest is planned without a flagged step, and
+// played without moving the command.
+TEST(PathPlaying, AfterAWatchdogStopThePathIsPlannedFromWhereTheCommandRests) {
+  const auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  const workloads::JointPath path = tamePath(m, 1.0, 9);
+  const TrayDemo demo(m);
+  Driven d(m, demo.home(), pathOptions(path.numSamples()));
+  PathPlanning planning(d.runtime);
+  // The stream's one target is moved to (an acquisition), and cut off
+  // before it is reached: the watchdog brakes the command short of it.
+  d.stream(posesAt(m, path.sample(0)), 60);
+  for (int i = 0; i < 600; ++i) d.step();
+  ASSERT_TRUE(d.commands.back().holding);
+  const JointVector<double> rest = d.commands.back().q;
+  std::size_t stop = 0;
+  while (!d.commands[stop].holding) ++stop;
+  ASSERT_GT(largestStep(m, rest.data(), d.goals[stop - 1].data(), d.runtime.continuity()), 1.0)
+      << "the command reached its goal before the stop: nothing to tell apart";
+  PathFrame f = frameOf(m, path, kPathSeq, d.now());
+  const auto at_rest = posesAt(m, rest);
+  for (int t = 0; t < f.n; ++t)
+    for (int a = 0; a < m.num_arms; ++a) f.pose[static_cast<std::size_t>(t) * m.num_arms + a] = at_rest[a];
+  planning.submit(f);
+  ASSERT_TRUE(planning.planPending());
+  EXPECT_EQ(planning.lastResult().flagged, 0) << "planned from the goal before the stop, not from the rest";
+  const std::size_t before = d.commands.size();
+  for (int i = 0; i < 10 * f.n + 100; ++i) d.step();
+  EXPECT_EQ(counter(d.runtime, Counter::kPathRowsFlagged), 0);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 1);
+  for (std::size_t i = before; i < d.commands.size(); ++i) {
+    ASSERT_NE(d.commands[i].status, TargetStatus::kReconfiguration) << "tick " << d.commands[i].tick;
+    // (The plan's rows reach the rest's TCPs on an arm angle of its own grid: the arm turns about its
+    // elbow by a little, the TCPs stay.)
+    ASSERT_LT(d.tcpError(d.commands[i], at_rest), 1e-4) << "the command moved, tick " << d.commands[i].tick;
+  }
+}
+
+// A target no arm reaches, in the middle of a path: the plan holds the arm
+// there, the rows say so (unreachable, counted), and every command stays
+// within the limits on either side of it.
+TEST(PathPlaying, ARowThePlanHoldsIsPlayedAsUnreachable) {
+  const auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  const workloads::JointPath path = tamePath(m, 1.0, 10);
+  Driven d(m, path.sample(0), pathOptions(path.numSamples()));
+  PathPlanning planning(d.runtime);
+  PathFrame f = frameOf(m, path, kPathSeq, d.now());
+  for (int t = 40; t < 45; ++t) f.pose[static_cast<std::size_t>(t) * m.num_arms].p.x() += 3.0;
+  planning.submit(f);
+  ASSERT_TRUE(planning.planPending());
+  EXPECT_EQ(planning.lastResult().held, 5);
+  for (int i = 0; i < 10 * f.n + 100; ++i) d.step();
+  int unreachable_rows = 0;
+  for (const CommandFrame& c : d.commands) unreachable_rows += c.path_row >= 40 && c.path_row < 45 && c.status == TargetStatus::kUnreachable;
+  EXPECT_GT(unreachable_rows, 0);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathRowsHeld), 5);
+  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 1);
 }
 
 // From the start configuration of the daemon, not the path's: the plan

@@ -5,7 +5,9 @@
 // paths known ahead played, to their end and cut short by a stream).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include <atomic>
 #include <cstdlib>
@@ -129,10 +131,14 @@ TEST(RealTimeThreads, AllocateNothingPlayingPaths) {
   }
   g_counted_allocations = 0;
   runtime.start(nullptr);
-  long commands = 0, rows = 0;
+  long commands = 0;
+  std::vector<bool> second_rows(n, false);  // the rows of the second path answered
   CommandFrame c;
   const auto drain = [&] {
-    while (runtime.popCommand(c)) ++commands, rows += c.path_row >= 0;
+    while (runtime.popCommand(c)) {
+      ++commands;
+      if (c.target_seq == 2 && c.path_row >= 0 && c.path_row < n) second_rows[c.path_row] = true;
+    }
   };
   const auto playPath = [&](std::int64_t seq) {
     frame.seq = seq;
@@ -160,7 +166,7 @@ TEST(RealTimeThreads, AllocateNothingPlayingPaths) {
   sleepUntil(monotonicNs() + 200000000);  // and the watchdog's stop after it
   runtime.stop();
   drain();
-  EXPECT_GT(rows, n);
+  EXPECT_EQ(std::count(second_rows.begin(), second_rows.end(), true), n) << "a row of the second path not played";
   EXPECT_EQ(runtime.stats().counters.get(Counter::kPathsPlanned), 2);
   EXPECT_EQ(runtime.stats().counters.get(Counter::kPathsPreempted), 1);
   EXPECT_EQ(runtime.stats().counters.get(Counter::kPathsPlayed), 1);

@@ -204,8 +204,6 @@ TEST(WireMessages, JointStatesDecodeAsEncodedAndNoMutationEscapes) {
   checkDecoder<JointStateWire>(randomJointState);
 }
 
-// The packets that crashed the daemon: the first string length 0x80000000
-// (INT32_MIN), which the generated decoder's check lets through.
 TEST(WireMessages, PathsDecodeAsEncodedAndNoMutationEscapes) { checkDecoder<PathWire>(randomPath); }
 
 // A path's counts are checked against the bytes that follow before they are
@@ -216,10 +214,10 @@ TEST(WireMessages, APathsCountsAreCheckedBeforeTheyAreWalked) {
   hrik_lcm::tcp_path_t t = randomPath(rng);
   t.num_arms = 0;
   t.arm_name.clear();
-  t.num_targets = std::numeric_limits<std::int32_t>::max();
-  t.position.assign(0, {});
-  t.orientation.assign(0, {});
-  // lcm-gen's encoder walks the (empty) rows it is given; the count is ours.
+  t.position.clear();
+  t.orientation.clear();
+  // lcm-gen's encoder walks the rows it is given: encoded with none, then
+  // the count written over.
   t.num_targets = 0;
   Bytes b = encode(t);
   const std::size_t count_at = b.size() - 4;
@@ -227,7 +225,7 @@ TEST(WireMessages, APathsCountsAreCheckedBeforeTheyAreWalked) {
   PathWire p;
   ASSERT_EQ(decode(b, &p), WireResult::kOk);
   EXPECT_EQ(p.w.num_targets, std::numeric_limits<std::int32_t>::max());
-  // One arm: a count beyond what follows is malformed.
+  // With arms: a count beyond what follows is malformed.
   t = randomPath(rng);
   while (t.num_arms == 0 || t.num_targets == 0) t = randomPath(rng);
   Bytes one = encode(t);
@@ -236,6 +234,8 @@ TEST(WireMessages, APathsCountsAreCheckedBeforeTheyAreWalked) {
   EXPECT_EQ(decode(one, &p), WireResult::kMalformed);
 }
 
+// The packets that crashed the daemon: the first string length 0x80000000
+// (INT32_MIN), which the generated decoder's check lets through.
 TEST(WireMessages, NegativeStringLengthIsMalformed) {
   hrik_lcm::tcp_targets_t t{};
   t.num_arms = 2;

@@ -13,7 +13,7 @@ import lcm
 from hrik_lcm import joint_command_t, rt_stats_t
 
 STATUS = {v: k[len("STATUS_"):] for k, v in vars(joint_command_t).items() if k.startswith("STATUS_")}
-# The counters of the targets rejected at the input (docs/lcm_messages.md).
+# The counters of the targets and paths rejected at the input (docs/lcm_messages.md).
 REJECTIONS = ("invalid_number", "invalid_quaternion", "unknown_arm", "stale", "out_of_order", "malformed", "foreign")
 
 
@@ -63,12 +63,17 @@ def main():
                    % (counters.get("socket_drops", 0), counters.get("target_seq_gaps", 0),
                       counters.get("commands_dropped", 0)))
         rejected = sum(counters.get(n, 0) for n in REJECTIONS)
-        out.append("targets: received %d = accepted %d + rejected %d; joint states: received %d, accepted %d, "
-                   "rejected %d, out of limits %d, stale %d"
-                   % (counters.get("targets_received", 0), counters.get("targets_accepted", 0), rejected,
+        out.append("targets and paths: received %d + %d = accepted %d + %d + rejected %d + unplayable paths %d; "
+                   "joint states: received %d, accepted %d, rejected %d, out of limits %d, stale %d"
+                   % (counters.get("targets_received", 0), counters.get("paths_received", 0),
+                      counters.get("targets_accepted", 0), counters.get("paths_accepted", 0), rejected,
+                      counters.get("paths_unplayable", 0),
                       counters.get("joint_states_received", 0), counters.get("joint_states_accepted", 0),
                       counters.get("joint_states_rejected", 0), counters.get("joint_states_out_of_limits", 0),
                       counters.get("joint_states_stale", 0)))
+        out.append("paths: planned %d, played %d, superseded %d, preempted %d; rows flagged %d, held %d"
+                   % tuple(counters.get(n, 0) for n in ("paths_planned", "paths_played", "paths_superseded",
+                                                         "paths_preempted", "path_rows_flagged", "path_rows_held")))
         nonzero = ["%s=%d" % (n, v) for n, v in zip(s.counter_name, s.counter_value) if v]
         out.append("counters: " + " ".join(nonzero))
         sys.stdout.write(("" if a.once else "\x1b[2J\x1b[H") + "\n".join(out) + "\n")

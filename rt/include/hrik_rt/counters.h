@@ -36,9 +36,9 @@ enum class Counter : int {
   kCommandsDropped,      // the LCM thread fell behind the loop
   kPathsReceived,        // packets on the path channel
   kPathsAccepted,        // passed every check, handed to the planning thread (rejections: the counters above)
-  kPathsUnplayable,      // no target, more than the capacity, another period, or an arm not listed
+  kPathsUnplayable,      // no target, more than the capacity, another period, or an arm not listed (or a plan not finite)
   kPathsPlanned,         // planned and handed to the IK task
-  kPathsSuperseded,      // a newer path arrived before this one was played: dropped
+  kPathsSuperseded,      // a newer path replaced this one before it was played to its end (waiting, planned or playing)
   kPathsPlayed,          // played to its last row
   kPathsPreempted,       // a streamed target arrived after the path: its playing ended there (or never began)
   kPathRowsFlagged,      // rows played whose step from the last goal is beyond the bound: moved to, flagged

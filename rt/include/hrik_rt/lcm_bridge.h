@@ -42,6 +42,8 @@ constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 // The receive side is sized for a burst of this many targets arriving at
 // once (docs/runtime.md: how much socket buffer that takes).
 constexpr int kTargetBurst = 10000;
+// Paths waiting for the LCM thread at most (more at once: LCM drops them, uncounted).
+constexpr int kPathBurst = 8;
 // The kernel receive buffer asked for (SO_RCVBUFFORCE when root).
 constexpr int kDefaultReceiveBufferBytes = 16 * 1024 * 1024;
 

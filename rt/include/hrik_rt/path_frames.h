@@ -13,8 +13,8 @@
 namespace hrik::rt {
 
 // The most targets a path may have, whatever the daemon's capacity
-// (hrikd --path-seconds): 60 s at 100 Hz.
-constexpr int kMaxPathTargets = 6000;
+// (hrikd --path-seconds): 60 s at 100 Hz, a target at each end.
+constexpr int kMaxPathTargets = 6001;
 
 // A decoded, checked path: target t of arm a (the model's order) at pose[t * num_arms + a].
 struct PathFrame {
