@@ -162,13 +162,21 @@ void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
       playing_ = false;
       stats_.counters.bump(Counter::kPathsPreempted);
     } else {
+      // The first row stays the goal until the command is there: a plan that
+      // begins where the robot is not (it moved while the path was planned,
+      // or stood elsewhere) begins with a flagged move to its first row, and
+      // the path is played from there, whole.
+      const bool wait_at_first = play_row_ == 1 && !at_first_row_.load(std::memory_order_acquire);
+      const int row = wait_at_first ? 0 : play_row_;
       IkOutput& out = ik_output_.writeSlot();
-      ik_.play(p, play_row_, woke, out);
-      if (out.status == TargetStatus::kReconfiguration) stats_.counters.bump(Counter::kPathRowsFlagged);
-      if (!p.row[play_row_].reached) stats_.counters.bump(Counter::kPathRowsHeld);
+      ik_.play(p, row, woke, out);
+      if (!wait_at_first) {
+        if (out.status == TargetStatus::kReconfiguration) stats_.counters.bump(Counter::kPathRowsFlagged);
+        if (!p.row[row].reached) stats_.counters.bump(Counter::kPathRowsHeld);
+      }
       ik_output_.publish();
       publishGoal();
-      if (++play_row_ >= p.n) {
+      if (!wait_at_first && ++play_row_ >= p.n) {
         playing_ = false;
         stats_.counters.bump(Counter::kPathsPlayed);
       }
@@ -293,6 +301,8 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   c.status = answered_.status;
   c.holding = stale;
   c.reconfiguring = reconfiguring_;
+  // For the IK task: whether the command has reached a path's first row.
+  at_first_row_.store(answered_.path_row == 0 && !reconfiguring_ && !stale, std::memory_order_release);
   c.iterations = answered_.iterations;
   c.restarts = answered_.restarts;
   c.solve_time_us = toReportedFloat(answered_.solve_time_us);

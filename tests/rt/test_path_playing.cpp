@@ -168,7 +168,7 @@ TEST(PathPlaying, ANewerPathSubmittedBeforePlanningReplacesTheOlder) {
   ASSERT_TRUE(planning.planPending());
   EXPECT_FALSE(planning.planPending());
   EXPECT_EQ(counter(d.runtime, Counter::kPathsSuperseded), 1);
-  for (int i = 0; i < 10 * newer.numSamples() + 100; ++i) d.step();
+  for (int i = 0; i < 10 * newer.numSamples() + 3000; ++i) d.step();  // (the move to its start first)
   const std::vector<int> rows = rowsAnswered(d.commands);
   ASSERT_EQ(static_cast<int>(rows.size()), newer.numSamples());
   for (const CommandFrame& c : d.commands)
@@ -187,7 +187,7 @@ TEST(PathPlaying, APlanArrivingWhileAnotherPlaysReplacesIt) {
   for (int i = 0; i < 300; ++i) d.step();
   planning.submit(frameOf(m, path, kPathSeq + 1, d.now()));
   ASSERT_TRUE(planning.planPending());
-  for (int i = 0; i < 10 * path.numSamples() + 100; ++i) d.step();
+  for (int i = 0; i < 10 * path.numSamples() + 3000; ++i) d.step();  // (back to its start first)
   EXPECT_EQ(counter(d.runtime, Counter::kPathsSuperseded), 1);
   EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 1);
   int first_rows_of_second = 0;
@@ -259,8 +259,8 @@ TEST(PathPlaying, ARowThePlanHoldsIsPlayedAsUnreachable) {
 
 // From the start configuration of the daemon, not the path's: the plan
 // begins with a step beyond the bound, moved to flagged (its status
-// reconfiguration); the rows after it are followed once the command has
-// caught up, unflagged, to the path's end.
+// reconfiguration), and the path is played from its first row once the
+// command is there, none of its rows flagged.
 TEST(PathPlaying, FromElsewhereTheFirstRowIsAFlaggedMoveThenTheRowsAreFollowed) {
   const auto model = test::loadShipped("lwr");
   const Model& m = *model;
@@ -272,7 +272,7 @@ TEST(PathPlaying, FromElsewhereTheFirstRowIsAFlaggedMoveThenTheRowsAreFollowed) 
   planning.submit(frameOf(m, path, kPathSeq, d.now()));
   ASSERT_TRUE(planning.planPending());
   EXPECT_GE(planning.lastResult().flagged, 1);
-  for (int i = 0; i < 10 * path.numSamples() + 100; ++i) d.step();
+  for (int i = 0; i < 10 * path.numSamples() + 3000; ++i) d.step();
   const CommandFrame* first = nullptr;
   for (const CommandFrame& c : d.commands)
     if (c.path_row == 0) {
@@ -283,13 +283,19 @@ TEST(PathPlaying, FromElsewhereTheFirstRowIsAFlaggedMoveThenTheRowsAreFollowed) 
   EXPECT_EQ(first->status, TargetStatus::kReconfiguration);
   EXPECT_TRUE(first->reconfiguring);
   EXPECT_GE(counter(d.runtime, Counter::kPathRowsFlagged), 1);
-  // In step again before the end, and from there on.
-  const CommandFrame* last_row = nullptr;
-  for (const CommandFrame& c : d.commands)
-    if (c.path_row == path.numSamples() - 1 && !c.holding) last_row = &c;
-  ASSERT_NE(last_row, nullptr);
-  EXPECT_FALSE(last_row->reconfiguring) << "still moving to the path at its end";
-  EXPECT_EQ(last_row->status, TargetStatus::kSolved);
+  // The first row stays the goal until the command is there; then every
+  // row is played, in order, none of them flagged.
+  std::vector<int> expected(path.numSamples());
+  for (int t = 0; t < path.numSamples(); ++t) expected[t] = t;
+  EXPECT_EQ(rowsAnswered(d.commands), expected);
+  bool arrived = false;
+  for (const CommandFrame& c : d.commands) {
+    if (c.path_row == 0 && !c.reconfiguring) arrived = true;
+    if (c.path_row < 1) continue;
+    ASSERT_TRUE(arrived) << "row " << c.path_row << " played before the command reached the first";
+    ASSERT_FALSE(c.reconfiguring) << "row " << c.path_row;
+    ASSERT_EQ(c.status, TargetStatus::kSolved) << "row " << c.path_row;
+  }
 }
 
 }  // namespace

@@ -12,8 +12,10 @@
 // over every command. Also checks every command's limits.
 //
 // With --ahead the path is sent as one message (tcp_path_t) instead: the
-// daemon plans it, then plays it one target per IK period. Times then count
-// from the first command playing it; the time before (planning) is reported.
+// daemon plans it, then plays it one target per IK period from its first
+// row, once the command is there. Times then count from the first command
+// playing it, a command's place on the path by the row it answers; the
+// time before (planning) is reported.
 //
 //   hrik_tracking_client [--model FILE] [--kind tame|full-range|singular] [--seed S]
 //       [--duration S] [--lcm-url URL] [--settle S] [--ahead [--plan-timeout S]] [--markdown FILE] [--label TEXT]
@@ -276,6 +278,10 @@ int run(int argc, char** argv) {
   }
   endJump();
 
+  // When each row of a played path was first answered.
+  std::vector<std::int64_t> row_first_utime(n, -1);
+  for (const Command& c : commands)
+    if (c.path_row >= 0 && c.path_row < n && row_first_utime[c.path_row] < 0) row_first_utime[c.path_row] = c.utime;
   // The commanded TCPs against the path, from the first solved target on:
   // every command, and the commands not flagged.
   std::vector<double> all_mm, unflagged_mm, tracking_mm;
@@ -289,7 +295,12 @@ int run(int argc, char** argv) {
     }
     worst_limit = std::max(worst_limit, limitViolation(m, c.q.data()));
     if (acquired_utime < 0 || c.utime < acquired_utime) continue;
-    const double t = (c.utime - sent_utime[0]) * 1e-6;
+    // A played path's time is its rows': the daemon holds its first row until
+    // the command is there, so row k is at k periods, plus the time since it
+    // was first answered.
+    const double t = o.ahead && c.path_row >= 0
+                         ? c.path_row * (period_ns * 1e-9) + (c.utime - row_first_utime[c.path_row]) * 1e-6
+                         : (c.utime - sent_utime[0]) * 1e-6;
     if (t > o.duration + o.window) continue;  // the path has ended
     const double best = path_tcps.distance(c.q, t, o.window);
     if (!std::isfinite(best)) continue;

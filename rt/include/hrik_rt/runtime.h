@@ -167,6 +167,8 @@ class Runtime {
   std::int64_t stops_seen_ = 0;       // IK task only
 
   std::atomic<bool> running_{false}, holding_{false}, fifo_loop_{false}, fifo_ik_{false};
+  // Loop -> IK task: the command answers a path's first row, in step with it (not flagged, not stopped).
+  std::atomic<bool> at_first_row_{false};
   std::atomic<bool> loop_ready_{false}, ik_ready_{false};  // their report lines are written
   bool memory_locked_ = false;
   bool start_valid_ = false;
