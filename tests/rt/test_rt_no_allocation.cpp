@@ -29,6 +29,18 @@ bool countAllocationHere() { return t_counting; }
 namespace hrik::rt {
 namespace {
 
+// Both real-time threads at normal scheduling, counting their allocations
+// from their first cycle on; the watchdog at 50 ms.
+RuntimeOptions countingOptions() {
+  RuntimeOptions o;
+  o.loop_thread.priority = 0;
+  o.ik_thread.priority = 0;
+  o.lock_memory = false;
+  o.watchdog_ns = 50000000;
+  o.on_rt_thread_start = [](const char*) { t_counting = true; };
+  return o;
+}
+
 // Targets solved (the first one an acquisition: a cold solve with restarts
 // under the IK deadline), followed in step, an unreachable one and the
 // acquisition after it, a jump (a reconfiguration, held or moved to by the
@@ -37,14 +49,9 @@ namespace {
 void runWithoutAllocating(ReconfigurationPolicy policy) {
   const auto model = test::loadShipped("justin");
   const TrayDemo demo(*model);
-  RuntimeOptions o;
-  o.loop_thread.priority = 0;
-  o.ik_thread.priority = 0;
-  o.lock_memory = false;
-  o.watchdog_ns = 50000000;
+  RuntimeOptions o = countingOptions();
   o.on_reconfiguration = policy;
   o.hold_ns = 50000000;  // the jump lasts at least 190 ms of the sender's sleeps
-  o.on_rt_thread_start = [](const char*) { t_counting = true; };
   Runtime runtime(*model, SolverSettings(), o, demo.home().data());
   g_counted_allocations = 0;
   runtime.start(nullptr);
@@ -113,13 +120,8 @@ TEST(RealTimeThreads, AllocateNothingPlayingPaths) {
   po.duration_s = 1.0;
   const workloads::JointPath path(m, po);
   const int n = path.numSamples();
-  RuntimeOptions o;
-  o.loop_thread.priority = 0;
-  o.ik_thread.priority = 0;
-  o.lock_memory = false;
-  o.watchdog_ns = 50000000;
+  RuntimeOptions o = countingOptions();
   o.path_capacity = n;
-  o.on_rt_thread_start = [](const char*) { t_counting = true; };
   Runtime runtime(m, SolverSettings(), o, path.sample(0).data());
   PathPlanning planning(runtime);
   PathFrame frame;
