@@ -297,9 +297,13 @@ int run(int argc, char** argv) {
     if (acquired_utime < 0 || c.utime < acquired_utime) continue;
     // A played path's time is its rows': the daemon holds its first row until
     // the command is there, so row k is at k periods, plus the time since it
-    // was first answered.
+    // was first answered, up to a period but after the last row (longer is
+    // the wait at the first row; after the last the path has ended, as a
+    // stream's does).
+    const double period_s = period_ns * 1e-9;
+    const double since = c.path_row >= 0 ? (c.utime - row_first_utime[c.path_row]) * 1e-6 : 0.0;
     const double t = o.ahead && c.path_row >= 0
-                         ? c.path_row * (period_ns * 1e-9) + (c.utime - row_first_utime[c.path_row]) * 1e-6
+                         ? c.path_row * period_s + (c.path_row < n - 1 ? std::min(since, period_s) : since)
                          : (c.utime - sent_utime[0]) * 1e-6;
     if (t > o.duration + o.window) continue;  // the path has ended
     const double best = path_tcps.distance(c.q, t, o.window);
