@@ -59,31 +59,43 @@ std::vector<int> rowsAnswered(const std::vector<CommandFrame>& commands) {
   return rows;
 }
 
+// A runtime with its path planning, sized for a tame path of `seconds`
+// (seed): the robot at the path's first configuration, or at the daemon's home.
+struct PathRig {
+  PathRig(const char* model_name, double seconds, std::uint64_t seed, bool at_home = false)
+      : model(test::loadShipped(model_name)),
+        m(*model),
+        path(tamePath(m, seconds, seed)),
+        d(m, at_home ? TrayDemo(m).home() : path.sample(0), pathOptions(path.numSamples())),
+        planning(d.runtime) {}
+  std::unique_ptr<Model> model;
+  const Model& m;
+  workloads::JointPath path;
+  Driven d;
+  PathPlanning planning;
+};
+
 // From the path's own first configuration: every row answered once, in
 // order, solved and unflagged; the commanded TCPs stay on the path (lag
 // excluded); after the last row the watchdog brakes the command to rest.
 void playsEveryRowOnThePath(const char* model_name, double seconds, double on_path_m) {
-  const auto model = test::loadShipped(model_name);
-  const Model& m = *model;
-  const workloads::JointPath path = tamePath(m, seconds, 1);
-  const int n = path.numSamples();
-  Driven d(m, path.sample(0), pathOptions(n));
-  PathPlanning planning(d.runtime);
-  while (d.tick % 10 != 5) d.step();
-  planning.submit(frameOf(m, path, kPathSeq, d.now()));
-  ASSERT_TRUE(planning.planPending());
-  EXPECT_FALSE(planning.planPending()) << "one path, planned once";
-  EXPECT_EQ(planning.lastResult().flagged, 0);
-  EXPECT_EQ(planning.lastResult().held, 0);
-  const std::int64_t first_tick = d.tick + 5;  // the first IK cycle after the plan plays row 0
-  for (int i = 0; i < 10 * n + 500; ++i) d.step();
+  PathRig r(model_name, seconds, 1);
+  const int n = r.path.numSamples();
+  while (r.d.tick % 10 != 5) r.d.step();
+  r.planning.submit(frameOf(r.m, r.path, kPathSeq, r.d.now()));
+  ASSERT_TRUE(r.planning.planPending());
+  EXPECT_FALSE(r.planning.planPending()) << "one path, planned once";
+  EXPECT_EQ(r.planning.lastResult().flagged, 0);
+  EXPECT_EQ(r.planning.lastResult().held, 0);
+  const std::int64_t first_tick = r.d.tick + 5;  // the first IK cycle after the plan plays row 0
+  for (int i = 0; i < 10 * n + 500; ++i) r.d.step();
 
   std::vector<int> expected(n);
   for (int t = 0; t < n; ++t) expected[t] = t;
-  EXPECT_EQ(rowsAnswered(d.commands), expected);
+  EXPECT_EQ(rowsAnswered(r.d.commands), expected);
   double worst = 0;
   int worst_row = -1;
-  for (const CommandFrame& c : d.commands) {
+  for (const CommandFrame& c : r.d.commands) {
     if (c.path_row < 0) continue;
     ASSERT_EQ(c.target_seq, kPathSeq);
     ASSERT_EQ(c.status, TargetStatus::kSolved) << "row " << c.path_row;
@@ -92,20 +104,20 @@ void playsEveryRowOnThePath(const char* model_name, double seconds, double on_pa
     // once it must stop from that speed after the last row, it leaves the
     // path: measured from row 50 (0.5 s) to the row before the last.
     if (c.path_row < 50 || c.path_row >= n - 1) continue;
-    const double e = distanceFromPath(m, path, c.q, (c.tick - first_tick) * 1e-3, 0.5);
+    const double e = distanceFromPath(r.m, r.path, c.q, (c.tick - first_tick) * 1e-3, 0.5);
     if (e > worst) worst = e, worst_row = c.path_row;
   }
   std::printf("%s: %d rows, commanded TCPs within %.3f mm of the path (the worst at row %d)\n", model_name, n,
               worst * 1e3, worst_row);
   EXPECT_LT(worst, on_path_m);
-  const CommandFrame& last = d.commands.back();
+  const CommandFrame& last = r.d.commands.back();
   EXPECT_TRUE(last.holding) << "the targets stopped with the path";
-  for (int j = 0; j < m.num_joints; ++j) EXPECT_EQ(last.v[j], 0.0) << "joint " << j;
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlanned), 1);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 1);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathRowsFlagged), 0);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathRowsHeld), 0);
-  EXPECT_EQ(counter(d.runtime, Counter::kWatchdogTrips), 1);
+  for (int j = 0; j < r.m.num_joints; ++j) EXPECT_EQ(last.v[j], 0.0) << "joint " << j;
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsPlanned), 1);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsPlayed), 1);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathRowsFlagged), 0);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathRowsHeld), 0);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kWatchdogTrips), 1);
 }
 
 TEST(PathPlaying, OneArmPlaysEveryRowInOrderOnThePathThenStops) { playsEveryRowOnThePath("lwr", 4.0, 1e-3); }
@@ -115,46 +127,38 @@ TEST(PathPlaying, TheWholeBodyPlaysEveryRowInOrderOnThePathThenStops) {
 }
 
 TEST(PathPlaying, AStreamedTargetAfterThePathTakesOver) {
-  const auto model = test::loadShipped("lwr");
-  const Model& m = *model;
-  const workloads::JointPath path = tamePath(m, 2.0, 2);
-  Driven d(m, path.sample(0), pathOptions(path.numSamples()));
-  PathPlanning planning(d.runtime);
-  while (d.tick % 10 != 5) d.step();
-  planning.submit(frameOf(m, path, kPathSeq, d.now()));
-  ASSERT_TRUE(planning.planPending());
-  for (int i = 0; i < 500; ++i) d.step();  // 50 rows
-  const std::size_t before = d.commands.size();
-  d.stream(posesAt(m, path.sample(52)), 300);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsPreempted), 1);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 0);
+  PathRig r("lwr", 2.0, 2);
+  while (r.d.tick % 10 != 5) r.d.step();
+  r.planning.submit(frameOf(r.m, r.path, kPathSeq, r.d.now()));
+  ASSERT_TRUE(r.planning.planPending());
+  for (int i = 0; i < 500; ++i) r.d.step();  // 50 rows
+  const std::size_t before = r.d.commands.size();
+  r.d.stream(posesAt(r.m, r.path.sample(52)), 300);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsPreempted), 1);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsPlayed), 0);
   // From the first answer to the stream on, no row is played.
   std::size_t i = before;
-  while (i < d.commands.size() && d.commands[i].path_row >= 0) ++i;
-  ASSERT_LT(i, d.commands.size()) << "the stream was never answered";
+  while (i < r.d.commands.size() && r.d.commands[i].path_row >= 0) ++i;
+  ASSERT_LT(i, r.d.commands.size()) << "the stream was never answered";
   EXPECT_LE(i - before, 20u) << "rows played on after the streamed target";
-  for (; i < d.commands.size(); ++i) {
-    ASSERT_EQ(d.commands[i].path_row, -1);
-    ASSERT_GT(d.commands[i].target_seq, 0);
-    ASSERT_NE(d.commands[i].target_seq, kPathSeq);
+  for (; i < r.d.commands.size(); ++i) {
+    ASSERT_EQ(r.d.commands[i].path_row, -1);
+    ASSERT_GT(r.d.commands[i].target_seq, 0);
+    ASSERT_NE(r.d.commands[i].target_seq, kPathSeq);
   }
-  EXPECT_EQ(d.commands.back().status, TargetStatus::kSolved) << toString(d.commands.back().status);
-  EXPECT_LT(d.tcpError(d.commands.back(), posesAt(m, path.sample(52))), 1e-6);
+  EXPECT_EQ(r.d.commands.back().status, TargetStatus::kSolved) << toString(r.d.commands.back().status);
+  EXPECT_LT(r.d.tcpError(r.d.commands.back(), posesAt(r.m, r.path.sample(52))), 1e-6);
 }
 
 TEST(PathPlaying, APlanOfAPathOlderThanTheNewestStreamedTargetIsNotPlayed) {
-  const auto model = test::loadShipped("lwr");
-  const Model& m = *model;
-  const workloads::JointPath path = tamePath(m, 1.0, 3);
-  Driven d(m, path.sample(0), pathOptions(path.numSamples()));
-  PathPlanning planning(d.runtime);
-  planning.submit(frameOf(m, path, kPathSeq, d.now()));
-  d.stream(posesAt(m, path.sample(0)), 100);  // while the path is planned
-  ASSERT_TRUE(planning.planPending());
-  d.stream(posesAt(m, path.sample(0)), 300);
-  for (const CommandFrame& c : d.commands) ASSERT_EQ(c.path_row, -1) << "tick " << c.tick;
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlanned), 1);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsPreempted), 1);
+  PathRig r("lwr", 1.0, 3);
+  r.planning.submit(frameOf(r.m, r.path, kPathSeq, r.d.now()));
+  r.d.stream(posesAt(r.m, r.path.sample(0)), 100);  // while the path is planned
+  ASSERT_TRUE(r.planning.planPending());
+  r.d.stream(posesAt(r.m, r.path.sample(0)), 300);
+  for (const CommandFrame& c : r.d.commands) ASSERT_EQ(c.path_row, -1) << "tick " << c.tick;
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsPlanned), 1);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsPreempted), 1);
 }
 
 TEST(PathPlaying, ANewerPathSubmittedBeforePlanningReplacesTheOlder) {
@@ -172,26 +176,24 @@ TEST(PathPlaying, ANewerPathSubmittedBeforePlanningReplacesTheOlder) {
   const std::vector<int> rows = rowsAnswered(d.commands);
   ASSERT_EQ(static_cast<int>(rows.size()), newer.numSamples());
   for (const CommandFrame& c : d.commands)
-    if (c.path_row >= 0) ASSERT_EQ(c.target_seq, kPathSeq + 1);
+    if (c.path_row >= 0) {
+      ASSERT_EQ(c.target_seq, kPathSeq + 1);
+    }
 }
 
 // A plan that arrives while another plays replaces it from its first row on.
 TEST(PathPlaying, APlanArrivingWhileAnotherPlaysReplacesIt) {
-  const auto model = test::loadShipped("lwr");
-  const Model& m = *model;
-  const workloads::JointPath path = tamePath(m, 1.0, 8);
-  Driven d(m, path.sample(0), pathOptions(path.numSamples()));
-  PathPlanning planning(d.runtime);
-  planning.submit(frameOf(m, path, kPathSeq, d.now()));
-  ASSERT_TRUE(planning.planPending());
-  for (int i = 0; i < 300; ++i) d.step();
-  planning.submit(frameOf(m, path, kPathSeq + 1, d.now()));
-  ASSERT_TRUE(planning.planPending());
-  for (int i = 0; i < 10 * path.numSamples() + 3000; ++i) d.step();  // (back to its start first)
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsSuperseded), 1);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 1);
+  PathRig r("lwr", 1.0, 8);
+  r.planning.submit(frameOf(r.m, r.path, kPathSeq, r.d.now()));
+  ASSERT_TRUE(r.planning.planPending());
+  for (int i = 0; i < 300; ++i) r.d.step();
+  r.planning.submit(frameOf(r.m, r.path, kPathSeq + 1, r.d.now()));
+  ASSERT_TRUE(r.planning.planPending());
+  for (int i = 0; i < 10 * r.path.numSamples() + 3000; ++i) r.d.step();  // (back to its start first)
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsSuperseded), 1);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsPlayed), 1);
   int first_rows_of_second = 0;
-  for (const CommandFrame& c : d.commands) first_rows_of_second += c.target_seq == kPathSeq + 1 && c.path_row == 0;
+  for (const CommandFrame& c : r.d.commands) first_rows_of_second += c.target_seq == kPathSeq + 1 && c.path_row == 0;
   EXPECT_GT(first_rows_of_second, 0) << "the second path did not start at its first row";
 }
 
@@ -200,38 +202,33 @@ TEST(PathPlaying, APlanArrivingWhileAnotherPlaysReplacesIt) {
 // holds the TCPs where they rest is planned without a flagged step, and
 // played without moving the command.
 TEST(PathPlaying, AfterAWatchdogStopThePathIsPlannedFromWhereTheCommandRests) {
-  const auto model = test::loadShipped("lwr");
-  const Model& m = *model;
-  const workloads::JointPath path = tamePath(m, 1.0, 9);
-  const TrayDemo demo(m);
-  Driven d(m, demo.home(), pathOptions(path.numSamples()));
-  PathPlanning planning(d.runtime);
+  PathRig r("lwr", 1.0, 9, true);
   // The stream's one target is moved to (an acquisition), and cut off
   // before it is reached: the watchdog brakes the command short of it.
-  d.stream(posesAt(m, path.sample(0)), 60);
-  for (int i = 0; i < 600; ++i) d.step();
-  ASSERT_TRUE(d.commands.back().holding);
-  const JointVector<double> rest = d.commands.back().q;
+  r.d.stream(posesAt(r.m, r.path.sample(0)), 60);
+  for (int i = 0; i < 600; ++i) r.d.step();
+  ASSERT_TRUE(r.d.commands.back().holding);
+  const JointVector<double> rest = r.d.commands.back().q;
   std::size_t stop = 0;
-  while (!d.commands[stop].holding) ++stop;
-  ASSERT_GT(largestStep(m, rest.data(), d.goals[stop - 1].data(), d.runtime.continuity()), 1.0)
+  while (!r.d.commands[stop].holding) ++stop;
+  ASSERT_GT(largestStep(r.m, rest.data(), r.d.goals[stop - 1].data(), r.d.runtime.continuity()), 1.0)
       << "the command reached its goal before the stop: nothing to tell apart";
-  PathFrame f = frameOf(m, path, kPathSeq, d.now());
-  const auto at_rest = posesAt(m, rest);
+  PathFrame f = frameOf(r.m, r.path, kPathSeq, r.d.now());
+  const auto at_rest = posesAt(r.m, rest);
   for (int t = 0; t < f.n; ++t)
-    for (int a = 0; a < m.num_arms; ++a) f.pose[static_cast<std::size_t>(t) * m.num_arms + a] = at_rest[a];
-  planning.submit(f);
-  ASSERT_TRUE(planning.planPending());
-  EXPECT_EQ(planning.lastResult().flagged, 0) << "planned from the goal before the stop, not from the rest";
-  const std::size_t before = d.commands.size();
-  for (int i = 0; i < 10 * f.n + 100; ++i) d.step();
-  EXPECT_EQ(counter(d.runtime, Counter::kPathRowsFlagged), 0);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 1);
-  for (std::size_t i = before; i < d.commands.size(); ++i) {
-    ASSERT_NE(d.commands[i].status, TargetStatus::kReconfiguration) << "tick " << d.commands[i].tick;
+    for (int a = 0; a < r.m.num_arms; ++a) f.pose[static_cast<std::size_t>(t) * r.m.num_arms + a] = at_rest[a];
+  r.planning.submit(f);
+  ASSERT_TRUE(r.planning.planPending());
+  EXPECT_EQ(r.planning.lastResult().flagged, 0) << "planned from the goal before the stop, not from the rest";
+  const std::size_t before = r.d.commands.size();
+  for (int i = 0; i < 10 * f.n + 100; ++i) r.d.step();
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathRowsFlagged), 0);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsPlayed), 1);
+  for (std::size_t i = before; i < r.d.commands.size(); ++i) {
+    ASSERT_NE(r.d.commands[i].status, TargetStatus::kReconfiguration) << "tick " << r.d.commands[i].tick;
     // (The plan's rows reach the rest's TCPs on an arm angle of its own grid: the arm turns about its
     // elbow by a little, the TCPs stay.)
-    ASSERT_LT(d.tcpError(d.commands[i], at_rest), 1e-4) << "the command moved, tick " << d.commands[i].tick;
+    ASSERT_LT(r.d.tcpError(r.d.commands[i], at_rest), 1e-4) << "the command moved, tick " << r.d.commands[i].tick;
   }
 }
 
@@ -239,22 +236,18 @@ TEST(PathPlaying, AfterAWatchdogStopThePathIsPlannedFromWhereTheCommandRests) {
 // there, the rows say so (unreachable, counted), and every command stays
 // within the limits on either side of it.
 TEST(PathPlaying, ARowThePlanHoldsIsPlayedAsUnreachable) {
-  const auto model = test::loadShipped("lwr");
-  const Model& m = *model;
-  const workloads::JointPath path = tamePath(m, 1.0, 10);
-  Driven d(m, path.sample(0), pathOptions(path.numSamples()));
-  PathPlanning planning(d.runtime);
-  PathFrame f = frameOf(m, path, kPathSeq, d.now());
-  for (int t = 40; t < 45; ++t) f.pose[static_cast<std::size_t>(t) * m.num_arms].p.x() += 3.0;
-  planning.submit(f);
-  ASSERT_TRUE(planning.planPending());
-  EXPECT_EQ(planning.lastResult().held, 5);
-  for (int i = 0; i < 10 * f.n + 100; ++i) d.step();
+  PathRig r("lwr", 1.0, 10);
+  PathFrame f = frameOf(r.m, r.path, kPathSeq, r.d.now());
+  for (int t = 40; t < 45; ++t) f.pose[static_cast<std::size_t>(t) * r.m.num_arms].p.x() += 3.0;
+  r.planning.submit(f);
+  ASSERT_TRUE(r.planning.planPending());
+  EXPECT_EQ(r.planning.lastResult().held, 5);
+  for (int i = 0; i < 10 * f.n + 100; ++i) r.d.step();
   int unreachable_rows = 0;
-  for (const CommandFrame& c : d.commands) unreachable_rows += c.path_row >= 40 && c.path_row < 45 && c.status == TargetStatus::kUnreachable;
+  for (const CommandFrame& c : r.d.commands) unreachable_rows += c.path_row >= 40 && c.path_row < 45 && c.status == TargetStatus::kUnreachable;
   EXPECT_GT(unreachable_rows, 0);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathRowsHeld), 5);
-  EXPECT_EQ(counter(d.runtime, Counter::kPathsPlayed), 1);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathRowsHeld), 5);
+  EXPECT_EQ(counter(r.d.runtime, Counter::kPathsPlayed), 1);
 }
 
 // From the start configuration of the daemon, not the path's: the plan
@@ -262,19 +255,14 @@ TEST(PathPlaying, ARowThePlanHoldsIsPlayedAsUnreachable) {
 // reconfiguration), and the path is played from its first row once the
 // command is there, none of its rows flagged.
 TEST(PathPlaying, FromElsewhereTheFirstRowIsAFlaggedMoveThenTheRowsAreFollowed) {
-  const auto model = test::loadShipped("lwr");
-  const Model& m = *model;
-  const workloads::JointPath path = tamePath(m, 4.0, 6);
-  const TrayDemo demo(m);
-  Driven d(m, demo.home(), pathOptions(path.numSamples()));
-  PathPlanning planning(d.runtime);
-  while (d.tick % 10 != 5) d.step();
-  planning.submit(frameOf(m, path, kPathSeq, d.now()));
-  ASSERT_TRUE(planning.planPending());
-  EXPECT_GE(planning.lastResult().flagged, 1);
-  for (int i = 0; i < 10 * path.numSamples() + 3000; ++i) d.step();
+  PathRig r("lwr", 4.0, 6, true);
+  while (r.d.tick % 10 != 5) r.d.step();
+  r.planning.submit(frameOf(r.m, r.path, kPathSeq, r.d.now()));
+  ASSERT_TRUE(r.planning.planPending());
+  EXPECT_GE(r.planning.lastResult().flagged, 1);
+  for (int i = 0; i < 10 * r.path.numSamples() + 3000; ++i) r.d.step();
   const CommandFrame* first = nullptr;
-  for (const CommandFrame& c : d.commands)
+  for (const CommandFrame& c : r.d.commands)
     if (c.path_row == 0) {
       first = &c;
       break;
@@ -282,14 +270,14 @@ TEST(PathPlaying, FromElsewhereTheFirstRowIsAFlaggedMoveThenTheRowsAreFollowed) 
   ASSERT_NE(first, nullptr);
   EXPECT_EQ(first->status, TargetStatus::kReconfiguration);
   EXPECT_TRUE(first->reconfiguring);
-  EXPECT_GE(counter(d.runtime, Counter::kPathRowsFlagged), 1);
+  EXPECT_GE(counter(r.d.runtime, Counter::kPathRowsFlagged), 1);
   // The first row stays the goal until the command is there; then every
   // row is played, in order, none of them flagged.
-  std::vector<int> expected(path.numSamples());
-  for (int t = 0; t < path.numSamples(); ++t) expected[t] = t;
-  EXPECT_EQ(rowsAnswered(d.commands), expected);
+  std::vector<int> expected(r.path.numSamples());
+  for (int t = 0; t < r.path.numSamples(); ++t) expected[t] = t;
+  EXPECT_EQ(rowsAnswered(r.d.commands), expected);
   bool arrived = false;
-  for (const CommandFrame& c : d.commands) {
+  for (const CommandFrame& c : r.d.commands) {
     if (c.path_row == 0 && !c.reconfiguring) arrived = true;
     if (c.path_row < 1) continue;
     ASSERT_TRUE(arrived) << "row " << c.path_row << " played before the command reached the first";
