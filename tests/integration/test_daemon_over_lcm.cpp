@@ -834,5 +834,35 @@ TEST_F(DaemonOverLcm, APathKnownAheadIsPlayedRowByRowAndBadPathsAreCounted) {
   EXPECT_EQ(waitpid(daemon, nullptr, WNOHANG), 0) << "the daemon died";
 }
 
+// SIGTERM while a path is being planned (a full-range Justin path takes
+// minutes): the plan cannot be interrupted, so the daemon abandons it, says
+// so, prints its latency table and exits 0 without waiting for it.
+TEST_F(DaemonOverLcm, ShutdownWhilePlanningAbandonsThePlanAndExitsCleanly) {
+  workloads::PathOptions po;
+  po.kind = workloads::PathKind::kFullRange;
+  po.duration_s = 20.0;
+  po.seed = 1;
+  const workloads::JointPath path(*model, po);
+  const int n = path.numSamples(), na = model->num_arms;
+  std::vector<Pose<double>> poses(static_cast<std::size_t>(n) * na);
+  for (int t = 0; t < n; ++t) {
+    const auto at = workloads::tcpPoses(*model, path.sample(t));
+    for (int a = 0; a < na; ++a) poses[static_cast<std::size_t>(t) * na + a] = at[a];
+  }
+  hrik_lcm::tcp_path_t m;
+  rt::encodePath(*model, poses.data(), n, 1, realtimeUs(), 10000, m);
+  listener.lcm().publish("HRIK_TCP_PATH", &m);
+  ASSERT_EQ(listener.counterReaching("paths_accepted", 1), 1);
+  ASSERT_EQ(listener.counterAfterNextStats("paths_planned"), 0) << "planned already: nothing to abandon";
+  kill(daemon, SIGTERM);
+  EXPECT_EQ(waitExit(daemon, 30), 0) << "the daemon waited for the plan, or failed";
+  daemon = -1;
+  std::ifstream out(out_file);
+  std::stringstream text;
+  text << out.rdbuf();
+  EXPECT_NE(text.str().find("a path being planned was abandoned"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("latency over"), std::string::npos) << text.str();
+}
+
 }  // namespace
 }  // namespace hrik
