@@ -707,11 +707,7 @@ TEST_F(DaemonOverLcm, APathKnownAheadIsPlayedRowByRowAndBadPathsAreCounted) {
   po.seed = 3;
   const workloads::JointPath path(*model, po);
   const int n = path.numSamples(), na = model->num_arms;
-  std::vector<Pose<double>> poses(static_cast<std::size_t>(n) * na);
-  for (int t = 0; t < n; ++t) {
-    const auto at = workloads::tcpPoses(*model, path.sample(t));
-    for (int a = 0; a < na; ++a) poses[static_cast<std::size_t>(t) * na + a] = at[a];
-  }
+  const std::vector<Pose<double>> poses = workloads::pathTargets(*model, path);
   lcm::LCM& lcm = listener.lcm();
   std::int64_t seq = 0;
   stream(lcm, seq, poses.data(), 2.0);
@@ -844,11 +840,7 @@ TEST_F(DaemonOverLcm, ShutdownWhilePlanningAbandonsThePlanAndExitsCleanly) {
   po.seed = 1;
   const workloads::JointPath path(*model, po);
   const int n = path.numSamples(), na = model->num_arms;
-  std::vector<Pose<double>> poses(static_cast<std::size_t>(n) * na);
-  for (int t = 0; t < n; ++t) {
-    const auto at = workloads::tcpPoses(*model, path.sample(t));
-    for (int a = 0; a < na; ++a) poses[static_cast<std::size_t>(t) * na + a] = at[a];
-  }
+  const std::vector<Pose<double>> poses = workloads::pathTargets(*model, path);
   hrik_lcm::tcp_path_t m;
   rt::encodePath(*model, poses.data(), n, 1, realtimeUs(), 10000, m);
   listener.lcm().publish("HRIK_TCP_PATH", &m);

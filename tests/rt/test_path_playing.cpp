@@ -38,14 +38,10 @@ workloads::JointPath tamePath(const Model& m, double seconds, std::uint64_t seed
 // The path's targets as the LCM thread hands them on, arriving at arrival_ns.
 PathFrame frameOf(const Model& m, const workloads::JointPath& path, std::int64_t seq, std::int64_t arrival_ns) {
   PathFrame f;
-  f.reserve(m, path.numSamples());
   f.seq = seq;
   f.arrival_ns = arrival_ns;
   f.n = path.numSamples();
-  for (int t = 0; t < f.n; ++t) {
-    const auto poses = posesAt(m, path.sample(t));
-    for (int a = 0; a < m.num_arms; ++a) f.pose[static_cast<std::size_t>(t) * m.num_arms + a] = poses[a];
-  }
+  f.pose = workloads::pathTargets(m, path);
   return f;
 }
 

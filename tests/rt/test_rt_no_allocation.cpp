@@ -125,12 +125,8 @@ TEST(RealTimeThreads, AllocateNothingPlayingPaths) {
   Runtime runtime(m, SolverSettings(), o, path.sample(0).data());
   PathPlanning planning(runtime);
   PathFrame frame;
-  frame.reserve(m, n);
   frame.n = n;
-  for (int t = 0; t < n; ++t) {
-    const auto poses = workloads::tcpPoses(m, path.sample(t));
-    for (int a = 0; a < m.num_arms; ++a) frame.pose[static_cast<std::size_t>(t) * m.num_arms + a] = poses[a];
-  }
+  frame.pose = workloads::pathTargets(m, path);
   g_counted_allocations = 0;
   runtime.start(nullptr);
   long commands = 0;

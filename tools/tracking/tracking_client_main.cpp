@@ -187,11 +187,7 @@ int run(int argc, char** argv) {
   const std::int64_t t0 = rt::monotonicNs() + 20000000;
   double planning_s = -1;  // --ahead: from sending the path to its first row's command
   if (o.ahead) {
-    std::vector<Pose<double>> poses(static_cast<std::size_t>(n) * m.num_arms);
-    for (int k = 0; k < n; ++k) {
-      const auto at = tcpPoses(m, path.sample(k));
-      for (int a = 0; a < m.num_arms; ++a) poses[static_cast<std::size_t>(k) * m.num_arms + a] = at[a];
-    }
+    const std::vector<Pose<double>> poses = pathTargets(m, path);
     hrik_lcm::tcp_path_t whole;
     const std::int64_t sent = rt::realtimeUs();
     rt::encodePath(m, poses.data(), n, 1, sent, static_cast<std::int32_t>(period_ns / 1000), whole);

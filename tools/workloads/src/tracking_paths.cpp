@@ -174,4 +174,14 @@ std::array<Pose<double>, kMaxArms> tcpPoses(const Model& model, const JointVecto
   return out;
 }
 
+std::vector<Pose<double>> pathTargets(const Model& model, const JointPath& path) {
+  const int na = model.num_arms;
+  std::vector<Pose<double>> out(static_cast<std::size_t>(path.numSamples()) * na);
+  for (int t = 0; t < path.numSamples(); ++t) {
+    const auto at = tcpPoses(model, path.sample(t));
+    std::copy(at.begin(), at.begin() + na, out.begin() + static_cast<std::ptrdiff_t>(t) * na);
+  }
+  return out;
+}
+
 }  // namespace hrik::workloads

@@ -71,4 +71,8 @@ class JointPath {
 // The TCP pose of every arm at q (index as model.arms).
 std::array<Pose<double>, kMaxArms> tcpPoses(const Model& model, const JointVector<double>& q);
 
+// Every sample's TCP poses, as a path of targets is sent and planned: sample
+// t's arm a at [t * num_arms + a].
+std::vector<Pose<double>> pathTargets(const Model& model, const JointPath& path);
+
 }  // namespace hrik::workloads
