@@ -28,6 +28,7 @@ add_library(hrik_core
   src/solve/nonlinear_problem.cpp
   src/solve/nonlinear_solver.cpp
   src/plan/arm_path_planner.cpp
+  src/plan/path_retiming.cpp
   src/plan/whole_body_path_planner.cpp
 )
 add_library(hrik::core ALIAS hrik_core)

@@ -32,6 +32,7 @@ add_executable(hrik_tests
   test_criteria.cpp
   test_options_file.cpp
   test_arm_path_planner.cpp
+  test_path_retiming.cpp
   test_placement_blend.cpp
   test_whole_body_path_planner.cpp
   test_pose_line.cpp

@@ -19,6 +19,7 @@
 #include "hrik/solve/whole_body_solver.h"
 #include "hrik/model/kinematics.h"
 #include "hrik/plan/arm_path_planner.h"
+#include "hrik/plan/path_retiming.h"
 #include "hrik/plan/whole_body_path_planner.h"
 #include "hrik/workloads/tracking_paths.h"
 #include "hrik/solve/solver.h"
@@ -330,6 +331,30 @@ TEST(NoAllocation, ArmPathPlanner) {
   EXPECT_EQ(guard.stop(), 0);
   EXPECT_EQ(r.unreachable, 0);
   EXPECT_EQ(r.flagged, 0);
+}
+
+// The pace a plan is played at: storage made at construction.
+TEST(NoAllocation, PathRetiming) {
+  auto m = test::loadShipped("justin");
+  workloads::PathOptions o;
+  o.duration_s = 2.0;
+  o.kind = workloads::PathKind::kFullRange;
+  const workloads::JointPath path(*m, o);
+  const int n = path.numSamples();
+  std::vector<double> rows(static_cast<std::size_t>(n) * m->num_joints);
+  for (int k = 0; k < n; ++k) {
+    const JointVector<double> q = path.sample(k);
+    std::copy(q.begin(), q.begin() + m->num_joints, rows.begin() + static_cast<std::size_t>(k) * m->num_joints);
+  }
+  JointVector<double> velocity{}, acceleration{};
+  for (int j = 0; j < m->num_joints; ++j) velocity[j] = m->joints[j].velocity, acceleration[j] = 8.0;
+  PathRetiming retiming(n);
+  std::vector<double> schedule(retiming.scheduleCapacity(n));
+  AllocationGuard guard;
+  const int steps = retiming.retime(*m, Continuity(), rows.data(), n, 0.01, velocity.data(), acceleration.data(),
+                                    schedule.data(), static_cast<int>(schedule.size()), 1);
+  EXPECT_EQ(guard.stop(), 0);
+  EXPECT_GE(steps, n - 1);
 }
 
 // The whole body's plan: its stream, blends, smoothing, arm plans and
