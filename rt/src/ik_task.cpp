@@ -251,9 +251,17 @@ void IkTask::run(const TargetFrame& target, const JointStateFrame* measured, con
   out.q = last_;  // the goal the loop commands
 }
 
-void IkTask::play(const PlannedPath& path, int row, std::int64_t now_ns, IkOutput& out) {
-  const double* q = path.rowJoints(model_, row);
-  const PlannedRow& planned = path.row[row];
+void IkTask::play(const PlannedPath& path, double before, double at, std::int64_t now_ns, IkOutput& out) {
+  JointVector<double> goal;
+  rowAt(model_, path.q.data(), path.n + 1, at, goal.data());
+  const double* q = goal.data();
+  const int row = std::min(PlannedPath::targetAnswered(at), path.n - 1);
+  PlannedRow planned = path.row[row];
+  for (int r = before < 0 ? 0 : PlannedPath::targetAnswered(before) + 1; r < row; ++r) {  // rows passed within the period
+    planned.reached = planned.reached && path.row[r].reached;
+    planned.position_error = std::max(planned.position_error, path.row[r].position_error);
+    planned.rotation_error = std::max(planned.rotation_error, path.row[r].rotation_error);
+  }
   const double step = largestStep(model_, q, last_.data(), solver_.settings().continuity);
   const bool in_step = withinStepBound(step);
   out = IkOutput();

@@ -19,7 +19,10 @@ bool PathFrame::assign(const Model& m, const PathFrame& from) {
 PathPlanning::PathPlanning(Runtime& runtime, const WholeBodyPathPlanOptions& options)
     : runtime_(runtime),
       model_(runtime.model()),
-      planner_(runtime.model(), runtime.solverSettings(), std::max(1, runtime.pathCapacity()), options) {
+      planner_(runtime.model(), runtime.solverSettings(), std::max(1, runtime.pathCapacity()), options),
+      retiming_(planner_.maxTargets() + 1),
+      velocity_(runtime.interpolator().velocityLimits()),
+      acceleration_(runtime.interpolator().accelerationLimits()) {
   incoming_.reserve(model_, planner_.maxTargets());
   working_.reserve(model_, planner_.maxTargets());
 }
@@ -49,7 +52,8 @@ bool PathPlanning::planPending() {
   const Model& m = model_;
   PlannedPath& out = plans->writeSlot();
   const JointVector<double> start = runtime_.goalForPlanning();
-  last_result_ = planner_.plan(start.data(), true, working_.pose.data(), working_.n, out.q.data());
+  std::copy(start.begin(), start.begin() + m.num_joints, out.start());
+  last_result_ = planner_.plan(start.data(), true, working_.pose.data(), working_.n, out.rowJoints(m, 0));
   out.seq = working_.seq;
   out.utime_us = working_.utime_us;
   out.arrival_ns = working_.arrival_ns;
@@ -66,7 +70,18 @@ bool PathPlanning::planPending() {
   // The planner's contract says every row is within the limits; a row that
   // is not even finite would be a bug, and no command of it is ever made.
   bool finite = true;
-  for (std::size_t k = 0; k < static_cast<std::size_t>(out.n) * m.num_joints; ++k) finite = finite && std::isfinite(out.q[k]);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(out.n + 1) * m.num_joints; ++k) finite = finite && std::isfinite(out.q[k]);
+  // The pace, from the start on: the robot moves onto the first row at the
+  // pace its limits allow (a lead-in), the path's clock starting there.
+  // Without a schedule (it cannot fit), the path's own.
+  out.steps = !finite ? 0
+                      : retiming_.retime(m, runtime_.solverSettings().continuity, out.q.data(), out.n + 1,
+                                         runtime_.ikPeriodNs() * 1e-9, velocity_.data(), acceleration_.data(),
+                                         out.schedule.data(), static_cast<int>(out.schedule.size()), 1);
+  if (out.steps == 0) {
+    out.steps = std::min(out.n + 1, static_cast<int>(out.schedule.size()));
+    for (int k = 0; k < out.steps; ++k) out.schedule[k] = k;
+  }
   bool superseded;
   {
     const std::lock_guard<std::mutex> lock(mutex_);

@@ -152,7 +152,8 @@ void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
     // A plan of a path sent before the newest streamed target is not played:
     // the stream has moved the robot on.
     playing_ = plans_->read().arrival_ns > newest_target_arrival_ns_;
-    play_row_ = 0;
+    play_step_ = 0;
+    counted_row_ = flagged_row_ = moved_to_row_ = -1;
     if (!playing_) stats_.counters.bump(Counter::kPathsPreempted);
   }
   if (playing_) {
@@ -162,21 +163,30 @@ void Runtime::ikCycle(std::int64_t woke, const Deadline& deadline) {
       playing_ = false;
       stats_.counters.bump(Counter::kPathsPreempted);
     } else {
-      // The first row stays the goal until the command is there: a plan that
-      // begins where the robot is not (it moved while the path was planned,
-      // or stood elsewhere) begins with a flagged move to its first row, and
-      // the path is played from there, whole.
-      const bool wait_at_first = play_row_ == 1 && !at_first_row_.load(std::memory_order_acquire);
-      const int row = wait_at_first ? 0 : play_row_;
+      // A row moved to, flagged, stays the goal until the command is there:
+      // a plan that begins where the robot is not (it moved while the path
+      // was planned, or stood elsewhere) begins with a flagged move to its
+      // first row, and the path is played from there, whole, at its
+      // schedule's pace; so is the rest after a flagged step of the plan.
+      const bool waiting = moved_to_row_ >= 0 && arrived_row_.load(std::memory_order_acquire) != moved_to_row_;
+      if (!waiting) moved_to_row_ = -1;
+      const int step = waiting ? play_step_ - 1 : play_step_;
       IkOutput& out = ik_output_.writeSlot();
-      ik_.play(p, row, woke, out);
-      if (!wait_at_first) {
-        if (out.status == TargetStatus::kReconfiguration) stats_.counters.bump(Counter::kPathRowsFlagged);
-        if (!p.row[row].reached) stats_.counters.bump(Counter::kPathRowsHeld);
+      ik_.play(p, step > 0 ? p.schedule[step - 1] : -1.0, p.schedule[step], woke, out);
+      if (out.status == TargetStatus::kReconfiguration) moved_to_row_ = out.path_row;
+      // Each row counted once, however long it plays (held: those passed within a period too).
+      if (out.status == TargetStatus::kReconfiguration && out.path_row != flagged_row_) {
+        flagged_row_ = out.path_row;
+        stats_.counters.bump(Counter::kPathRowsFlagged);
+      }
+      if (out.path_row != counted_row_) {
+        for (int r = counted_row_ + 1; r <= out.path_row; ++r)
+          if (!p.row[r].reached) stats_.counters.bump(Counter::kPathRowsHeld);
+        counted_row_ = out.path_row;
       }
       ik_output_.publish();
       publishGoal();
-      if (!wait_at_first && ++play_row_ >= p.n) {
+      if (!waiting && ++play_step_ >= p.steps) {
         playing_ = false;
         stats_.counters.bump(Counter::kPathsPlayed);
       }
@@ -301,8 +311,8 @@ void Runtime::loopCycle(std::int64_t tick, std::int64_t now_ns) {
   c.status = answered_.status;
   c.holding = stale;
   c.reconfiguring = reconfiguring_;
-  // For the IK task: whether the command has reached a path's first row.
-  at_first_row_.store(answered_.path_row == 0 && !reconfiguring_ && !stale, std::memory_order_release);
+  // For the IK task: the path row the command has reached.
+  arrived_row_.store(!reconfiguring_ && !stale ? answered_.path_row : -2, std::memory_order_release);
   c.iterations = answered_.iterations;
   c.restarts = answered_.restarts;
   c.solve_time_us = toReportedFloat(answered_.solve_time_us);

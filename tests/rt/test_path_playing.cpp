@@ -1,7 +1,7 @@
 // Paths known ahead through the runtime on the test's clock: PathPlanning
-// plans a path submitted to it, the IK task plays the plan one row per IK
-// period. Every row is answered in order, on the path, and then the command
-// stops under control; a streamed target after the path takes over; a plan
+// plans a path submitted to it, the IK task plays the plan at its
+// schedule's pace. The rows are answered in order, on the path, and then the
+// command stops under control; a streamed target after the path takes over; a plan
 // the stream has overtaken is not played; from elsewhere, the first row is
 // a flagged move. Every command is checked against every limit.
 #include <gtest/gtest.h>
@@ -71,9 +71,25 @@ struct PathRig {
   PathPlanning planning;
 };
 
-// From the path's own first configuration: every row answered once, in
-// order, solved and unflagged; the commanded TCPs stay on the path (lag
-// excluded); after the last row the watchdog brakes the command to rest.
+// The rows the commands answered, in order from the first to the last; a
+// row passed within one period while the schedule catches up is answered by
+// none (hrik/plan/path_retiming.h), so consecutive answers are at most two rows apart.
+void expectRowsAnsweredInOrder(const std::vector<CommandFrame>& commands, int n) {
+  const std::vector<int> rows = rowsAnswered(commands);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.front(), 0);
+  EXPECT_EQ(rows.back(), n - 1);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_GT(rows[i], rows[i - 1]) << "answer " << i;
+    ASSERT_LE(rows[i], rows[i - 1] + 2) << "answer " << i;
+  }
+}
+
+// From the path's own first configuration: every row answered in order,
+// solved and unflagged; the commanded TCPs stay on the path (lag excluded)
+// from its first row to its last, where the command comes to rest (the
+// schedule starts and ends the path at rest), never more than the
+// schedule's lag behind the path's own clock.
 void playsEveryRowOnThePath(const char* model_name, double seconds, double on_path_m) {
   PathRig r(model_name, seconds, 1);
   const int n = r.path.numSamples();
@@ -83,12 +99,19 @@ void playsEveryRowOnThePath(const char* model_name, double seconds, double on_pa
   EXPECT_FALSE(r.planning.planPending()) << "one path, planned once";
   EXPECT_EQ(r.planning.lastResult().flagged, 0);
   EXPECT_EQ(r.planning.lastResult().held, 0);
-  const std::int64_t first_tick = r.d.tick + 5;  // the first IK cycle after the plan plays row 0
-  for (int i = 0; i < 10 * n + 500; ++i) r.d.step();
+  for (int i = 0; i < 10 * PathRetiming::scheduleCapacity(n + 1, PathRetimingOptions()) + 500; ++i) r.d.step();
 
-  std::vector<int> expected(n);
-  for (int t = 0; t < n; ++t) expected[t] = t;
-  EXPECT_EQ(rowsAnswered(r.d.commands), expected);
+  expectRowsAnsweredInOrder(r.d.commands, n);
+  // The path's clock starts at its first row (the schedule's lead-in, from
+  // where the robot stands onto that row, before it): a period before the
+  // second row is first answered.
+  std::int64_t first_tick = -1;
+  for (const CommandFrame& c : r.d.commands)
+    if (c.path_row == 1) {
+      first_tick = c.tick - 10;
+      break;
+    }
+  const int max_lag_ticks = 10 * (PathRetimingOptions().max_lag + 2);
   double worst = 0;
   int worst_row = -1;
   for (const CommandFrame& c : r.d.commands) {
@@ -96,11 +119,10 @@ void playsEveryRowOnThePath(const char* model_name, double seconds, double on_pa
     ASSERT_EQ(c.target_seq, kPathSeq);
     ASSERT_EQ(c.status, TargetStatus::kSolved) << "row " << c.path_row;
     ASSERT_FALSE(c.reconfiguring) << "row " << c.path_row;
-    // While the command catches up with the path's speed from rest, and
-    // once it must stop from that speed after the last row, it leaves the
-    // path: measured from row 50 (0.5 s) to the row before the last.
-    if (c.path_row < 50 || c.path_row >= n - 1) continue;
-    const double e = distanceFromPath(r.m, r.path, c.q, (c.tick - first_tick) * 1e-3, 0.5);
+    const std::int64_t since = std::max<std::int64_t>(c.tick - first_tick, 0);
+    if (c.path_row < n - 1) ASSERT_LE(since, 10 * c.path_row + max_lag_ticks) << "row " << c.path_row << " late";
+    // After its last row the path's end is where the robot stands.
+    const double e = distanceFromPath(r.m, r.path, c.q, std::min(since * 1e-3, r.path.duration()), 0.5);
     if (e > worst) worst = e, worst_row = c.path_row;
   }
   std::printf("%s: %d rows, commanded TCPs within %.3f mm of the path (the worst at row %d)\n", model_name, n,
@@ -169,8 +191,7 @@ TEST(PathPlaying, ANewerPathSubmittedBeforePlanningReplacesTheOlder) {
   EXPECT_FALSE(planning.planPending());
   EXPECT_EQ(counter(d.runtime, Counter::kPathsSuperseded), 1);
   for (int i = 0; i < 10 * newer.numSamples() + 3000; ++i) d.step();  // (the move to its start first)
-  const std::vector<int> rows = rowsAnswered(d.commands);
-  ASSERT_EQ(static_cast<int>(rows.size()), newer.numSamples());
+  expectRowsAnsweredInOrder(d.commands, newer.numSamples());
   for (const CommandFrame& c : d.commands)
     if (c.path_row >= 0) {
       ASSERT_EQ(c.target_seq, kPathSeq + 1);
@@ -238,7 +259,7 @@ TEST(PathPlaying, ARowThePlanHoldsIsPlayedAsUnreachable) {
   r.planning.submit(f);
   ASSERT_TRUE(r.planning.planPending());
   EXPECT_EQ(r.planning.lastResult().held, 5);
-  for (int i = 0; i < 10 * f.n + 100; ++i) r.d.step();
+  for (int i = 0; i < 10 * PathRetiming::scheduleCapacity(f.n + 1, PathRetimingOptions()) + 100; ++i) r.d.step();
   int unreachable_rows = 0;
   for (const CommandFrame& c : r.d.commands) unreachable_rows += c.path_row >= 40 && c.path_row < 45 && c.status == TargetStatus::kUnreachable;
   EXPECT_GT(unreachable_rows, 0);
@@ -257,21 +278,18 @@ TEST(PathPlaying, FromElsewhereTheFirstRowIsAFlaggedMoveThenTheRowsAreFollowed) 
   ASSERT_TRUE(r.planning.planPending());
   EXPECT_GE(r.planning.lastResult().flagged, 1);
   for (int i = 0; i < 10 * r.path.numSamples() + 3000; ++i) r.d.step();
-  const CommandFrame* first = nullptr;
+  const CommandFrame* moved = nullptr;  // the move to the first row (the schedule's start is where the robot was)
   for (const CommandFrame& c : r.d.commands)
-    if (c.path_row == 0) {
-      first = &c;
+    if (c.path_row == 0 && c.status == TargetStatus::kReconfiguration) {
+      moved = &c;
       break;
     }
-  ASSERT_NE(first, nullptr);
-  EXPECT_EQ(first->status, TargetStatus::kReconfiguration);
-  EXPECT_TRUE(first->reconfiguring);
+  ASSERT_NE(moved, nullptr);
+  EXPECT_TRUE(moved->reconfiguring);
   EXPECT_GE(counter(r.d.runtime, Counter::kPathRowsFlagged), 1);
   // The first row stays the goal until the command is there; then every
   // row is played, in order, none of them flagged.
-  std::vector<int> expected(r.path.numSamples());
-  for (int t = 0; t < r.path.numSamples(); ++t) expected[t] = t;
-  EXPECT_EQ(rowsAnswered(r.d.commands), expected);
+  expectRowsAnsweredInOrder(r.d.commands, r.path.numSamples());
   bool arrived = false;
   for (const CommandFrame& c : r.d.commands) {
     if (c.path_row == 0 && !c.reconfiguring) arrived = true;

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "hrik/loader/model_loader.h"
+#include "hrik/plan/path_retiming.h"
 #include "hrik/plan/whole_body_path_planner.h"
 #include "hrik/solve/continuity.h"
 #include "hrik/solve/solver.h"
@@ -85,6 +86,7 @@ Options parse(int argc, char** argv) {
 // One way of commanding a path, over every path of a row.
 struct Figures {
   int steps = 0, flagged = 0, saturated = 0, held = 0, gaps = 0, blended = 0, retries = 0, retries_kept = 0;
+  double lag_s = 0;  // the most a retimed plan is behind the path's clock
   std::vector<double> step;          // largest step over its bound, per step
   std::vector<double> acceleration;  // the goals' largest second difference, rad/s^2
   std::vector<double> tcp_mm;        // every command's distance from the path
@@ -99,6 +101,7 @@ struct Figures {
     blended += f.blended;
     retries += f.retries;
     retries_kept += f.retries_kept;
+    lag_s = std::max(lag_s, f.lag_s);
     step.insert(step.end(), f.step.begin(), f.step.end());
     acceleration.insert(acceleration.end(), f.acceleration.begin(), f.acceleration.end());
     tcp_mm.insert(tcp_mm.end(), f.tcp_mm.begin(), f.tcp_mm.end());
@@ -132,7 +135,7 @@ void measureGoals(const Model& m, const Continuity& c, const JointPath& path, co
       ip.followGoal(goals[k].data(), kPeriod);
     for (int i = 0; i < ticks; ++i) {
       ip.step(kLoopPeriod);
-      const double now = path.timeOf(static_cast<int>(k)) + (i + 1) * kLoopPeriod;
+      const double now = static_cast<double>(k) * kPeriod + (i + 1) * kLoopPeriod;
       f.tcp_mm.push_back(1e3 * tcps.distance(ip.position(), std::min(now, path.duration()), kWindow));
     }
   }
@@ -141,9 +144,11 @@ void measureGoals(const Model& m, const Continuity& c, const JointPath& path, co
 struct Worker {
   std::unique_ptr<Solver> solver;
   std::unique_ptr<WholeBodyPathPlanner> planner;
+  std::unique_ptr<PathRetiming> retiming;
 };
 
-void onePath(const Model& m, const Options& o, PathKind kind, int p, Worker& w, Figures& stream, Figures& planned) {
+void onePath(const Model& m, const Options& o, PathKind kind, int p, Worker& w, Figures& stream, Figures& planned,
+             Figures& retimed) {
   PathOptions po;
   po.kind = kind;
   po.duration_s = o.duration;
@@ -190,6 +195,20 @@ void onePath(const Model& m, const Options& o, PathKind kind, int p, Worker& w, 
     std::copy(rows.data() + (k - 1) * m.num_joints, rows.data() + k * m.num_joints, goals[k].begin());
   planned.time_us.push_back(us);
   measureGoals(m, c, path, goals, planned);
+
+  // The plan played at the pace its rows allow (hrik/plan/path_retiming.h).
+  std::vector<double> plan_rows(static_cast<std::size_t>(n) * m.num_joints);
+  for (int k = 0; k < n; ++k) std::copy(goals[k].begin(), goals[k].begin() + m.num_joints, plan_rows.begin() + k * m.num_joints);
+  std::vector<double> schedule(w.retiming->scheduleCapacity(n));
+  const auto r0 = std::chrono::steady_clock::now();
+  const rt::JointInterpolator limits(m, rt::InterpolatorOptions());
+  const int steps = w.retiming->retime(m, c, plan_rows.data(), n, kPeriod, limits.velocityLimits().data(),
+                                       limits.accelerationLimits().data(), schedule.data(), static_cast<int>(schedule.size()));
+  retimed.time_us.push_back(us + std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - r0).count());
+  std::vector<JointVector<double>> played(steps);
+  for (int k = 0; k < steps; ++k) rowAt(m, plan_rows.data(), n, schedule[k], played[k].data());
+  for (int k = 0; k < steps; ++k) retimed.lag_s = std::max(retimed.lag_s, (k - schedule[k]) * kPeriod);
+  measureGoals(m, c, path, played, retimed);
 }
 
 std::string fmt(const char* f, double v) {
@@ -212,7 +231,8 @@ std::string row(const std::string& model, const char* kind, const char* how, con
                            (f.saturated > 0 ? "; refinement used up at " + std::to_string(f.saturated) + " targets" : "") +
                            (f.held > 0 ? "; " + std::to_string(f.held) + " arm targets held" : "") +
                            (f.gaps > 0 ? "; placement gaps " + std::to_string(f.gaps) + ", blended " + std::to_string(f.blended) : "") +
-                           (f.retries > 0 ? "; other placements tried " + std::to_string(f.retries) + ", kept " + std::to_string(f.retries_kept) : "")
+                           (f.retries > 0 ? "; other placements tried " + std::to_string(f.retries) + ", kept " + std::to_string(f.retries_kept) : "") +
+                           (f.lag_s > 0 ? fmt("; up to %.2f s behind the path", f.lag_s) : "")
                      : fmt("%.1f us a solve (median), ", t.median) + fmt("%.0f p99.9", t.p999);
   return r + " |\n";
 }
@@ -242,19 +262,22 @@ int run(int argc, char** argv) {
       WholeBodyPathPlanOptions wo;
       wo.arm = po;
       x.planner = std::make_unique<WholeBodyPathPlanner>(m, SolverSettings(), n + 1, wo);
+      x.retiming = std::make_unique<PathRetiming>(n + 1);
     }
     for (const PathKind kind : o.kinds) {
-      std::vector<Figures> stream(o.paths), planned(o.paths);
+      std::vector<Figures> stream(o.paths), planned(o.paths), retimed(o.paths);
       tools::parallelFor(workers, o.paths, [&](int worker, std::size_t p) {
-        onePath(m, o, kind, static_cast<int>(p), w[worker], stream[p], planned[p]);
+        onePath(m, o, kind, static_cast<int>(p), w[worker], stream[p], planned[p], retimed[p]);
       });
-      Figures s, pl;
+      Figures s, pl, rt;
       for (int p = 0; p < o.paths; ++p) {
         s.merge(stream[p]);
         pl.merge(planned[p]);
+        rt.merge(retimed[p]);
       }
       const std::string name = m.name.c_str();
-      const std::string rows = row(name, toString(kind), "stream", s, false) + row(name, toString(kind), "plan", pl, true);
+      const std::string rows = row(name, toString(kind), "stream", s, false) + row(name, toString(kind), "plan", pl, true) +
+                             row(name, toString(kind), "plan, retimed", rt, true);
       std::fputs(rows.c_str(), stdout);
       std::fflush(stdout);
       out += rows;

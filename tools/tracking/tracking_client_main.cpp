@@ -229,11 +229,17 @@ int run(int argc, char** argv) {
   std::int64_t acquired_utime = -1, in_step_utime = -1;
   int flagged_commands = 0;
   std::size_t considered = 0;
+  int last_row = -1;
   for (const Command& c : commands) {
     if (o.ahead && c.path_row < 0) continue;  // before the path: the daemon's start
     ++considered;
     flagged_commands += c.reconfiguring;
     if (c.target_seq < 1) continue;
+    // Rows a played path passed within a period (catching up) are answered
+    // by the command that passed them (its status covers them).
+    if (o.ahead)
+      for (int r = last_row + 1; r < c.path_row; ++r) status_of[r + 1] = c.status;
+    if (o.ahead) last_row = std::max(last_row, c.path_row);
     status_of[o.ahead ? c.path_row + 1 : c.target_seq] = c.status;
     if (acquired_utime < 0 && c.status == C::STATUS_SOLVED) acquired_utime = c.utime;
     if (acquired_utime >= 0 && in_step_utime < 0 && !c.reconfiguring) in_step_utime = c.utime;
@@ -346,7 +352,16 @@ int run(int argc, char** argv) {
     f << row;
   }
   std::fprintf(stderr, "hrik_tracking_client: %zu commands, %d targets answered", commands.size(), answered);
-  if (o.ahead) std::fprintf(stderr, ", the path's first row commanded %.2f s after it was sent", planning_s);
+  if (o.ahead) {
+    // How late the rows were commanded on the path's own clock, which starts
+    // at its first row (its second first answered a period later at best).
+    double late_s = 0;
+    for (int r = 2; r < n; ++r)
+      if (row_first_utime[r] >= 0 && row_first_utime[1] >= 0)
+        late_s = std::max(late_s, (row_first_utime[r] - row_first_utime[1]) * 1e-6 - (r - 1) * period_ns * 1e-9);
+    std::fprintf(stderr, ", the path's first row commanded %.2f s after it was sent, its rows up to %.2f s late", planning_s,
+                 late_s);
+  }
   std::fprintf(stderr, "\n");
   return 0;
 }

@@ -112,14 +112,18 @@ class IkTask {
   // passes, checked between its stages; the warm start always runs.
   void run(const TargetFrame& target, const JointStateFrame* measured, const Deadline& deadline, IkOutput& out);
 
-  // Row `row` of a planned path is the goal, as of now_ns (the answer's
-  // arrival, for the watchdog): followed where its step from the last goal
-  // is within the bound (status solved, or unreachable where the plan holds
-  // an arm), followed flagged within `follow_steps`, else moved to, flagged
-  // (status reconfiguration). The task tracks on from it; the motion before
+  // Row `at` of a planned path (fractional: the rows on either side
+  // interpolated, hrik/plan/path_retiming.h's rowAt) is the goal, as of
+  // now_ns (the answer's arrival, for the watchdog), after row `before` (the
+  // schedule's entry before, or -1). The answer is the row it is at or
+  // moving toward (rowAnswered), for every row since the one `before`
+  // answered: unreachable if the plan holds an arm at any of them, else
+  // solved, where its step from the last goal is within the bound; followed
+  // flagged within `follow_steps`, else moved to, flagged (status
+  // reconfiguration). The task tracks on from it; the motion before
   // it is not continued (a streamed target after a path is solved from the
   // row, as after a hold).
-  void play(const PlannedPath& path, int row, std::int64_t now_ns, IkOutput& out);
+  void play(const PlannedPath& path, double before, double at, std::int64_t now_ns, IkOutput& out);
 
   // Solves the last solved target again from the last goal (warm start only)
   // and drops the result: run shortly before a cycle's solve, it brings the

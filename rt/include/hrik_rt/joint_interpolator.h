@@ -88,6 +88,9 @@ class JointInterpolator {
   const JointVector<double>& goal() const { return goal_; }
   double velocityLimit(int j) const { return vmax_[j]; }
   double accelerationLimit(int j) const { return amax_[j]; }
+  // Every joint's (what a path's retiming must keep to: hrik/plan/path_retiming.h).
+  const JointVector<double>& velocityLimits() const { return vmax_; }
+  const JointVector<double>& accelerationLimits() const { return amax_; }
   bool braking() const { return braking_; }
   // A followGoal() segment is being played.
   bool following() const { return following_; }

@@ -2,8 +2,10 @@
 // Paths known ahead (tcp_path_t), planned outside the real-time threads. The
 // LCM thread submits a checked path; the planning thread plans the whole
 // robot along it (hrik/plan/whole_body_path_planner.h) from where the IK
-// task's goal stands when planning starts, and hands the plan to the
-// runtime, which plays it one row per IK period (runtime.h). A path
+// task's goal stands when planning starts, sets the pace it is played at
+// (hrik/plan/path_retiming.h: slower where its rows turn faster than the
+// commands can), and hands the plan to the runtime, which plays it one
+// entry of that schedule per IK period (runtime.h). A path
 // submitted while another is planned replaces it: the plan in progress is
 // finished, then dropped unplayed (paths_superseded), and the newer one is
 // planned.
@@ -18,6 +20,7 @@
 #include <condition_variable>
 #include <mutex>
 
+#include "hrik/plan/path_retiming.h"
 #include "hrik/plan/whole_body_path_planner.h"
 #include "hrik_rt/path_frames.h"
 #include "hrik_rt/runtime.h"
@@ -50,6 +53,8 @@ class PathPlanning {
   Runtime& runtime_;
   const Model& model_;
   WholeBodyPathPlanner planner_;
+  PathRetiming retiming_;
+  JointVector<double> velocity_, acceleration_;  // the commands' limits (the interpolator's)
   std::mutex mutex_;
   std::condition_variable wake_;
   bool pending_ = false;  // under mutex_

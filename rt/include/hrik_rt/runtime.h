@@ -149,7 +149,10 @@ class Runtime {
 
   // Playing a path (IK task only).
   bool playing_ = false;
-  int play_row_ = 0;
+  int play_step_ = 0;      // the playing path's schedule entry
+  int counted_row_ = -1;   // its last row counted held or not
+  int flagged_row_ = -1;   // its last row counted flagged
+  int moved_to_row_ = -1;  // a row moved to, flagged: the schedule waits there until the command is
   std::int64_t newest_target_arrival_ns_ = 0;  // of the streamed targets the IK task took
 
   // Loop state (loop thread only).
@@ -167,8 +170,9 @@ class Runtime {
   std::int64_t stops_seen_ = 0;       // IK task only
 
   std::atomic<bool> running_{false}, holding_{false}, fifo_loop_{false}, fifo_ik_{false};
-  // Loop -> IK task: the command answers a path's first row, in step with it (not flagged, not stopped).
-  std::atomic<bool> at_first_row_{false};
+  // Loop -> IK task: the path row the command answers in step (not flagged,
+  // not stopped), or -2.
+  std::atomic<int> arrived_row_{-2};
   std::atomic<bool> loop_ready_{false}, ik_ready_{false};  // their report lines are written
   bool memory_locked_ = false;
   bool start_valid_ = false;
