@@ -89,7 +89,7 @@ Played play(const Model& m, PathRetiming& retiming, const std::vector<double>& r
 
 // Whether the lag bound may have forced the path's own pace onto entry k.
 bool forcedPace(const Played& p, std::size_t k, const PathRetimingOptions& o) {
-  return k >= 1 && (k - 1) - p.schedule[k - 1] >= o.max_lag - 1e-9;
+  return k >= 1 && (k - 1) + p.schedule.front() - p.schedule[k - 1] >= o.max_lag - 1e-9;
 }
 
 bool flaggedInto(const Model& m, const std::vector<double>& rows, int i) {
@@ -104,13 +104,15 @@ void expectContract(const Model& m, const std::vector<double>& rows, const Playe
   const Limits limits(m);
   ASSERT_FALSE(p.schedule.empty()) << what;
   ASSERT_LE(static_cast<int>(p.schedule.size()), PathRetiming::scheduleCapacity(n, o)) << what;
-  EXPECT_EQ(p.schedule.front(), 0.0) << what;
+  EXPECT_EQ(p.schedule.front(), n > 1 && flaggedInto(m, rows, 1) ? 1.0 : 0.0) << what << ": not at the start";
   EXPECT_EQ(p.schedule.back(), n - 1.0) << what;
   for (std::size_t k = 0; k < p.schedule.size(); ++k) {
     const double s = p.schedule[k];
     ASSERT_TRUE(std::isfinite(s)) << what << " entry " << k;
-    ASSERT_LE(s, static_cast<double>(k) + 1e-9) << what << " entry " << k << ": ahead of the path's clock";
-    ASSERT_LE(k - s, o.max_lag + 2.0) << what << " entry " << k << ": further behind than the lag bound";
+    // (A schedule that begins with a move to row 1 is on time there.)
+    const double on_time = static_cast<double>(k) + p.schedule.front();
+    ASSERT_LE(s, on_time + 1e-9) << what << " entry " << k << ": ahead of the path's clock";
+    ASSERT_LE(on_time - s, o.max_lag + 2.0) << what << " entry " << k << ": further behind than the lag bound";
     if (k > 0) ASSERT_GE(s, p.schedule[k - 1]) << what << " entry " << k << ": back";
     const int toward = rowAnswered(s);
     if (flaggedInto(m, rows, toward)) ASSERT_EQ(s, toward) << what << " entry " << k << ": across a flagged step";
@@ -215,6 +217,23 @@ TEST(PathRetiming, TheClockStartsAtItsRowAfterTheLeadIn) {
   for (std::size_t k = reached; k < p.schedule.size(); ++k)
     ASSERT_LE(p.schedule[k] - 1.0, (k - reached) + p.schedule[reached] - 1.0 + 1e-9) << "entry " << k;
   EXPECT_EQ(p.schedule.back(), 199.0);
+}
+
+// A start away from the path (beyond the step bound of its first row): the
+// schedule begins with the move to that row, then goes on from rest.
+TEST(PathRetiming, AStartAwayFromThePathBeginsWithTheMove) {
+  auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  std::mt19937_64 rng(9);
+  std::vector<double> rows = randomPath(m, 100, 0.5, false, rng);
+  for (int j = 0; j < m.num_joints; ++j) rows[j] = rows[m.num_joints + j] + 0.5;  // the start, far off
+  ASSERT_TRUE(flaggedInto(m, rows, 1));
+  PathRetiming retiming(100);
+  const Played p = play(m, retiming, rows, 1);
+  expectContract(m, rows, p, retiming.options(), "from afar");
+  ASSERT_GE(p.schedule.size(), 3u);
+  EXPECT_EQ(p.schedule[0], 1.0);
+  EXPECT_LT(p.schedule[1] - p.schedule[0], 0.5) << "on from rest";
 }
 
 TEST(PathRetiming, WhatCannotBeScheduledWritesNothing) {

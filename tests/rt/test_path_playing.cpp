@@ -278,14 +278,16 @@ TEST(PathPlaying, FromElsewhereTheFirstRowIsAFlaggedMoveThenTheRowsAreFollowed) 
   ASSERT_TRUE(r.planning.planPending());
   EXPECT_GE(r.planning.lastResult().flagged, 1);
   for (int i = 0; i < 10 * r.path.numSamples() + 3000; ++i) r.d.step();
-  const CommandFrame* moved = nullptr;  // the move to the first row (the schedule's start is where the robot was)
+  // The first command of the path is the move (none claims the first row standing at home).
+  const CommandFrame* first = nullptr;
   for (const CommandFrame& c : r.d.commands)
-    if (c.path_row == 0 && c.status == TargetStatus::kReconfiguration) {
-      moved = &c;
+    if (c.path_row == 0) {
+      first = &c;
       break;
     }
-  ASSERT_NE(moved, nullptr);
-  EXPECT_TRUE(moved->reconfiguring);
+  ASSERT_NE(first, nullptr);
+  EXPECT_EQ(first->status, TargetStatus::kReconfiguration);
+  EXPECT_TRUE(first->reconfiguring);
   EXPECT_GE(counter(r.d.runtime, Counter::kPathRowsFlagged), 1);
   // The first row stays the goal until the command is there; then every
   // row is played, in order, none of them flagged.

@@ -113,17 +113,20 @@ int PathRetiming::retime(const Model& m, const Continuity& c, const double* rows
     return std::sqrt((1.0 - f) * pace_[i] * pace_[i] + f * pace_[i + 1] * pace_[i + 1]);
   };
   int k = 0;
-  double s = 0.0, pace = 0.0;
-  schedule[k++] = 0.0;
+  // A flagged first step (a start away from the path): the schedule begins
+  // with the move onto its second row, not at a start it only leaves.
+  double s = n > 1 && flagged_[1] ? 1.0 : 0.0, pace = 0.0;
+  schedule[k++] = s;
   const int clock = std::clamp(clock_row, 0, n - 1);
-  double clock_origin = clock == 0 ? 0.0 : -1.0;  // the entry at which the clock row's time is 0, once reached
+  bool clocked = false;      // the clock row reached
+  double clock_origin = 0.0;  // then: the entry at which the clock row's time is 0
   while (s < n - 1 && k < capacity) {
     const int here = static_cast<int>(std::floor(s + kSameRow));
-    if (clock_origin < 0.0 && s >= clock) clock_origin = (k - 1) - (s - clock);
+    if (!clocked && s >= clock) clocked = true, clock_origin = (k - 1) - (s - clock);
     // Periods behind the path's own clock (none in the lead-in: no clock yet).
-    const double lag = clock_origin < 0.0 ? 0.0 : (k - 1 - clock_origin) - (s - clock);
+    const double lag = clocked ? (k - 1 - clock_origin) - (s - clock) : 0.0;
     double next = std::min(top, 1.0 + std::sqrt(2.0 * change_[here] * lag));
-    if (clock_origin >= 0.0) next = std::min(next, 1.0 + lag);  // never ahead
+    if (clocked) next = std::min(next, 1.0 + lag);  // never ahead
     // The change of pace: the least of the rows it would reach.
     double change = change_[here];
     for (int i = here + 1; i <= std::min(static_cast<int>(std::floor(s + pace + change)), n - 2); ++i)
@@ -138,7 +141,7 @@ int PathRetiming::retime(const Model& m, const Continuity& c, const double* rows
       if (pace_[i] < next) next = std::max(pace_[i], std::min(i - s - kSameRow, paceAt(i - kSameRow)));
     next = std::min(next, approachPace(n - 1 - s, change_[here]));
     if (k >= 2) next = withinAcceleration(m, rows, n, schedule[k - 2], s, next, period, acceleration);
-    if (lag >= options_.max_lag || (clock_origin < 0.0 && k > options_.max_lead_in)) next = std::max(next, 1.0);
+    if (lag >= options_.max_lag || (!clocked && k > options_.max_lead_in)) next = std::max(next, 1.0);
     next = std::max(next, 0.0);
     double to = std::min(s + next, static_cast<double>(n - 1));
     // Never between a row and a flagged step into it: on to that row, which

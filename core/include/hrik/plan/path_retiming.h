@@ -11,7 +11,9 @@
 //
 // The schedule: schedule[k] is the (fractional) row played at period k of
 // the path, rows interpolated linearly between (rowAt). It
-// - starts at row 0 at rest and ends at the last row at rest;
+// - starts at row 0 at rest (at row 1 where the step into it is flagged:
+//   the move from a start away from the path) and ends at the last row at
+//   rest;
 // - keeps the goals' acceleration, their second differences over T^2,
 //   within the commands' acceleration limit a. Planned with a share of it
 //   (acceleration_share) for each of its two causes: at a row where a joint
