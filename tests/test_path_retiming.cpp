@@ -87,14 +87,22 @@ Played play(const Model& m, PathRetiming& retiming, const std::vector<double>& r
   return p;
 }
 
-// Whether the lag bound may have forced the path's own pace onto entry k.
-bool forcedPace(const Played& p, std::size_t k, const PathRetimingOptions& o) {
-  return k >= 1 && (k - 1) + p.schedule.front() - p.schedule[k - 1] >= o.max_lag - 1e-9;
-}
-
 bool flaggedInto(const Model& m, const std::vector<double>& rows, int i) {
   const double* q = rows.data() + static_cast<std::size_t>(i) * m.num_joints;
   return i > 0 && !withinStepBound(largestStep(m, q, q - m.num_joints, Continuity()));
+}
+
+// How far behind the path's clock each entry is (periods): the clock starts
+// at row 0 (at row 1 for a schedule that begins with the move there).
+std::vector<double> behindTheClock(const Played& p) {
+  std::vector<double> behind(p.schedule.size());
+  for (std::size_t k = 0; k < p.schedule.size(); ++k) behind[k] = k + p.schedule.front() - p.schedule[k];
+  return behind;
+}
+
+// Whether the lag bound may have forced the path's own pace onto entry k.
+bool forcedPace(const std::vector<double>& behind, std::size_t k, const PathRetimingOptions& o) {
+  return k >= 1 && behind[k - 1] >= o.max_lag - 1e-9;
 }
 
 // Every invariant of the header's contract, on one played path.
@@ -106,20 +114,22 @@ void expectContract(const Model& m, const std::vector<double>& rows, const Playe
   ASSERT_LE(static_cast<int>(p.schedule.size()), PathRetiming::scheduleCapacity(n, o)) << what;
   EXPECT_EQ(p.schedule.front(), n > 1 && flaggedInto(m, rows, 1) ? 1.0 : 0.0) << what << ": not at the start";
   EXPECT_EQ(p.schedule.back(), n - 1.0) << what;
+  const std::vector<double> behind = behindTheClock(p);
   for (std::size_t k = 0; k < p.schedule.size(); ++k) {
     const double s = p.schedule[k];
     ASSERT_TRUE(std::isfinite(s)) << what << " entry " << k;
-    // (A schedule that begins with a move to row 1 is on time there.)
-    const double on_time = static_cast<double>(k) + p.schedule.front();
-    ASSERT_LE(s, on_time + 1e-9) << what << " entry " << k << ": ahead of the path's clock";
-    ASSERT_LE(on_time - s, o.max_lag + 2.0) << what << " entry " << k << ": further behind than the lag bound";
+    ASSERT_GE(behind[k], -1e-9) << what << " entry " << k << ": ahead of the path's clock";
+    ASSERT_LE(behind[k], o.max_lag + 2.0) << what << " entry " << k << ": further behind than the lag bound";
     if (k > 0) ASSERT_GE(s, p.schedule[k - 1]) << what << " entry " << k << ": back";
     const int toward = rowAnswered(s);
-    if (flaggedInto(m, rows, toward)) ASSERT_EQ(s, toward) << what << " entry " << k << ": across a flagged step";
+    if (flaggedInto(m, rows, toward)) ASSERT_EQ(s, toward) << what << " entry " << k << ": into a flagged step";
+    if (k > 0)
+      for (int i = rowAnswered(p.schedule[k - 1]) + 1; i < toward; ++i)
+        ASSERT_FALSE(flaggedInto(m, rows, i)) << what << " entry " << k << ": across the flagged step into row " << i;
   }
   for (std::size_t k = 1; k < p.goals.size(); ++k) {
     if (flaggedInto(m, rows, rowAnswered(p.schedule[k])) && p.schedule[k] != p.schedule[k - 1]) continue;  // the move
-    if (forcedPace(p, k, o)) continue;
+    if (forcedPace(behind, k, o)) continue;
     for (int j = 0; j < m.num_joints; ++j) {
       if (m.joints[j].passive) continue;
       const double v = std::abs(p.goals[k][j] - p.goals[k - 1][j]) / kPeriod;
@@ -131,10 +141,11 @@ void expectContract(const Model& m, const std::vector<double>& rows, const Playe
 // The goals' largest second difference (rad/s^2, the largest joint's) where
 // no flagged step is in the triple and the lag bound does not force the pace.
 double largestAcceleration(const Model& m, const std::vector<double>& rows, const Played& p, const PathRetimingOptions& o) {
+  const std::vector<double> behind = behindTheClock(p);
   double worst = 0.0;
   for (std::size_t k = 2; k < p.goals.size(); ++k) {
     bool skip = false;
-    for (std::size_t i = k - 2; i <= k; ++i) skip = skip || flaggedInto(m, rows, rowAnswered(p.schedule[i])) || forcedPace(p, i, o);
+    for (std::size_t i = k - 2; i <= k; ++i) skip = skip || flaggedInto(m, rows, rowAnswered(p.schedule[i])) || forcedPace(behind, i, o);
     if (skip) continue;
     for (int j = 0; j < m.num_joints; ++j)
       if (!m.joints[j].passive) {
@@ -234,6 +245,30 @@ TEST(PathRetiming, AStartAwayFromThePathBeginsWithTheMove) {
   ASSERT_GE(p.schedule.size(), 3u);
   EXPECT_EQ(p.schedule[0], 1.0);
   EXPECT_LT(p.schedule[1] - p.schedule[0], 0.5) << "on from rest";
+}
+
+// A plan that holds its first targets where the robot stands, then moves
+// (a flagged step, as a whole-body plan from the daemon's home does): the
+// schedule reaches the move at once rather than waiting at the rows before
+// it (a goal between would be on the jump), and plays on from rest.
+TEST(PathRetiming, HeldRowsBeforeAMoveAreNotWaitedAt) {
+  auto model = test::loadShipped("lwr");
+  const Model& m = *model;
+  std::mt19937_64 rng(13);
+  std::vector<double> rows = randomPath(m, 100, 0.5, false, rng);
+  for (int r = 0; r < 3; ++r)
+    for (int j = 0; j < m.num_joints; ++j) rows[r * m.num_joints + j] = rows[3 * m.num_joints + j] + 0.5;
+  ASSERT_TRUE(flaggedInto(m, rows, 3));
+  PathRetiming retiming(100);
+  const Played p = play(m, retiming, rows, 1);
+  expectContract(m, rows, p, retiming.options(), "held, then moved");
+  int move = -1;
+  for (std::size_t k = 0; k < p.schedule.size() && move < 0; ++k)
+    if (p.schedule[k] == 3.0) move = static_cast<int>(k);
+  ASSERT_GE(move, 0);
+  EXPECT_LE(move, 4) << "waited at the held rows";
+  ASSERT_LT(static_cast<std::size_t>(move + 1), p.schedule.size());
+  EXPECT_LT(p.schedule[move + 1] - 3.0, 0.5) << "on from rest";
 }
 
 TEST(PathRetiming, WhatCannotBeScheduledWritesNothing) {

@@ -353,12 +353,19 @@ int run(int argc, char** argv) {
   }
   std::fprintf(stderr, "hrik_tracking_client: %zu commands, %d targets answered", commands.size(), answered);
   if (o.ahead) {
-    // How late the rows were commanded on the path's own clock, which starts
-    // at its first row (its second first answered a period later at best).
+    // How late the rows were commanded on the path's own clock, from the
+    // first row answered on the path (after the move onto it, if any).
     double late_s = 0;
-    for (int r = 2; r < n; ++r)
-      if (row_first_utime[r] >= 0 && row_first_utime[1] >= 0)
-        late_s = std::max(late_s, (row_first_utime[r] - row_first_utime[1]) * 1e-6 - (r - 1) * period_ns * 1e-9);
+    int on_row = -1;
+    std::int64_t on_utime = 0;
+    for (const Command& c : commands)
+      if (c.path_row >= 1 && c.path_row < n && !c.reconfiguring) {
+        on_row = c.path_row, on_utime = c.utime;
+        break;
+      }
+    for (int r = on_row + 1; on_row >= 0 && r < n; ++r)
+      if (row_first_utime[r] >= 0)
+        late_s = std::max(late_s, (row_first_utime[r] - on_utime) * 1e-6 - (r - on_row) * period_ns * 1e-9);
     std::fprintf(stderr, ", the path's first row commanded %.2f s after it was sent, its rows up to %.2f s late", planning_s,
                  late_s);
   }

@@ -140,16 +140,21 @@ int PathRetiming::retime(const Model& m, const Continuity& c, const double* rows
     for (int i = here + 1; i <= std::min(static_cast<int>(std::floor(s + next)), n - 2); ++i)
       if (pace_[i] < next) next = std::max(pace_[i], std::min(i - s - kSameRow, paceAt(i - kSameRow)));
     next = std::min(next, approachPace(n - 1 - s, change_[here]));
-    if (k >= 2) next = withinAcceleration(m, rows, n, schedule[k - 2], s, next, period, acceleration);
+    // Never into or across a flagged step: on to its row, which the commands
+    // move to and reach at rest (and which no goal between is checked against).
+    const auto flaggedOnTheWay = [&](double to) {
+      for (int i = here + 1; i <= std::min(rowAnswered(to), n - 1); ++i)
+        if (flagged_[i] && to > i - 1 + kSameRow) return i;
+      return -1;
+    };
+    if (k >= 2 && flaggedOnTheWay(std::min(s + next, n - 1.0)) < 0)
+      next = withinAcceleration(m, rows, n, schedule[k - 2], s, next, period, acceleration);
     if (lag >= options_.max_lag || (!clocked && k > options_.max_lead_in)) next = std::max(next, 1.0);
     next = std::max(next, 0.0);
     double to = std::min(s + next, static_cast<double>(n - 1));
-    // Never between a row and a flagged step into it: on to that row, which
-    // the commands move to and reach at rest.
-    const int toward = rowAnswered(to);
-    const bool moved = toward > 0 && flagged_[toward] && to > toward - 1 + kSameRow;
-    if (moved) to = toward;
-    pace = moved ? 0.0 : to - s;
+    const int moved_to = flaggedOnTheWay(to);
+    if (moved_to >= 0) to = moved_to;
+    pace = moved_to >= 0 ? 0.0 : to - s;
     s = to;
     schedule[k++] = s;
   }

@@ -35,7 +35,7 @@
 // - never lies strictly between a row and one beyond the step bound from it
 //   (a flagged step of the plan): the pair is no path to interpolate along;
 //   the schedule goes on to that row, then on from rest (the commands move
-//   there point to point).
+//   there point to point; the time that takes is not caught up).
 // While catching up it passes more rows than periods: some row is then
 // passed within a period, answered by no entry (rowAnswered).
 //
