@@ -119,7 +119,7 @@ void expectContract(const Model& m, const std::vector<double>& rows, const Playe
     const double s = p.schedule[k];
     ASSERT_TRUE(std::isfinite(s)) << what << " entry " << k;
     ASSERT_GE(behind[k], -1e-9) << what << " entry " << k << ": ahead of the path's clock";
-    ASSERT_LE(behind[k], o.max_lag + 2.0) << what << " entry " << k << ": further behind than the lag bound";
+    ASSERT_LE(behind[k], PathRetiming::mostBehind(o)) << what << " entry " << k << ": further behind than the lag bound";
     if (k > 0) ASSERT_GE(s, p.schedule[k - 1]) << what << " entry " << k << ": back";
     const int toward = rowAnswered(s);
     if (flaggedInto(m, rows, toward)) ASSERT_EQ(s, toward) << what << " entry " << k << ": into a flagged step";
@@ -177,7 +177,7 @@ TEST(PathRetiming, RandomPathsKeepTheContractAndTheCommandsAcceleration) {
     }
     std::printf("%s: %d random paths, the goals' largest acceleration %.2f rad/s^2 (the commands' limit %.0f)\n", name,
                 cases, worst, kAcceleration);
-    EXPECT_LE(worst, kAcceleration) << name;
+    EXPECT_LE(worst, kAcceleration * (1 + 1e-9)) << name;  // (up to rounding)
   }
 }
 
@@ -197,7 +197,7 @@ TEST(PathRetiming, AReversalAtSpeedIsPassedSlowlyAndTheClockCaughtUp) {
   expectContract(m, rows, p, retiming.options(), "reversal");
   const double own = std::abs(rows[101 * nj + elbow] - 2 * rows[100 * nj + elbow] + rows[99 * nj + elbow]) / (kPeriod * kPeriod);
   EXPECT_GT(own, 10 * kAcceleration);
-  EXPECT_LE(largestAcceleration(m, rows, p, retiming.options()), kAcceleration);
+  EXPECT_LE(largestAcceleration(m, rows, p, retiming.options()), kAcceleration * (1 + 1e-9));
   double most_lag = 0.0;
   for (std::size_t k = 0; k < p.schedule.size(); ++k) most_lag = std::max(most_lag, k - p.schedule[k]);
   EXPECT_GT(most_lag, 5.0) << "the reversal is passed slower than the path's own pace";

@@ -111,7 +111,7 @@ void playsEveryRowOnThePath(const char* model_name, double seconds, double on_pa
       first_tick = c.tick - 10;
       break;
     }
-  const int max_lag_ticks = 10 * (PathRetimingOptions().max_lag + 2);
+  const int max_lag_ticks = static_cast<int>(10 * PathRetiming::mostBehind(PathRetimingOptions())) + 10;
   double worst = 0;
   int worst_row = -1;
   for (const CommandFrame& c : r.d.commands) {

@@ -149,7 +149,11 @@ int PathRetiming::retime(const Model& m, const Continuity& c, const double* rows
     };
     if (k >= 2 && flaggedOnTheWay(std::min(s + next, n - 1.0)) < 0)
       next = withinAcceleration(m, rows, n, schedule[k - 2], s, next, period, acceleration);
-    if (lag >= options_.max_lag || (!clocked && k > options_.max_lead_in)) next = std::max(next, 1.0);
+    // Too far behind (or too long in the lead-in): on toward the path's own
+    // pace, whatever the rows ask, but not at once from a slow one.
+    // (After moves, which start from rest again, at once: the lag stays bounded.)
+    if (lag >= options_.max_lag || (!clocked && k > options_.max_lead_in))
+      next = std::max(next, lag >= mostBehind(options_) - 2.0 ? 1.0 : std::min(1.0, pace + std::max(change, kFloorRamp)));
     next = std::max(next, 0.0);
     double to = std::min(s + next, static_cast<double>(n - 1));
     const int moved_to = flaggedOnTheWay(to);

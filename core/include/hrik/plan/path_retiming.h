@@ -26,12 +26,15 @@
 // - keeps each joint within velocity_share of its velocity limit;
 // - is never ahead of the path's own clock and catches up at most
 //   catch_up_pace rows a period while behind; once max_lag periods behind,
-//   the path's own pace is a floor (the limits above then give way). The
-//   clock starts where the schedule reaches clock_row (row k's time k -
-//   clock_row periods after); the rows before it are a lead-in (from where
-//   the robot stands onto the path), at the pace they allow, for at most
-//   max_lead_in periods before that floor applies too. So the schedule is
-//   at most n + max_lead_in + max_lag + 2 periods long;
+//   the pace rises to the path's own by at least kFloorRamp a period and
+//   stays at least there while that far behind (the limits above then give
+//   way), at once if a move left it further behind still, so it is at most
+//   mostBehind() periods behind. The clock starts
+//   where the schedule reaches clock_row (row k's time k - clock_row
+//   periods after); the rows before it are a lead-in (from where the robot
+//   stands onto the path), at the pace they allow, for at most max_lead_in
+//   periods before that floor applies too. So the schedule is at most
+//   scheduleCapacity(n) periods long;
 // - never lies strictly between a row and one beyond the step bound from it
 //   (a flagged step of the plan): the pair is no path to interpolate along;
 //   the schedule goes on to that row, then on from rest (the commands move
@@ -70,9 +73,13 @@ class PathRetiming {
   int retime(const Model& m, const Continuity& c, const double* rows, int n, double period, const double* velocity,
              const double* acceleration, double* schedule, int capacity, int clock_row = 0);
 
+  // The least rise of the pace a period toward the path's own, once max_lag behind.
+  static constexpr double kFloorRamp = 0.05;
+  // The most periods the schedule is behind the path's clock.
+  static double mostBehind(const PathRetimingOptions& o) { return std::max(o.max_lag, 0) + 0.5 / kFloorRamp + 2.0; }
   int scheduleCapacity(int n) const { return scheduleCapacity(n, options_); }
   static int scheduleCapacity(int n, const PathRetimingOptions& o) {
-    return n + std::max(o.max_lead_in, 0) + std::max(o.max_lag, 0) + 2;
+    return n + std::max(o.max_lead_in, 0) + static_cast<int>(mostBehind(o) + 1.0 / kFloorRamp) + 2;
   }
   int maxRows() const { return static_cast<int>(pace_.size()); }
   const PathRetimingOptions& options() const { return options_; }
