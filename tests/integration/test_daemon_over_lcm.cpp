@@ -789,15 +789,18 @@ TEST_F(DaemonOverLcm, APathKnownAheadIsPlayedRowByRowAndBadPathsAreCounted) {
          return Packets{b};
        }},
   };
-  // All sent at once, each counted once (a counter bumped by another packet
-  // too would overshoot).
+  // One after the other, each received before the next is sent (the path
+  // channel's queue holds a few paths, fewer than the cases), each counted
+  // once (a counter bumped by another packet too would overshoot).
   const hrik_lcm::rt_stats_t before = listener.nextStats();
   std::map<std::string, std::int64_t> expected_counts;
+  std::int64_t sent = 0;
   for (const Case& c : cases) {
     for (int i = 0; i < before.num_counters; ++i)
       if (before.counter_name[i] == c.counter) expected_counts.emplace(c.counter, before.counter_value[i]);
     ++expected_counts[c.counter];
     for (const auto& b : c.make()) lcm.publish("HRIK_TCP_PATH", b.data(), static_cast<unsigned>(b.size()));
+    ASSERT_EQ(listener.counterReaching("paths_received", ++sent), sent) << c.counter;
   }
   for (const auto& [counter, count] : expected_counts)
     EXPECT_EQ(listener.counterReaching(counter, count), count) << counter;
