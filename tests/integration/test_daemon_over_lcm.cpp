@@ -697,7 +697,7 @@ TEST_F(DaemonOverLcm, AcquisitionAndReconfigurationsAreReportedAndFlagged) {
 
 // A tame path of 0.6 s, its first target acquired by a stream first: each
 // bad path packet is counted and changes nothing, then the good one is
-// planned and played, every row once, in order, and the command stops after
+// planned and played from its first row to its last, in order, and the command stops after
 // it under the watchdog.
 TEST_F(DaemonOverLcm, APathKnownAheadIsPlayedRowByRowAndBadPathsAreCounted) {
   restartDaemon({"--path-seconds", "1", "--watchdog-ms", "300"});
